@@ -1,0 +1,52 @@
+#ifndef OMNI_BUS_QOS_HPP
+#define OMNI_BUS_QOS_HPP
+
+#include <chrono>
+#include <cstdint>
+#include <string_view>
+
+namespace omni::bus {
+
+enum class Reliability : std::uint8_t { kBestEffort, kReliable };
+enum class Durability : std::uint8_t { kVolatile, kTransientLocal };
+
+// The subset of DDS QoS the project uses, in a form both backends map from.
+// A zero deadline or lease means "none".
+struct Qos {
+  Reliability reliability = Reliability::kBestEffort;
+  Durability durability = Durability::kVolatile;
+  std::uint32_t depth = 1;  // keep-last, of the writer
+  // A reader's keep-last; it merges the samples of every writer, so topics
+  // with many writers (health) need more than one slot. 0 = same as depth.
+  // History depth is not matched by DDS, so the two may differ.
+  std::uint32_t reader_depth = 0;
+  std::chrono::nanoseconds deadline{0};
+  std::chrono::nanoseconds liveliness_lease{0};
+
+  constexpr std::uint32_t depth_for_reader() const { return reader_depth ? reader_depth : depth; }
+
+  constexpr bool operator==(const Qos&) const = default;
+};
+
+// Chosen once per process at start-up (DESIGN.md §3): `realtime` keeps only
+// the newest sample of a stream, `lockstep` drops nothing.
+enum class QosProfile : std::uint8_t { kRealtime, kLockstep };
+
+std::string_view to_string(QosProfile profile);
+// Accepts "realtime" and "lockstep"; returns false on anything else.
+bool parse_qos_profile(std::string_view text, QosProfile& out);
+
+namespace qos {
+// Sensor and pipeline streams in real time: only the newest value matters.
+inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1, 0, {}, {}};
+// Lockstep streams: reliable with room for the few samples in flight.
+inline constexpr Qos kLockstepStream{Reliability::kReliable, Durability::kVolatile, 64, 0, {}, {}};
+// Operator commands and their acks.
+inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
+// State a late joiner needs at once (health, hal_status).
+inline constexpr Qos kLatched{Reliability::kReliable, Durability::kTransientLocal, 1, 128, {}, {}};
+}  // namespace qos
+
+}  // namespace omni::bus
+
+#endif  // OMNI_BUS_QOS_HPP

@@ -1,0 +1,18 @@
+#ifndef OMNI_BUS_SIGNALS_HPP
+#define OMNI_BUS_SIGNALS_HPP
+
+namespace omni::bus {
+
+// Turns SIGINT and SIGTERM into a clean stop of every executor in the
+// process: the handler only writes to an eventfd that each spin() also
+// watches, which is async-signal-safe. Idempotent.
+void install_shutdown_handlers();
+bool shutdown_requested();
+// The eventfd the executors poll; -1 until install_shutdown_handlers().
+int shutdown_fd();
+// For tests: behaves as if a signal had arrived.
+void request_shutdown();
+
+}  // namespace omni::bus
+
+#endif  // OMNI_BUS_SIGNALS_HPP

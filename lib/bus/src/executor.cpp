@@ -1,0 +1,129 @@
+#include "omni/bus/executor.hpp"
+
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <system_error>
+
+#include "omni/bus/signals.hpp"
+
+namespace omni::bus {
+
+Executor::Executor() : wake_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+  if (wake_fd_ < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
+  // Enough for every source a service has, so notify() never allocates.
+  ready_.reserve(256);
+  serving_.reserve(256);
+}
+
+Executor::~Executor() { ::close(wake_fd_); }
+
+Executor::SourceId Executor::add_source(std::function<void()> drain) {
+  std::lock_guard lock(mutex_);
+  sources_.push_back(Source{std::move(drain), false});
+  return static_cast<SourceId>(sources_.size() - 1);
+}
+
+void Executor::notify(SourceId id) {
+  bool wake = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (id >= sources_.size()) return;
+    Source& source = sources_[id];
+    if (!source.pending) {
+      source.pending = true;
+      ready_.push_back(id);
+      wake = ready_.size() == 1;
+    }
+  }
+  if (wake) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+  }
+}
+
+void Executor::add_timer(std::chrono::nanoseconds period, std::function<void()> callback) {
+  if (period <= std::chrono::nanoseconds::zero()) throw std::invalid_argument("timer period <= 0");
+  timers_.push_back(Timer{period, Clock::now() + period, std::move(callback)});
+}
+
+void Executor::spin() {
+  while (spin_once(std::chrono::hours(1))) {
+  }
+}
+
+bool Executor::spin_once(std::chrono::nanoseconds timeout) {
+  if (stopped()) return false;
+  auto deadline = Clock::now() + timeout;
+  for (const Timer& t : timers_) deadline = std::min(deadline, t.next);
+  bool idle;
+  {
+    std::lock_guard lock(mutex_);
+    idle = ready_.empty();
+  }
+  if (idle) wait_for_work(deadline);
+  run_ready_sources();
+  run_due_timers();
+  return !stopped();
+}
+
+void Executor::wait_for_work(Clock::time_point deadline) {
+  pollfd fds[2] = {{wake_fd_, POLLIN, 0}, {shutdown_fd(), POLLIN, 0}};
+  const nfds_t count = fds[1].fd >= 0 ? 2 : 1;
+  const auto now = Clock::now();
+  const auto wait = deadline > now ? std::chrono::ceil<std::chrono::milliseconds>(deadline - now)
+                                   : std::chrono::milliseconds(0);
+  const int rc = ::poll(fds, count, static_cast<int>(std::min<long long>(wait.count(), 1 << 30)));
+  if (rc > 0 && (fds[0].revents & POLLIN)) {
+    std::uint64_t value;
+    [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &value, sizeof value);
+  }
+  if (shutdown_requested()) stop();
+}
+
+void Executor::run_ready_sources() {
+  {
+    std::lock_guard lock(mutex_);
+    serving_.swap(ready_);
+    // Cleared before draining: a sample that lands mid-drain re-queues the
+    // source instead of being stranded until the next notification.
+    for (SourceId id : serving_) sources_[id].pending = false;
+  }
+  for (SourceId id : serving_) {
+    std::function<void()>* drain;
+    {
+      std::lock_guard lock(mutex_);
+      drain = &sources_[id].drain;
+    }
+    (*drain)();
+  }
+  serving_.clear();
+}
+
+void Executor::run_due_timers() {
+  const auto now = Clock::now();
+  for (Timer& t : timers_) {
+    if (t.next > now) continue;
+    t.callback();
+    while (t.next <= now) t.next += t.period;
+  }
+}
+
+void Executor::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopped_ = true;
+  }
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+}
+
+bool Executor::stopped() const {
+  std::lock_guard lock(mutex_);
+  return stopped_ || shutdown_requested();
+}
+
+}  // namespace omni::bus

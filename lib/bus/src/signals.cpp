@@ -1,0 +1,48 @@
+#include "omni/bus/signals.hpp"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdint>
+#include <mutex>
+
+namespace omni::bus {
+namespace {
+
+std::atomic<int> g_fd{-1};
+std::atomic<bool> g_requested{false};
+
+void on_signal(int /*signo*/) {
+  g_requested.store(true);
+  const int fd = g_fd.load();
+  if (fd >= 0) {
+    const std::uint64_t one = 1;
+    // Nothing useful can be done about a failed write inside a handler.
+    [[maybe_unused]] const ssize_t n = ::write(fd, &one, sizeof one);
+  }
+}
+
+}  // namespace
+
+void install_shutdown_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    g_fd.store(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC));
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+  });
+}
+
+bool shutdown_requested() { return g_requested.load(); }
+
+int shutdown_fd() { return g_fd.load(); }
+
+void request_shutdown() { on_signal(0); }
+
+}  // namespace omni::bus

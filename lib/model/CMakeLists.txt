@@ -1,0 +1,22 @@
+# omni_model: the vehicle description (file loader and its validation). Geometry, effectiveness
+# and rigid-body dynamics are built on top of it here as well.
+add_library(omni_model STATIC
+  src/body_parser.cpp
+  src/field_reader.cpp
+  src/rotor_parser.cpp
+  src/vehicle_file_error.cpp
+  src/vehicle_parser.cpp
+  src/vehicle_spec.cpp
+)
+add_library(omni::model ALIAS omni_model)
+
+target_include_directories(omni_model
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+)
+target_compile_features(omni_model PUBLIC cxx_std_20)
+# yaml-cpp stays private: no public header exposes it.
+target_link_libraries(omni_model
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp
+)

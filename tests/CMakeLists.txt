@@ -1,0 +1,24 @@
+add_library(omni_test_support STATIC support/domain_lease.cpp)
+target_include_directories(omni_test_support PUBLIC support)
+target_link_libraries(omni_test_support PUBLIC omni_bus)
+
+# Each TEST is its own ctest entry and process, so a test's domain lease and
+# any process-wide state (signal flags, DDS factories) stay its own.
+function(omni_unit_test name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 30
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(interop)
+add_subdirectory(integration)

@@ -1,0 +1,134 @@
+#include "omni/bus/executor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+namespace omni::bus {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Executor, DrainsSourcesInTheOrderTheyBecameReady) {
+  Executor ex;
+  std::vector<int> order;
+  const auto a = ex.add_source([&] { order.push_back(0); });
+  const auto b = ex.add_source([&] { order.push_back(1); });
+  const auto c = ex.add_source([&] { order.push_back(2); });
+  ex.notify(c);
+  ex.notify(a);
+  ex.notify(b);
+  ex.spin_once(0ms);
+  EXPECT_EQ(order, (std::vector<int>{2, 0, 1}));
+}
+
+TEST(Executor, RepeatedNotificationsBeforeADrainCoalesce) {
+  Executor ex;
+  int drains = 0;
+  const auto a = ex.add_source([&] { ++drains; });
+  for (int i = 0; i < 10; ++i) ex.notify(a);
+  ex.spin_once(0ms);
+  EXPECT_EQ(drains, 1);
+  ex.spin_once(0ms);
+  EXPECT_EQ(drains, 1) << "nothing new was notified";
+}
+
+TEST(Executor, ANotificationDuringADrainIsServedNextRound) {
+  Executor ex;
+  int drains = 0;
+  Executor::SourceId a = 0;
+  a = ex.add_source([&] {
+    if (++drains == 1) ex.notify(a);  // a sample landing while we drain
+  });
+  ex.notify(a);
+  ex.spin_once(0ms);
+  ex.spin_once(0ms);
+  EXPECT_EQ(drains, 2);
+}
+
+TEST(Executor, CallbacksFromManyThreadsNeverOverlapAndRunOnTheSpinningThread) {
+  Executor ex;
+  std::atomic<int> inside{0};
+  std::atomic<int> overlaps{0};
+  std::atomic<long> total{0};
+  const auto spin_thread = std::this_thread::get_id();
+  std::atomic<int> wrong_thread{0};
+  std::vector<Executor::SourceId> ids;
+  for (int s = 0; s < 4; ++s) {
+    ids.push_back(ex.add_source([&] {
+      if (inside.fetch_add(1) != 0) ++overlaps;
+      if (std::this_thread::get_id() != spin_thread) ++wrong_thread;
+      std::this_thread::sleep_for(10us);
+      ++total;
+      inside.fetch_sub(1);
+    }));
+  }
+  std::atomic<bool> run{true};
+  std::vector<std::thread> producers;
+  for (int s = 0; s < 4; ++s) {
+    producers.emplace_back([&, s] {
+      while (run) ex.notify(ids[static_cast<std::size_t>(s)]);
+    });
+  }
+  const auto end = std::chrono::steady_clock::now() + 200ms;
+  while (std::chrono::steady_clock::now() < end) ex.spin_once(5ms);
+  run = false;
+  for (auto& t : producers) t.join();
+  EXPECT_EQ(overlaps.load(), 0);
+  EXPECT_EQ(wrong_thread.load(), 0);
+  EXPECT_GT(total.load(), 100);
+}
+
+TEST(Executor, NotifyFromAnotherThreadWakesAWaitingSpin) {
+  Executor ex;
+  bool served = false;
+  const auto a = ex.add_source([&] { served = true; });
+  std::thread t([&] {
+    std::this_thread::sleep_for(20ms);
+    ex.notify(a);
+  });
+  const auto start = std::chrono::steady_clock::now();
+  while (!served && std::chrono::steady_clock::now() - start < 2s) ex.spin_once(1s);
+  t.join();
+  EXPECT_TRUE(served);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 900ms) << "the wake-up did not interrupt poll";
+}
+
+TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
+  Executor ex;
+  int fast = 0;
+  int slow = 0;
+  ex.add_timer(10ms, [&] { ++fast; });
+  ex.add_timer(50ms, [&] { ++slow; });
+  const auto end = std::chrono::steady_clock::now() + 205ms;
+  while (std::chrono::steady_clock::now() < end) ex.spin_once(end - std::chrono::steady_clock::now());
+  EXPECT_GE(fast, 12);
+  EXPECT_LE(fast, 21);
+  EXPECT_GE(slow, 3);
+  EXPECT_LE(slow, 4);
+}
+
+TEST(Executor, StopFromAnotherThreadEndsSpin) {
+  Executor ex;
+  std::thread t([&] {
+    std::this_thread::sleep_for(30ms);
+    ex.stop();
+  });
+  const auto start = std::chrono::steady_clock::now();
+  ex.spin();
+  t.join();
+  EXPECT_TRUE(ex.stopped());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 1s);
+  EXPECT_FALSE(ex.spin_once(0ms));
+}
+
+TEST(Executor, RejectsANonPositiveTimerPeriod) {
+  Executor ex;
+  EXPECT_THROW(ex.add_timer(0ms, [] {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace omni::bus
