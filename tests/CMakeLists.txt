@@ -1,4 +1,4 @@
-add_library(omni_test_support STATIC support/domain_lease.cpp)
+add_library(omni_test_support STATIC support/domain_lease.cpp support/process.cpp)
 target_include_directories(omni_test_support PUBLIC support)
 target_link_libraries(omni_test_support PUBLIC omni_bus)
 

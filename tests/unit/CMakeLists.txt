@@ -1,2 +1,5 @@
 add_subdirectory(bus)
 add_subdirectory(model)
+add_subdirectory(runtime)
+add_subdirectory(ctl)
+add_subdirectory(services)

@@ -1,0 +1,50 @@
+#ifndef OMNI_RUNTIME_SERVICE_MAIN_HPP
+#define OMNI_RUNTIME_SERVICE_MAIN_HPP
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "omni/bus/node.hpp"
+#include "omni/runtime/common_flags.hpp"
+#include "omni/runtime/health_reporter.hpp"
+
+namespace omni::runtime {
+
+// The start-up and shut-down every service shares, so each main.cpp only
+// adds its own flags and wires its library:
+//   ServiceMain svc("allocator", "...");
+//   svc.app().add_option(...);
+//   if (auto rc = svc.parse(argc, argv)) return *rc;
+//   MyService s(svc.node(), svc.health());
+//   return svc.spin();
+class ServiceMain {
+ public:
+  ServiceMain(std::string name, std::string description);
+  ~ServiceMain();
+
+  CLI::App& app() { return app_; }
+  // Parses flags, sets up logging, signal handling, the node and health.
+  // Returns the exit code when the process should end now (--help, a bad
+  // flag or environment value, DDS failing to start), else nullopt.
+  std::optional<int> parse(int argc, char** argv);
+
+  bus::Node& node() { return *node_; }
+  HealthReporter& health() { return *health_; }
+  const std::string& name() const { return name_; }
+
+  // Spins until SIGINT/SIGTERM, then reports STOPPING. Returns the exit code.
+  int spin();
+
+ private:
+  std::string name_;
+  CLI::App app_;
+  CommonFlags flags_;
+  std::unique_ptr<bus::Node> node_;
+  std::unique_ptr<HealthReporter> health_;
+};
+
+}  // namespace omni::runtime
+
+#endif

@@ -1,0 +1,63 @@
+#include "omni/runtime/service_main.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <exception>
+#include <iostream>
+
+#include "omni/bus/signals.hpp"
+#include "omni/msg/health.hpp"
+#include "omni/msg/schema.hpp"
+#include "omni/runtime/logging.hpp"
+
+namespace omni::runtime {
+
+ServiceMain::ServiceMain(std::string name, std::string description)
+    : name_(std::move(name)), app_(std::move(description), "omni-" + name_) {
+  add_common_flags(app_, flags_);
+  app_.add_option("--name", name_, "Service name in health (default: " + name_ + ")");
+}
+
+ServiceMain::~ServiceMain() = default;
+
+std::optional<int> ServiceMain::parse(int argc, char** argv) {
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app_.exit(e);
+  }
+  try {
+    init_logging(name_, flags_.log_level);
+    const bus::NodeOptions options = resolve_node_options(flags_);
+    bus::install_shutdown_handlers();
+    node_ = std::make_unique<bus::Node>(name_, options);
+    health_ = std::make_unique<HealthReporter>(*node_, name_);
+    spdlog::info("pid {} on {} domain {} ({} QoS), schema {}", ::getpid(),
+                 bus::to_string(options.backend), options.domain, bus::to_string(options.profile),
+                 msg::schema_hash());
+  } catch (const CLI::Error& e) {
+    std::cerr << "omni-" << name_ << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "omni-" << name_ << ": " << e.what() << "\n";
+    return 1;
+  }
+  return std::nullopt;
+}
+
+int ServiceMain::spin() {
+  try {
+    node_->spin();
+  } catch (const std::exception& e) {
+    spdlog::critical("stopping on an unhandled error: {}", e.what());
+    health_->set_error(e.what());
+    health_->set_state(msg::SERVICE_ERROR);
+    return 1;
+  }
+  health_->set_state(msg::SERVICE_STOPPING);
+  spdlog::info("stopped");
+  return 0;
+}
+
+}  // namespace omni::runtime

@@ -1,0 +1,48 @@
+// Every executable answers --help, and a bad flag, environment value or
+// vehicle file stops it with a message that names the culprit.
+#include <gtest/gtest.h>
+
+#include "graph_fixture.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(ServiceFlags, EveryExecutableAnswersHelp) {
+  for (const auto* bin : {&kEstimator, &kController, &kAllocator, &kHalSim, &kOmnictl}) {
+    const RunResult r = run({*bin, "--help"}, 10s);
+    ASSERT_TRUE(r.exit_code.has_value()) << *bin;
+    EXPECT_EQ(*r.exit_code, 0) << *bin << "\n" << r.output;
+    EXPECT_NE(r.output.find("--domain"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
+  }
+}
+
+TEST(ServiceFlags, AnUnknownBackendIsRejectedNamingTheFlag) {
+  const RunResult r = run({kAllocator, "--dds", "opendds"}, 10s);
+  ASSERT_TRUE(r.exit_code.has_value());
+  EXPECT_NE(*r.exit_code, 0);
+  EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
+}
+
+TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {
+  const RunResult r = run({kEstimator}, 10s, {{"OMNI_DOMAIN", "banana"}});
+  ASSERT_TRUE(r.exit_code.has_value());
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("OMNI_DOMAIN"), std::string::npos) << r.output;
+}
+
+TEST(ServiceFlags, ABadVehicleFileIsRejectedNamingTheField) {
+  const std::string bad = std::string(OMNI_SOURCE_DIR) + "/tests/data/vehicles/too_few_rotors.yaml";
+  for (const auto* bin : {&kAllocator, &kHalSim}) {
+    const RunResult r = run({*bin, "--domain", std::to_string(test_domain()), "--vehicle", bad}, 20s);
+    ASSERT_TRUE(r.exit_code.has_value());
+    EXPECT_EQ(*r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("too_few_rotors.yaml"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("rotors"), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace omni::test

@@ -1,0 +1,1 @@
+omni_unit_test(test_ctl_graph_status SOURCES graph_status_test.cpp LIBS omni_ctl)

@@ -1,0 +1,1 @@
+omni_unit_test(test_runtime SOURCES latency_stats_test.cpp common_flags_test.cpp LIBS omni_runtime)

@@ -1,0 +1,2 @@
+omni_unit_test(test_service_placeholders SOURCES pipeline_placeholders_test.cpp
+  LIBS omni_estimator omni_controller omni_allocator omni_hal_sim)

@@ -1,0 +1,7 @@
+add_library(omni_ctl STATIC src/graph_status.cpp)
+target_include_directories(omni_ctl PUBLIC include)
+target_link_libraries(omni_ctl PUBLIC omni_msg)
+
+add_executable(omnictl main.cpp)
+target_link_libraries(omnictl PRIVATE omni_ctl omni_runtime)
+install(TARGETS omnictl)
