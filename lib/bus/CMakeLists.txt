@@ -20,15 +20,18 @@ set_source_files_properties(${OMNI_GEN_FASTDDS_SOURCES} ${OMNI_GEN_CYCLONE_SOURC
 # Fast DDS backend. fastddsgen's classes are compiled with the IDL's top
 # module renamed, so the plain structs keep the names omni::msg::X; the
 # registered DDS type name stays "omni::msg::X".
-add_library(omni_bus_fastdds OBJECT
-  ${OMNI_GEN_FASTDDS_SOURCES} ${OMNI_GEN_FASTDDS_HEADERS}
-  "${OMNI_GEN_GLUE_DIR}/fastdds_convert.cpp"
-  src/backends/fastdds/participant.cpp)
+# The fastddsgen classes alone, also used by the raw Fast DDS benchmark.
+add_library(omni_wire_fastdds OBJECT ${OMNI_GEN_FASTDDS_SOURCES} ${OMNI_GEN_FASTDDS_HEADERS})
 set_source_files_properties(${OMNI_GEN_FASTDDS_SOURCES}
   PROPERTIES COMPILE_DEFINITIONS "omni=omni_fastdds")
-target_include_directories(omni_bus_fastdds PRIVATE
-  "${OMNI_GEN_FASTDDS_DIR}" src/backends/fastdds)
-target_link_libraries(omni_bus_fastdds PUBLIC omni_msg fastrtps fastcdr spdlog::spdlog)
+target_include_directories(omni_wire_fastdds PUBLIC "${OMNI_GEN_FASTDDS_DIR}")
+target_link_libraries(omni_wire_fastdds PUBLIC fastrtps fastcdr)
+
+add_library(omni_bus_fastdds OBJECT
+  "${OMNI_GEN_GLUE_DIR}/fastdds_convert.cpp"
+  src/backends/fastdds/participant.cpp)
+target_include_directories(omni_bus_fastdds PRIVATE src/backends/fastdds)
+target_link_libraries(omni_bus_fastdds PUBLIC omni_msg omni_wire_fastdds spdlog::spdlog)
 
 add_library(omni_bus_cyclone OBJECT
   ${OMNI_GEN_CYCLONE_SOURCES}
@@ -51,5 +54,5 @@ target_compile_definitions(omni_bus PRIVATE
 target_include_directories(omni_bus PUBLIC include)
 target_link_libraries(omni_bus
   PUBLIC omni_msg spdlog::spdlog
-  PRIVATE omni_bus_fastdds omni_bus_cyclone)
+  PRIVATE omni_wire_fastdds omni_bus_fastdds omni_bus_cyclone)
 add_library(omni::bus ALIAS omni_bus)

@@ -7,6 +7,7 @@ add_library(omni_model STATIC
   src/vehicle_file_error.cpp
   src/vehicle_parser.cpp
   src/vehicle_spec.cpp
+  src/yaml_document.cpp
 )
 add_library(omni::model ALIAS omni_model)
 

@@ -1,6 +1,7 @@
 #include "omni/bus/executor.hpp"
 
 #include <poll.h>
+#include <time.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
 
@@ -12,7 +13,8 @@
 
 namespace omni::bus {
 
-Executor::Executor() : wake_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+Executor::Executor(Dispatch dispatch)
+    : dispatch_mode_(dispatch), wake_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (wake_fd_ < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
   // Enough for every source a service has, so notify() never allocates.
   ready_.reserve(256);
@@ -27,7 +29,32 @@ Executor::SourceId Executor::add_source(std::function<void()> drain) {
   return static_cast<SourceId>(sources_.size() - 1);
 }
 
+bool Executor::try_run_inline(SourceId id) {
+  // The spinning thread itself (a callback whose write is delivered
+  // in-process, synchronously) must queue: running a callback inside another
+  // would break the one-at-a-time promise, and try_lock by the owner is UB.
+  if (owner_ == std::this_thread::get_id() || !dispatch_.try_lock()) return false;
+  std::function<void()>* drain = nullptr;
+  if (waiting_) {
+    std::lock_guard lock(mutex_);
+    if (ready_.empty() && id < sources_.size() && !sources_[id].pending) drain = &sources_[id].drain;
+  }
+  if (drain != nullptr) {
+    owner_ = std::this_thread::get_id();
+    (*drain)();
+    owner_ = std::thread::id{};
+  }
+  dispatch_.unlock();
+  if (drain != nullptr) {
+    // The spinner returns, so a caller looping on spin_once sees the work done.
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+  }
+  return drain != nullptr;
+}
+
 void Executor::notify(SourceId id) {
+  if (dispatch_mode_ == Dispatch::kInline && try_run_inline(id)) return;
   bool wake = false;
   {
     std::lock_guard lock(mutex_);
@@ -58,15 +85,27 @@ void Executor::spin() {
 bool Executor::spin_once(std::chrono::nanoseconds timeout) {
   if (stopped()) return false;
   auto deadline = Clock::now() + timeout;
+  std::unique_lock dispatch(dispatch_);
+  owner_ = std::this_thread::get_id();
   for (const Timer& t : timers_) deadline = std::min(deadline, t.next);
   bool idle;
   {
     std::lock_guard lock(mutex_);
     idle = ready_.empty();
   }
-  if (idle) wait_for_work(deadline);
+  if (idle) {
+    // Only while parked here may a DDS thread run a callback inline.
+    waiting_ = true;
+    owner_ = std::thread::id{};
+    dispatch.unlock();
+    wait_for_work(deadline);
+    dispatch.lock();
+    owner_ = std::this_thread::get_id();
+    waiting_ = false;
+  }
   run_ready_sources();
   run_due_timers();
+  owner_ = std::thread::id{};
   return !stopped();
 }
 
@@ -74,9 +113,12 @@ void Executor::wait_for_work(Clock::time_point deadline) {
   pollfd fds[2] = {{wake_fd_, POLLIN, 0}, {shutdown_fd(), POLLIN, 0}};
   const nfds_t count = fds[1].fd >= 0 ? 2 : 1;
   const auto now = Clock::now();
-  const auto wait = deadline > now ? std::chrono::ceil<std::chrono::milliseconds>(deadline - now)
-                                   : std::chrono::milliseconds(0);
-  const int rc = ::poll(fds, count, static_cast<int>(std::min<long long>(wait.count(), 1 << 30)));
+  // ppoll, not poll: a millisecond-rounded wait would bunch a 1 kHz loop.
+  const auto wait = deadline > now ? std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now)
+                                   : std::chrono::nanoseconds(0);
+  const timespec ts{static_cast<time_t>(wait.count() / 1'000'000'000),
+                    static_cast<long>(wait.count() % 1'000'000'000)};
+  const int rc = ::ppoll(fds, count, &ts, nullptr);
   if (rc > 0 && (fds[0].revents & POLLIN)) {
     std::uint64_t value;
     [[maybe_unused]] const ssize_t n = ::read(wake_fd_, &value, sizeof value);

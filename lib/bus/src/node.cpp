@@ -26,6 +26,8 @@ std::uint64_t Subscription::received() const { return state_ ? state_->received 
 Node::Node(std::string name, NodeOptions options)
     : name_(std::move(name)),
       options_(std::move(options)),
+      executor_(options_.inline_dispatch ? Executor::Dispatch::kInline
+                                         : Executor::Dispatch::kSpinThread),
       events_(std::make_shared<detail::EventSink>(name_)) {
   if (options_.domain < 0 || options_.domain > kMaxDomainId) {
     throw std::invalid_argument("domain id " + std::to_string(options_.domain) +

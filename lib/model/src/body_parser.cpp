@@ -18,8 +18,8 @@ void require_symmetric(const FieldReader& reader, const Eigen::Matrix3d& matrix,
       if (std::abs(matrix(i, j) - matrix(j, i)) > tolerance) {
         reader.fail(field, "must be symmetric, but row " + std::to_string(i) + " column " +
                                std::to_string(j) + " is " + format_number(matrix(i, j)) +
-                               " and row " + std::to_string(j) + " column " +
-                               std::to_string(i) + " is " + format_number(matrix(j, i)));
+                               " and row " + std::to_string(j) + " column " + std::to_string(i) +
+                               " is " + format_number(matrix(j, i)));
       }
     }
   }
@@ -63,14 +63,16 @@ Eigen::Matrix3d parse_inertia(const FieldReader& reader, const YAML::Node& node,
   }
 
   if (Eigen::LLT<Eigen::Matrix3d>(inertia).info() != Eigen::Success) {
-    const Eigen::Vector3d eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
-        inertia, Eigen::EigenvaluesOnly).eigenvalues();
+    const Eigen::Vector3d eigenvalues =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia, Eigen::EigenvaluesOnly)
+            .eigenvalues();
     reader.fail(field, "must be positive definite, its principal moments are " +
                            format_vector(eigenvalues));
   }
   // Any real mass distribution has I_a <= I_b + I_c; a violation is nearly always a typo.
-  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
-      inertia, Eigen::EigenvaluesOnly).eigenvalues();  // ascending
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia, Eigen::EigenvaluesOnly)
+          .eigenvalues();  // ascending
   if (moments[2] > (moments[0] + moments[1]) * (1.0 + 1e-6)) {
     reader.fail(field, "principal moments " + format_vector(moments) +
                            " break the triangle inequality (largest <= sum of the other two),"

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include "field_reader.hpp"
 

@@ -57,7 +57,10 @@ std::string unknown_key_reason(const std::string& key,
     return "unknown key, did you mean '" + std::string(best) + "'?";
   }
   std::string reason = "unknown key, expected one of:";
-  for (const std::string_view candidate : allowed) reason += " " + std::string(candidate);
+  for (const std::string_view candidate : allowed) {
+    reason += ' ';
+    reason += candidate;
+  }
   return reason;
 }
 
@@ -90,8 +93,14 @@ bool is_quoted_string(const YAML::Node& node) {
 }
 
 std::string format_vector(const Eigen::Vector3d& value) {
-  return "[" + format_number(value.x()) + ", " + format_number(value.y()) + ", " +
-         format_number(value.z()) + "]";
+  std::string out = "[";
+  out += format_number(value.x());
+  out += ", ";
+  out += format_number(value.y());
+  out += ", ";
+  out += format_number(value.z());
+  out += ']';
+  return out;
 }
 
 std::string lowercase(std::string_view text) {
@@ -101,10 +110,18 @@ std::string lowercase(std::string_view text) {
   return out;
 }
 
-Range Range::positive() { return {0.0, kInf, true, true}; }
-Range Range::non_negative() { return {0.0, kInf, false, true}; }
-Range Range::closed(double lo, double hi) { return {lo, hi, false, false}; }
-Range Range::open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+Range Range::positive() {
+  return {0.0, kInf, true, true};
+}
+Range Range::non_negative() {
+  return {0.0, kInf, false, true};
+}
+Range Range::closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+Range Range::open_closed(double lo, double hi) {
+  return {lo, hi, true, false};
+}
 
 bool Range::contains(double value) const {
   const bool above_lo = lo_open ? value > lo : value >= lo;

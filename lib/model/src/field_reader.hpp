@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 namespace omni::model::detail {
 
@@ -32,10 +32,10 @@ struct Range {
   bool lo_open;
   bool hi_open;
 
-  static Range positive();                        // (0, inf)
-  static Range non_negative();                    // [0, inf)
-  static Range closed(double lo, double hi);      // [lo, hi]
-  static Range open_closed(double lo, double hi); // (lo, hi]
+  static Range positive();                         // (0, inf)
+  static Range non_negative();                     // [0, inf)
+  static Range closed(double lo, double hi);       // [lo, hi]
+  static Range open_closed(double lo, double hi);  // (lo, hi]
 
   bool contains(double value) const;
   std::string describe() const;  // "> 0", ">= 0", "within [0, 90]", "within (0, 1]"
@@ -55,8 +55,7 @@ class FieldReader {
                   const std::vector<std::string_view>& allowed) const;
   void expect_sequence(const YAML::Node& node, const std::string& field) const;
   // The node of a key that must be present.
-  YAML::Node required(const YAML::Node& map, std::string_view key,
-                      const std::string& parent) const;
+  YAML::Node required(const YAML::Node& map, std::string_view key, const std::string& parent) const;
 
   // A plain (unquoted) scalar that parses as a finite number.
   double number(const YAML::Node& node, const std::string& field) const;

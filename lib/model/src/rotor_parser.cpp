@@ -146,7 +146,9 @@ const std::vector<std::string_view>& rotor_keys() {
   return keys;
 }
 
-bool from_rotor_entry(const std::string& field) { return field.starts_with("rotors["); }
+bool from_rotor_entry(const std::string& field) {
+  return field.starts_with("rotors[");
+}
 
 // Blames the bound the rotor entry overrides, since a shared default is less likely wrong.
 void require_less(const FieldReader& reader, double lo, std::string_view lo_key,
@@ -154,8 +156,8 @@ void require_less(const FieldReader& reader, double lo, std::string_view lo_key,
                   const std::string& hi_field) {
   if (lo < hi) return;
   if (from_rotor_entry(hi_field) && !from_rotor_entry(lo_field)) {
-    reader.fail(hi_field, "must be greater than " + std::string(lo_key) + " (" +
-                              format_number(lo) + "), got " + format_number(hi));
+    reader.fail(hi_field, "must be greater than " + std::string(lo_key) + " (" + format_number(lo) +
+                              "), got " + format_number(hi));
   }
   reader.fail(lo_field, "must be less than " + std::string(hi_key) + " (" + format_number(hi) +
                             "), got " + format_number(lo));
@@ -175,8 +177,8 @@ void check_rotor_defaults(const FieldReader& reader, const YAML::Node& defaults)
   }
 }
 
-RotorSpec read_rotor(const FieldReader& reader, const YAML::Node& defaults,
-                     const YAML::Node& entry, const std::string& entry_field) {
+RotorSpec read_rotor(const FieldReader& reader, const YAML::Node& defaults, const YAML::Node& entry,
+                     const std::string& entry_field) {
   reader.expect_map(entry, entry_field, rotor_keys());
   RotorSpec rotor;
   std::map<std::string_view, std::string> origin;  // key -> the field its value came from
@@ -192,8 +194,7 @@ RotorSpec read_rotor(const FieldReader& reader, const YAML::Node& defaults,
                                  ? "required key is missing (give it here or in rotor_defaults)"
                                  : "required key is missing");
     }
-    const std::string path =
-        own.IsDefined() ? own_field : child_field("rotor_defaults", field.key);
+    const std::string path = own.IsDefined() ? own_field : child_field("rotor_defaults", field.key);
     field.read(reader, own.IsDefined() ? own : shared, path, rotor);
     origin[field.key] = path;
   }

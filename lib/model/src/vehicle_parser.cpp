@@ -8,7 +8,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -17,14 +16,15 @@
 #include "omni/model/physical_constants.hpp"
 #include "omni/model/vehicle.hpp"
 #include "rotor_parser.hpp"
+#include "yaml_document.hpp"
 
 namespace omni::model {
 namespace {
 
-using detail::FieldReader;
-using detail::Range;
 using detail::child_field;
+using detail::FieldReader;
 using detail::format_number;
+using detail::Range;
 
 // Names end up in health messages, logs and file names, so keep them plain.
 constexpr std::size_t kMaxNameLength = 64;
@@ -51,10 +51,10 @@ Geofence read_geofence(const FieldReader& reader, const YAML::Node& node) {
   constexpr const char* kAxes[] = {"x", "y", "z"};
   for (Eigen::Index axis = 0; axis < 3; ++axis) {
     if (!(fence.min_ned_m[axis] < fence.max_ned_m[axis])) {
-      reader.fail("geofence.max_ned_m",
-                  "must exceed min_ned_m on every axis, but on " + std::string(kAxes[axis]) +
-                      " max " + format_number(fence.max_ned_m[axis]) + " <= min " +
-                      format_number(fence.min_ned_m[axis]));
+      reader.fail("geofence.max_ned_m", "must exceed min_ned_m on every axis, but on " +
+                                            std::string(kAxes[axis]) + " max " +
+                                            format_number(fence.max_ned_m[axis]) + " <= min " +
+                                            format_number(fence.min_ned_m[axis]));
     }
   }
   return fence;
@@ -98,19 +98,18 @@ VehicleSpec parse_document(const FieldReader& reader, const YAML::Node& root) {
   if (!root.IsMap()) {
     reader.fail("", "the top level must be a map of keys, got " + detail::describe_node(root));
   }
-  reader.expect_map(root, "",
-                    {"name", "mass_kg", "inertia_kg_m2", "com_offset_frd_m",
-                     "drag_translational_n_s_per_m", "drag_rotational_n_m_s_per_rad",
-                     "thrust_curve_factor", "tilt_thrust_loss_per_rad", "geofence",
-                     "rotor_defaults", "rotors"});
+  reader.expect_map(
+      root, "",
+      {"name", "mass_kg", "inertia_kg_m2", "com_offset_frd_m", "drag_translational_n_s_per_m",
+       "drag_rotational_n_m_s_per_rad", "thrust_curve_factor", "tilt_thrust_loss_per_rad",
+       "geofence", "rotor_defaults", "rotors"});
   auto required = [&](const char* key) { return reader.required(root, key, ""); };
   auto optional = [&](const char* key) { return root[key]; };
 
   VehicleSpec vehicle;
   vehicle.name = read_name(reader, required("name"));
   vehicle.mass_kg = reader.number_in(required("mass_kg"), "mass_kg", Range::positive());
-  vehicle.inertia_kg_m2 =
-      detail::parse_inertia(reader, required("inertia_kg_m2"), "inertia_kg_m2");
+  vehicle.inertia_kg_m2 = detail::parse_inertia(reader, required("inertia_kg_m2"), "inertia_kg_m2");
   if (const YAML::Node node = optional("com_offset_frd_m"); node.IsDefined()) {
     vehicle.com_offset_frd_m = reader.vector3(node, "com_offset_frd_m");
   }
@@ -138,24 +137,9 @@ VehicleSpec parse_document(const FieldReader& reader, const YAML::Node& root) {
 
 VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& origin_name_for_errors) {
   const FieldReader reader(origin_name_for_errors);
-  std::vector<YAML::Node> documents;
+  const YAML::Node root = detail::load_single_document(reader, text);
   try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& error) {
-    const std::string where = error.mark.is_null()
-                                  ? std::string()
-                                  : " at line " + std::to_string(error.mark.line + 1) +
-                                        ", column " + std::to_string(error.mark.column + 1);
-    reader.fail("", "malformed YAML" + where + ": " + error.msg);
-  }
-  if (documents.empty() || documents.front().IsNull()) {
-    reader.fail("", "is empty, expected a vehicle description");
-  }
-  if (documents.size() > 1) {
-    reader.fail("", "holds " + std::to_string(documents.size()) + " YAML documents, expected one");
-  }
-  try {
-    return parse_document(reader, documents.front());
+    return parse_document(reader, root);
   } catch (const YAML::Exception& error) {
     // The checks above should leave nothing for yaml-cpp to reject; this keeps the promise
     // that every failure names the file.

@@ -49,8 +49,12 @@ TEST(Executor, ANotificationDuringADrainIsServedNextRound) {
   EXPECT_EQ(drains, 2);
 }
 
-TEST(Executor, CallbacksFromManyThreadsNeverOverlapAndRunOnTheSpinningThread) {
-  Executor ex;
+class ExecutorModes : public ::testing::TestWithParam<Executor::Dispatch> {};
+
+TEST_P(ExecutorModes, CallbacksFromManyThreadsNeverOverlapAndRunOnlyWhileSpinning) {
+  Executor ex(GetParam());
+  std::atomic<bool> spinning{false};
+  std::atomic<int> outside_spin{0};
   std::atomic<int> inside{0};
   std::atomic<int> overlaps{0};
   std::atomic<long> total{0};
@@ -61,6 +65,7 @@ TEST(Executor, CallbacksFromManyThreadsNeverOverlapAndRunOnTheSpinningThread) {
     ids.push_back(ex.add_source([&] {
       if (inside.fetch_add(1) != 0) ++overlaps;
       if (std::this_thread::get_id() != spin_thread) ++wrong_thread;
+      if (!spinning) ++outside_spin;
       std::this_thread::sleep_for(10us);
       ++total;
       inside.fetch_sub(1);
@@ -77,12 +82,60 @@ TEST(Executor, CallbacksFromManyThreadsNeverOverlapAndRunOnTheSpinningThread) {
     });
   }
   const auto end = std::chrono::steady_clock::now() + 200ms;
-  while (std::chrono::steady_clock::now() < end) ex.spin_once(5ms);
+  for (int round = 0; std::chrono::steady_clock::now() < end; ++round) {
+    spinning = true;
+    ex.spin_once(5ms);
+    spinning = false;
+    // Now and then, notifications arrive while nobody spins.
+    if (round % 8 == 0) std::this_thread::sleep_for(1ms);
+  }
   run = false;
   for (auto& t : producers) t.join();
   EXPECT_EQ(overlaps.load(), 0);
-  EXPECT_EQ(wrong_thread.load(), 0);
+  EXPECT_EQ(outside_spin.load(), 0);
   EXPECT_GT(total.load(), 20);
+  if (GetParam() == Executor::Dispatch::kSpinThread) {
+    EXPECT_EQ(wrong_thread.load(), 0);
+  } else {
+    EXPECT_GT(wrong_thread.load(), 0) << "inline dispatch never ran on a notifying thread";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Dispatch, ExecutorModes,
+                         ::testing::Values(Executor::Dispatch::kInline,
+                                           Executor::Dispatch::kSpinThread),
+                         [](const auto& info) {
+                           return info.param == Executor::Dispatch::kInline ? "inline"
+                                                                            : "spin_thread";
+                         });
+
+TEST(Executor, ANotificationFromInsideACallbackIsQueuedNotNested) {
+  Executor ex;
+  int depth = 0;
+  int max_depth = 0;
+  int b_runs = 0;
+  Executor::SourceId b = 0;
+  const auto a = ex.add_source([&] {
+    ++depth;
+    max_depth = std::max(max_depth, depth);
+    ex.notify(b);  // as a synchronous in-process delivery would
+    --depth;
+  });
+  b = ex.add_source([&] {
+    ++depth;
+    max_depth = std::max(max_depth, depth);
+    ++b_runs;
+    --depth;
+  });
+  std::thread t([&] {
+    std::this_thread::sleep_for(20ms);
+    ex.notify(a);
+  });
+  const auto end = std::chrono::steady_clock::now() + 300ms;
+  while (std::chrono::steady_clock::now() < end && b_runs == 0) ex.spin_once(50ms);
+  t.join();
+  EXPECT_EQ(b_runs, 1);
+  EXPECT_EQ(max_depth, 1);
 }
 
 TEST(Executor, NotifyFromAnotherThreadWakesAWaitingSpin) {

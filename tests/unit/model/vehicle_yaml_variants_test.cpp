@@ -54,7 +54,9 @@ std::string variant(const std::string& from, const std::string& to) {
   return edit(kValidQuad, from, to);
 }
 
-VehicleSpec parse(const std::string& text) { return parse_vehicle_yaml(text, kOrigin); }
+VehicleSpec parse(const std::string& text) {
+  return parse_vehicle_yaml(text, kOrigin);
+}
 
 // Parses `text`, expects the error to name `field`, and returns its reason.
 std::string rejected(const std::string& text, const std::string& field) {
@@ -109,8 +111,8 @@ TEST(VehicleYaml, EveryRotorFieldCanComeFromTheEntryAlone) {
 }
 
 TEST(VehicleYaml, MissingRotorFieldWithoutDefaultNamesTheRotor) {
-  const std::string reason = rejected(variant("  thrust_max_n: 13.0\n", ""),
-                                      "rotors[0].thrust_max_n");
+  const std::string reason =
+      rejected(variant("  thrust_max_n: 13.0\n", ""), "rotors[0].thrust_max_n");
   EXPECT_TRUE(contains(reason, "rotor_defaults")) << reason;
 }
 
@@ -153,14 +155,14 @@ TEST(VehicleYaml, ServoDirectionMustBeASign) {
 }
 
 TEST(VehicleYaml, OutputIndicesAreIntegersWithinPx4Arrays) {
-  const std::string fraction = rejected(variant("motor_output: 2", "motor_output: 1.5"),
-                                        "rotors[2].motor_output");
+  const std::string fraction =
+      rejected(variant("motor_output: 2", "motor_output: 1.5"), "rotors[2].motor_output");
   EXPECT_TRUE(contains(fraction, "must be an integer, got 1.5")) << fraction;
-  const std::string motor = rejected(variant("motor_output: 2", "motor_output: 12"),
-                                     "rotors[2].motor_output");
+  const std::string motor =
+      rejected(variant("motor_output: 2", "motor_output: 12"), "rotors[2].motor_output");
   EXPECT_TRUE(contains(motor, "within [0, 11]")) << motor;
-  const std::string servo = rejected(variant("servo_output: 2", "servo_output: 8"),
-                                     "rotors[2].servo_output");
+  const std::string servo =
+      rejected(variant("servo_output: 2", "servo_output: 8"), "rotors[2].servo_output");
   EXPECT_TRUE(contains(servo, "within [0, 7]")) << servo;
   rejected(variant("servo_output: 2", "servo_output: -1"), "rotors[2].servo_output");
 }
@@ -176,23 +178,23 @@ TEST(VehicleYaml, CoincidentRotorsAreRejected) {
 }
 
 TEST(VehicleYaml, ThrustAndTiltLimitsAreChecked) {
-  EXPECT_EQ(rejected(variant("thrust_min_n: 0.5", "thrust_min_n: -0.1"),
-                     "rotor_defaults.thrust_min_n"),
-            "must be >= 0, got -0.1");
-  EXPECT_EQ(rejected(variant("thrust_max_n: 13.0", "thrust_max_n: 0"),
-                     "rotor_defaults.thrust_max_n"),
-            "must be > 0, got 0");
+  EXPECT_EQ(
+      rejected(variant("thrust_min_n: 0.5", "thrust_min_n: -0.1"), "rotor_defaults.thrust_min_n"),
+      "must be >= 0, got -0.1");
+  EXPECT_EQ(
+      rejected(variant("thrust_max_n: 13.0", "thrust_max_n: 0"), "rotor_defaults.thrust_max_n"),
+      "must be > 0, got 0");
   rejected(variant("tilt_min_deg: -40", "tilt_min_deg: -91"), "rotor_defaults.tilt_min_deg");
   rejected(variant("tilt_min_deg: -40", "tilt_min_deg: 5"), "rotor_defaults.tilt_min_deg");
-  const std::string empty_range =
-      rejected(variant("tilt_min_deg: -40\n  tilt_max_deg: 40", "tilt_min_deg: 0\n  tilt_max_deg: 0"),
-               "rotor_defaults.tilt_min_deg");
+  const std::string empty_range = rejected(
+      variant("tilt_min_deg: -40\n  tilt_max_deg: 40", "tilt_min_deg: 0\n  tilt_max_deg: 0"),
+      "rotor_defaults.tilt_min_deg");
   EXPECT_EQ(empty_range, "must be less than tilt_max_deg (0), got 0");
 }
 
 TEST(VehicleYaml, ThrustOrderBlamesTheRotorsOverride) {
-  const std::string reason = rejected(variant(kRotor2, std::string(kRotor2) + " thrust_max_n: 0.4,"),
-                                      "rotors[2].thrust_max_n");
+  const std::string reason = rejected(
+      variant(kRotor2, std::string(kRotor2) + " thrust_max_n: 0.4,"), "rotors[2].thrust_max_n");
   EXPECT_EQ(reason, "must be greater than thrust_min_n (0.5), got 0.4");
 }
 
@@ -203,29 +205,29 @@ TEST(VehicleYaml, TimeConstantsAndRatesArePositive) {
            "rotor_defaults.motor_tau_down_s");
   rejected(variant("servo_rate_max_rad_s: 20.94", "servo_rate_max_rad_s: -1"),
            "rotor_defaults.servo_rate_max_rad_s");
-  rejected(variant(kRotor0, std::string(kRotor0) + " servo_tau_s: -0.01,"), "rotors[0].servo_tau_s");
-  EXPECT_DOUBLE_EQ(parse(variant(kRotor0, std::string(kRotor0) + " servo_tau_s: 0,"))
-                       .rotors[0]
-                       .servo_tau_s,
-                   0.0);
+  rejected(variant(kRotor0, std::string(kRotor0) + " servo_tau_s: -0.01,"),
+           "rotors[0].servo_tau_s");
+  EXPECT_DOUBLE_EQ(
+      parse(variant(kRotor0, std::string(kRotor0) + " servo_tau_s: 0,")).rotors[0].servo_tau_s,
+      0.0);
   rejected(variant("k_Q_over_k_T_m: 0.016", "k_Q_over_k_T_m: 0"), "rotor_defaults.k_Q_over_k_T_m");
   rejected(variant("k_T_n_per_rad2_s2: 8.5e-6", "k_T_n_per_rad2_s2: -8.5e-6"),
            "rotor_defaults.k_T_n_per_rad2_s2");
 }
 
 TEST(VehicleYaml, InfinityIsRejected) {
-  const std::string reason = rejected(variant("thrust_max_n: 13.0", "thrust_max_n: .inf"),
-                                      "rotor_defaults.thrust_max_n");
+  const std::string reason =
+      rejected(variant("thrust_max_n: 13.0", "thrust_max_n: .inf"), "rotor_defaults.thrust_max_n");
   EXPECT_EQ(reason, "must be a finite number, got .inf");
 }
 
 TEST(VehicleYaml, BadDefaultIsReportedEvenWhenEveryRotorOverridesIt) {
   std::string text = variant("servo_rate_max_rad_s: 20.94", "servo_rate_max_rad_s: fast");
-  for (const char* output : {"servo_output: 0}", "servo_output: 1}", "servo_output: 2}",
-                             "servo_output: 3}"}) {
-    text.replace(text.find(output), std::string(output).size(),
-                 std::string(output).insert(std::string(output).size() - 1,
-                                            ", servo_rate_max_rad_s: 10"));
+  for (const char* output :
+       {"servo_output: 0}", "servo_output: 1}", "servo_output: 2}", "servo_output: 3}"}) {
+    text.replace(
+        text.find(output), std::string(output).size(),
+        std::string(output).insert(std::string(output).size() - 1, ", servo_rate_max_rad_s: 10"));
   }
   EXPECT_EQ(rejected(text, "rotor_defaults.servo_rate_max_rad_s"), "must be a number, got fast");
 }
@@ -257,8 +259,8 @@ TEST(VehicleYaml, TiltAxisMustBeThreeNumbers) {
 TEST(VehicleYaml, RotorOnTheBodyAxisNeedsAnExplicitTiltAxis) {
   const std::string on_axis = "{position_frd_m: [0, 0, -0.1], spin: ccw,";
   rejected(variant(kRotor0, on_axis), "rotors[0].tilt_axis_frd");
-  const VehicleSpec vehicle = parse(variant(kRotor0, std::string(on_axis) +
-                                                         " tilt_axis_frd: [1, 0, 0],"));
+  const VehicleSpec vehicle =
+      parse(variant(kRotor0, std::string(on_axis) + " tilt_axis_frd: [1, 0, 0],"));
   EXPECT_EQ(vehicle.rotors[0].tilt_axis_frd, Eigen::Vector3d::UnitX());
 }
 
@@ -274,25 +276,23 @@ TEST(VehicleYaml, RotorsMustBeAListOfMaps) {
 // Body.
 
 TEST(VehicleYaml, InertiaAsRowsIsAccepted) {
-  const VehicleSpec vehicle =
-      parse(variant("{xx: 0.03, yy: 0.03, zz: 0.05}",
-                    "[[0.03, 0.001, 0], [0.001, 0.03, 0], [0, 0, 0.05]]"));
+  const VehicleSpec vehicle = parse(variant("{xx: 0.03, yy: 0.03, zz: 0.05}",
+                                            "[[0.03, 0.001, 0], [0.001, 0.03, 0], [0, 0, 0.05]]"));
   EXPECT_DOUBLE_EQ(vehicle.inertia_kg_m2(0, 1), 0.001);
   EXPECT_DOUBLE_EQ(vehicle.inertia_kg_m2(1, 0), 0.001);
 }
 
 TEST(VehicleYaml, InertiaProductsFillBothTriangles) {
-  const VehicleSpec vehicle =
-      parse(variant("{xx: 0.03, yy: 0.03, zz: 0.05}", "{xx: 0.03, yy: 0.03, zz: 0.05, xz: -0.002}"));
+  const VehicleSpec vehicle = parse(
+      variant("{xx: 0.03, yy: 0.03, zz: 0.05}", "{xx: 0.03, yy: 0.03, zz: 0.05, xz: -0.002}"));
   EXPECT_DOUBLE_EQ(vehicle.inertia_kg_m2(0, 2), -0.002);
   EXPECT_DOUBLE_EQ(vehicle.inertia_kg_m2(2, 0), -0.002);
 }
 
 TEST(VehicleYaml, InertiaMustBeSymmetric) {
-  const std::string reason =
-      rejected(variant("{xx: 0.03, yy: 0.03, zz: 0.05}",
-                       "[[0.03, 0.001, 0], [0.002, 0.03, 0], [0, 0, 0.05]]"),
-               "inertia_kg_m2");
+  const std::string reason = rejected(variant("{xx: 0.03, yy: 0.03, zz: 0.05}",
+                                              "[[0.03, 0.001, 0], [0.002, 0.03, 0], [0, 0, 0.05]]"),
+                                      "inertia_kg_m2");
   EXPECT_TRUE(contains(reason, "symmetric")) << reason;
 }
 
@@ -305,15 +305,15 @@ TEST(VehicleYaml, InertiaMustBePhysical) {
 }
 
 TEST(VehicleYaml, DragTakesADiagonalOrRows) {
-  const VehicleSpec diagonal =
-      parse(variant("thrust_curve_factor", "drag_translational_n_s_per_m: [0.1, 0.2, 0.3]\n"
-                                           "thrust_curve_factor"));
+  const VehicleSpec diagonal = parse(variant("thrust_curve_factor",
+                                             "drag_translational_n_s_per_m: [0.1, 0.2, 0.3]\n"
+                                             "thrust_curve_factor"));
   EXPECT_EQ(diagonal.drag_translational.diagonal(), Eigen::Vector3d(0.1, 0.2, 0.3));
   EXPECT_DOUBLE_EQ(diagonal.drag_translational(0, 1), 0.0);
-  const VehicleSpec rows = parse(variant(
-      "thrust_curve_factor",
-      "drag_rotational_n_m_s_per_rad: [[0.01, 0.001, 0], [0, 0.01, 0], [0, 0, 0.02]]\n"
-      "thrust_curve_factor"));
+  const VehicleSpec rows = parse(
+      variant("thrust_curve_factor",
+              "drag_rotational_n_m_s_per_rad: [[0.01, 0.001, 0], [0, 0.01, 0], [0, 0, 0.02]]\n"
+              "thrust_curve_factor"));
   EXPECT_DOUBLE_EQ(rows.drag_rotational(0, 1), 0.001);
   EXPECT_DOUBLE_EQ(rows.drag_rotational(1, 0), 0.0);
 }
@@ -329,8 +329,8 @@ TEST(VehicleYaml, DragMustNotFeedEnergyIn) {
 }
 
 TEST(VehicleYaml, ComOffsetIsRead) {
-  const VehicleSpec vehicle = parse(
-      variant("thrust_curve_factor", "com_offset_frd_m: [0.01, -0.005, 0.02]\nthrust_curve_factor"));
+  const VehicleSpec vehicle = parse(variant(
+      "thrust_curve_factor", "com_offset_frd_m: [0.01, -0.005, 0.02]\nthrust_curve_factor"));
   EXPECT_EQ(vehicle.com_offset_frd_m, Eigen::Vector3d(0.01, -0.005, 0.02));
 }
 
@@ -338,14 +338,15 @@ TEST(VehicleYaml, ScalarRangesAtTheTopLevel) {
   rejected(variant("mass_kg: 2.0", "mass_kg: 0"), "mass_kg");
   rejected(variant("mass_kg: 2.0", "mass_kg: \"2.0\""), "mass_kg");
   rejected(variant("thrust_curve_factor: 1.0", "thrust_curve_factor: 1.5"), "thrust_curve_factor");
-  rejected(variant("thrust_curve_factor: 1.0", "thrust_curve_factor: 1.0\ntilt_thrust_loss_per_rad: -0.1"),
+  rejected(variant("thrust_curve_factor: 1.0",
+                   "thrust_curve_factor: 1.0\ntilt_thrust_loss_per_rad: -0.1"),
            "tilt_thrust_loss_per_rad");
 }
 
 TEST(VehicleYaml, ThrustLossMustLeaveThrustAtFullTilt) {
   // 0.9 per rad leaves thrust over 40 degrees of tilt, but not over 90.
-  const std::string lossy =
-      variant("thrust_curve_factor: 1.0", "thrust_curve_factor: 1.0\ntilt_thrust_loss_per_rad: 0.9");
+  const std::string lossy = variant("thrust_curve_factor: 1.0",
+                                    "thrust_curve_factor: 1.0\ntilt_thrust_loss_per_rad: 0.9");
   EXPECT_DOUBLE_EQ(parse(lossy).tilt_thrust_loss_per_rad, 0.9);
   rejected(edit(lossy, "tilt_max_deg: 40", "tilt_max_deg: 90"), "tilt_thrust_loss_per_rad");
 }
@@ -397,7 +398,20 @@ TEST(VehicleYaml, EmptyOrNonMapDocumentsAreRejected) {
   EXPECT_TRUE(contains(rejected("", ""), "empty"));
   EXPECT_TRUE(contains(rejected("# only a comment\n", ""), "empty"));
   EXPECT_TRUE(contains(rejected("- 1\n- 2\n", ""), "top level must be a map"));
-  EXPECT_TRUE(contains(rejected(kValidQuad + "---\nname: other\n", ""), "2 YAML documents"));
+  EXPECT_TRUE(contains(rejected("~\n", ""), "no map of keys"));
+}
+
+TEST(VehicleYaml, OnlyOneDocumentIsAllowed) {
+  EXPECT_TRUE(contains(rejected(kValidQuad + "---\nname: other\n", ""), "more than one YAML"));
+  EXPECT_TRUE(contains(rejected(kValidQuad + "...\nname: other\n", ""), "more than one YAML"));
+  EXPECT_EQ(parse("%YAML 1.2\n---\n" + kValidQuad + "...\n# trailing comment\n").name, "quad");
+  EXPECT_EQ(parse("--- # the vehicle\n" + kValidQuad).name, "quad");
+}
+
+// yaml-cpp 0.7's LoadAll never returns on this; the loader must still answer.
+TEST(VehicleYaml, LeadingCommaIsRejectedNotHung) {
+  const std::string reason = rejected("# a comment\n, name: quad\n", "");
+  EXPECT_TRUE(contains(reason, "malformed YAML")) << reason;
 }
 
 TEST(VehicleYaml, MalformedYamlGivesTheLine) {

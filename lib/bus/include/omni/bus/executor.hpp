@@ -1,27 +1,37 @@
 #ifndef OMNI_BUS_EXECUTOR_HPP
 #define OMNI_BUS_EXECUTOR_HPP
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 namespace omni::bus {
 
-// Runs every callback of a node on the one thread that calls spin(), so
-// service code never needs a lock. DDS threads only mark a source ready
-// (notify) and wake the spinning thread through an eventfd; the spinning
-// thread then drains the source itself, in the order the sources became
-// ready. Timers run on the same thread. Nothing here knows about DDS, so the
-// ordering can be tested without it.
+// Serialises every callback of a node, so service code never needs a lock:
+// no two callbacks (sources or timers) ever run at the same time, and none
+// runs outside a spin()/spin_once() call.
+//
+// A DDS thread announces data with notify(). In kSpinThread mode it only
+// queues the source and wakes the spinning thread through an eventfd, which
+// then drains sources in the order they became ready. That wake-up (a
+// context switch, ~10 us here) is paid at every hop of the pipeline, so the
+// default, kInline, lets the notifying thread drain the source itself when
+// the spinning thread is idle in its wait and nothing is queued ahead: the
+// callback then runs on the DDS thread under the executor's dispatch lock,
+// as a raw DDS listener would, and the spinning thread waits for it.
+// Nothing here knows about DDS, so the ordering can be tested without it.
 class Executor {
  public:
   using SourceId = std::uint32_t;
   using Clock = std::chrono::steady_clock;
+  enum class Dispatch : std::uint8_t { kInline, kSpinThread };
 
-  Executor();
+  explicit Executor(Dispatch dispatch = Dispatch::kInline);
   ~Executor();
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
@@ -58,8 +68,14 @@ class Executor {
   void wait_for_work(Clock::time_point deadline);
   void run_ready_sources();
   void run_due_timers();
+  bool try_run_inline(SourceId id);
 
+  Dispatch dispatch_mode_;
   int wake_fd_ = -1;
+  // Held while any callback runs; `waiting_` and `owner_` are guarded by it.
+  std::mutex dispatch_;
+  bool waiting_ = false;
+  std::atomic<std::thread::id> owner_{};
   mutable std::mutex mutex_;
   std::deque<Source> sources_;  // deque: references stay valid as sources are added
   std::vector<SourceId> ready_;

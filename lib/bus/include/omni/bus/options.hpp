@@ -23,6 +23,9 @@ struct NodeOptions {
   // installed deploy/dds, else the source tree's. FASTRTPS_DEFAULT_PROFILES_FILE
   // and CYCLONEDDS_URI, when set, win over both, as each vendor documents.
   std::string profile_dir;
+  // kInline saves a thread hop per message (see executor.hpp); kSpinThread
+  // keeps every callback on the spinning thread.
+  bool inline_dispatch = true;
 };
 
 // OMNI_DDS, OMNI_DOMAIN and OMNI_QOS_PROFILE over the defaults. Throws

@@ -35,7 +35,7 @@ struct RotorSpec {
   // (for the front-right X500 rotor, positive tilt pushes towards the rear-right).
   Eigen::Vector3d tilt_axis_frd = Eigen::Vector3d::UnitX();
 
-  // Spin direction s_i, as used in tau_i = r_i x f_i - s_i (k_Q/k_T) f_i (DESIGN §6).
+  // Spin direction s_i, as used in tau_i = r_i x f_i - s_i (k_Q/k_T) f_i (design notes §6).
   // +1: the propeller turns counter-clockwise seen from above (looking down, along +z_FRD);
   //     its angular velocity points along the thrust, so its drag reacts on the body as
   //     -(k_Q/k_T) f_i: with thrust up that is a positive (nose-right) yaw torque about +z_FRD.
@@ -44,15 +44,17 @@ struct RotorSpec {
   int spin = 1;
 
   double k_T_n_per_rad2_s2 = 0.0;  // T = k_T * Omega^2, N/(rad/s)^2
-  double k_Q_over_k_T_m = 0.0;     // Q = (k_Q/k_T) * T
+  double k_Q_over_k_T_m = 0.0;     // drag torque Q = (k_Q/k_T) * T
   double thrust_max_n = 0.0;
-  double thrust_min_n = 0.0;       // motor idle; 0 <= thrust_min_n < thrust_max_n
-  double tilt_min_rad = 0.0;       // in [-pi/2, 0]: zero tilt is always reachable,
-  double tilt_max_rad = 0.0;       // in [0, pi/2]:  PX4's fallback flies with tilts neutral
-  double motor_tau_up_s = 0.0;     // first-order thrust lag when speeding up
-  double motor_tau_down_s = 0.0;   // ... and when slowing down
+  double thrust_min_n = 0.0;  // motor idle; 0 <= thrust_min_n < thrust_max_n
+  // Both tilt ranges include zero, because PX4's fallback flies with the tilts neutral.
+  double tilt_min_rad = 0.0;  // in [-pi/2, 0]
+  double tilt_max_rad = 0.0;  // in [0, pi/2]
+  // First-order thrust lag, speeding up and slowing down.
+  double motor_tau_up_s = 0.0;
+  double motor_tau_down_s = 0.0;
   double servo_rate_max_rad_s = 0.0;
-  double servo_tau_s = 0.0;        // first-order servo lag; 0 = none (only the rate limit)
+  double servo_tau_s = 0.0;  // first-order servo lag; 0 = none, only the rate limit
 
   // PX4 output indices, 0-based: motor_output into ActuatorMotors.control[],
   // servo_output into ActuatorServos.control[]. Each is unique among the vehicle's rotors.
@@ -78,11 +80,11 @@ struct Geofence {
 struct VehicleSpec {
   std::string name;
   double mass_kg = 0.0;
-  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  // about the centre of mass
-  Eigen::Vector3d com_offset_frd_m = Eigen::Vector3d::Zero();  // centre of mass - body origin
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();       // about the centre of mass
+  Eigen::Vector3d com_offset_frd_m = Eigen::Vector3d::Zero();    // centre of mass - body origin
   Eigen::Matrix3d drag_translational = Eigen::Matrix3d::Zero();  // A_T, N/(m/s)
   Eigen::Matrix3d drag_rotational = Eigen::Matrix3d::Zero();     // A_R, N*m/(rad/s)
-  std::vector<RotorSpec> rotors;  // index i is rotor i+1 of the file's numbering
+  std::vector<RotorSpec> rotors;          // index i is rotor i+1 of the file's numbering
   double thrust_curve_factor = 0.0;       // PX4 THR_MDL_FAC, in [0, 1]
   double tilt_thrust_loss_per_rad = 0.0;  // fraction of thrust lost per rad of |tilt|
   Geofence geofence;

@@ -1,0 +1,155 @@
+// The raw Fast DDS reference for the bus benchmark: the same type, profile,
+// QoS and rate, but no lib/bus. The pong echoes from inside the listener and
+// the ping times echoes there too, so nothing waits for another thread.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <time.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <iostream>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "latency_summary.hpp"
+
+#pragma push_macro("omni")
+#define omni omni_fastdds
+#include "omni/msg/imu.h"
+#include "omni/msg/imuPubSubTypes.h"
+#pragma pop_macro("omni")
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Wire = omni_fastdds::msg::Imu;
+
+std::uint64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+struct Listener : fdds::DataReaderListener {
+  fdds::DataWriter* echo = nullptr;  // pong: write back what arrives
+  std::mutex mutex;
+  std::vector<std::uint64_t> rtt;   // ping: time what arrives
+  std::atomic<bool> measuring{false};
+  Wire sample;
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (echo != nullptr) {
+        echo->write(&sample);
+      } else if (measuring) {
+        std::lock_guard lock(mutex);
+        rtt.push_back(now_ns() - sample.hdr().stamp_ns());
+      }
+    }
+  }
+};
+
+template <class Q>
+void stream_qos(Q& q) {
+  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Raw Fast DDS round-trip latency (reference for omni-bench-bus)",
+               "omni-bench-fastdds-raw");
+  std::string mode;
+  int domain = 0;
+  double rate = 1000.0, seconds = 10.0, warmup = 1.0;
+  app.add_option("mode", mode, "ping or pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  app.add_option("--rate", rate, "Pings per second")->check(CLI::PositiveNumber);
+  app.add_option("--seconds", seconds, "Measured duration")->check(CLI::PositiveNumber);
+  app.add_option("--warmup", warmup, "Unmeasured lead-in, s")->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  factory->load_XML_profiles_file(OMNI_FASTDDS_PROFILE);
+  fdds::DomainParticipantQos pqos;
+  factory->get_participant_qos_from_profile("omni_host", pqos);
+  auto* participant = factory->create_participant(domain, pqos);
+  if (participant == nullptr) return 2;
+  fdds::TypeSupport type(new omni_fastdds::msg::ImuPubSubType());
+  type.register_type(participant, "omni::msg::Imu");
+  auto* ping_topic = participant->create_topic("bench_ping", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
+  auto* pong_topic = participant->create_topic("bench_pong", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
+  auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  auto* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
+  stream_qos(wq);
+  wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
+  stream_qos(rq);
+  Listener listener;
+  const bool is_pong = mode == "pong";
+  auto* writer = pub->create_datawriter(is_pong ? pong_topic : ping_topic, wq);
+  if (is_pong) listener.echo = writer;
+  auto* reader = sub->create_datareader(is_pong ? ping_topic : pong_topic, rq, &listener);
+
+  int rc = 0;
+  if (is_pong) {
+    // Runs until killed: the bench script ends it.
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  } else {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    for (;;) {
+      fdds::PublicationMatchedStatus ws;
+      fdds::SubscriptionMatchedStatus rs;
+      writer->get_publication_matched_status(ws);
+      reader->get_subscription_matched_status(rs);
+      if (ws.current_count > 0 && rs.current_count > 0) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        std::cerr << "ping: no pong matched\n";
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    Wire m;
+    std::uint64_t sent = 0;
+    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(1.0 / rate));
+    auto next = std::chrono::steady_clock::now();
+    const auto warm_end = next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(warmup));
+    const auto end = warm_end + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(seconds));
+    while (next < end) {
+      std::this_thread::sleep_until(next);
+      listener.measuring = std::chrono::steady_clock::now() >= warm_end;
+      m.hdr().seq(m.hdr().seq() + 1);
+      m.hdr().stamp_ns(now_ns());
+      writer->write(&m);
+      if (listener.measuring) ++sent;
+      next += period;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::lock_guard lock(listener.mutex);
+    std::cout << omni::bench::latency_json("fastdds_raw", "fastdds", listener.rtt, sent, rate,
+                                           sizeof(Wire))
+              << std::endl;
+  }
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+  return rc;
+}
