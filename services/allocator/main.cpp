@@ -1,29 +1,21 @@
 // omni-allocator: wrench_setpoint -> rotor thrusts and tilts.
 #include <spdlog/spdlog.h>
 
-#include <iostream>
-
 #include "omni/allocator/allocator_pipeline.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/runtime/command_ack.hpp"
-#include "omni/runtime/data_path.hpp"
 #include "omni/runtime/service_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
   runtime::ServiceMain svc("allocator", "Turns the body wrench into rotor thrusts and tilt angles");
-  std::string vehicle_file = runtime::data_path("vehicles/x500-gimbal.yaml");
-  svc.app().add_option("--vehicle", vehicle_file, "Vehicle file")->capture_default_str();
+  const std::string& vehicle_file = svc.add_vehicle_flag();
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  model::VehicleSpec vehicle;
-  try {
-    vehicle = model::load_vehicle_file(vehicle_file);
-  } catch (const std::exception& e) {
-    std::cerr << "omni-allocator: " << e.what() << "\n";
-    return 2;
-  }
+  const auto loaded_vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
+  if (!loaded_vehicle) return runtime::ServiceMain::kBadConfig;
+  const model::VehicleSpec& vehicle = *loaded_vehicle;
   allocator::AllocatorPipeline pipeline(vehicle);
   auto cmd_pub = svc.node().publish(bus::topics::actuator_command);
   auto status_pub = svc.node().publish(bus::topics::allocator_status);

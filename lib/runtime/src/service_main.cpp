@@ -9,6 +9,7 @@
 #include "omni/bus/signals.hpp"
 #include "omni/msg/health.hpp"
 #include "omni/msg/schema.hpp"
+#include "omni/runtime/data_path.hpp"
 #include "omni/runtime/logging.hpp"
 
 namespace omni::runtime {
@@ -20,6 +21,12 @@ ServiceMain::ServiceMain(std::string name, std::string description)
 }
 
 ServiceMain::~ServiceMain() = default;
+
+const std::string& ServiceMain::add_vehicle_flag() {
+  vehicle_file_ = data_path("vehicles/x500-gimbal.yaml");
+  app_.add_option("--vehicle", vehicle_file_, "Vehicle file")->capture_default_str();
+  return vehicle_file_;
+}
 
 std::optional<int> ServiceMain::parse(int argc, char** argv) {
   try {
@@ -37,13 +44,17 @@ std::optional<int> ServiceMain::parse(int argc, char** argv) {
                  bus::to_string(options.backend), options.domain, bus::to_string(options.profile),
                  msg::schema_hash());
   } catch (const CLI::Error& e) {
-    std::cerr << "omni-" << name_ << ": " << e.what() << "\n";
-    return 2;
+    report_error(e.what());
+    return kBadConfig;
   } catch (const std::exception& e) {
-    std::cerr << "omni-" << name_ << ": " << e.what() << "\n";
+    report_error(e.what());
     return 1;
   }
   return std::nullopt;
+}
+
+void ServiceMain::report_error(const char* what) const {
+  std::cerr << "omni-" << name_ << ": " << what << "\n";
 }
 
 int ServiceMain::spin() {

@@ -1,28 +1,20 @@
 // omni-hal-sim: the simulated vehicle at the bottom of the graph.
-#include <iostream>
-
 #include "omni/bus/topics.hpp"
 #include "omni/hal_sim/hal_sim_status.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/runtime/command_ack.hpp"
-#include "omni/runtime/data_path.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
   runtime::ServiceMain svc("hal-sim", "Simulated vehicle: physics, actuators and sensors");
-  std::string vehicle_file = runtime::data_path("vehicles/x500-gimbal.yaml");
-  svc.app().add_option("--vehicle", vehicle_file, "Vehicle file")->capture_default_str();
+  const std::string& vehicle_file = svc.add_vehicle_flag();
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  model::VehicleSpec vehicle;
-  try {
-    vehicle = model::load_vehicle_file(vehicle_file);
-  } catch (const std::exception& e) {
-    std::cerr << "omni-hal-sim: " << e.what() << "\n";
-    return 2;
-  }
+  const auto loaded_vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
+  if (!loaded_vehicle) return runtime::ServiceMain::kBadConfig;
+  const model::VehicleSpec& vehicle = *loaded_vehicle;
   hal_sim::HalSimStatus hal(vehicle);
   auto& node = svc.node();
   // The outputs of the contract, declared now so the graph's shape is final.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 
 #include "omni/model/vehicle.hpp"
@@ -21,6 +22,10 @@ struct BadFixture {
   std::string field;   // expected field(); empty for whole-file errors
   std::string reason;  // a part of the expected reason()
 };
+
+void PrintTo(const BadFixture& fixture, std::ostream* out) {
+  *out << fixture.file;
+}
 
 class BadVehicleFile : public ::testing::TestWithParam<BadFixture> {};
 

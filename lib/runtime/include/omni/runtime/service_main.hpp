@@ -25,6 +25,8 @@ class ServiceMain {
   ~ServiceMain();
 
   CLI::App& app() { return app_; }
+  // Adds --vehicle, defaulting to the X500-gimbal file; read it after parse().
+  const std::string& add_vehicle_flag();
   // Parses flags, sets up logging, signal handling, the node and health.
   // Returns the exit code when the process should end now (--help, a bad
   // flag or environment value, DDS failing to start), else nullopt.
@@ -34,13 +36,30 @@ class ServiceMain {
   HealthReporter& health() { return *health_; }
   const std::string& name() const { return name_; }
 
+  // Runs a start-up step that may throw (loading a vehicle or config file);
+  // on failure prints "omni-<name>: <reason>" and returns nullopt, and the
+  // main returns kBadConfig.
+  template <class F>
+  auto load(F&& step) -> std::optional<decltype(step())> {
+    try {
+      return step();
+    } catch (const std::exception& e) {
+      report_error(e.what());
+      return std::nullopt;
+    }
+  }
+  static constexpr int kBadConfig = 2;
+
   // Spins until SIGINT/SIGTERM, then reports STOPPING. Returns the exit code.
   int spin();
 
  private:
+  void report_error(const char* what) const;
+
   std::string name_;
   CLI::App app_;
   CommonFlags flags_;
+  std::string vehicle_file_;
   std::unique_ptr<bus::Node> node_;
   std::unique_ptr<HealthReporter> health_;
 };

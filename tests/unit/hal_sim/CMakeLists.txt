@@ -1,0 +1,1 @@
+# sensor model tests (hal-sim)
