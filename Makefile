@@ -22,11 +22,14 @@ build: configure
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
-# Unit tests under AddressSanitizer and UBSan.
+# Unit tests under AddressSanitizer and UBSan. libfastrtps 2.9 itself frees a
+# StatisticsWriterImpl through a base pointer of another size (seen in
+# RTPSWriter::~RTPSWriter); that one check is off so ours stay on.
+ASAN_ENV := ASAN_OPTIONS=new_delete_type_mismatch=0:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1
 test-asan: deps
 	$(MAKE) --no-print-directory PRESET=asan configure
 	cmake --build --preset asan -j $(JOBS)
-	cd build/asan && ctest --output-on-failure -j $(JOBS) -L unit $(CTEST_ARGS)
+	cd build/asan && $(ASAN_ENV) ctest --output-on-failure -j $(JOBS) -L unit $(CTEST_ARGS)
 
 sim: build
 	@bash scripts/sim.sh $(BUILD_DIR)

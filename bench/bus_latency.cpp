@@ -64,10 +64,11 @@ int ping(bus::Node& node, double rate_hz, double seconds, double warmup_s) {
   }
   // Let the last echoes land.
   const auto drain_end = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
-  while (std::chrono::steady_clock::now() < drain_end) node.spin_once(std::chrono::milliseconds(10));
+  while (std::chrono::steady_clock::now() < drain_end)
+    node.spin_once(std::chrono::milliseconds(10));
   const std::string name = node.options().inline_dispatch ? "bus" : "bus_spin_thread";
-  std::cout << bench::latency_json(name, std::string(bus::to_string(node.options().backend)),
-                                   rtt, sent, rate_hz, sizeof(msg::Imu))
+  std::cout << bench::latency_json(name, std::string(bus::to_string(node.options().backend)), rtt,
+                                   sent, rate_hz, sizeof(msg::Imu))
             << std::endl;
   return 0;
 }

@@ -1,6 +1,7 @@
 // The raw Fast DDS reference for the bus benchmark: the same type, profile,
 // QoS and rate, but no lib/bus. The pong echoes from inside the listener and
 // the ping times echoes there too, so nothing waits for another thread.
+#include <time.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -10,7 +11,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -43,7 +43,7 @@ std::uint64_t now_ns() {
 struct Listener : fdds::DataReaderListener {
   fdds::DataWriter* echo = nullptr;  // pong: write back what arrives
   std::mutex mutex;
-  std::vector<std::uint64_t> rtt;   // ping: time what arrives
+  std::vector<std::uint64_t> rtt;  // ping: time what arrives
   std::atomic<bool> measuring{false};
   Wire sample;
 
@@ -92,8 +92,10 @@ int main(int argc, char** argv) {
   if (participant == nullptr) return 2;
   fdds::TypeSupport type(new omni_fastdds::msg::ImuPubSubType());
   type.register_type(participant, "omni::msg::Imu");
-  auto* ping_topic = participant->create_topic("bench_ping", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
-  auto* pong_topic = participant->create_topic("bench_pong", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
+  auto* ping_topic =
+      participant->create_topic("bench_ping", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
+  auto* pong_topic =
+      participant->create_topic("bench_pong", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();

@@ -21,8 +21,8 @@ std::string latency_json(const std::string& name, const std::string& backend,
                 "\"rtt_us\": {\"p50\": %.2f, \"p90\": %.2f, \"p99\": %.2f, \"max\": %.2f}, "
                 "\"one_way_us\": {\"p50\": %.2f, \"p99\": %.2f, \"max\": %.2f}}",
                 name.c_str(), backend.c_str(), rate_hz, sample_bytes,
-                static_cast<unsigned long long>(sent), rtt_ns.size(), pct(0.5), pct(0.9),
-                pct(0.99), max, pct(0.5) / 2, pct(0.99) / 2, max / 2);
+                static_cast<unsigned long long>(sent), rtt_ns.size(), pct(0.5), pct(0.9), pct(0.99),
+                max, pct(0.5) / 2, pct(0.99) / 2, max / 2);
   return buf;
 }
 

@@ -28,11 +28,11 @@ int main(int argc, char** argv) {
   });
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     if (cmd.kind != msg::CMD_SET_ALLOCATOR || !runtime::addressed_to(cmd, svc.name())) return;
-    ack_pub.write(runtime::make_ack(cmd, svc.name(), msg::ACK_REJECTED,
-                                    "no allocators are implemented yet"));
+    ack_pub.write(
+        runtime::make_ack(cmd, svc.name(), msg::ACK_REJECTED, "no allocators are implemented yet"));
   });
-  svc.health().set_state(msg::SERVICE_NOT_IMPLEMENTED,
-                         "no allocator yet: motors safe, " +
-                             std::to_string(vehicle.rotors.size()) + " rotors");
+  svc.health().set_state(
+      msg::SERVICE_NOT_IMPLEMENTED,
+      "no allocator yet: motors safe, " + std::to_string(vehicle.rotors.size()) + " rotors");
   return svc.spin();
 }

@@ -40,7 +40,8 @@ class Graph {
   std::vector<std::unique_ptr<Process>>& processes() { return processes_; }
   std::string logs() const {
     std::string all;
-    for (const auto& p : processes_) all += "---- pid " + std::to_string(p->pid()) + "\n" + p->output();
+    for (const auto& p : processes_)
+      all += "---- pid " + std::to_string(p->pid()) + "\n" + p->output();
     return all;
   }
 

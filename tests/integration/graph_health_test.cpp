@@ -20,7 +20,8 @@ TEST_P(GraphHealth, FourServicesReportHealthyWithinAFewSeconds) {
   g.start_four(GetParam());
   const auto start = std::chrono::steady_clock::now();
   const RunResult r = g.omnictl({"status", "--expect", "4", "--timeout", "20"}, GetParam());
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(r.exit_code.has_value());
   EXPECT_EQ(*r.exit_code, 0) << r.output << g.logs();
   for (const char* name : {"estimator", "controller", "allocator", "hal-sim"}) {
@@ -60,7 +61,8 @@ TEST(GraphHealthSchema, AServiceBuiltFromOtherIdlIsFlagged) {
   const auto eol = r.output.find('\n', row);
   EXPECT_NE(r.output.substr(row, eol - row).find(" !"), std::string::npos) << r.output;
   int marked_rows = 0;
-  for (std::size_t at = r.output.find(" ! "); at != std::string::npos; at = r.output.find(" ! ", at + 1)) {
+  for (std::size_t at = r.output.find(" ! "); at != std::string::npos;
+       at = r.output.find(" ! ", at + 1)) {
     ++marked_rows;
   }
   EXPECT_EQ(marked_rows, 1) << r.output;

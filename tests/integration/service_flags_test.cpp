@@ -36,7 +36,8 @@ TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {
 TEST(ServiceFlags, ABadVehicleFileIsRejectedNamingTheField) {
   const std::string bad = std::string(OMNI_SOURCE_DIR) + "/tests/data/vehicles/too_few_rotors.yaml";
   for (const auto* bin : {&kAllocator, &kHalSim}) {
-    const RunResult r = run({*bin, "--domain", std::to_string(test_domain()), "--vehicle", bad}, 20s);
+    const RunResult r =
+        run({*bin, "--domain", std::to_string(test_domain()), "--vehicle", bad}, 20s);
     ASSERT_TRUE(r.exit_code.has_value());
     EXPECT_EQ(*r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("too_few_rotors.yaml"), std::string::npos) << r.output;

@@ -39,8 +39,8 @@ void cross(Backend from, Backend to, std::uint32_t seed) {
   auto pub = writer_node.publish(topic);
   std::optional<T> got;
   auto sub = reader_node.subscribe(topic, [&](const T& m) { got = m; });
-  ASSERT_TRUE(test::spin_until([&] { return pub.matched() == 1 && sub.matched() == 1; }, 15s,
-                               reader_node))
+  ASSERT_TRUE(
+      test::spin_until([&] { return pub.matched() == 1 && sub.matched() == 1; }, 15s, reader_node))
       << T::kTypeName << " did not match from " << to_string(from) << " to " << to_string(to);
   T sent{};
   msg::test::fill_pattern(sent, seed);

@@ -86,7 +86,9 @@ std::string Process::output() const {
   return s.str();
 }
 
-bool Process::group_gone() const { return ::kill(-pid_, 0) == -1 && errno == ESRCH; }
+bool Process::group_gone() const {
+  return ::kill(-pid_, 0) == -1 && errno == ESRCH;
+}
 
 RunResult run(std::vector<std::string> argv, std::chrono::milliseconds timeout, Process::Env env) {
   Process p(std::move(argv), std::move(env));

@@ -47,9 +47,9 @@ int run_status(const omni::bus::NodeOptions& options, const StatusFlags& flags) 
   };
 
   if (flags.once || flags.expect > 0) {
-    const auto limit = start + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(
-                                       flags.expect > 0 ? flags.timeout_s : flags.listen_s));
+    const auto limit =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                    flags.expect > 0 ? flags.timeout_s : flags.listen_s));
     while (Clock::now() < limit && node.spin_once(std::chrono::milliseconds(50))) {
       // With --expect, stop as soon as enough services are healthy; give
       // late health messages a moment so the table is complete.
@@ -91,8 +91,9 @@ int main(int argc, char** argv) {
   status_cmd->add_flag("--once", status.once, "Listen for --listen seconds, print once, exit");
   status_cmd->add_option("--listen", status.listen_s, "Seconds to listen with --once")
       ->check(CLI::PositiveNumber);
-  status_cmd->add_option("--expect", status.expect,
-                         "Wait until this many services are healthy (exit 0), or --timeout")
+  status_cmd
+      ->add_option("--expect", status.expect,
+                   "Wait until this many services are healthy (exit 0), or --timeout")
       ->check(CLI::NonNegativeNumber);
   status_cmd->add_option("--timeout", status.timeout_s, "Seconds to wait with --expect")
       ->check(CLI::PositiveNumber);

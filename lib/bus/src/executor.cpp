@@ -1,8 +1,8 @@
 #include "omni/bus/executor.hpp"
 
 #include <poll.h>
-#include <time.h>
 #include <sys/eventfd.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,7 +21,9 @@ Executor::Executor(Dispatch dispatch)
   serving_.reserve(256);
 }
 
-Executor::~Executor() { ::close(wake_fd_); }
+Executor::~Executor() {
+  ::close(wake_fd_);
+}
 
 Executor::SourceId Executor::add_source(std::function<void()> drain) {
   std::lock_guard lock(mutex_);
@@ -37,7 +39,8 @@ bool Executor::try_run_inline(SourceId id) {
   std::function<void()>* drain = nullptr;
   if (waiting_) {
     std::lock_guard lock(mutex_);
-    if (ready_.empty() && id < sources_.size() && !sources_[id].pending) drain = &sources_[id].drain;
+    if (ready_.empty() && id < sources_.size() && !sources_[id].pending)
+      drain = &sources_[id].drain;
   }
   if (drain != nullptr) {
     owner_ = std::this_thread::get_id();
@@ -114,8 +117,9 @@ void Executor::wait_for_work(Clock::time_point deadline) {
   const nfds_t count = fds[1].fd >= 0 ? 2 : 1;
   const auto now = Clock::now();
   // ppoll, not poll: a millisecond-rounded wait would bunch a 1 kHz loop.
-  const auto wait = deadline > now ? std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now)
-                                   : std::chrono::nanoseconds(0);
+  const auto wait = deadline > now
+                        ? std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now)
+                        : std::chrono::nanoseconds(0);
   const timespec ts{static_cast<time_t>(wait.count() / 1'000'000'000),
                     static_cast<long>(wait.count() % 1'000'000'000)};
   const int rc = ::ppoll(fds, count, &ts, nullptr);

@@ -21,7 +21,9 @@ int Subscription::matched() const {
   return state_ && state_->reader ? state_->reader->matched_writers() : 0;
 }
 
-std::uint64_t Subscription::received() const { return state_ ? state_->received : 0; }
+std::uint64_t Subscription::received() const {
+  return state_ ? state_->received : 0;
+}
 
 Node::Node(std::string name, NodeOptions options)
     : name_(std::move(name)),
@@ -30,8 +32,8 @@ Node::Node(std::string name, NodeOptions options)
                                          : Executor::Dispatch::kSpinThread),
       events_(std::make_shared<detail::EventSink>(name_)) {
   if (options_.domain < 0 || options_.domain > kMaxDomainId) {
-    throw std::invalid_argument("domain id " + std::to_string(options_.domain) +
-                                " outside [0, " + std::to_string(kMaxDomainId) + "]");
+    throw std::invalid_argument("domain id " + std::to_string(options_.domain) + " outside [0, " +
+                                std::to_string(kMaxDomainId) + "]");
   }
   participant_ = options_.backend == Backend::kCycloneDds
                      ? detail::make_cyclone_participant(name_, options_, events_)
@@ -46,7 +48,9 @@ Node::~Node() {
   participant_.reset();
 }
 
-EventCounts Node::events() const { return events_->counts(); }
+EventCounts Node::events() const {
+  return events_->counts();
+}
 
 std::shared_ptr<detail::WriterBackend> Node::create_writer(const char* topic, const Qos& qos,
                                                            const TypeSupport& type) {
@@ -78,17 +82,22 @@ Subscription Node::create_reader(const char* topic, const Qos& qos, const TypeSu
 
 namespace detail {
 
-bool write_sample(WriterBackend* writer, const void* sample) { return writer->write(sample); }
+bool write_sample(WriterBackend* writer, const void* sample) {
+  return writer->write(sample);
+}
 
-int matched_readers(const WriterBackend* writer) { return writer->matched_readers(); }
+int matched_readers(const WriterBackend* writer) {
+  return writer->matched_readers();
+}
 
 EventSink::EventSink(std::string node_name) : node_name_(std::move(node_name)) {}
 
 void EventSink::incompatible_qos(const std::string& topic, const char* side, const char* policy) {
   ++incompatible_qos_;
-  spdlog::error("[{}] incompatible QoS on '{}' ({} side, policy {}): a foreign participant "
-                "declared this topic differently and will not match",
-                node_name_, topic, side, policy);
+  spdlog::error(
+      "[{}] incompatible QoS on '{}' ({} side, policy {}): a foreign participant "
+      "declared this topic differently and will not match",
+      node_name_, topic, side, policy);
 }
 
 void EventSink::deadline_missed(const std::string& topic, const char* side) {

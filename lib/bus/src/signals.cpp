@@ -39,10 +39,16 @@ void install_shutdown_handlers() {
   });
 }
 
-bool shutdown_requested() { return g_requested.load(); }
+bool shutdown_requested() {
+  return g_requested.load();
+}
 
-int shutdown_fd() { return g_fd.load(); }
+int shutdown_fd() {
+  return g_fd.load();
+}
 
-void request_shutdown() { on_signal(0); }
+void request_shutdown() {
+  on_signal(0);
+}
 
 }  // namespace omni::bus

@@ -33,9 +33,13 @@ void HealthReporter::set_state(std::uint8_t state, std::string_view detail) {
   if (changed) publish_now();
 }
 
-void HealthReporter::set_detail(std::string_view detail) { health_.detail.assign(detail); }
+void HealthReporter::set_detail(std::string_view detail) {
+  health_.detail.assign(detail);
+}
 
-void HealthReporter::set_error(std::string_view error) { health_.last_error.assign(error); }
+void HealthReporter::set_error(std::string_view error) {
+  health_.last_error.assign(error);
+}
 
 void HealthReporter::publish_now() {
   const std::uint64_t now = monotonic_ns();

@@ -13,6 +13,8 @@ msg::VehicleState EstimatorPipeline::on_imu(const msg::Imu& imu) {
   return state;
 }
 
-void EstimatorPipeline::on_mocap(const msg::MocapPose& /*pose*/) { ++mocap_seen_; }
+void EstimatorPipeline::on_mocap(const msg::MocapPose& /*pose*/) {
+  ++mocap_seen_;
+}
 
 }  // namespace omni::estimator

@@ -150,7 +150,8 @@ TEST(Executor, NotifyFromAnotherThreadWakesAWaitingSpin) {
   while (!served && std::chrono::steady_clock::now() - start < 2s) ex.spin_once(1s);
   t.join();
   EXPECT_TRUE(served);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 900ms) << "the wake-up did not interrupt poll";
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 900ms)
+      << "the wake-up did not interrupt poll";
 }
 
 TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
@@ -160,7 +161,8 @@ TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
   ex.add_timer(10ms, [&] { ++fast; });
   ex.add_timer(50ms, [&] { ++slow; });
   const auto end = std::chrono::steady_clock::now() + 205ms;
-  while (std::chrono::steady_clock::now() < end) ex.spin_once(end - std::chrono::steady_clock::now());
+  while (std::chrono::steady_clock::now() < end)
+    ex.spin_once(end - std::chrono::steady_clock::now());
   EXPECT_GE(fast, 12);
   EXPECT_LE(fast, 21);
   EXPECT_GE(slow, 3);

@@ -114,8 +114,8 @@ TEST_P(PubSub, AForeignIncompatibleQosIsCountedOnBothSides) {
 }
 
 TEST_P(PubSub, AMissedDeadlineIsCounted) {
-  constexpr Qos kWithDeadline{Reliability::kReliable, Durability::kVolatile, 1, 0,
-                              std::chrono::milliseconds(20), {}};
+  constexpr Qos kWithDeadline{
+      Reliability::kReliable, Durability::kVolatile, 1, 0, std::chrono::milliseconds(20), {}};
   constexpr Topic<msg::Imu> topic{"deadline_test", kWithDeadline, kWithDeadline};
   Node a("a", options());
   Node b("b", options());

@@ -12,7 +12,8 @@ namespace omni {
 namespace {
 
 model::VehicleSpec x500() {
-  return model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) + "/deploy/vehicles/x500-gimbal.yaml");
+  return model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) +
+                                  "/deploy/vehicles/x500-gimbal.yaml");
 }
 
 TEST(PipelinePlaceholders, EachStageAnswersEveryInputCarryingItsOrigin) {

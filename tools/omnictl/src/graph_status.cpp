@@ -46,7 +46,8 @@ std::vector<ServiceRow> GraphStatus::rows(SteadyTime now) const {
 
 int GraphStatus::healthy_count(SteadyTime now) const {
   const auto r = rows(now);
-  return static_cast<int>(std::count_if(r.begin(), r.end(), [](const auto& x) { return x.healthy; }));
+  return static_cast<int>(
+      std::count_if(r.begin(), r.end(), [](const auto& x) { return x.healthy; }));
 }
 
 bool GraphStatus::schema_mismatch(SteadyTime now) const {
@@ -61,13 +62,20 @@ bool GraphStatus::schema_mismatch(SteadyTime now) const {
 
 const char* state_name(std::uint8_t state) {
   switch (state) {
-    case msg::SERVICE_STARTING: return "starting";
-    case msg::SERVICE_OK: return "ok";
-    case msg::SERVICE_DEGRADED: return "degraded";
-    case msg::SERVICE_NOT_IMPLEMENTED: return "not-implemented";
-    case msg::SERVICE_ERROR: return "error";
-    case msg::SERVICE_STOPPING: return "stopping";
-    default: return "unknown";
+    case msg::SERVICE_STARTING:
+      return "starting";
+    case msg::SERVICE_OK:
+      return "ok";
+    case msg::SERVICE_DEGRADED:
+      return "degraded";
+    case msg::SERVICE_NOT_IMPLEMENTED:
+      return "not-implemented";
+    case msg::SERVICE_ERROR:
+      return "error";
+    case msg::SERVICE_STOPPING:
+      return "stopping";
+    default:
+      return "unknown";
   }
 }
 

@@ -71,12 +71,12 @@ class Node {
   }
 
   template <class T, class F>
-    requires std::is_invocable_v<F&, const T&>
-  Subscription subscribe(const Topic<T>& topic, F&& callback) {
+  requires std::is_invocable_v<F&, const T&> Subscription subscribe(const Topic<T>& topic,
+                                                                    F&& callback) {
     auto sample = std::make_shared<T>();
     // The sample is preallocated once; each take converts into it in place.
-    std::function<void(const void*)> erased = [sample, cb = std::forward<F>(callback)](
-                                                  const void*) mutable { cb(*sample); };
+    std::function<void(const void*)> erased =
+        [sample, cb = std::forward<F>(callback)](const void*) mutable { cb(*sample); };
     return create_reader(topic.name, topic.qos(options_.profile), support<T>(), sample.get(),
                          std::move(erased), sample);
   }

@@ -9,8 +9,7 @@ namespace omni::bus::topics {
 
 // Pipeline and sensor streams.
 inline constexpr Topic<msg::Imu> imu{"imu", qos::kStream, qos::kLockstepStream};
-inline constexpr Topic<msg::MocapPose> mocap_pose{"mocap_pose", qos::kStream,
-                                                  qos::kLockstepStream};
+inline constexpr Topic<msg::MocapPose> mocap_pose{"mocap_pose", qos::kStream, qos::kLockstepStream};
 inline constexpr Topic<msg::VehicleState> vehicle_state{"vehicle_state", qos::kStream,
                                                         qos::kLockstepStream};
 inline constexpr Topic<msg::TrajectorySetpoint> trajectory_setpoint{
@@ -19,8 +18,8 @@ inline constexpr Topic<msg::WrenchSetpoint> wrench_setpoint{"wrench_setpoint", q
                                                             qos::kLockstepStream};
 inline constexpr Topic<msg::ActuatorCommand> actuator_command{"actuator_command", qos::kStream,
                                                               qos::kLockstepStream};
-inline constexpr Topic<msg::ActuatorFeedback> actuator_feedback{
-    "actuator_feedback", qos::kStream, qos::kLockstepStream};
+inline constexpr Topic<msg::ActuatorFeedback> actuator_feedback{"actuator_feedback", qos::kStream,
+                                                                qos::kLockstepStream};
 inline constexpr Topic<msg::AllocatorStatus> allocator_status{"allocator_status", qos::kStream,
                                                               qos::kLockstepStream};
 inline constexpr Topic<msg::EstimatorStatus> estimator_status{"estimator_status", qos::kStream,

@@ -23,13 +23,20 @@ dds_duration_t to_duration(std::chrono::nanoseconds ns) {
 
 const char* policy_name(uint32_t id) {
   switch (id) {
-    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
-    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
-    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
-    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
-    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
-    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation";
-    default: return "other";
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return "durability";
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return "deadline";
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return "liveliness";
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return "reliability";
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return "ownership";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return "data representation";
+    default:
+      return "other";
   }
 }
 
@@ -37,7 +44,7 @@ struct QosHandle {
   explicit QosHandle(const Qos& qos, std::uint32_t depth) : q(dds_create_qos()) {
     dds_qset_reliability(q,
                          qos.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
-                                                                    : DDS_RELIABILITY_BEST_EFFORT,
+                                                                   : DDS_RELIABILITY_BEST_EFFORT,
                          DDS_MSECS(100));
     dds_qset_durability(q, qos.durability == Durability::kTransientLocal
                                ? DDS_DURABILITY_TRANSIENT_LOCAL
@@ -73,7 +80,9 @@ struct Core {
 class Writer final : public WriterBackend {
  public:
   Writer(std::string topic, const cyclone::TypeOps& ops, std::shared_ptr<Core> core)
-      : topic_(std::move(topic)), ops_(ops), core_(std::move(core)),
+      : topic_(std::move(topic)),
+        ops_(ops),
+        core_(std::move(core)),
         wire_(dds_alloc(ops_.descriptor->m_size)) {}
   ~Writer() override {
     if (writer_ > 0) dds_delete(writer_);
@@ -132,8 +141,11 @@ class Reader final : public ReaderBackend {
  public:
   Reader(std::string topic, const cyclone::TypeOps& ops, std::shared_ptr<Core> core,
          std::function<void()> on_data)
-      : topic_(std::move(topic)), ops_(ops), core_(std::move(core)),
-        on_data_(std::move(on_data)), wire_(dds_alloc(ops_.descriptor->m_size)) {}
+      : topic_(std::move(topic)),
+        ops_(ops),
+        core_(std::move(core)),
+        on_data_(std::move(on_data)),
+        wire_(dds_alloc(ops_.descriptor->m_size)) {}
   ~Reader() override {
     // dds_delete waits for a listener call in progress, so on_data_ is not
     // used after this.

@@ -1,5 +1,6 @@
 // Fast DDS 2.9 backend. Samples are converted into one preallocated wire
 // sample per endpoint, so steady-state publishing and taking do not allocate.
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -11,7 +12,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <map>
@@ -35,13 +35,20 @@ Duration_t to_duration(std::chrono::nanoseconds ns) {
 
 const char* policy_name(dds::QosPolicyId_t id) {
   switch (id) {
-    case dds::DURABILITY_QOS_POLICY_ID: return "durability";
-    case dds::DEADLINE_QOS_POLICY_ID: return "deadline";
-    case dds::LIVELINESS_QOS_POLICY_ID: return "liveliness";
-    case dds::RELIABILITY_QOS_POLICY_ID: return "reliability";
-    case dds::OWNERSHIP_QOS_POLICY_ID: return "ownership";
-    case dds::DATAREPRESENTATION_QOS_POLICY_ID: return "data representation";
-    default: return "other";
+    case dds::DURABILITY_QOS_POLICY_ID:
+      return "durability";
+    case dds::DEADLINE_QOS_POLICY_ID:
+      return "deadline";
+    case dds::LIVELINESS_QOS_POLICY_ID:
+      return "liveliness";
+    case dds::RELIABILITY_QOS_POLICY_ID:
+      return "reliability";
+    case dds::OWNERSHIP_QOS_POLICY_ID:
+      return "ownership";
+    case dds::DATAREPRESENTATION_QOS_POLICY_ID:
+      return "data representation";
+    default:
+      return "other";
   }
 }
 
@@ -81,7 +88,10 @@ class Writer final : public WriterBackend, public dds::DataWriterListener {
  public:
   Writer(std::string topic, const fastdds::TypeOps& ops, dds::TypeSupport& type,
          std::shared_ptr<Core> core)
-      : topic_(std::move(topic)), ops_(ops), type_(type), core_(std::move(core)),
+      : topic_(std::move(topic)),
+        ops_(ops),
+        type_(type),
+        core_(std::move(core)),
         events_(*core_->events) {
     wire_ = type_->createData();
   }
@@ -131,8 +141,12 @@ class Reader final : public ReaderBackend, public dds::DataReaderListener {
  public:
   Reader(std::string topic, const fastdds::TypeOps& ops, dds::TypeSupport& type,
          std::shared_ptr<Core> core, std::function<void()> on_data)
-      : topic_(std::move(topic)), ops_(ops), type_(type), core_(std::move(core)),
-        events_(*core_->events), on_data_(std::move(on_data)) {
+      : topic_(std::move(topic)),
+        ops_(ops),
+        type_(type),
+        core_(std::move(core)),
+        events_(*core_->events),
+        on_data_(std::move(on_data)) {
     wire_ = type_->createData();
   }
   ~Reader() override {
@@ -237,7 +251,8 @@ class Participant final : public ParticipantBackend {
     // Synchronous publication: the sample is on the wire when write() returns.
     qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
     dds::DataWriter* dw = core_->publisher->create_datawriter(topic, qos, writer.get());
-    if (dw == nullptr) throw std::runtime_error("Fast DDS could not create a writer on " + spec.topic);
+    if (dw == nullptr)
+      throw std::runtime_error("Fast DDS could not create a writer on " + spec.topic);
     writer->attach(dw);
     return writer;
   }
@@ -246,12 +261,13 @@ class Participant final : public ParticipantBackend {
                                                std::function<void()> on_data) override {
     std::lock_guard lock(mutex_);
     auto [topic, type] = topic_for(spec);
-    auto reader = std::make_unique<Reader>(spec.topic, *spec.type->fastdds, type, core_,
-                                           std::move(on_data));
+    auto reader =
+        std::make_unique<Reader>(spec.topic, *spec.type->fastdds, type, core_, std::move(on_data));
     dds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
     apply_common(spec.qos, spec.qos.depth_for_reader(), qos);
     dds::DataReader* dr = core_->subscriber->create_datareader(topic, qos, reader.get());
-    if (dr == nullptr) throw std::runtime_error("Fast DDS could not create a reader on " + spec.topic);
+    if (dr == nullptr)
+      throw std::runtime_error("Fast DDS could not create a reader on " + spec.topic);
     reader->attach(dr);
     return reader;
   }
@@ -266,8 +282,8 @@ class Participant final : public ParticipantBackend {
     }
     auto topic_it = topics_.find(spec.topic);
     if (topic_it == topics_.end()) {
-      dds::Topic* topic =
-          core_->participant->create_topic(spec.topic, spec.type->type_name, dds::TOPIC_QOS_DEFAULT);
+      dds::Topic* topic = core_->participant->create_topic(spec.topic, spec.type->type_name,
+                                                           dds::TOPIC_QOS_DEFAULT);
       if (topic == nullptr) {
         throw std::runtime_error("Fast DDS could not create topic " + spec.topic + " of type " +
                                  spec.type->type_name);
