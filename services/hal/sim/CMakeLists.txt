@@ -1,6 +1,20 @@
-add_library(omni_hal_sim STATIC src/hal_sim_status.cpp)
+add_library(omni_hal_sim STATIC
+  src/actuator_command_gate.cpp
+  src/fallback_lander.cpp
+  src/step_pairing.cpp
+  src/hal_sim_status.cpp
+  src/sensors/config_checks.cpp
+  src/sensors/frame_clock.cpp
+  src/sensors/imu_config.cpp
+  src/sensors/imu_model.cpp
+  src/sensors/mocap_config.cpp
+  src/sensors/mocap_frame_ring.cpp
+  src/sensors/mocap_model.cpp
+  src/sensors/random_stream.cpp
+  src/sensors/triad_noise.cpp
+)
 target_include_directories(omni_hal_sim PUBLIC include)
-target_link_libraries(omni_hal_sim PUBLIC omni_msg omni_model)
+target_link_libraries(omni_hal_sim PUBLIC omni_msg omni_model Eigen3::Eigen PRIVATE spdlog::spdlog)
 
 add_executable(omni-hal-sim main.cpp)
 target_link_libraries(omni-hal-sim PRIVATE omni_hal_sim omni_runtime)

@@ -25,9 +25,8 @@ int main(int argc, char** argv) {
   auto clock_pub = node.publish(bus::topics::clock);
   auto status_pub = node.publish(bus::topics::hal_status);
   auto ack_pub = node.publish(bus::topics::command_ack);
-  node.subscribe(bus::topics::actuator_command, [&](const msg::ActuatorCommand&) {
-    svc.health().count_loop();
-  });
+  node.subscribe(bus::topics::actuator_command,
+                 [&](const msg::ActuatorCommand&) { svc.health().count_loop(); });
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     if (!runtime::addressed_to(cmd, svc.name())) return;
     const char* reason = "";

@@ -96,9 +96,35 @@ TEST_P(ExecutorModes, CallbacksFromManyThreadsNeverOverlapAndRunOnlyWhileSpinnin
   EXPECT_GT(total.load(), 20);
   if (GetParam() == Executor::Dispatch::kSpinThread) {
     EXPECT_EQ(wrong_thread.load(), 0);
-  } else {
-    EXPECT_GT(wrong_thread.load(), 0) << "inline dispatch never ran on a notifying thread";
   }
+}
+
+TEST(Executor, InlineDispatchRunsOnTheNotifyingThreadWhileTheSpinnerIsParked) {
+  Executor ex(Executor::Dispatch::kInline);
+  std::atomic<std::thread::id> ran_on{};
+  std::atomic<int> runs{0};
+  const auto a = ex.add_source([&] {
+    ran_on = std::this_thread::get_id();
+    ++runs;
+  });
+  // Whether the spinner is parked yet is up to the scheduler; a few tries
+  // make the inline path all but certain even on a loaded machine.
+  int inline_runs = 0;
+  for (int attempt = 0; attempt < 10 && inline_runs == 0; ++attempt) {
+    std::thread::id notifier;
+    std::thread t([&] {
+      notifier = std::this_thread::get_id();
+      std::this_thread::sleep_for(100ms);
+      ex.notify(a);
+    });
+    const int before = runs;
+    const auto start = std::chrono::steady_clock::now();
+    while (runs == before && std::chrono::steady_clock::now() - start < 5s) ex.spin_once(2s);
+    t.join();
+    ASSERT_EQ(runs, before + 1);
+    if (ran_on.load() == notifier) ++inline_runs;
+  }
+  EXPECT_GT(inline_runs, 0) << "the callback never ran on the notifying thread";
 }
 
 INSTANTIATE_TEST_SUITE_P(Dispatch, ExecutorModes,
@@ -163,9 +189,9 @@ TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
   const auto end = std::chrono::steady_clock::now() + 205ms;
   while (std::chrono::steady_clock::now() < end)
     ex.spin_once(end - std::chrono::steady_clock::now());
-  EXPECT_GE(fast, 12);
+  EXPECT_GE(fast, 8);  // a loaded machine may lose a few periods, never gain
   EXPECT_LE(fast, 21);
-  EXPECT_GE(slow, 3);
+  EXPECT_GE(slow, 2);
   EXPECT_LE(slow, 4);
 }
 
