@@ -4,7 +4,10 @@
 # line) and prints the tables docs/PERFORMANCE.md carries.
 set -euo pipefail
 BUILD_DIR=${1:-build/release}
-SECONDS_PER_RUN=${OMNI_BENCH_SECONDS:-10}
+SECONDS_PER_RUN=${OMNI_BENCH_SECONDS:-5}
+# The machine is shared and noisy: every path runs REPEATS times, interleaved
+# with its reference, and the report takes the median of each figure.
+REPEATS=${OMNI_BENCH_REPEATS:-3}
 OUT=$BUILD_DIR/bench/results.json
 B=$BUILD_DIR/bench
 DOMAIN=$(( (RANDOM % 50) + 30 ))
@@ -20,7 +23,8 @@ stop_pong() {
 }
 trap stop_pong EXIT
 
-echo "== bus round trip, 1 kHz, ${SECONDS_PER_RUN}s each (domain $DOMAIN)"
+for rep in $(seq "$REPEATS"); do
+echo "== round $rep of $REPEATS: bus round trip, 1 kHz, ${SECONDS_PER_RUN}s each (domain $DOMAIN)"
 for dds in fastdds cyclonedds; do
   for dispatch in inline spin-thread; do
     "$B/omni-bench-bus" pong --dds $dds --domain $DOMAIN --dispatch $dispatch & pong_pid=$!
@@ -46,6 +50,7 @@ ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf
 stop_pong
 unset CYCLONEDDS_URI
 python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tee -a "$OUT"
+done
 
 echo
 python3 bench/report.py "$OUT"

@@ -47,12 +47,11 @@ bool Executor::try_run_inline(SourceId id) {
     (*drain)();
     owner_ = std::thread::id{};
   }
+  // The parked spinner is deliberately not woken: on two cores its wake-up
+  // competes with the very threads carrying the next message (measured: +9 us
+  // one way). spin_once() therefore returns at its timeout, or when something
+  // is queued, not when work was served inline.
   dispatch_.unlock();
-  if (drain != nullptr) {
-    // The spinner returns, so a caller looping on spin_once sees the work done.
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
-  }
   return drain != nullptr;
 }
 

@@ -119,7 +119,7 @@ TEST(Executor, InlineDispatchRunsOnTheNotifyingThreadWhileTheSpinnerIsParked) {
     });
     const int before = runs;
     const auto start = std::chrono::steady_clock::now();
-    while (runs == before && std::chrono::steady_clock::now() - start < 5s) ex.spin_once(2s);
+    while (runs == before && std::chrono::steady_clock::now() - start < 5s) ex.spin_once(300ms);
     t.join();
     ASSERT_EQ(runs, before + 1);
     if (ran_on.load() == notifier) ++inline_runs;
@@ -165,7 +165,7 @@ TEST(Executor, ANotificationFromInsideACallbackIsQueuedNotNested) {
 }
 
 TEST(Executor, NotifyFromAnotherThreadWakesAWaitingSpin) {
-  Executor ex;
+  Executor ex(Executor::Dispatch::kSpinThread);
   bool served = false;
   const auto a = ex.add_source([&] { served = true; });
   std::thread t([&] {

@@ -47,7 +47,8 @@ class Executor {
 
   // Spins until stop() or a SIGINT/SIGTERM (see signals.hpp).
   void spin();
-  // Serves what is ready, waiting at most `timeout` for something to arrive.
+  // Serves what is queued, waiting at most `timeout` for something to be
+  // queued. Work a DDS thread served inline meanwhile does not end the wait.
   // Returns false once the executor is stopped.
   bool spin_once(std::chrono::nanoseconds timeout);
   // Thread-safe; also wakes a spin_once that is waiting.
