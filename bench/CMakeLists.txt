@@ -9,3 +9,7 @@ add_executable(omni-bench-fastdds-raw fastdds_raw_latency.cpp latency_summary.cp
 target_link_libraries(omni-bench-fastdds-raw PRIVATE omni_wire_fastdds CLI11::CLI11)
 target_compile_definitions(omni-bench-fastdds-raw PRIVATE
   OMNI_FASTDDS_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-host.xml")
+
+find_package(benchmark REQUIRED)
+add_executable(omni-bench-physics physics_step.cpp)
+target_link_libraries(omni-bench-physics PRIVATE omni_model benchmark::benchmark)

@@ -54,3 +54,8 @@ done
 
 echo
 python3 bench/report.py "$OUT"
+
+echo
+echo "== physics step (lib/model SimulatorCore), Google Benchmark"
+"$B/omni-bench-physics" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$B/physics.json" --benchmark_out_format=json | tail -n +4

@@ -16,13 +16,9 @@ namespace omni::model {
 namespace {
 
 using testing::hexa;
+using testing::at;
 using testing::x500;
 
-RigidBodyState at(const Eigen::Vector3d& position_ned_m) {
-  RigidBodyState state;
-  state.position_ned_m = position_ned_m;
-  return state;
-}
 
 double tilt_from_level_rad(const Eigen::Quaterniond& attitude) {
   const Eigen::Vector3d down_body_in_world = attitude * Eigen::Vector3d::UnitZ();

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "omni/model/rigid_body_state.hpp"
 #include "omni/model/vehicle.hpp"
 #include "vehicle_test_support.hpp"
 
@@ -33,6 +34,13 @@ inline std::string figure(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", value);
   return text;
+}
+
+// A vehicle at rest, level, at this position.
+inline RigidBodyState at(const Eigen::Vector3d& position_ned_m) {
+  RigidBodyState state;
+  state.position_ned_m = position_ned_m;
+  return state;
 }
 
 }  // namespace omni::model::testing

@@ -15,13 +15,9 @@ namespace {
 
 using testing::constant;
 using testing::hexa;
+using testing::at;
 using testing::x500;
 
-RigidBodyState at(const Eigen::Vector3d& position_ned_m) {
-  RigidBodyState state;
-  state.position_ned_m = position_ned_m;
-  return state;
-}
 
 ActuatorCommand hover_command(const SimulatorCore& sim) {
   ActuatorCommand command = sim.make_command();
