@@ -3,6 +3,7 @@
 // pieces of it, for the hal-sim issue's goal of <= 2 us per step.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 
 #include "omni/model/effectiveness_matrix.hpp"
@@ -32,14 +33,25 @@ void hovering(benchmark::State& state, const std::string& which) {
   sim.reset(start, Eigen::VectorXd::Constant(n, hover), Eigen::VectorXd::Zero(n));
   ActuatorCommand cmd = sim.make_command();
   cmd.armed = true;
-  cmd.thrust_n.setConstant(hover);
   std::int64_t k = 0;
+  std::int64_t airborne = 0;
   for (auto _ : state) {
-    // A slowly varying command, so the actuator and servo paths do work.
-    cmd.tilt_rad.setConstant(0.2 * static_cast<double>((k++ / 500) % 2));
+    // A slowly varying tilt, so the actuator and servo paths do work, with the
+    // thrust raised to keep the vertical part: the vehicle must stay in the
+    // air, or the step would be the much cheaper resting one.
+    const double tilt = 0.2 * static_cast<double>((k / 500) % 2);
+    cmd.tilt_rad.setConstant(tilt);
+    cmd.thrust_n.setConstant(hover / (std::cos(tilt) * (1.0 - v.tilt_thrust_loss_per_rad * tilt)));
     sim.step(cmd);
     benchmark::DoNotOptimize(sim.state());
+    airborne += sim.ground().on_ground ? 0 : 1;
+    if (++k % 20000 == 0) {
+      state.PauseTiming();
+      sim.reset(start, Eigen::VectorXd::Constant(n, hover), Eigen::VectorXd::Zero(n));
+      state.ResumeTiming();
+    }
   }
+  state.counters["airborne"] = static_cast<double>(airborne) / static_cast<double>(k);
 }
 
 void BM_SimulatorStepX500(benchmark::State& s) { hovering(s, "x500"); }
