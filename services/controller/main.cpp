@@ -17,12 +17,8 @@ int main(int argc, char** argv) {
     svc.health().count_loop();
   });
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    if (!runtime::addressed_to(cmd, svc.name())) return;
-    const char* reason = "";
-    const std::uint8_t result = pipeline.judge(cmd, reason);
-    if (result != msg::ACK_UNSUPPORTED || cmd.target.view() == svc.name()) {
-      ack_pub.write(runtime::make_ack(cmd, svc.name(), result, reason));
-    }
+    const auto judge = [&](const msg::Command& c, const char*& r) { return pipeline.judge(c, r); };
+    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
   });
   // Declared inputs the control laws will use.
   svc.node().subscribe(bus::topics::trajectory_setpoint, [](const msg::TrajectorySetpoint&) {});

@@ -11,9 +11,8 @@ namespace omni::bus {
 
 struct Subscription::State {
   std::unique_ptr<detail::ReaderBackend> reader;
-  void* sample = nullptr;
+  std::shared_ptr<void> sample;  // the plain struct each take fills
   std::function<void(const void*)> callback;
-  std::shared_ptr<void> keep_alive;
   std::uint64_t received = 0;  // written on the spinning thread only
 };
 
@@ -58,17 +57,16 @@ std::shared_ptr<detail::WriterBackend> Node::create_writer(const char* topic, co
 }
 
 Subscription Node::create_reader(const char* topic, const Qos& qos, const TypeSupport& type,
-                                 void* sample, std::function<void(const void*)> callback,
-                                 std::shared_ptr<void> keep_alive) {
+                                 std::shared_ptr<void> sample,
+                                 std::function<void(const void*)> callback) {
   auto state = std::make_shared<Subscription::State>();
-  state->sample = sample;
+  state->sample = std::move(sample);
   state->callback = std::move(callback);
-  state->keep_alive = std::move(keep_alive);
   Subscription::State* raw = state.get();
   const Executor::SourceId id = executor_.add_source([raw] {
-    while (raw->reader->take(raw->sample)) {
+    while (raw->reader->take(raw->sample.get())) {
       ++raw->received;
-      raw->callback(raw->sample);
+      raw->callback(raw->sample.get());
     }
   });
   Executor* executor = &executor_;

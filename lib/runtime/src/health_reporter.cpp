@@ -33,10 +33,6 @@ void HealthReporter::set_state(std::uint8_t state, std::string_view detail) {
   if (changed) publish_now();
 }
 
-void HealthReporter::set_detail(std::string_view detail) {
-  health_.detail.assign(detail);
-}
-
 void HealthReporter::set_error(std::string_view error) {
   health_.last_error.assign(error);
 }

@@ -1,15 +1,16 @@
 #include "omni/allocator/allocator_pipeline.hpp"
 
+#include "omni/msg/stamp_rules.hpp"
+
 namespace omni::allocator {
 
 AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle)
     : rotor_count_(static_cast<std::uint8_t>(vehicle.rotors.size())) {}
 
 const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& wrench) {
-  ++seq_;
   msg::ActuatorCommand& cmd = out_.command;
   cmd = msg::ActuatorCommand{};
-  cmd.hdr = {wrench.hdr.stamp_ns, wrench.hdr.origin_ns, seq_, wrench.hdr.clock_id};
+  cmd.hdr = msg::answering(wrench.hdr, ++seq_);
   cmd.rotor_count = rotor_count_;
   cmd.armed = false;
   cmd.allocator.assign("none");

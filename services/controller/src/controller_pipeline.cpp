@@ -1,13 +1,12 @@
 #include "omni/controller/controller_pipeline.hpp"
 
+#include "omni/msg/stamp_rules.hpp"
+
 namespace omni::controller {
 
 msg::WrenchSetpoint ControllerPipeline::on_state(const msg::VehicleState& state) {
   msg::WrenchSetpoint w;
-  w.hdr.stamp_ns = state.hdr.stamp_ns;
-  w.hdr.origin_ns = state.hdr.origin_ns;
-  w.hdr.clock_id = state.hdr.clock_id;
-  w.hdr.seq = ++seq_;
+  w.hdr = msg::answering(state.hdr, ++seq_);
   w.control_mode = msg::CONTROL_MODE_OMNI;
   w.status = msg::WRENCH_DISARMED;
   w.armed = false;

@@ -28,12 +28,8 @@ int main(int argc, char** argv) {
   node.subscribe(bus::topics::actuator_command,
                  [&](const msg::ActuatorCommand&) { svc.health().count_loop(); });
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    if (!runtime::addressed_to(cmd, svc.name())) return;
-    const char* reason = "";
-    const std::uint8_t result = hal.judge(cmd, reason);
-    if (result != msg::ACK_UNSUPPORTED || cmd.target.view() == svc.name()) {
-      ack_pub.write(runtime::make_ack(cmd, svc.name(), result, reason));
-    }
+    const auto judge = [&](const msg::Command& c, const char*& r) { return hal.judge(c, r); };
+    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
   });
   node.executor().add_timer(std::chrono::milliseconds(100),
                             [&] { status_pub.write(hal.status(runtime::monotonic_ns())); });

@@ -1,1 +1,2 @@
-omni_unit_test(test_runtime SOURCES latency_stats_test.cpp common_flags_test.cpp LIBS omni_runtime)
+omni_unit_test(test_runtime SOURCES latency_stats_test.cpp common_flags_test.cpp command_ack_test.cpp
+  LIBS omni_runtime)

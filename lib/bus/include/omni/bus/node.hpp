@@ -73,12 +73,13 @@ class Node {
   template <class T, class F>
   requires std::is_invocable_v<F&, const T&> Subscription subscribe(const Topic<T>& topic,
                                                                     F&& callback) {
-    auto sample = std::make_shared<T>();
-    // The sample is preallocated once; each take converts into it in place.
+    // One sample, preallocated; each take converts into it in place.
     std::function<void(const void*)> erased =
-        [sample, cb = std::forward<F>(callback)](const void*) mutable { cb(*sample); };
-    return create_reader(topic.name, topic.qos(options_.profile), support<T>(), sample.get(),
-                         std::move(erased), sample);
+        [cb = std::forward<F>(callback)](const void* sample) mutable {
+          cb(*static_cast<const T*>(sample));
+        };
+    return create_reader(topic.name, topic.qos(options_.profile), support<T>(),
+                         std::make_shared<T>(), std::move(erased));
   }
 
   void spin() { executor_.spin(); }
@@ -98,8 +99,8 @@ class Node {
   std::shared_ptr<detail::WriterBackend> create_writer(const char* topic, const Qos& qos,
                                                        const TypeSupport& type);
   Subscription create_reader(const char* topic, const Qos& qos, const TypeSupport& type,
-                             void* sample, std::function<void(const void*)> callback,
-                             std::shared_ptr<void> keep_alive);
+                             std::shared_ptr<void> sample,
+                             std::function<void(const void*)> callback);
 
   std::string name_;
   NodeOptions options_;

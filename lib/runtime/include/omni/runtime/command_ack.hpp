@@ -1,6 +1,8 @@
 #ifndef OMNI_RUNTIME_COMMAND_ACK_HPP
 #define OMNI_RUNTIME_COMMAND_ACK_HPP
 
+#include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include "omni/msg/command.hpp"
@@ -22,6 +24,20 @@ inline msg::CommandAck make_ack(const msg::Command& cmd, std::string_view respon
   ack.result = result;
   ack.reason.assign(reason);
   return ack;
+}
+
+// The ack a service owes a command, if any. `judge(cmd, reason)` returns an
+// ACK_* result and points `reason` at its text. A command the service does
+// not handle (ACK_UNSUPPORTED) is answered only when it was addressed to this
+// service by name, so a broadcast gets one ack from each service it concerns.
+template <class Judge>
+std::optional<msg::CommandAck> answer_command(const msg::Command& cmd, std::string_view service,
+                                              Judge&& judge) {
+  if (!addressed_to(cmd, service)) return std::nullopt;
+  const char* reason = "";
+  const std::uint8_t result = judge(cmd, reason);
+  if (result == msg::ACK_UNSUPPORTED && cmd.target.view() != service) return std::nullopt;
+  return make_ack(cmd, service, result, reason);
 }
 
 }  // namespace omni::runtime

@@ -21,7 +21,6 @@ class HealthReporter {
                  std::chrono::nanoseconds period = std::chrono::seconds(1));
 
   void set_state(std::uint8_t state, std::string_view detail = {});
-  void set_detail(std::string_view detail);
   void set_error(std::string_view error);
   void count_loop() { ++loop_count_; }
   void count_rejected(std::uint64_t n = 1) { rejected_ += n; }
