@@ -582,14 +582,15 @@ def main():
     model = Model()
     hasher = hashlib.sha256()
     parsed = {}
+    sources = {}  # the bytes read, which the schema hash is taken over
 
     def load(rel):
         if rel in parsed:
             return
         path = os.path.join(args.idl_root, rel)
-        with open(path) as f:
-            text = f.read()
-        tokens = tokenize(strip_comments(text), rel)
+        with open(path, "rb") as f:
+            sources[rel] = f.read()
+        tokens = tokenize(strip_comments(sources[rel].decode()), rel)
         includes = [re.search(r'"([^"]+)"', v).group(1) for k, v, _ in tokens if k == "include"]
         for inc in includes:
             load(inc)
@@ -603,9 +604,8 @@ def main():
         print(f"idlgen: error: {e}", file=sys.stderr)
         return 1
 
-    for rel in sorted(parsed):
-        with open(os.path.join(args.idl_root, rel), "rb") as f:
-            hasher.update(rel.encode() + b"\0" + f.read() + b"\0")
+    for rel in sorted(sources):
+        hasher.update(rel.encode() + b"\0" + sources[rel] + b"\0")
     hasher.update(args.salt.encode())
     write_if_changed(os.path.join(args.out, "schema", "schema_hash.cpp"),
                      gen_schema(hasher.hexdigest(), args.salt))
