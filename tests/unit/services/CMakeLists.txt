@@ -1,4 +1,3 @@
-omni_unit_test(test_service_placeholders SOURCES pipeline_placeholders_test.cpp
-  LIBS omni_estimator omni_controller omni_allocator omni_hal_sim)
+omni_unit_test(test_hal_sim_status SOURCES hal_sim_status_test.cpp LIBS omni_hal_sim)
 omni_unit_test(test_hal_sim_gate SOURCES hal_sim_gate_test.cpp LIBS omni_hal_sim)
 omni_unit_test(test_hal_sim_fallback SOURCES fallback_lander_test.cpp LIBS omni_hal_sim)

@@ -1,0 +1,1 @@
+omni_unit_test(test_allocator_pipeline SOURCES allocator_pipeline_test.cpp LIBS omni_allocator)

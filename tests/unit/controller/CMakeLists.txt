@@ -1,0 +1,1 @@
+omni_unit_test(test_controller_pipeline SOURCES controller_pipeline_test.cpp LIBS omni_controller)

@@ -1,0 +1,1 @@
+omni_unit_test(test_estimator_pipeline SOURCES estimator_pipeline_test.cpp LIBS omni_estimator)
