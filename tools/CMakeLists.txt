@@ -1,1 +1,2 @@
 add_subdirectory(omnictl)
+add_subdirectory(launch)
