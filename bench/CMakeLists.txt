@@ -13,3 +13,6 @@ target_compile_definitions(omni-bench-fastdds-raw PRIVATE
 find_package(benchmark REQUIRED)
 add_executable(omni-bench-physics physics_step.cpp)
 target_link_libraries(omni-bench-physics PRIVATE omni_model benchmark::benchmark)
+add_subdirectory(allocator)
+add_subdirectory(estimator)
+add_subdirectory(controller)

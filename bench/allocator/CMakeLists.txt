@@ -1,0 +1,1 @@
+# Benchmarks of the allocator library; filled in by its issue.

@@ -1,0 +1,1 @@
+# Benchmarks of the controller library; filled in by its issue.

@@ -1,0 +1,1 @@
+# Benchmarks of the estimator library; filled in by its issue.
