@@ -14,6 +14,10 @@ inline constexpr Topic<msg::VehicleState> vehicle_state{"vehicle_state", qos::kS
                                                         qos::kLockstepStream};
 inline constexpr Topic<msg::TrajectorySetpoint> trajectory_setpoint{
     "trajectory_setpoint", qos::kStream, qos::kLockstepStream};
+// The reference the controller is tracking (mission, takeoff, hold), once per
+// state while not disarmed, so recorders can score tracking against it.
+inline constexpr Topic<msg::TrajectorySetpoint> trajectory_reference{
+    "trajectory_reference", qos::kStream, qos::kLockstepStream};
 inline constexpr Topic<msg::WrenchSetpoint> wrench_setpoint{"wrench_setpoint", qos::kStream,
                                                             qos::kLockstepStream};
 inline constexpr Topic<msg::ActuatorCommand> actuator_command{"actuator_command", qos::kStream,
@@ -35,6 +39,8 @@ inline constexpr Topic<msg::CommandAck> command_ack{"command_ack", qos::kCommand
 // Latched state: a late joiner (omnictl, the launcher) sees it at once.
 inline constexpr Topic<msg::Health> health{"health", qos::kLatched, qos::kLatched};
 inline constexpr Topic<msg::HalStatus> hal_status{"hal_status", qos::kLatched, qos::kLatched};
+inline constexpr Topic<msg::ControllerStatus> controller_status{"controller_status", qos::kLatched,
+                                                                qos::kLatched};
 
 }  // namespace omni::bus::topics
 
