@@ -24,8 +24,7 @@ target_include_directories(omni_model
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 )
 target_compile_features(omni_model PUBLIC cxx_std_20)
-# yaml-cpp stays private: no public header exposes it.
+# yaml-cpp is public because field_reader.hpp, shared by every config parser, takes its nodes.
 target_link_libraries(omni_model
-  PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp
+  PUBLIC Eigen3::Eigen yaml-cpp
 )
