@@ -224,6 +224,15 @@ std::string FieldReader::string(const YAML::Node& node, const std::string& field
   return node.Scalar();
 }
 
+bool FieldReader::boolean(const YAML::Node& node, const std::string& field) const {
+  if (node.IsScalar() && !is_quoted_string(node)) {
+    const std::string text = lowercase(node.Scalar());
+    if (text == "true") return true;
+    if (text == "false") return false;
+  }
+  fail(field, "must be true or false, got " + describe_node(node));
+}
+
 Eigen::Vector3d FieldReader::vector3(const YAML::Node& node, const std::string& field) const {
   if (!node.IsSequence() || node.size() != 3) {
     fail(field, "must be a list of 3 numbers [x, y, z], got " + describe_node(node));

@@ -1,8 +1,11 @@
 add_library(omni_hal_sim STATIC
   src/actuator_command_gate.cpp
+  src/disturbance_field.cpp
   src/fallback_lander.cpp
+  src/scenario.cpp
+  src/sim_driver.cpp
+  src/sim_hal.cpp
   src/step_pairing.cpp
-  src/hal_sim_status.cpp
   src/sensors/config_checks.cpp
   src/sensors/frame_clock.cpp
   src/sensors/imu_config.cpp

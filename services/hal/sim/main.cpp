@@ -1,39 +1,175 @@
 // omni-hal-sim: the simulated vehicle at the bottom of the graph.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <random>
+
 #include "omni/bus/topics.hpp"
-#include "omni/hal_sim/hal_sim_status.hpp"
+#include "omni/hal_sim/scenario.hpp"
+#include "omni/hal_sim/sim_driver.hpp"
+#include "omni/hal_sim/sim_hal.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
+namespace {
+
+using namespace omni;
+
+struct BusSink : hal_sim::SimDriver::Sink {
+  bus::Publisher<msg::Imu> imu;
+  bus::Publisher<msg::MocapPose> mocap;
+  bus::Publisher<msg::ActuatorFeedback> feedback;
+  bus::Publisher<msg::GroundTruth> truth;
+  bus::Publisher<msg::SimClock> clock;
+
+  explicit BusSink(bus::Node& node)
+      : imu(node.publish(bus::topics::imu)),
+        mocap(node.publish(bus::topics::mocap_pose)),
+        feedback(node.publish(bus::topics::actuator_feedback)),
+        truth(node.publish(bus::topics::ground_truth)),
+        clock(node.publish(bus::topics::clock)) {}
+
+  void publish(const hal_sim::SimHal::Outputs& out) override {
+    // Mocap first: lockstep consumers wait for the pose the imu names, and the earlier it is
+    // on the wire the shorter that wait.
+    for (std::uint32_t i = 0; i < out.mocap_count; ++i) mocap.write(out.mocap[i]);
+    if (out.imu_due) {
+      imu.write(out.imu);
+      feedback.write(out.feedback);
+    }
+    truth.write(out.truth);
+    clock.write(out.clock);
+  }
+};
+
+// A new time base per start (DESIGN.md §2), so consumers reset instead of rejecting stamps.
+std::uint32_t fresh_clock_id() {
+  std::random_device rd;
+  std::uint32_t id = 0;
+  while (id == 0) id = rd();
+  return id;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace omni;
   runtime::ServiceMain svc("hal-sim", "Simulated vehicle: physics, actuators and sensors");
   const std::string& vehicle_file = svc.add_vehicle_flag();
+  bool lockstep = false;
+  std::string scenario_file;
+  std::uint64_t seed = 1;
+  double step_timeout_ms = 200.0;
+  std::uint32_t fallback_after = 5;
+  double command_timeout_ms = 100.0;
+  auto* mode = svc.app().add_option_group("stepping", "How the simulation steps (DESIGN.md §5)");
+  mode->add_flag("--lockstep", lockstep,
+                 "Wait for each step's actuator_command (needs --qos-profile lockstep)");
+  mode->add_flag("--realtime{false}", lockstep, "Step on the wall clock (the default)");
+  svc.app()
+      .add_option("--scenario", scenario_file, "Scenario file: disturbances, sensors, start")
+      ->check(CLI::ExistingFile);
+  svc.app().add_option("--seed", seed, "Seed of every random process")->capture_default_str();
+  svc.app()
+      .add_option("--step-timeout-ms", step_timeout_ms, "Lockstep: wait this long for a command")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
+  svc.app()
+      .add_option("--fallback-after", fallback_after,
+                  "Lockstep: missed steps in a row before the fallback landing")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
+  svc.app()
+      .add_option("--command-timeout-ms", command_timeout_ms,
+                  "Real time: commands older than this start the fallback landing")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  const auto loaded_vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
-  if (!loaded_vehicle) return runtime::ServiceMain::kBadConfig;
-  const model::VehicleSpec& vehicle = *loaded_vehicle;
-  hal_sim::HalSimStatus hal(vehicle);
+  if (lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
+    spdlog::error(
+        "--lockstep needs --qos-profile lockstep (or OMNI_QOS_PROFILE=lockstep) on "
+        "every service: a best-effort stream may drop the step being waited for");
+    return runtime::ServiceMain::kBadConfig;
+  }
+  const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
+  if (!vehicle) return runtime::ServiceMain::kBadConfig;
+  const auto scenario = svc.load([&] {
+    return scenario_file.empty() ? hal_sim::Scenario{} : hal_sim::load_scenario_file(scenario_file);
+  });
+  if (!scenario) return runtime::ServiceMain::kBadConfig;
+
+  hal_sim::SimHalOptions options;
+  options.scenario = *scenario;
+  options.seed = seed;
+  options.clock_id = fresh_clock_id();
+  options.lockstep = lockstep;
+  options.epoch_ns = lockstep ? 1'000'000'000ULL : runtime::monotonic_ns();
+  options.command_timeout_s = command_timeout_ms * 1e-3;
+  options.fallback_after_missed = fallback_after;
+  const auto hal_ptr =
+      svc.load([&] { return std::make_unique<hal_sim::SimHal>(*vehicle, options); });
+  if (!hal_ptr) return runtime::ServiceMain::kBadConfig;
+  hal_sim::SimHal& hal = **hal_ptr;
+
   auto& node = svc.node();
-  // The outputs of the contract, declared now so the graph's shape is final.
-  auto imu_pub = node.publish(bus::topics::imu);
-  auto mocap_pub = node.publish(bus::topics::mocap_pose);
-  auto feedback_pub = node.publish(bus::topics::actuator_feedback);
-  auto truth_pub = node.publish(bus::topics::ground_truth);
-  auto clock_pub = node.publish(bus::topics::clock);
+  BusSink sink(node);
+  hal_sim::SimDriver::Options driver_options;
+  driver_options.lockstep = lockstep;
+  driver_options.step_timeout =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(step_timeout_ms * 1e6));
+  hal_sim::SimDriver driver(hal, sink, driver_options);
   auto status_pub = node.publish(bus::topics::hal_status);
   auto ack_pub = node.publish(bus::topics::command_ack);
-  node.subscribe(bus::topics::actuator_command,
-                 [&](const msg::ActuatorCommand&) { svc.health().count_loop(); });
-  node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    const auto judge = [&](const msg::Command& c, const char*& r) { return hal.judge(c, r); };
-    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
+  runtime::RateLimitedLog reject_log;
+  std::string last_event;
+  const auto report_events = [&] {
+    if (hal.last_event() == last_event) return;
+    last_event = hal.last_event();
+    spdlog::info("{}", last_event);
+    status_pub.write(hal.status());
+  };
+
+  node.subscribe(bus::topics::actuator_command, [&](const msg::ActuatorCommand& cmd) {
+    const auto verdict = driver.on_actuator_command(cmd, std::chrono::steady_clock::now());
+    if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
+      svc.health().count_rejected();
+      reject_log.warn("actuator_command rejected ({}): {}", hal_sim::to_string(verdict),
+                      hal.gate().last_reason());
+    } else if (!lockstep) {
+      // Real time stamps are CLOCK_MONOTONIC, so this is the whole loop's latency.
+      const std::uint64_t now = runtime::monotonic_ns();
+      if (now > cmd.hdr.origin_ns) svc.health().record_latency_ns(now - cmd.hdr.origin_ns);
+    }
+    svc.health().count_loop();
+    report_events();
   });
-  node.executor().add_timer(std::chrono::milliseconds(100),
-                            [&] { status_pub.write(hal.status(runtime::monotonic_ns())); });
-  status_pub.write(hal.status(runtime::monotonic_ns()));
-  svc.health().set_state(msg::SERVICE_NOT_IMPLEMENTED, "no physics yet: not ready to arm");
+  node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
+    std::string reason;
+    const auto judge = [&](const msg::Command& c, const char*& r) {
+      const std::uint8_t result = hal.on_command(c, reason);
+      r = reason.c_str();
+      return result;
+    };
+    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
+    report_events();
+  });
+  node.executor().add_timer(std::chrono::milliseconds(1), [&] {
+    driver.on_tick(std::chrono::steady_clock::now());
+    report_events();
+  });
+  node.executor().add_timer(std::chrono::milliseconds(100), [&] {
+    status_pub.write(hal.status());
+    svc.health().set_state(hal.fallback_engaged() ? msg::SERVICE_DEGRADED : msg::SERVICE_OK,
+                           fmt::format("{} t={:.1f}s {}", lockstep ? "lockstep" : "realtime",
+                                       hal.time_s(), hal.armed() ? "armed" : "disarmed"));
+  });
+  spdlog::info("{} on clock {}, seed {}, {} rotors, dt {} s", lockstep ? "lockstep" : "real time",
+               hal.clock_id(), seed, vehicle->rotors.size(), hal.core().dt_s());
+  status_pub.write(hal.status());
+  svc.health().set_state(msg::SERVICE_OK, lockstep ? "lockstep" : "realtime");
+  driver.start(std::chrono::steady_clock::now());
   return svc.spin();
 }

@@ -66,6 +66,8 @@ class FieldReader {
   long long integer_in(const YAML::Node& node, const std::string& field, long long lo,
                        long long hi) const;
   std::string string(const YAML::Node& node, const std::string& field) const;
+  // A plain true or false (yes/no/on/off are refused: they read as strings elsewhere).
+  bool boolean(const YAML::Node& node, const std::string& field) const;
   Eigen::Vector3d vector3(const YAML::Node& node, const std::string& field) const;
   // A list of three rows of three numbers.
   Eigen::Matrix3d matrix3_rows(const YAML::Node& node, const std::string& field) const;

@@ -25,6 +25,7 @@ class StepPairing {
   // kWaiting until answered or timed out; kMissed is reported once per step.
   State poll(WallClock::time_point now);
   WallClock::time_point deadline() const { return deadline_; }
+  State state() const { return state_; }
 
   std::uint64_t missed() const { return missed_; }
   std::uint32_t consecutive_missed() const { return consecutive_; }

@@ -1,0 +1,72 @@
+#ifndef OMNI_HAL_SIM_SIM_DRIVER_HPP
+#define OMNI_HAL_SIM_SIM_DRIVER_HPP
+
+#include <chrono>
+#include <cstdint>
+
+#include "omni/hal_sim/sim_hal.hpp"
+#include "omni/hal_sim/step_pairing.hpp"
+
+namespace omni::hal_sim {
+
+// When SimHal steps (DESIGN.md §5):
+//   lockstep  - a step's sensors go out, then the HAL waits for the actuator_command whose
+//               origin_ns is that step's imu stamp and integrates as soon as it comes. A
+//               command that does not come within step_timeout is a missed step: the last
+//               command is held and the step is taken. Steps without an imu sample (imu slower
+//               than the physics) do not wait. While the fallback lander flies, nobody is
+//               answering, so it steps on the wall clock instead.
+//   real time - steps follow the wall clock; each tick takes the steps that are due, at most
+//               max_catch_up_steps, and counts the rest as overruns (sim time then lags).
+// Everything runs on the caller's thread: the service calls it from its executor's callbacks,
+// tests call it directly. Publishing goes through the Sink.
+class SimDriver {
+ public:
+  using WallClock = std::chrono::steady_clock;
+
+  struct Sink {
+    virtual ~Sink() = default;
+    virtual void publish(const SimHal::Outputs& outputs) = 0;
+  };
+
+  struct Options {
+    bool lockstep = false;
+    std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200);
+    std::uint32_t max_catch_up_steps = 50;
+  };
+
+  SimDriver(SimHal& hal, Sink& sink, const Options& options);
+
+  // Publishes the sensors of time 0.
+  void start(WallClock::time_point now);
+  // Offers the command to the HAL; in lockstep, an answer to the awaited step takes it.
+  ActuatorCommandGate::Verdict on_actuator_command(const msg::ActuatorCommand& cmd,
+                                                   WallClock::time_point now);
+  // Call often (every millisecond or so): paces real time, notices lockstep timeouts.
+  void on_tick(WallClock::time_point now);
+
+  bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }
+  std::uint64_t overruns() const { return overruns_; }
+  std::uint64_t steps() const { return steps_; }
+
+ private:
+  // One physics step, then the next step's sensors out.
+  void step_once();
+  // Lockstep: steps on until a step's imu has to be answered.
+  void run_until_awaiting(WallClock::time_point now);
+  void pace(WallClock::time_point now);
+
+  SimHal& hal_;
+  Sink& sink_;
+  Options options_;
+  StepPairing pairing_;
+  WallClock::time_point wall_zero_{};
+  double wall_zero_sim_s_ = 0.0;
+  bool free_running_ = false;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace omni::hal_sim
+
+#endif

@@ -1,0 +1,120 @@
+#ifndef OMNI_HAL_SIM_SIM_HAL_HPP
+#define OMNI_HAL_SIM_SIM_HAL_HPP
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "omni/hal_sim/actuator_command_gate.hpp"
+#include "omni/hal_sim/disturbance_field.hpp"
+#include "omni/hal_sim/fallback_lander.hpp"
+#include "omni/hal_sim/scenario.hpp"
+#include "omni/hal_sim/sensors/imu_model.hpp"
+#include "omni/hal_sim/sensors/mocap_model.hpp"
+#include "omni/hal_sim/step_pairing.hpp"
+#include "omni/model/simulator_core.hpp"
+#include "omni/msg/actuator_command.hpp"
+#include "omni/msg/clock.hpp"
+#include "omni/msg/command.hpp"
+#include "omni/msg/health.hpp"
+#include "omni/msg/imu.hpp"
+#include "omni/msg/mocap_pose.hpp"
+
+namespace omni::hal_sim {
+
+struct SimHalOptions {
+  Scenario scenario;
+  std::uint64_t seed = 1;
+  std::uint32_t clock_id = 1;
+  bool lockstep = false;
+  // Stamp of sim time 0: 1 s in lockstep (so no message is ever stamped 0, which the imu's
+  // mocap_seq and several consumers reserve), CLOCK_MONOTONIC at start in real time.
+  std::uint64_t epoch_ns = 1'000'000'000;
+  // Real time: armed and no fresh actuator_command for this long (data time) -> the fallback.
+  double command_timeout_s = 0.1;
+  // Lockstep: this many missed steps in a row (each a wall-clock timeout) -> the fallback.
+  std::uint32_t fallback_after_missed = 5;
+};
+
+// The simulated vehicle without any DDS: physics, actuators, sensors, arming and the PX4-style
+// fallback. A main (or a test) drives it one step at a time:
+//   sense()   samples the sensors at the current sim time and returns what to publish;
+//   advance() integrates one physics step with the command in force.
+// Between the two the inputs arrive: on_actuator_command() offers a command to the gate (NaN or
+// out-of-range ones are rejected and the last good one stays), on_command() arms and disarms.
+//
+// What flies, per step: the fallback lander while it is engaged; else, when armed, the gate's
+// command in force if it is armed; else motors stopped and tilts neutral. The fallback engages
+// when the vehicle is armed and airborne and its commands have gone (real time: older than
+// command_timeout_s in data time; lockstep: fallback_after_missed missed steps); on the ground
+// the same loss disarms. Once engaged it lands, stops the motors and disarms, and ignores
+// actuator commands until then, as PX4 does after an offboard loss.
+class SimHal {
+ public:
+  SimHal(const model::VehicleSpec& vehicle, const SimHalOptions& options);
+
+  struct Outputs {
+    bool imu_due = false;
+    msg::Imu imu;
+    std::uint32_t mocap_count = 0;
+    std::array<msg::MocapPose, kMocapMaxFramesInFlight> mocap;
+    msg::GroundTruth truth;
+    msg::SimClock clock;
+    msg::ActuatorFeedback feedback;
+  };
+  // The sensors at the current time. Mocap frames come first and are numbered 1, 2, ... in
+  // publication order; the imu names the last one in mocap_seq.
+  const Outputs& sense();
+  // What the last sense() produced.
+  const Outputs& sense_outputs() const { return out_; }
+  void advance();
+
+  ActuatorCommandGate::Verdict on_actuator_command(const msg::ActuatorCommand& cmd);
+  // Applies an arm/disarm/kill and returns the ack result; `reason` says why.
+  std::uint8_t on_command(const msg::Command& cmd, std::string& reason);
+  // Lockstep: the command for the awaited step did not come.
+  void on_missed_step();
+
+  const msg::HalStatus& status();
+
+  std::uint64_t now_ns() const;
+  double time_s() const { return core_.time_s(); }
+  std::uint32_t clock_id() const { return options_.clock_id; }
+  bool armed() const { return armed_; }
+  bool fallback_engaged() const { return lander_.engaged(); }
+  std::uint64_t rejected_commands() const { return gate_.rejected(); }
+  const ActuatorCommandGate& gate() const { return gate_; }
+  const model::SimulatorCore& core() const { return core_; }
+  // Human-readable reason of the last change of arming or failsafe, for logs and health.
+  const std::string& last_event() const { return last_event_; }
+
+ private:
+  std::uint64_t stamp_of(double t_s) const;
+  void disarm(const char* why);
+  void engage_fallback(const char* why);
+  void fill_truth();
+
+  model::VehicleSpec vehicle_;
+  SimHalOptions options_;
+  model::SimulatorCore core_;
+  DisturbanceField disturbance_;
+  ImuModel imu_;
+  MocapModel mocap_;
+  ActuatorCommandGate gate_;
+  CommandWatchdog watchdog_;
+  FallbackLander lander_;
+  model::ActuatorCommand applied_;
+  Outputs out_;
+  msg::HalStatus status_{};
+  std::uint64_t mocap_published_ = 0;
+  std::uint64_t missed_steps_ = 0;
+  std::uint32_t consecutive_missed_ = 0;
+  std::uint64_t step_seq_ = 0;
+  double idle_on_ground_s_ = 0.0;
+  bool armed_ = false;
+  std::string last_event_;
+};
+
+}  // namespace omni::hal_sim
+
+#endif

@@ -1,0 +1,98 @@
+#include "omni/hal_sim/sim_driver.hpp"
+
+#include <cmath>
+
+namespace omni::hal_sim {
+
+SimDriver::SimDriver(SimHal& hal, Sink& sink, const Options& options)
+    : hal_(hal), sink_(sink), options_(options), pairing_(options.step_timeout, 1) {}
+
+void SimDriver::start(WallClock::time_point now) {
+  wall_zero_ = now;
+  wall_zero_sim_s_ = hal_.time_s();
+  const SimHal::Outputs& out = hal_.sense();
+  sink_.publish(out);
+  if (!options_.lockstep) return;
+  if (out.imu_due) {
+    pairing_.await(out.imu.hdr.stamp_ns, now);
+  } else {
+    run_until_awaiting(now);
+  }
+}
+
+void SimDriver::step_once() {
+  hal_.advance();
+  ++steps_;
+  sink_.publish(hal_.sense());
+}
+
+void SimDriver::run_until_awaiting(WallClock::time_point now) {
+  // Bounded, so a physics rate far above the imu rate cannot hold the thread forever.
+  for (int i = 0; i < 100000; ++i) {
+    if (hal_.fallback_engaged()) {
+      // Nobody answers a fallback landing: fly it on the wall clock from here.
+      free_running_ = true;
+      wall_zero_ = now;
+      wall_zero_sim_s_ = hal_.time_s();
+      return;
+    }
+    step_once();
+    const SimHal::Outputs& out = hal_.sense_outputs();
+    if (out.imu_due && !hal_.fallback_engaged()) {
+      pairing_.await(out.imu.hdr.stamp_ns, now);
+      return;
+    }
+  }
+}
+
+ActuatorCommandGate::Verdict SimDriver::on_actuator_command(const msg::ActuatorCommand& cmd,
+                                                            WallClock::time_point now) {
+  const auto verdict = hal_.on_actuator_command(cmd);
+  // A rejected command still answers its step: the stage spoke, with something unusable, and
+  // the last good command is held. Waiting on would only stall the loop into a timeout.
+  if (options_.lockstep && !free_running_ && pairing_.answer(cmd.hdr.origin_ns)) {
+    run_until_awaiting(now);
+  }
+  return verdict;
+}
+
+void SimDriver::pace(WallClock::time_point now) {
+  const double wall_s = std::chrono::duration<double>(now - wall_zero_).count();
+  const double due_s = wall_zero_sim_s_ + wall_s;
+  const double dt = hal_.core().dt_s();
+  std::uint32_t taken = 0;
+  while (hal_.time_s() + dt <= due_s + 1e-12) {
+    if (taken == options_.max_catch_up_steps) {
+      // Behind the wall clock: give up the backlog rather than spiral.
+      const double behind = std::floor((due_s - hal_.time_s()) / dt);
+      overruns_ += static_cast<std::uint64_t>(behind);
+      wall_zero_ = now;
+      wall_zero_sim_s_ = hal_.time_s();
+      return;
+    }
+    step_once();
+    ++taken;
+  }
+}
+
+void SimDriver::on_tick(WallClock::time_point now) {
+  if (!options_.lockstep) {
+    pace(now);
+    return;
+  }
+  if (free_running_) {
+    pace(now);
+    if (!hal_.fallback_engaged()) {
+      // Landed and disarmed: back to waiting for the graph at the next imu.
+      free_running_ = false;
+      run_until_awaiting(now);
+    }
+    return;
+  }
+  if (pairing_.poll(now) == StepPairing::State::kMissed) {
+    hal_.on_missed_step();
+    run_until_awaiting(now);
+  }
+}
+
+}  // namespace omni::hal_sim

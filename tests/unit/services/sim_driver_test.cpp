@@ -1,0 +1,97 @@
+// When the simulation steps: on each answer in lockstep, on the wall clock in real time.
+#include "omni/hal_sim/sim_driver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "omni/model/vehicle.hpp"
+
+namespace omni::hal_sim {
+namespace {
+
+using namespace std::chrono_literals;
+using WallClock = SimDriver::WallClock;
+
+struct Recorder : SimDriver::Sink {
+  std::vector<std::uint64_t> imu_stamps;
+  int publishes = 0;
+  void publish(const SimHal::Outputs& out) override {
+    ++publishes;
+    if (out.imu_due) imu_stamps.push_back(out.imu.hdr.stamp_ns);
+  }
+};
+
+struct Rig {
+  model::VehicleSpec vehicle =
+      model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) + "/deploy/vehicles/x500-gimbal.yaml");
+  SimHalOptions hal_options;
+  std::unique_ptr<SimHal> hal;
+  Recorder sink;
+  std::unique_ptr<SimDriver> driver;
+  WallClock::time_point t0 = WallClock::now();
+
+  Rig(bool lockstep, double imu_rate_hz = 1000.0) {
+    hal_options.lockstep = lockstep;
+    hal_options.scenario.imu.rate_hz = imu_rate_hz;
+    hal = std::make_unique<SimHal>(vehicle, hal_options);
+    SimDriver::Options o;
+    o.lockstep = lockstep;
+    driver = std::make_unique<SimDriver>(*hal, sink, o);
+    driver->start(t0);
+  }
+  msg::ActuatorCommand answer_to(std::uint64_t stamp) const {
+    msg::ActuatorCommand c;
+    c.hdr = {stamp, stamp, 1, hal->clock_id()};
+    c.rotor_count = 4;
+    return c;
+  }
+};
+
+TEST(SimDriver, LockstepStepsOnlyWhenTheAwaitedStepIsAnswered) {
+  Rig r(true);
+  ASSERT_EQ(r.sink.imu_stamps.size(), 1u);
+  EXPECT_TRUE(r.driver->awaiting());
+  r.driver->on_tick(r.t0 + 100ms);  // within the timeout: nothing moves
+  EXPECT_EQ(r.driver->steps(), 0u);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back() + 1), r.t0);  // not it
+  EXPECT_EQ(r.driver->steps(), 0u);
+  for (int k = 0; k < 10; ++k) {
+    r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  }
+  EXPECT_EQ(r.driver->steps(), 10u);
+  EXPECT_EQ(r.sink.imu_stamps.size(), 11u);
+  EXPECT_EQ(r.sink.imu_stamps[10] - r.sink.imu_stamps[0], 10'000'000u);
+}
+
+TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {
+  Rig r(true);
+  r.driver->on_tick(r.t0 + 250ms);
+  EXPECT_EQ(r.driver->steps(), 1u);
+  EXPECT_EQ(r.hal->status().missed_steps, 1u);
+  EXPECT_TRUE(r.driver->awaiting());
+}
+
+TEST(SimDriver, StepsWithoutAnImuSampleDoNotWait) {
+  Rig r(true, 250.0);  // an imu every fourth physics step
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  EXPECT_EQ(r.driver->steps(), 4u);
+  EXPECT_EQ(r.sink.imu_stamps.size(), 2u);
+  EXPECT_EQ(r.sink.publishes, 5);  // every step publishes truth and clock
+}
+
+TEST(SimDriver, RealTimeFollowsTheWallClockAndCapsTheCatchUp) {
+  Rig r(false);
+  r.driver->on_tick(r.t0 + 10ms);
+  EXPECT_EQ(r.driver->steps(), 10u);
+  r.driver->on_tick(r.t0 + 10ms);
+  EXPECT_EQ(r.driver->steps(), 10u);
+  r.driver->on_tick(r.t0 + 1000ms);  // a stall: 990 steps due, 50 taken
+  EXPECT_EQ(r.driver->steps(), 60u);
+  EXPECT_GT(r.driver->overruns(), 900u);
+  r.driver->on_tick(r.t0 + 1005ms);
+  EXPECT_EQ(r.driver->steps(), 65u);
+}
+
+}  // namespace
+}  // namespace omni::hal_sim
