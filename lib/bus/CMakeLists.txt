@@ -43,6 +43,7 @@ target_link_libraries(omni_bus_cyclone PUBLIC omni_msg CycloneDDS::ddsc spdlog::
 
 add_library(omni_bus STATIC
   src/executor.cpp
+  src/foreign_topic.cpp
   src/node.cpp
   src/options.cpp
   src/profile_path.cpp
@@ -56,3 +57,17 @@ target_link_libraries(omni_bus
   PUBLIC omni_msg spdlog::spdlog
   PRIVATE omni_wire_fastdds omni_bus_fastdds omni_bus_cyclone)
 add_library(omni::bus ALIAS omni_bus)
+
+# Foreign types: PX4's px4_msgs (uXRCE-DDS bridge) and the ROS 2 interfaces
+# the graph reads without ROS. Declared as omni::bus::ForeignTopic.
+include(OmniForeignIdl)
+file(GLOB OMNI_PX4_IDL_FILES RELATIVE "${OMNI_IDL_ROOT}" CONFIGURE_DEPENDS
+     "${OMNI_IDL_ROOT}/px4_msgs/msg/*.idl")
+list(SORT OMNI_PX4_IDL_FILES)
+omni_foreign_idl(SET px4_msgs ROOT "${OMNI_IDL_ROOT}" FILES ${OMNI_PX4_IDL_FILES}
+                 TOP_MODULES px4_msgs)
+file(GLOB_RECURSE OMNI_ROS2_IDL_FILES RELATIVE "${OMNI_IDL_ROOT}/ros2" CONFIGURE_DEPENDS
+     "${OMNI_IDL_ROOT}/ros2/*.idl")
+list(SORT OMNI_ROS2_IDL_FILES)
+omni_foreign_idl(SET ros2_msgs ROOT "${OMNI_IDL_ROOT}/ros2" FILES ${OMNI_ROS2_IDL_FILES}
+                 TOP_MODULES builtin_interfaces std_msgs geometry_msgs)

@@ -1,1 +1,6 @@
-# Filled in by the issue that owns this directory.
+# issue 8: the PX4 link. Wire types (conformance against the .msg files,
+# interop of the foreign types), then omni-hal-px4's logic, then omni-hal-px4
+# against the PX4 emulator as real processes.
+omni_unit_test(test_px4_idl_conformance SOURCES px4_idl_conformance_test.cpp)
+omni_unit_test(test_px4_foreign_interop SOURCES foreign_interop_test.cpp
+  LIBS omni_px4_msgs omni_ros2_msgs omni_test_support LABEL interop)

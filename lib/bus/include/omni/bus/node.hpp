@@ -11,6 +11,7 @@
 
 #include "omni/bus/events.hpp"
 #include "omni/bus/executor.hpp"
+#include "omni/bus/foreign_topic.hpp"
 #include "omni/bus/options.hpp"
 #include "omni/bus/topic.hpp"
 #include "omni/msg/type_support.hpp"
@@ -80,6 +81,24 @@ class Node {
         };
     return create_reader(topic.name, topic.qos(options_.profile), support<T>(),
                          std::make_shared<T>(), std::move(erased));
+  }
+
+  // Foreign topics (PX4, ROS 2): the type's support is found by ADL in its
+  // own namespace (omni/foreign/<set>.hpp), the QoS is the topic's own.
+  template <class T>
+  Publisher<T> publish(const ForeignTopic<T>& topic) {
+    return Publisher<T>(create_writer(topic.name.c_str(), topic.writer, support<T>()));
+  }
+
+  template <class T, class F>
+  requires std::is_invocable_v<F&, const T&> Subscription subscribe(const ForeignTopic<T>& topic,
+                                                                    F&& callback) {
+    std::function<void(const void*)> erased =
+        [cb = std::forward<F>(callback)](const void* sample) mutable {
+          cb(*static_cast<const T*>(sample));
+        };
+    return create_reader(topic.name.c_str(), topic.reader, support<T>(), std::make_shared<T>(),
+                         std::move(erased));
   }
 
   void spin() { executor_.spin(); }
