@@ -12,3 +12,16 @@ target_compile_definitions(test_integration_graph PRIVATE
 # The processes under test must be built before the test runs.
 add_dependencies(test_integration_graph
   omni-estimator omni-controller omni-allocator omni-allocator-drift omni-hal-sim omnictl)
+
+omni_unit_test(test_integration_hal_sim
+  SOURCES hal_sim_test.cpp
+  LIBS omni_test_support omni_model
+  LABEL integration TIMEOUT 180)
+target_compile_definitions(test_integration_hal_sim PRIVATE
+  OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
+  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
+  OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
+  OMNI_BIN_ALLOCATOR_DRIFT="$<TARGET_FILE:omni-allocator-drift>"
+  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
+  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
+add_dependencies(test_integration_hal_sim omni-hal-sim)

@@ -64,10 +64,22 @@ TEST(SimDriver, LockstepStepsOnlyWhenTheAwaitedStepIsAnswered) {
   EXPECT_EQ(r.sink.imu_stamps[10] - r.sink.imu_stamps[0], 10'000'000u);
 }
 
-TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {
+TEST(SimDriver, BeforeAnyAnswerATimeoutResendsTheFirstStep) {
   Rig r(true);
   r.driver->on_tick(r.t0 + 250ms);
-  EXPECT_EQ(r.driver->steps(), 1u);
+  r.driver->on_tick(r.t0 + 500ms);
+  EXPECT_EQ(r.driver->steps(), 0u);
+  EXPECT_EQ(r.driver->repeats(), 2u);
+  ASSERT_EQ(r.sink.imu_stamps.size(), 3u);
+  EXPECT_EQ(r.sink.imu_stamps[2], r.sink.imu_stamps[0]);
+  EXPECT_EQ(r.hal->status().missed_steps, 0u);
+}
+
+TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {
+  Rig r(true);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  r.driver->on_tick(r.t0 + 250ms);
+  EXPECT_EQ(r.driver->steps(), 2u);
   EXPECT_EQ(r.hal->status().missed_steps, 1u);
   EXPECT_TRUE(r.driver->awaiting());
 }

@@ -51,6 +51,7 @@ ActuatorCommandGate::Verdict SimDriver::on_actuator_command(const msg::ActuatorC
   // A rejected command still answers its step: the stage spoke, with something unusable, and
   // the last good command is held. Waiting on would only stall the loop into a timeout.
   if (options_.lockstep && !free_running_ && pairing_.answer(cmd.hdr.origin_ns)) {
+    answered_once_ = true;
     run_until_awaiting(now);
   }
   return verdict;
@@ -90,6 +91,16 @@ void SimDriver::on_tick(WallClock::time_point now) {
     return;
   }
   if (pairing_.poll(now) == StepPairing::State::kMissed) {
+    if (!answered_once_) {
+      // Nobody has answered yet: the graph is still coming up and may simply have missed the
+      // first sample. Say it again rather than let time run, so a run's first step does not
+      // depend on how long discovery took.
+      const SimHal::Outputs& out = hal_.sense_outputs();
+      sink_.publish(out);
+      pairing_.await(out.imu.hdr.stamp_ns, now);
+      ++repeats_;
+      return;
+    }
     hal_.on_missed_step();
     run_until_awaiting(now);
   }

@@ -14,8 +14,10 @@ namespace omni::hal_sim {
 //               origin_ns is that step's imu stamp and integrates as soon as it comes. A
 //               command that does not come within step_timeout is a missed step: the last
 //               command is held and the step is taken. Steps without an imu sample (imu slower
-//               than the physics) do not wait. While the fallback lander flies, nobody is
-//               answering, so it steps on the wall clock instead.
+//               than the physics) do not wait. Until the first answer ever comes, a timeout
+//               re-sends the first step instead (the graph is still discovering itself), so a
+//               seeded run starts the same however long discovery takes. While the fallback lander
+//               flies, nobody is answering, so it steps on the wall clock instead.
 //   real time - steps follow the wall clock; each tick takes the steps that are due, at most
 //               max_catch_up_steps, and counts the rest as overruns (sim time then lags).
 // Everything runs on the caller's thread: the service calls it from its executor's callbacks,
@@ -48,6 +50,8 @@ class SimDriver {
   bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }
   std::uint64_t overruns() const { return overruns_; }
   std::uint64_t steps() const { return steps_; }
+  // Lockstep: times the first step was re-sent while waiting for the graph.
+  std::uint64_t repeats() const { return repeats_; }
 
  private:
   // One physics step, then the next step's sensors out.
@@ -63,6 +67,8 @@ class SimDriver {
   WallClock::time_point wall_zero_{};
   double wall_zero_sim_s_ = 0.0;
   bool free_running_ = false;
+  bool answered_once_ = false;
+  std::uint64_t repeats_ = 0;
   std::uint64_t overruns_ = 0;
   std::uint64_t steps_ = 0;
 };

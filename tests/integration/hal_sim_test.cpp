@@ -1,0 +1,255 @@
+// omni-hal-sim as a process on real DDS, with this test standing in for the rest of the
+// pipeline: it answers each imu with an actuator_command carrying the imu's stamp as origin_ns.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <vector>
+
+#include "graph_fixture.hpp"
+#include "omni/bus/topics.hpp"
+#include "omni/model/vehicle.hpp"
+#include "wait.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+model::VehicleSpec x500() {
+  return model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) +
+                                  "/deploy/vehicles/x500-gimbal.yaml");
+}
+
+// The pipeline's stand-in. Its thrust law depends on the noisy imu, so the flight depends on
+// the seed as a real pipeline's would.
+class Pipeline {
+ public:
+  explicit Pipeline(bus::QosProfile profile)
+      : node_("pipeline-stand-in", options(profile)),
+        cmd_pub_(node_.publish(bus::topics::actuator_command)),
+        command_pub_(node_.publish(bus::topics::command)),
+        hover_(x500().hover_thrust_n()) {
+    node_.subscribe(bus::topics::imu, [this](const msg::Imu& imu) { on_imu(imu); });
+    node_.subscribe(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
+      std::lock_guard lock(mutex_);
+      truth_.push_back(t);
+    });
+    node_.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
+      std::lock_guard lock(mutex_);
+      status_ = s;
+      has_status_ = true;
+    });
+    node_.subscribe(bus::topics::command_ack, [this](const msg::CommandAck& a) {
+      std::lock_guard lock(mutex_);
+      if (a.responder.view() == "hal-sim") acks_.push_back(a);
+    });
+  }
+
+  static bus::NodeOptions options(bus::QosProfile profile) {
+    bus::NodeOptions o;
+    o.domain = test_domain();
+    o.profile = profile;
+    return o;
+  }
+
+  // Climb at `climb` times hover until `top_m` up, then hover thrust; silent after `stop_at_m`
+  // has been reached when `go_silent`.
+  std::atomic<double> climb{1.25};
+  std::atomic<double> top_m{1e9};
+  std::atomic<bool> answering{false};
+  std::atomic<bool> send_nan{false};
+
+  bool spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+    return test::spin_until(done, timeout, node_);
+  }
+  void send(std::uint8_t kind) {
+    msg::Command c;
+    c.command_id = ++command_id_;
+    c.sender.assign("test");
+    c.kind = kind;
+    command_pub_.write(c);
+  }
+  // Commands are not latched: one sent before discovery completes is lost, as with any
+  // operator tool, so this asks again until the HAL answers.
+  bool arm() {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      spin_until([&] { return command_pub_.matched() > 0; }, 5s);
+      send(msg::CMD_ARM);
+      if (spin_until(
+              [&] {
+                std::lock_guard lock(mutex_);
+                return !acks_.empty() && acks_.back().command_id == command_id_ &&
+                       acks_.back().result == msg::ACK_ACCEPTED;
+              },
+              1s)) {
+        return true;
+      }
+    }
+    return false;
+  }
+  bool wait_status(const std::function<bool(const msg::HalStatus&)>& pred,
+                   std::chrono::milliseconds timeout) {
+    return spin_until(
+        [&] {
+          std::lock_guard lock(mutex_);
+          return has_status_ && pred(status_);
+        },
+        timeout);
+  }
+  std::vector<msg::GroundTruth> truth() {
+    std::lock_guard lock(mutex_);
+    return truth_;
+  }
+  msg::HalStatus status() {
+    std::lock_guard lock(mutex_);
+    return status_;
+  }
+  double altitude_m() {
+    std::lock_guard lock(mutex_);
+    return truth_.empty() ? 0.0 : -truth_.back().position_ned_m[2];
+  }
+  std::uint64_t answered() const { return answered_; }
+
+ private:
+  void on_imu(const msg::Imu& imu) {
+    if (!answering) return;
+    msg::ActuatorCommand c;
+    c.hdr = {imu.hdr.stamp_ns, imu.hdr.stamp_ns, imu.hdr.seq, imu.hdr.clock_id};
+    c.rotor_count = 4;
+    c.armed = true;
+    const double up = altitude_m();
+    const double thrust = (up < top_m ? climb.load() : 1.0) * hover_ + 0.05 * imu.accel_frd_m_s2[0];
+    for (std::size_t i = 0; i < 4; ++i) c.thrust_n[i] = send_nan ? std::nan("") : thrust;
+    cmd_pub_.write(c);
+    ++answered_;
+  }
+
+  bus::Node node_;
+  bus::Publisher<msg::ActuatorCommand> cmd_pub_;
+  bus::Publisher<msg::Command> command_pub_;
+  double hover_;
+  std::mutex mutex_;
+  std::vector<msg::GroundTruth> truth_;
+  msg::HalStatus status_{};
+  bool has_status_ = false;
+  std::vector<msg::CommandAck> acks_;
+  std::uint64_t command_id_ = 0;
+  std::atomic<std::uint64_t> answered_{0};
+};
+
+// Flies 1.5 s of sim time in lockstep and returns the true trajectory, step by step.
+std::vector<msg::GroundTruth> lockstep_flight(std::uint64_t seed, const std::string& dds) {
+  Graph g;
+  g.start(kHalSim, dds,
+          {"--lockstep", "--qos-profile", "lockstep", "--seed", std::to_string(seed), "--scenario",
+           std::string(OMNI_SOURCE_DIR) + "/deploy/scenarios/windy.yaml"});
+  Pipeline p(bus::QosProfile::kLockstep);
+  EXPECT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready && s.lockstep; }, 20s))
+      << g.logs();
+  EXPECT_TRUE(p.arm()) << g.logs();
+  p.answering = true;
+  EXPECT_TRUE(p.spin_until([&] { return p.answered() >= 1500; }, 60s)) << g.logs();
+  p.answering = false;
+  std::vector<msg::GroundTruth> t = p.truth();
+  // Keep the steps the answered commands flew, from the first one after arming.
+  std::vector<msg::GroundTruth> flown;
+  for (const auto& s : t) {
+    if (s.hdr.seq >= 2 && s.hdr.seq <= 1400) flown.push_back(s);
+  }
+  EXPECT_EQ(p.status().missed_steps, 0u);
+  return flown;
+}
+
+bool same(const std::vector<msg::GroundTruth>& a, const std::vector<msg::GroundTruth>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].position_ned_m != b[i].position_ned_m || a[i].attitude_wxyz != b[i].attitude_wxyz ||
+        a[i].hdr.stamp_ns != b[i].hdr.stamp_ns) {
+      return false;
+    }
+  }
+  return true;
+}
+
+class HalSimLockstep : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HalSimLockstep, TheSameSeedFliesTheSameFlightBitForBitThroughDds) {
+  const auto a = lockstep_flight(11, GetParam());
+  const auto b = lockstep_flight(11, GetParam());
+  ASSERT_EQ(a.size(), 1399u) << "every step's truth arrives in lockstep";
+  EXPECT_LT(a.back().position_ned_m[2], -0.2) << "it flew";
+  EXPECT_TRUE(same(a, b));
+  const auto c = lockstep_flight(12, GetParam());
+  ASSERT_EQ(c.size(), 1399u);
+  EXPECT_FALSE(same(a, c)) << "another seed, other sensor noise, another flight";
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, HalSimLockstep, ::testing::Values("fastdds", "cyclonedds"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST(HalSimRealtime, WhenCommandsStopInFlightItLandsSoftlyAndDisarms) {
+  Graph g;
+  g.start(kHalSim, "fastdds", {"--realtime"});
+  Pipeline p(bus::QosProfile::kRealtime);
+  ASSERT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready; }, 20s)) << g.logs();
+  p.top_m = 1.0;
+  p.climb = 1.4;
+  ASSERT_TRUE(p.arm()) << g.logs();
+  p.answering = true;
+  ASSERT_TRUE(p.spin_until([&] { return p.altitude_m() > 1.0; }, 20s)) << g.logs();
+  p.answering = false;  // the pipeline dies
+  ASSERT_TRUE(p.wait_status(
+      [](const msg::HalStatus& s) { return s.failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s))
+      << g.logs();
+  ASSERT_TRUE(p.wait_status(
+      [](const msg::HalStatus& s) { return !s.armed && s.on_ground && s.failsafe == 0; }, 30s))
+      << g.logs();
+  const auto t = p.truth();
+  double touchdown_speed = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i].on_ground && !t[i - 1].on_ground) touchdown_speed = t[i - 1].velocity_ned_m_s[2];
+  }
+  EXPECT_GT(touchdown_speed, 0.0);
+  EXPECT_LT(touchdown_speed, 1.0) << "a PX4-style landing at 0.7 m/s, not a fall";
+  EXPECT_NE(g.logs().find("fallback landing complete"), std::string::npos) << g.logs();
+}
+
+TEST(HalSimRealtime, NanCommandsAreRejectedCountedAndNeverFly) {
+  Graph g;
+  g.start(kHalSim, "cyclonedds", {"--realtime"});
+  Pipeline p(bus::QosProfile::kRealtime);
+  ASSERT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready; }, 20s)) << g.logs();
+  ASSERT_TRUE(p.arm());
+  p.send_nan = true;
+  p.answering = true;
+  ASSERT_TRUE(
+      p.wait_status([](const msg::HalStatus& s) { return s.rejected_commands >= 100; }, 20s))
+      << g.logs();
+  const auto t = p.truth();
+  ASSERT_FALSE(t.empty());
+  for (const auto& s : t) {
+    ASSERT_TRUE(std::isfinite(s.position_ned_m[2]));
+    ASSERT_TRUE(s.on_ground);
+  }
+  EXPECT_TRUE(g.processes()[0]->running());
+  EXPECT_NE(g.logs().find("not finite"), std::string::npos) << g.logs();
+}
+
+TEST(HalSimFlags, BadSettingsStopItWithTheReason) {
+  const std::string domain = std::to_string(test_domain());
+  const RunResult no_profile = run({kHalSim, "--domain", domain, "--lockstep"}, 20s);
+  EXPECT_EQ(no_profile.exit_code, 2);
+  EXPECT_NE(no_profile.output.find("--qos-profile lockstep"), std::string::npos);
+
+  const std::string bad = ::testing::TempDir() + "/bad-scenario.yaml";
+  { std::ofstream(bad) << "mocap: {latency_s: 5}\n"; }
+  const RunResult bad_scenario = run({kHalSim, "--domain", domain, "--scenario", bad}, 20s);
+  EXPECT_EQ(bad_scenario.exit_code, 2);
+  EXPECT_NE(bad_scenario.output.find("mocap.latency_s"), std::string::npos) << bad_scenario.output;
+}
+
+}  // namespace
+}  // namespace omni::test
