@@ -1,29 +1,112 @@
 // omni-controller: flight modes, missions and cascaded control -> wrench_setpoint.
+#include <filesystem>
+
 #include "omni/bus/topics.hpp"
-#include "omni/controller/controller_pipeline.hpp"
+#include "omni/controller/controller.hpp"
+#include "omni/controller/lockstep_gate.hpp"
+#include "omni/model/vehicle.hpp"
+#include "omni/msg/schema.hpp"
 #include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/data_path.hpp"
+#include "omni/runtime/logging.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
   runtime::ServiceMain svc("controller", "Cascaded position/attitude control to a body wrench");
+  const std::string& vehicle_file = svc.add_vehicle_flag();
+  std::string config_file;
+  svc.app().add_option("--config", config_file,
+                       "Controller gains/limits file (default: deploy/controllers/<vehicle "
+                       "name>.yaml, else built-in PX4 defaults)");
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  controller::ControllerPipeline pipeline;
-  auto wrench_pub = svc.node().publish(bus::topics::wrench_setpoint);
-  auto ack_pub = svc.node().publish(bus::topics::command_ack);
-  svc.node().subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
-    wrench_pub.write(pipeline.on_state(s));
-    svc.health().count_loop();
+  const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
+  if (!vehicle) return runtime::ServiceMain::kBadConfig;
+  const auto config = svc.load([&] {
+    std::string path = config_file;
+    if (path.empty()) {
+      path = runtime::data_path("controllers/" + vehicle->name + ".yaml");
+      if (!std::filesystem::exists(path)) {
+        spdlog::warn("no {}: using the built-in PX4 defaults", path);
+        return controller::ControllerConfig{};
+      }
+    }
+    spdlog::info("controller file {}", path);
+    return controller::load_controller_config(path);
   });
-  svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    const auto judge = [&](const msg::Command& c, const char*& r) { return pipeline.judge(c, r); };
+  if (!config) return runtime::ServiceMain::kBadConfig;
+
+  controller::Controller ctl(*vehicle, *config, msg::schema_hash());
+  const double envelope = ctl.cascade().limits().level_lateral_accel_m_s2;
+  if (config->omni_accel_xy_max_m_s2 > envelope) {
+    spdlog::warn(
+        "acceleration.omni_xy_max_m_s2 {} exceeds the level envelope {:.2f} m/s^2 of {}: "
+        "capped to it",
+        config->omni_accel_xy_max_m_s2, envelope, vehicle->name);
+  }
+  auto& node = svc.node();
+  controller::LockstepGate gate(node.options().profile == bus::QosProfile::kLockstep);
+  auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
+  auto reference_pub = node.publish(bus::topics::trajectory_reference);
+  auto status_pub = node.publish(bus::topics::controller_status);
+  auto ack_pub = node.publish(bus::topics::command_ack);
+  runtime::RateLimitedLog bad_input_log;
+  std::uint64_t rejected_seen = 0;
+  std::string shown = ctl.describe();
+  svc.health().set_state(msg::SERVICE_OK, shown);
+
+  const auto after_input = [&] {
+    if (ctl.rejected_inputs() != rejected_seen) {
+      svc.health().count_rejected(ctl.rejected_inputs() - rejected_seen);
+      rejected_seen = ctl.rejected_inputs();
+      bad_input_log.warn("input rejected: {}", ctl.last_rejection());
+    }
+    if (ctl.describe() != shown) {
+      shown = ctl.describe();
+      svc.health().set_state(msg::SERVICE_OK, shown);
+    }
+  };
+  const auto drain = [&] {
+    const msg::AllocatorStatus* paired = nullptr;
+    while (const msg::VehicleState* s = gate.next(paired)) {
+      const std::uint64_t t0 = runtime::monotonic_ns();
+      const auto& out = ctl.on_state(*s, paired);
+      wrench_pub.write(out.wrench);
+      gate.sent(out.wrench.hdr.origin_ns);
+      if (out.has_reference) reference_pub.write(out.reference);
+      if (out.status_due) status_pub.write(out.status);
+      // Compute time of the update: the stamps may be sim time (lockstep).
+      svc.health().record_latency_ns(runtime::monotonic_ns() - t0);
+      svc.health().count_loop();
+      after_input();
+    }
+  };
+  node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
+    if (!gate.push(s)) bad_input_log.warn("lockstep queue full: oldest state dropped");
+    drain();
+  });
+  node.subscribe(bus::topics::allocator_status, [&](const msg::AllocatorStatus& a) {
+    if (ctl.check_allocator(a)) gate.on_allocator_status(a);
+    after_input();
+    drain();
+  });
+  node.subscribe(bus::topics::hal_status, [&](const msg::HalStatus& h) {
+    ctl.on_hal_status(h);
+    after_input();
+  });
+  node.subscribe(bus::topics::health, [&](const msg::Health& h) { ctl.on_health(h); });
+  node.subscribe(bus::topics::trajectory_setpoint, [&](const msg::TrajectorySetpoint& sp) {
+    ctl.on_trajectory_setpoint(sp);
+    after_input();
+  });
+  node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
+    const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
     if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
+    if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
+    after_input();
   });
-  // Declared inputs the control laws will use.
-  svc.node().subscribe(bus::topics::trajectory_setpoint, [](const msg::TrajectorySetpoint&) {});
-  svc.node().subscribe(bus::topics::allocator_status, [](const msg::AllocatorStatus&) {});
-  svc.node().subscribe(bus::topics::hal_status, [](const msg::HalStatus&) {});
-  svc.health().set_state(msg::SERVICE_NOT_IMPLEMENTED, "no control laws yet: wrench is zero");
+  status_pub.write(ctl.publish_status());
   return svc.spin();
 }

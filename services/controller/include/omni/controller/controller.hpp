@@ -1,0 +1,179 @@
+#ifndef OMNI_CONTROLLER_CONTROLLER_HPP
+#define OMNI_CONTROLLER_CONTROLLER_HPP
+
+// The controller service's logic without DDS: flight modes, failsafes,
+// references (take-off, hold, mission, land, offboard) and the cascade.
+//
+// Flight modes (msg::FLIGHT_*):
+//   DISARMED --ARM--> ARMED_IDLE --TAKEOFF--> TAKEOFF --(at height)--> HOLD
+//   HOLD --MISSION--> MISSION --(last hold done)--> HOLD (mission_complete)
+//   HOLD/MISSION --OFFBOARD--> OFFBOARD (needs a fresh trajectory_setpoint)
+//   TAKEOFF/HOLD/MISSION/OFFBOARD --LAND--> LAND --(touchdown)--> DISARMED
+//   TAKEOFF/MISSION/OFFBOARD/LAND --HOLD--> HOLD
+//   ARMED_IDLE --DISARM--> DISARMED; any --KILL--> KILLED --DISARM--> DISARMED
+// Failsafe ladder (flying modes only; latched until disarmed, while latched
+// only LAND, KILL and, on the ground, DISARM are accepted):
+//   estimate LOST/UNINITIALISED -> land at failsafe.lost_descent_m_s, level,
+//                                  no position loop (LOST_LAND)
+//   hal link lost, low battery, hal_status silent -> LAND (HAL)
+//   geofence / max altitude / max speed breached -> HOLD, LAND after
+//                                  failsafe.fence_land_after_s (GEOFENCE)
+//   estimate DEGRADED longer than degraded_hold_after_s -> HOLD, longer than
+//                                  degraded_land_after_s -> LAND (DEGRADED_HOLD)
+// Time is data time: the stamps of vehicle_state.
+//
+// on_state() allocates nothing; commands may (a mission file is read then).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni/controller/cascade.hpp"
+#include "omni/controller/control_types.hpp"
+#include "omni/controller/controller_config.hpp"
+#include "omni/controller/min_snap_segment.hpp"
+#include "omni/controller/mission.hpp"
+#include "omni/controller/vehicle_limits.hpp"
+#include "omni/model/vehicle.hpp"
+#include "omni/msg/allocator_status.hpp"
+#include "omni/msg/command.hpp"
+#include "omni/msg/controller_status.hpp"
+#include "omni/msg/health.hpp"
+#include "omni/msg/trajectory_setpoint.hpp"
+#include "omni/msg/vehicle_state.hpp"
+#include "omni/msg/wrench_setpoint.hpp"
+
+namespace omni::controller {
+
+const char* flight_mode_name(std::uint8_t mode);
+const char* failsafe_name(std::uint8_t failsafe);
+
+struct ControllerOutputs {
+  msg::WrenchSetpoint wrench{};
+  bool has_reference = false;  // not while disarmed or killed
+  msg::TrajectorySetpoint reference{};
+  bool status_due = false;  // on a change, and at 10 Hz of data time
+  msg::ControllerStatus status{};
+};
+
+class Controller {
+ public:
+  Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
+             std::string own_schema_hash);
+
+  // One output set per state, always (DESIGN.md §5 rule 1). `allocator` is
+  // the allocator_status this state pairs with (lockstep: the one answering
+  // the previous wrench), or nullptr.
+  const ControllerOutputs& on_state(const msg::VehicleState& state,
+                                    const msg::AllocatorStatus* allocator);
+
+  // Side inputs; each returns false (and counts it) when rejected.
+  bool on_hal_status(const msg::HalStatus& hal);
+  bool on_trajectory_setpoint(const msg::TrajectorySetpoint& sp);
+  bool check_allocator(const msg::AllocatorStatus& a);
+  void on_health(const msg::Health& h);
+
+  // The ack's result for a command addressed to the controller; `reason`
+  // points at text that lives until the next call.
+  std::uint8_t judge(const msg::Command& cmd, const char*& reason);
+
+  // The status as it stands, stamped with the last state's header; counts as
+  // published. Used by the service after a command changed it.
+  msg::ControllerStatus publish_status();
+  // Whether something changed the status since the last publication.
+  bool status_dirty() const { return status_dirty_; }
+
+  std::uint8_t flight_mode() const { return mode_; }
+  std::uint8_t failsafe() const { return failsafe_; }
+  std::uint8_t control_mode() const { return config_.control_mode; }
+  const ControllerConfig& config() const { return config_; }
+  const Cascade& cascade() const { return cascade_; }
+  const Reference& reference() const { return ref_; }
+  std::uint64_t rejected_inputs() const { return rejected_; }
+  const char* last_rejection() const { return last_rejection_; }
+  // "MODE failsafe=X": for health detail.
+  std::string describe() const;
+  const Eigen::Vector3d& takeoff_point() const { return takeoff_point_; }
+
+ private:
+  void set_mode(std::uint8_t mode, const char* why);
+  void trigger_failsafe(std::uint8_t failsafe, std::uint8_t mode, const char* why);
+  void enter_hold(const Eigen::Vector3d& position, double yaw, const char* why);
+  void enter_land(const char* why, bool lost);
+  void evaluate_failsafes(const msg::VehicleState& s);
+  void update_reference();
+  bool touchdown();
+  bool airborne_mode() const;
+  const char* arming_refusal();
+  std::uint8_t reject(const char* why, const char*& reason);
+  void fill_reference_msg(const msg::VehicleState& s);
+  std::uint8_t start_mission(const msg::Command& cmd, const char*& reason);
+  void shift_times(double d);
+  bool hal_failsafe_condition() const;
+
+  ControllerConfig config_;
+  VehicleLimits limits_;
+  model::Geofence vehicle_fence_;
+  model::Geofence fence_;
+  Cascade cascade_;
+  std::string own_hash_;
+  ControllerOutputs out_;
+
+  std::uint8_t mode_ = msg::FLIGHT_DISARMED;
+  std::uint8_t failsafe_ = msg::CONTROLLER_FAILSAFE_NONE;
+  std::uint64_t wrench_seq_ = 0;
+  std::uint64_t status_seq_ = 0;
+  std::uint64_t reference_seq_ = 0;
+
+  // Stream state.
+  bool have_state_ = false;
+  msg::StampHeader last_hdr_{};
+  std::uint32_t last_reset_count_ = 0;
+  double now_s_ = 0.0;  // data time of the last valid state
+  std::uint8_t estimate_status_ = msg::ESTIMATE_UNINITIALISED;
+  Estimate est_;
+  msg::WrenchSetpoint last_wrench_{};
+
+  // Side inputs.
+  bool hal_heard_ = false;
+  msg::HalStatus hal_{};
+  double hal_heard_s_ = 0.0;
+  bool offboard_heard_ = false;
+  Reference offboard_ref_;
+  double offboard_heard_s_ = 0.0;
+  struct HashEntry {
+    std::string service;
+    std::string hash;
+    double heard_s = 0.0;
+  };
+  std::vector<HashEntry> hashes_;
+
+  // Reference generation.
+  Reference ref_;
+  double phase_start_s_ = 0.0;
+  Eigen::Vector3d takeoff_point_ = Eigen::Vector3d::Zero();
+  MinSnapSegment takeoff_segment_;
+  Eigen::Vector3d hold_position_ = Eigen::Vector3d::Zero();
+  double hold_yaw_ = 0.0;
+  MissionTrack mission_;
+  int waypoint_index_ = -1;
+  bool mission_complete_ = false;
+  std::uint64_t mission_command_id_ = 0;
+  double land_start_z_ = 0.0;
+  bool land_lost_ = false;
+  double touchdown_since_s_ = -1.0;
+  double degraded_since_s_ = -1.0;
+  double failsafe_since_s_ = 0.0;
+
+  // Status publication.
+  bool status_dirty_ = true;
+  double status_published_s_ = -1.0;
+  std::string detail_ = "started";
+  std::uint64_t rejected_ = 0;
+  const char* last_rejection_ = "";
+  std::string reason_buf_;
+};
+
+}  // namespace omni::controller
+
+#endif

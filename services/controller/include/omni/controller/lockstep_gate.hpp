@@ -1,0 +1,60 @@
+#ifndef OMNI_CONTROLLER_LOCKSTEP_GATE_HPP
+#define OMNI_CONTROLLER_LOCKSTEP_GATE_HPP
+
+// Pairs each vehicle_state with the allocator_status it must use (DESIGN.md
+// §5 rule 2). In lockstep, state k uses the allocator_status answering wrench
+// k-1, matched by origin_ns; a state that arrives first waits for it. The
+// wait is bounded: a second state can only arrive after the HAL gave up on
+// the first one (its step timed out), so with two queued the oldest goes out
+// with what there is. The first state after start or a stream reset has no
+// predecessor. In real time nothing waits and the latest status is used.
+// Storage is fixed; nothing allocates per sample.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "omni/msg/allocator_status.hpp"
+#include "omni/msg/vehicle_state.hpp"
+
+namespace omni::controller {
+
+class LockstepGate {
+ public:
+  static constexpr std::size_t kCapacity = 2;
+
+  explicit LockstepGate(bool lockstep) : lockstep_(lockstep) {}
+
+  // Queues a state; returns false if it was the oldest one that had to be
+  // dropped (cannot happen while the caller drains after every push).
+  bool push(const msg::VehicleState& state);
+  void on_allocator_status(const msg::AllocatorStatus& status);
+
+  // The next state ready to run, with the status it pairs with (nullptr when
+  // none applies), or nullptr when nothing is ready. Call sent() with the
+  // wrench's origin after running it.
+  const msg::VehicleState* next(const msg::AllocatorStatus*& paired);
+  void sent(std::uint64_t wrench_origin_ns);
+
+  std::size_t queued() const { return count_; }
+  std::uint64_t forced() const { return forced_; }  // states run without their status
+  bool lockstep() const { return lockstep_; }
+
+ private:
+  bool lockstep_;
+  std::array<msg::VehicleState, kCapacity> queue_{};
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  msg::AllocatorStatus latest_{};
+  bool have_status_ = false;
+  bool have_previous_ = false;
+  std::uint64_t previous_origin_ = 0;
+  std::uint32_t clock_id_ = 0;
+  std::uint32_t reset_count_ = 0;
+  bool popped_ = false;
+  std::uint64_t forced_ = 0;
+};
+
+}  // namespace omni::controller
+
+#endif

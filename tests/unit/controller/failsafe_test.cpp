@@ -1,0 +1,203 @@
+// The failsafe ladder on synthetic inputs: degraded, lost, stale hal, link,
+// battery, geofence, kill; and bad input keeping the last valid behaviour.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "harness.hpp"
+
+namespace omni::controller::test {
+namespace {
+
+TEST(Failsafe, DegradedHoldsThenLands) {
+  Harness h;
+  h.fly_to_hold();
+  ASSERT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_ACCEPTED);
+  h.state.status = msg::ESTIMATE_DEGRADED;
+  h.seconds(0.1);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_MISSION) << "a short dropout is ridden out";
+  h.seconds(0.2);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_DEGRADED_HOLD);
+  EXPECT_EQ(h.step().wrench.status, msg::WRENCH_FAILSAFE);
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED)
+      << "latched";
+  h.seconds(5.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_DEGRADED_HOLD);
+}
+
+TEST(Failsafe, LostLandsAtAFixedRateWithoutThePositionLoop) {
+  Harness h;
+  h.fly_to_hold();
+  h.state.status = msg::ESTIMATE_LOST;
+  h.state.position_ned_m[0] = 30.0;  // a lost estimate's position means nothing
+  h.step();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_LOST_LAND);
+  const auto& ref = h.ctl.reference();
+  EXPECT_FALSE(ref.position_valid);
+  EXPECT_DOUBLE_EQ(ref.velocity_ned_m_s.z(), h.ctl.config().lost_descent_m_s);
+  EXPECT_EQ(ref.velocity_ned_m_s.x(), 0.0);
+  // Level attitude, whatever the position: no lateral demand from the 30 m.
+  EXPECT_NEAR(h.ctl.cascade().output().accel_sp_ned.x(), 0.0, 1e-9);
+  EXPECT_EQ(h.command(msg::CMD_HOLD), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED);
+  h.hal.on_ground = true;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+TEST(Failsafe, StaleHalStatusLands) {
+  Harness h;
+  h.fly_to_hold();
+  h.send_hal = false;
+  h.seconds(1.5);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
+}
+
+TEST(Failsafe, LinkLossAndLowBatteryLand) {
+  {
+    Harness h;
+    h.fly_to_hold();
+    h.hal.link_ok = false;
+    h.ctl.on_hal_status(h.hal);
+    h.step();
+    EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+    EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
+  }
+  {
+    Harness h;
+    h.fly_to_hold();
+    h.hal.battery_remaining = 0.1;
+    h.ctl.on_hal_status(h.hal);
+    h.step();
+    EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+    EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
+  }
+}
+
+TEST(Failsafe, GeofenceBreachHoldsInsideThenLands) {
+  Harness h;
+  h.fly_to_hold();
+  h.state.position_ned_m[0] = 5.5;  // the x500 fence ends at 5 m
+  h.step();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_GEOFENCE);
+  EXPECT_LT(h.ctl.reference().position_ned_m.x(), 5.0) << "the hold point is inside the fence";
+  h.seconds(3.1);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+}
+
+TEST(Failsafe, AltitudeAndSpeedLimitsAreBreaches) {
+  {
+    ControllerConfig c;
+    c.max_altitude_m = 2.0;
+    Harness h(c);
+    h.fly_to_hold();
+    h.set_z(-1.9);
+    h.step();
+    EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_NONE) << "inside both limits";
+    h.set_z(-2.1);  // inside the fence, above the altitude limit
+    h.step();
+    EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_GEOFENCE);
+    EXPECT_GT(h.ctl.reference().position_ned_m.z(), -2.0) << "holds below the limit";
+  }
+  {
+    Harness h;
+    h.fly_to_hold();
+    h.state.velocity_ned_m_s[0] = 3.5;
+    h.step();
+    EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_GEOFENCE);
+  }
+}
+
+TEST(Failsafe, KillStopsTheMotorsFromAnyFlyingMode) {
+  Harness h;
+  h.fly_to_hold();
+  ASSERT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_ACCEPTED);
+  h.state.status = msg::ESTIMATE_DEGRADED;
+  h.seconds(0.5);
+  ASSERT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_DEGRADED_HOLD);
+  EXPECT_EQ(h.command(msg::CMD_KILL), msg::ACK_ACCEPTED);
+  const auto& out = h.step();
+  EXPECT_EQ(out.wrench.status, msg::WRENCH_KILL);
+  EXPECT_FALSE(out.wrench.armed);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_NONE);
+}
+
+TEST(Failsafe, BadStatesAreRejectedAndTheLastWrenchHeld) {
+  Harness h;
+  h.fly_to_hold();
+  const msg::WrenchSetpoint good = h.step().wrench;
+  ASSERT_LT(good.force_frd_n[2], -10.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto before = h.ctl.rejected_inputs();
+  for (int field = 0; field < 4; ++field) {
+    msg::VehicleState bad = h.state;
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    if (field == 0) bad.position_ned_m[0] = nan;
+    if (field == 1) bad.velocity_ned_m_s[2] = inf;
+    if (field == 2) bad.attitude_wxyz[0] = 0.5;  // not unit
+    if (field == 3) bad.angular_velocity_frd_rad_s[1] = 1e6;
+    const auto& out = h.ctl.on_state(bad, nullptr);
+    EXPECT_EQ(out.wrench.hdr.origin_ns, bad.hdr.origin_ns) << "still one answer per state";
+    EXPECT_EQ(out.wrench.force_frd_n[2], good.force_frd_n[2]);
+    EXPECT_TRUE(out.wrench.armed);
+  }
+  EXPECT_EQ(h.ctl.rejected_inputs(), before + 4);
+  msg::VehicleState old = h.state;  // not newer than the last accepted state
+  h.ctl.on_state(old, nullptr);
+  EXPECT_EQ(h.ctl.rejected_inputs(), before + 5);
+  EXPECT_STREQ(h.ctl.last_rejection(), "stamp not increasing");
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+TEST(Failsafe, BadSideInputsAreRejected) {
+  Harness h;
+  msg::TrajectorySetpoint sp;
+  sp.position_valid = true;
+  sp.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(h.ctl.on_trajectory_setpoint(sp));
+  sp.position_ned_m[0] = 1e9;
+  EXPECT_FALSE(h.ctl.on_trajectory_setpoint(sp));
+  sp.position_ned_m[0] = 50.0;  // finite, but outside the geofence
+  EXPECT_FALSE(h.ctl.on_trajectory_setpoint(sp));
+  msg::HalStatus hal = h.hal;
+  hal.battery_remaining = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(h.ctl.on_hal_status(hal));
+  msg::AllocatorStatus a;
+  a.unallocated_force_frd_n[1] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(h.ctl.check_allocator(a));
+  EXPECT_EQ(h.ctl.rejected_inputs(), 5u);
+  msg::Command arm;
+  arm.kind = msg::CMD_TAKEOFF;
+  arm.param[0] = std::numeric_limits<double>::quiet_NaN();
+  const char* why = nullptr;
+  EXPECT_EQ(h.ctl.judge(arm, why), msg::ACK_REJECTED);
+  EXPECT_STREQ(why, "a parameter is not finite");
+}
+
+TEST(Failsafe, RuntimeParametersAreValidated) {
+  Harness h;
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.2, "velocity.xy_p"), msg::ACK_ACCEPTED) << h.why();
+  EXPECT_DOUBLE_EQ(h.ctl.config().vel_xy_p, 1.2);
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 30.0, "acceleration.tilt_max_deg"), msg::ACK_ACCEPTED);
+  EXPECT_NEAR(h.ctl.config().tilt_max_rad, 30.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, -1.0, "velocity.xy_p"), msg::ACK_REJECTED);
+  EXPECT_NE(h.why().find("velocity.xy_p: must be within"), std::string::npos) << h.why();
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.0, "velocity.xyp"), msg::ACK_REJECTED);
+  EXPECT_EQ(h.why(), "velocity.xyp: unknown parameter");
+  EXPECT_DOUBLE_EQ(h.ctl.config().vel_xy_p, 1.2) << "a rejected value changes nothing";
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.0, "control_mode"), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.control_mode(), msg::CONTROL_MODE_CONVENTIONAL);
+}
+
+}  // namespace
+}  // namespace omni::controller::test

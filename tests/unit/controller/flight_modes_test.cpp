@@ -1,0 +1,204 @@
+// The flight-mode machine: legal and illegal transitions, arming refusals.
+#include <gtest/gtest.h>
+
+#include "harness.hpp"
+
+namespace omni::controller::test {
+namespace {
+
+TEST(FlightModes, StartsDisarmedAndAnswersEveryStateWithAZeroWrench) {
+  Harness h;
+  for (int i = 0; i < 5; ++i) {
+    const auto& out = h.step();
+    EXPECT_EQ(out.wrench.hdr.origin_ns, h.state.hdr.origin_ns);
+    EXPECT_EQ(out.wrench.hdr.clock_id, h.state.hdr.clock_id);
+    EXPECT_EQ(out.wrench.status, msg::WRENCH_DISARMED);
+    EXPECT_FALSE(out.wrench.armed);
+    EXPECT_EQ(out.wrench.force_frd_n[2], 0.0);
+    EXPECT_FALSE(out.has_reference) << "no reference while disarmed";
+  }
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+TEST(FlightModes, FullFlightThroughEveryMode) {
+  Harness h;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
+  auto out = h.step();
+  EXPECT_TRUE(out.wrench.armed);
+  EXPECT_EQ(out.wrench.status, msg::WRENCH_ACTIVE);
+  EXPECT_TRUE(out.has_reference);
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF);
+  h.hal.on_ground = false;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  EXPECT_LT(h.ctl.reference().position_ned_m.z(), 0.0) << "climbing";
+  EXPECT_LT(h.ctl.reference().velocity_ned_m_s.z(), 0.0);
+  h.set_z(-1.5);
+  h.seconds(7.0);
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_NEAR(h.ctl.reference().position_ned_m.z(), -1.5, 1e-9);
+  ASSERT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_ACCEPTED)
+      << h.why();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_MISSION);
+  h.seconds(1.0);
+  auto st = h.ctl.publish_status();
+  EXPECT_EQ(st.waypoint_index, 0);
+  EXPECT_EQ(st.waypoint_count, 4u);
+  EXPECT_EQ(st.mission_command_id, h.id);
+  ASSERT_EQ(h.command(msg::CMD_HOLD), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  ASSERT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  h.seconds(1.0);
+  EXPECT_GT(h.ctl.reference().position_ned_m.z(), -1.5) << "descending";
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  h.hal.on_ground = true;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED) << "touchdown disarms";
+  EXPECT_FALSE(h.step().wrench.armed);
+}
+
+TEST(FlightModes, TouchdownWithoutTheHalSeesABlockedDescent) {
+  Harness h;
+  h.fly_to_hold();
+  ASSERT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND)
+      << "slow at the start of a landing is no touchdown";
+  h.seconds(2.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+TEST(FlightModes, IllegalTransitionsAreRejectedWithAReason) {
+  Harness h;
+  EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_REJECTED);
+  EXPECT_EQ(h.why(), "not armed");
+  EXPECT_EQ(h.command(msg::CMD_LAND), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_HOLD), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_REJECTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED)
+      << "a mission starts from hold";
+  EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 50.0), msg::ACK_REJECTED) << "above max altitude";
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
+  h.fly_to_hold();
+  EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_REJECTED);
+  EXPECT_EQ(h.why(), "already flying");
+  EXPECT_EQ(h.command(msg::CMD_DISARM), msg::ACK_REJECTED) << "no disarm in flight";
+  EXPECT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_REJECTED) << "no offboard setpoint yet";
+  EXPECT_EQ(h.command(msg::CMD_SET_ALLOCATOR), msg::ACK_UNSUPPORTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+TEST(FlightModes, DisarmFromIdleAndKillFromAnywhere) {
+  Harness h;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.command(msg::CMD_DISARM), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  h.fly_to_hold();
+  EXPECT_EQ(h.command(msg::CMD_KILL), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_KILLED);
+  const auto& out = h.step();
+  EXPECT_EQ(out.wrench.status, msg::WRENCH_KILL);
+  EXPECT_FALSE(out.wrench.armed);
+  EXPECT_EQ(out.wrench.force_frd_n[2], 0.0);
+  EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.0), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_DISARM), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+TEST(FlightModes, OffboardTakesOverAndFallsBackToHoldWhenItsSetpointStops) {
+  Harness h;
+  h.fly_to_hold();
+  msg::TrajectorySetpoint sp;
+  sp.position_ned_m[0] = 1.0;
+  sp.position_ned_m[2] = -1.5;
+  sp.position_valid = sp.velocity_valid = sp.acceleration_valid = true;
+  ASSERT_TRUE(h.ctl.on_trajectory_setpoint(sp));
+  ASSERT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_ACCEPTED) << h.why();
+  h.step();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_OFFBOARD);
+  EXPECT_EQ(h.ctl.reference().position_ned_m.x(), 1.0);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+TEST(FlightModes, ControlModeChangesOnTheGroundOrInHoldOnly) {
+  Harness h;
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, msg::CONTROL_MODE_CONVENTIONAL), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.ctl.control_mode(), msg::CONTROL_MODE_CONVENTIONAL);
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, 7), msg::ACK_REJECTED);
+  h.fly_to_hold();
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, msg::CONTROL_MODE_OMNI), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.step().wrench.control_mode, msg::CONTROL_MODE_OMNI);
+  ASSERT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_ACCEPTED);
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, msg::CONTROL_MODE_CONVENTIONAL), msg::ACK_REJECTED);
+  EXPECT_EQ(h.ctl.control_mode(), msg::CONTROL_MODE_OMNI);
+}
+
+// Each refusal on its own: everything else is fine.
+TEST(FlightModes, ArmingIsRefusedWithTheReason) {
+  {
+    Harness h;
+    h.state.status = msg::ESTIMATE_DEGRADED;
+    h.step();
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    EXPECT_EQ(h.why(), "estimate not ok (degraded)");
+  }
+  {
+    Harness h;
+    h.hal.ready = false;
+    h.ctl.on_hal_status(h.hal);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    EXPECT_EQ(h.why(), "HAL not ready");
+  }
+  {
+    Harness h;
+    h.hal.on_ground = false;
+    h.ctl.on_hal_status(h.hal);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    EXPECT_EQ(h.why(), "vehicle not on the ground");
+  }
+  {
+    Harness h;
+    msg::Health other;
+    other.service.assign("allocator");
+    other.schema_hash.assign("deadbeef");
+    h.ctl.on_health(other);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    EXPECT_NE(h.why().find("schema hash mismatch: allocator"), std::string::npos) << h.why();
+    other.schema_hash.assign(msg::schema_hash());
+    h.ctl.on_health(other);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  }
+  {
+    Controller fresh(x500(), {}, msg::schema_hash());
+    msg::Command arm;
+    arm.kind = msg::CMD_ARM;
+    const char* why = nullptr;
+    EXPECT_EQ(fresh.judge(arm, why), msg::ACK_REJECTED);
+    EXPECT_STREQ(why, "no vehicle_state received yet");
+  }
+}
+
+TEST(FlightModes, StatusGoesOutOnEveryChangeAndAtTenHertz) {
+  Harness h;
+  h.step(200);
+  int due = 0;
+  for (int i = 0; i < 1000; ++i) due += h.step().status_due ? 1 : 0;
+  EXPECT_EQ(due, 10);
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED);
+  EXPECT_TRUE(h.ctl.status_dirty());
+  const auto st = h.ctl.publish_status();
+  EXPECT_EQ(st.flight_mode, msg::FLIGHT_ARMED_IDLE);
+  EXPECT_FALSE(h.ctl.status_dirty());
+  EXPECT_EQ(h.ctl.describe(), "ARMED_IDLE omni");
+}
+
+}  // namespace
+}  // namespace omni::controller::test

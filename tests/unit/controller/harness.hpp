@@ -1,0 +1,78 @@
+#ifndef OMNI_TESTS_CONTROLLER_HARNESS_HPP
+#define OMNI_TESTS_CONTROLLER_HARNESS_HPP
+
+// Drives the Controller with synthetic inputs: a state stream at 1 kHz of
+// data time whose content the test sets, a hal_status and commands.
+
+#include <cstring>
+#include <string>
+
+#include "closed_loop.hpp"
+#include "omni/controller/controller.hpp"
+#include "omni/msg/schema.hpp"
+
+namespace omni::controller::test {
+
+struct Harness {
+  explicit Harness(ControllerConfig config = {}) : ctl(x500(), config, msg::schema_hash()) {
+    hal.ready = true;
+    hal.link_ok = true;
+    hal.on_ground = true;
+    hal.battery_remaining = 0.9;
+    state.status = msg::ESTIMATE_OK;
+    state.attitude_wxyz[0] = 1.0;
+    state.hdr.clock_id = 7;
+    step();
+    ctl.on_hal_status(hal);
+  }
+
+  // n states of 1 ms; the hal_status is re-sent every 100 ms, as the HAL does.
+  const ControllerOutputs& step(int n = 1) {
+    const ControllerOutputs* out = nullptr;
+    for (int i = 0; i < n; ++i) {
+      state.hdr.stamp_ns += 1'000'000;
+      state.hdr.origin_ns = state.hdr.stamp_ns;
+      ++state.hdr.seq;
+      out = &ctl.on_state(state, nullptr);
+      if (send_hal && state.hdr.stamp_ns % 100'000'000 == 0) ctl.on_hal_status(hal);
+    }
+    return *out;
+  }
+  void seconds(double s) { step(static_cast<int>(s * 1000.0)); }
+
+  std::uint8_t command(std::uint8_t kind, double p0 = 0.0, const std::string& text = "") {
+    msg::Command c;
+    c.kind = kind;
+    c.command_id = ++id;
+    c.param[0] = p0;
+    c.text.assign(text);
+    return ctl.judge(c, reason);
+  }
+  std::string why() const { return reason ? reason : ""; }
+
+  void set_z(double z) { state.position_ned_m[2] = z; }
+  void fly_to_hold() {
+    ASSERT_EQ(command(msg::CMD_ARM), msg::ACK_ACCEPTED) << why();
+    ASSERT_EQ(command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << why();
+    hal.on_ground = false;
+    ctl.on_hal_status(hal);
+    set_z(-1.5);
+    seconds(8.0);
+    ASSERT_EQ(ctl.flight_mode(), msg::FLIGHT_HOLD);
+  }
+
+  Controller ctl;
+  msg::HalStatus hal{};
+  msg::VehicleState state{};
+  bool send_hal = true;
+  const char* reason = nullptr;
+  std::uint64_t id = 0;
+};
+
+inline std::string mission_path(const char* name) {
+  return std::string(OMNI_SOURCE_DIR) + "/deploy/missions/" + name;
+}
+
+}  // namespace omni::controller::test
+
+#endif

@@ -1,0 +1,95 @@
+// Pairing of states with the allocator_status answering the previous wrench.
+#include <gtest/gtest.h>
+
+#include "omni/controller/lockstep_gate.hpp"
+
+namespace omni::controller {
+namespace {
+
+msg::VehicleState state(std::uint64_t k, std::uint32_t clock = 1) {
+  msg::VehicleState s;
+  s.hdr = {k * 1000, k * 1000, k, clock};
+  return s;
+}
+
+msg::AllocatorStatus status(std::uint64_t origin, std::uint64_t seq) {
+  msg::AllocatorStatus a;
+  a.hdr = {origin, origin, seq, 1};
+  return a;
+}
+
+TEST(LockstepGate, FirstStateRunsAtOnceThenEachWaitsForItsPredecessorsStatus) {
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  const auto* s = g.next(paired);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(paired, nullptr) << "no predecessor";
+  g.sent(s->hdr.origin_ns);
+
+  g.push(state(2));
+  EXPECT_EQ(g.next(paired), nullptr) << "waits for the status of wrench 1";
+  g.on_allocator_status(status(999, 1));  // some other step's
+  EXPECT_EQ(g.next(paired), nullptr);
+  g.on_allocator_status(status(1000, 2));
+  s = g.next(paired);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->hdr.seq, 2u);
+  ASSERT_NE(paired, nullptr);
+  EXPECT_EQ(paired->hdr.seq, 2u);
+  g.sent(s->hdr.origin_ns);
+}
+
+TEST(LockstepGate, StatusArrivingFirstIsUsedAtOnce) {
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  g.on_allocator_status(status(1000, 5));
+  g.push(state(2));
+  const auto* s = g.next(paired);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(paired->hdr.seq, 5u);
+}
+
+TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  g.push(state(2));
+  EXPECT_EQ(g.next(paired), nullptr);
+  g.push(state(3));  // the HAL stepped on without our command: its status is gone
+  const auto* s = g.next(paired);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->hdr.seq, 2u);
+  EXPECT_EQ(paired, nullptr);
+  EXPECT_EQ(g.forced(), 1u);
+}
+
+TEST(LockstepGate, ANewClockHasNoPredecessor) {
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  g.push(state(1, 2));
+  EXPECT_NE(g.next(paired), nullptr);
+}
+
+TEST(LockstepGate, RealTimeNeverWaitsAndUsesTheLatest) {
+  LockstepGate g(false);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  g.push(state(2));
+  EXPECT_NE(g.next(paired), nullptr);
+  EXPECT_EQ(paired, nullptr);
+  g.on_allocator_status(status(1, 9));
+  g.push(state(3));
+  g.next(paired);
+  ASSERT_NE(paired, nullptr);
+  EXPECT_EQ(paired->hdr.seq, 9u);
+}
+
+}  // namespace
+}  // namespace omni::controller

@@ -1,0 +1,206 @@
+// Trajectories respect their limits and end on the waypoint; mission and
+// controller files are validated with messages naming the field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "closed_loop.hpp"
+#include "harness.hpp"
+#include "omni/controller/mission.hpp"
+#include "omni/msg/trajectory_setpoint.hpp"
+
+namespace omni::controller::test {
+namespace {
+
+struct Peaks {
+  double speed = 0.0, accel = 0.0, yaw_rate = 0.0;
+};
+
+Peaks scan(const MinSnapSegment& seg) {
+  Peaks p;
+  Reference r;
+  for (int i = 0; i <= 20000; ++i) {
+    seg.sample(seg.duration_s() * i / 20000.0, r);
+    p.speed = std::max(p.speed, r.velocity_ned_m_s.norm());
+    p.accel = std::max(p.accel, r.acceleration_ned_m_s2.norm());
+    p.yaw_rate = std::max(p.yaw_rate, std::abs(r.yaw_rate_rad_s));
+  }
+  return p;
+}
+
+TEST(Trajectory, SegmentsRespectTheirLimitsAndEndAtRestOnTheWaypoint) {
+  const Eigen::Vector3d a(0.0, 0.0, -1.5);
+  for (const auto& [to, lim] :
+       {std::pair{Eigen::Vector3d(2.0, 0.0, -1.5), SegmentLimits{1.0, 2.0, 1.0}},
+        std::pair{Eigen::Vector3d(0.3, 0.1, -1.5), SegmentLimits{1.0, 2.0, 1.0}},
+        std::pair{Eigen::Vector3d(8.0, -3.0, -4.0), SegmentLimits{2.0, 0.5, 1.0}}}) {
+    const MinSnapSegment seg(a, 0.0, to, 0.5, lim);
+    const Peaks p = scan(seg);
+    EXPECT_LE(p.speed, lim.speed_max_m_s * (1.0 + 1e-9));
+    EXPECT_LE(p.accel, lim.accel_max_m_s2 * (1.0 + 1e-9));
+    EXPECT_LE(p.yaw_rate, lim.yaw_rate_max_rad_s * (1.0 + 1e-9));
+    // At least one limit is reached: the segment is not slower than needed.
+    EXPECT_GT(std::max({p.speed / lim.speed_max_m_s, p.accel / lim.accel_max_m_s2,
+                        p.yaw_rate / lim.yaw_rate_max_rad_s}),
+              0.99);
+    Reference end;
+    seg.sample(seg.duration_s() + 1.0, end);
+    EXPECT_EQ(end.position_ned_m, to);
+    EXPECT_EQ(end.velocity_ned_m_s.norm(), 0.0);
+    EXPECT_EQ(end.acceleration_ned_m_s2.norm(), 0.0);
+    EXPECT_DOUBLE_EQ(end.yaw_rad, 0.5);
+  }
+}
+
+TEST(Trajectory, YawTakesTheShortWayRound) {
+  const MinSnapSegment seg({0, 0, 0}, 3.0, {0, 0, 0}, -3.0, {1.0, 1.0, 1.0});
+  Reference mid;
+  seg.sample(seg.duration_s() / 2.0, mid);
+  EXPECT_GT(std::abs(mid.yaw_rad), 3.0) << "through pi, not through zero";
+  EXPECT_LT(seg.duration_s(), 2.0);
+}
+
+TEST(Mission, SquareFileIsThePapersExperiment) {
+  const Mission m = load_mission_file(mission_path("square.yaml"));
+  EXPECT_TRUE(m.relative_to_takeoff);
+  EXPECT_LE(m.limits.speed_max_m_s, 1.0);
+  EXPECT_LE(m.limits.accel_max_m_s2, 2.0);
+  ASSERT_EQ(m.waypoints.size(), 4u);
+  for (const auto& w : m.waypoints) {
+    EXPECT_EQ(w.attitude_mode, msg::ATTITUDE_LEVEL);
+    EXPECT_DOUBLE_EQ(w.position_ned_m.z(), -1.5);
+    EXPECT_GT(w.hold_s, 0.0) << "stops at each corner";
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto d = m.waypoints[(i + 1) % 4].position_ned_m - m.waypoints[i].position_ned_m;
+    EXPECT_NEAR(d.norm(), 2.0, 1e-12);
+  }
+  // Its acceleration fits the omni mode's level envelope.
+  const auto limits = derive_limits(x500());
+  EXPECT_LE(m.limits.accel_max_m_s2,
+            std::min(x500_config().omni_accel_xy_max_m_s2, limits.level_lateral_accel_m_s2));
+}
+
+TEST(Mission, TrackVisitsEachWaypointAndCompletes) {
+  const Mission m = load_mission_file(mission_path("square.yaml"));
+  const Eigen::Vector3d takeoff(1.0, 1.0, 0.0);
+  const MissionTrack track(m, takeoff + Eigen::Vector3d(0, 0, -1.5), 0.0, takeoff);
+  int last = -1;
+  Reference r;
+  for (double t = 0.0; t < track.duration_s(); t += 0.01) {
+    const auto s = track.sample(t, r);
+    EXPECT_GE(s.waypoint_index, last);
+    if (s.waypoint_index != last && last >= 0) {
+      EXPECT_NEAR((r.position_ned_m - track.target(last)).norm(), 0.0, 1e-3);
+    }
+    last = s.waypoint_index;
+    EXPECT_LE(r.velocity_ned_m_s.norm(), 1.0 + 1e-9);
+    EXPECT_LE(r.acceleration_ned_m_s2.norm(), 2.0 + 1e-9);
+    EXPECT_FALSE(s.complete);
+  }
+  const auto end = track.sample(track.duration_s(), r);
+  EXPECT_TRUE(end.complete);
+  EXPECT_EQ(end.waypoint_index, 3);
+  EXPECT_EQ(r.position_ned_m, takeoff + Eigen::Vector3d(0, 0, -1.5));
+}
+
+void expect_mission_error(const std::string& yaml, const std::string& needle) {
+  try {
+    parse_mission_yaml(yaml, "m.yaml");
+    ADD_FAILURE() << "accepted: " << yaml;
+  } catch (const MissionError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Mission, BadFilesAreRejectedNamingTheField) {
+  const std::string head = "frame: takeoff\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n";
+  expect_mission_error(head, "waypoints: required");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [.nan, 0, -1]}\n",
+                       "waypoints[0].position_ned_m: must be finite");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1e9, 0, -1]}\n",
+                       "waypoints[0].position_ned_m: must be within");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1, 0]}\n",
+                       "waypoints[0].position_ned_m: expected [x, y, z]");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1, 0, -1], hold: 2}\n",
+                       "waypoints[0].hold: unknown key");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1, 0, -1], attitude: fixed}\n",
+                       "waypoints[0].attitude_rp_deg");
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1, 0, -1], attitude: sideways}\n",
+                       "waypoints[0].attitude: expected level, fixed or min_tilt");
+  expect_mission_error("frame: takeoff\nspeed_max_m_s: inf\naccel_max_m_s2: 1\nwaypoints: []\n",
+                       "speed_max_m_s");
+  expect_mission_error("frame: nowhere\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n", "frame: expected");
+  expect_mission_error("{{{", "not valid YAML");
+  EXPECT_THROW(load_mission_file("/nonexistent/mission.yaml"), MissionError);
+}
+
+TEST(Mission, FixedAttitudeWaypointsCarryTheirAttitude) {
+  const Mission m = parse_mission_yaml(
+      "frame: absolute\nspeed_max_m_s: 1\naccel_max_m_s2: 1\nwaypoints:\n"
+      "  - {position_ned_m: [1, 0, -1], yaw_deg: 90, attitude: fixed, attitude_rp_deg: [10, 0]}\n",
+      "m.yaml");
+  ASSERT_EQ(m.waypoints.size(), 1u);
+  const auto& q = m.waypoints[0].attitude;
+  EXPECT_NEAR(tilt_of(q), 10.0 * M_PI / 180.0, 1e-9);
+  EXPECT_NEAR(yaw_of(q), M_PI / 2.0, 1e-9);
+  EXPECT_FALSE(m.relative_to_takeoff);
+}
+
+TEST(Mission, AMissionOutsideTheGeofenceIsRefusedAndTheHoldKept) {
+  Harness h;
+  h.fly_to_hold();
+  const std::string path = ::testing::TempDir() + "/far.yaml";
+  std::ofstream(path) << "frame: takeoff\nspeed_max_m_s: 1\naccel_max_m_s2: 1\nwaypoints:\n"
+                         "  - {position_ned_m: [20, 0, -1.5]}\n";
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, path), msg::ACK_REJECTED);
+  EXPECT_NE(h.why().find("waypoint 0 is outside the geofence"), std::string::npos) << h.why();
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, "/nonexistent.yaml"), msg::ACK_REJECTED);
+  EXPECT_NE(h.why().find("cannot open"), std::string::npos);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+void expect_config_error(const std::string& yaml, const std::string& needle) {
+  try {
+    parse_controller_config(yaml, "c.yaml");
+    ADD_FAILURE() << "accepted: " << yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
+  const ControllerConfig c = x500_config();
+  EXPECT_EQ(c.control_mode, msg::CONTROL_MODE_OMNI);
+  EXPECT_DOUBLE_EQ(c.pos_xy_p, 0.95);
+  EXPECT_DOUBLE_EQ(c.rate_roll.d, 0.003);
+  EXPECT_NEAR(c.tilt_max_rad, M_PI / 4.0, 1e-12);
+  EXPECT_NO_THROW(load_controller_config(std::string(OMNI_SOURCE_DIR) +
+                                         "/deploy/controllers/hexa-gimbal.yaml"));
+  expect_config_error("velocity: {xy_p: .nan}", "velocity.xy_p: value is not finite");
+  expect_config_error("velocity: {xy_p: -2}", "velocity.xy_p: must be within");
+  expect_config_error("velocity: {xy_q: 1}", "velocity.xy_q: unknown parameter");
+  expect_config_error("rate: {roll: {p: fast}}", "rate.roll.p: expected a number");
+  expect_config_error("control_mode: sideways", "control_mode: expected omni or conventional");
+  expect_config_error("failsafe: {degraded_hold_after_s: 3, degraded_land_after_s: 1}",
+                      "degraded_land_after_s");
+  EXPECT_THROW(load_controller_config("/nonexistent.yaml"), ConfigError);
+}
+
+TEST(VehicleLimits, ComeFromTheVehicleFile) {
+  const auto v = x500();
+  const auto l = derive_limits(v);
+  EXPECT_NEAR(l.hover_thrust_n, v.mass_kg * 9.80665, 1e-12);
+  // DESIGN.md §7: about 0.25 m * sqrt(2)/2 * 26 N on roll.
+  EXPECT_NEAR(l.torque_authority_nm.x(), 0.25 * std::sqrt(0.5) * 26.0, 0.01);
+  EXPECT_NEAR(l.torque_authority_nm.y(), l.torque_authority_nm.x(), 1e-9);
+  EXPECT_NEAR(l.torque_authority_nm.z(), 4 * 0.016 * 6.5, 1e-6);
+  // Even vertical spread, tilt 40 deg, weakest direction (a diagonal):
+  // 2 rotors' tangents along it, m g / 4 tan 40 each.
+  EXPECT_NEAR(l.level_lateral_accel_m_s2, 9.80665 / 2.0 * std::tan(40.0 * M_PI / 180.0), 1e-6);
+  EXPECT_DOUBLE_EQ(l.collective_max_n, 4 * 13.0);
+}
+
+}  // namespace
+}  // namespace omni::controller::test
