@@ -16,3 +16,11 @@ target_link_libraries(omni-bench-physics PRIVATE omni_model benchmark::benchmark
 add_subdirectory(allocator)
 add_subdirectory(estimator)
 add_subdirectory(controller)
+
+add_executable(omni-bench-sim-step sim_step.cpp)
+target_link_libraries(omni-bench-sim-step PRIVATE omni_hal_sim benchmark::benchmark)
+
+# Lockstep through DDS: this tool answers every imu of a running omni-hal-sim --lockstep at
+# once, as the fastest possible pipeline would, and reports the realtime factor it reached.
+add_executable(omni-bench-sim-echo sim_echo.cpp)
+target_link_libraries(omni-bench-sim-echo PRIVATE omni_runtime CLI11::CLI11)

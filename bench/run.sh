@@ -59,3 +59,17 @@ echo
 echo "== physics step (lib/model SimulatorCore), Google Benchmark"
 "$B/omni-bench-physics" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
   --benchmark_out="$B/physics.json" --benchmark_out_format=json | tail -n +4
+
+echo
+echo "== simulated HAL step in-process (sensors, gate, physics), Google Benchmark"
+"$B/omni-bench-sim-step" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_out="$B/sim_step.json" --benchmark_out_format=json | tail -n +4
+
+echo
+echo "== lockstep omni-hal-sim through DDS, answered at once by omni-bench-sim-echo"
+for dds in fastdds cyclonedds; do
+  "$BUILD_DIR/services/hal/sim/omni-hal-sim" --lockstep --qos-profile lockstep --dds $dds \
+    --domain $DOMAIN --log-level warn & pong_pid=$!
+  "$B/omni-bench-sim-echo" --dds $dds --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tee -a "$OUT"
+  stop_pong
+done
