@@ -1,19 +1,197 @@
 #include "omni/estimator/estimator_pipeline.hpp"
 
+#include <array>
+
 #include "omni/msg/stamp_rules.hpp"
 
 namespace omni::estimator {
+namespace {
 
-msg::VehicleState EstimatorPipeline::on_imu(const msg::Imu& imu) {
-  msg::VehicleState state;
-  state.hdr = msg::answering(imu.hdr, ++seq_);
-  state.attitude_wxyz = {1.0, 0.0, 0.0, 0.0};
-  state.status = msg::ESTIMATE_UNINITIALISED;
-  return state;
+std::uint8_t wire_status(EstimateStatus s) {
+  switch (s) {
+    case EstimateStatus::kOk:
+      return msg::ESTIMATE_OK;
+    case EstimateStatus::kDegraded:
+      return msg::ESTIMATE_DEGRADED;
+    case EstimateStatus::kLost:
+      return msg::ESTIMATE_LOST;
+    case EstimateStatus::kUninitialised:
+      break;
+  }
+  return msg::ESTIMATE_UNINITIALISED;
 }
 
-void EstimatorPipeline::on_mocap(const msg::MocapPose& /*pose*/) {
-  ++mocap_seen_;
+void put3(std::array<double, 3>& out, const Eigen::Vector3d& v) {
+  out[0] = v.x();
+  out[1] = v.y();
+  out[2] = v.z();
+}
+
+}  // namespace
+
+EstimatorPipeline::EstimatorPipeline(const PipelineConfig& config, bool lockstep)
+    : config_(config), lockstep_(lockstep), filter_(config.filter) {}
+
+std::uint64_t EstimatorPipeline::rejected_total() const {
+  return counters_.imu_rejected + counters_.mocap_rejected + filter_.counters().gated;
+}
+
+bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink) {
+  if (!have_clock_) {
+    have_clock_ = true;
+    clock_id_ = clock_id;
+    return false;
+  }
+  if (clock_id == clock_id_) return false;
+  // Whatever waits belongs to the old time base: answer it (rule 1), then start over.
+  while (held_count_ > 0) {
+    process_imu(held_[held_head_], sink);
+    held_head_ = (held_head_ + 1) % kHoldCapacity;
+    --held_count_;
+  }
+  ++counters_.clock_changes;
+  clock_id_ = clock_id;
+  filter_.restart();
+  have_imu_stamp_ = false;
+  newest_mocap_seq_ = 0;
+  status_due_ = true;
+  return true;
+}
+
+void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
+  follow_clock(imu.hdr.clock_id, sink);
+  if (lockstep_ && (held_count_ > 0 || imu.mocap_seq > newest_mocap_seq_)) {
+    if (held_count_ == kHoldCapacity) {
+      ++counters_.hold_overflows;
+      sink.rejected("imu", "lockstep hold full: answered without its mocap_pose");
+      process_imu(held_[held_head_], sink);
+      held_head_ = (held_head_ + 1) % kHoldCapacity;
+      --held_count_;
+    }
+    held_[(held_head_ + held_count_) % kHoldCapacity] = imu;
+    ++held_count_;
+    ++counters_.held;
+    return;
+  }
+  process_imu(imu, sink);
+}
+
+void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
+  const char* reason = check_imu(imu, config_.limits);
+  if (reason == nullptr && have_imu_stamp_ && imu.hdr.stamp_ns <= last_imu_stamp_ns_) {
+    reason = "stamp not after the previous imu";
+  }
+  if (reason != nullptr) {
+    ++counters_.imu_rejected;
+    sink.rejected("imu", reason);
+    answer(imu, sink);
+    return;
+  }
+  have_imu_stamp_ = true;
+  last_imu_stamp_ns_ = imu.hdr.stamp_ns;
+  ImuInput in;
+  in.stamp_ns = imu.hdr.stamp_ns;
+  in.gyro_frd_rad_s =
+      Eigen::Vector3d(imu.gyro_frd_rad_s[0], imu.gyro_frd_rad_s[1], imu.gyro_frd_rad_s[2]);
+  in.accel_frd_m_s2 =
+      Eigen::Vector3d(imu.accel_frd_m_s2[0], imu.accel_frd_m_s2[1], imu.accel_frd_m_s2[2]);
+  filter_.add_imu(in, lockstep_ ? imu.mocap_seq : UINT64_MAX);
+  answer(imu, sink);
+}
+
+void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink) {
+  follow_clock(pose.hdr.clock_id, sink);
+  // The imu names the pose by seq whatever its content, so a refused pose still counts as
+  // arrived; otherwise its imu would wait for ever.
+  if (lockstep_ && pose.hdr.seq > newest_mocap_seq_) newest_mocap_seq_ = pose.hdr.seq;
+  if (!pose.tracking_valid) {
+    // Motive's pose of an untracked body is stale or zero: not an error, not a measurement.
+    ++counters_.mocap_not_tracked;
+    if (lockstep_) release_held(sink);
+    return;
+  }
+  const char* reason = check_mocap(pose, config_.limits);
+  if (reason == nullptr && have_imu_stamp_ &&
+      pose.hdr.stamp_ns > last_imu_stamp_ns_ + config_.max_pose_lead_ns) {
+    reason = "stamp too far ahead of the imu";
+  }
+  if (reason != nullptr) {
+    ++counters_.mocap_rejected;
+    sink.rejected("mocap_pose", reason);
+  } else {
+    PoseInput in;
+    in.stamp_ns = pose.hdr.stamp_ns;
+    in.seq = pose.hdr.seq;
+    in.position_ned_m =
+        Eigen::Vector3d(pose.position_ned_m[0], pose.position_ned_m[1], pose.position_ned_m[2]);
+    in.attitude = Eigen::Quaterniond(pose.attitude_wxyz[0], pose.attitude_wxyz[1],
+                                     pose.attitude_wxyz[2], pose.attitude_wxyz[3])
+                      .normalized();
+    if (filter_.add_pose(in) != PoseVerdict::kQueued) {
+      ++counters_.mocap_rejected;
+      sink.rejected("mocap_pose", "stamp not after the previous pose");
+    }
+  }
+  if (lockstep_) release_held(sink);
+}
+
+void EstimatorPipeline::release_held(PipelineSink& sink) {
+  while (held_count_ > 0 && held_[held_head_].mocap_seq <= newest_mocap_seq_) {
+    process_imu(held_[held_head_], sink);
+    held_head_ = (held_head_ + 1) % kHoldCapacity;
+    --held_count_;
+  }
+}
+
+void EstimatorPipeline::answer(const msg::Imu& imu, PipelineSink& sink) {
+  using namespace block;
+  msg::VehicleState out{};
+  out.hdr = msg::answering(imu.hdr, ++state_seq_);
+  out.status = wire_status(filter_.status());
+  out.reset_count = static_cast<std::uint32_t>(filter_.counters().resets);
+  const ImuInput& last = filter_.last_imu();
+  if (!filter_.initialised()) {
+    out.attitude_wxyz[0] = 1.0;
+    put3(out.angular_velocity_frd_rad_s, last.gyro_frd_rad_s);
+  } else {
+    const FilterState& s = filter_.current();
+    put3(out.position_ned_m, s.x.position_ned_m);
+    put3(out.velocity_ned_m_s, s.x.velocity_ned_m_s);
+    Eigen::Quaterniond q = s.x.attitude;
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    out.attitude_wxyz[0] = q.w();
+    out.attitude_wxyz[1] = q.x();
+    out.attitude_wxyz[2] = q.y();
+    out.attitude_wxyz[3] = q.z();
+    put3(out.angular_velocity_frd_rad_s, last.gyro_frd_rad_s - s.x.gyro_bias_frd_rad_s);
+    put3(out.gyro_bias_frd_rad_s, s.x.gyro_bias_frd_rad_s);
+    put3(out.accel_bias_frd_m_s2, s.x.accel_bias_frd_m_s2);
+    const auto d = s.P.diagonal();
+    put3(out.position_var_m2, d.segment<3>(kPosition));
+    put3(out.velocity_var_m2_s2, d.segment<3>(kVelocity));
+    put3(out.attitude_var_rad2, d.segment<3>(kAttitude));
+  }
+  sink.state(out);
+
+  if (!status_due_ && imu.hdr.stamp_ns >= last_status_ns_ &&
+      imu.hdr.stamp_ns - last_status_ns_ < config_.status_period_ns) {
+    return;
+  }
+  status_due_ = false;
+  last_status_ns_ = imu.hdr.stamp_ns;
+  msg::EstimatorStatus st{};
+  st.hdr = msg::answering(imu.hdr, ++status_seq_);
+  st.status = out.status;
+  const FilterCounters& c = filter_.counters();
+  st.fused_count = c.fused;
+  st.rejected_count = counters_.mocap_rejected + c.gated;
+  st.reset_count = c.resets;
+  const PoseInnovation& inn = filter_.last_innovation();
+  put3(st.position_innovation_m, inn.residual.head<3>());
+  put3(st.attitude_innovation_rad, inn.residual.tail<3>());
+  st.normalized_innovation_sq = inn.nis;
+  st.mocap_age_s = filter_.mocap_age_s();
+  sink.status(st);
 }
 
 }  // namespace omni::estimator

@@ -1,22 +1,305 @@
-// DESIGN.md §5 rule 1: one vehicle_state per imu, carrying its origin.
+// EstimatorPipeline on wire types: one answer per imu, input checks, clock changes, lockstep
+// pairing by mocap_seq, and the status cadence.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
 
 #include "omni/estimator/estimator_pipeline.hpp"
 
-namespace omni {
+namespace omni::estimator {
 namespace {
 
-TEST(EstimatorPipeline, AnswersEveryImuCarryingItsOrigin) {
-  estimator::EstimatorPipeline est;
-  for (std::uint64_t k = 1; k <= 5; ++k) {
-    msg::Imu imu;
-    imu.hdr = {k * 1000, k * 1000, k, 9};
-    const msg::VehicleState s = est.on_imu(imu);
-    EXPECT_EQ(s.hdr.origin_ns, imu.hdr.stamp_ns);
-    EXPECT_EQ(s.hdr.seq, k);
-    EXPECT_EQ(s.status, msg::ESTIMATE_UNINITIALISED);
+constexpr std::uint64_t kMs = 1'000'000;
+constexpr std::uint32_t kClock = 9;
+
+class Collect : public PipelineSink {
+ public:
+  void state(const msg::VehicleState& s) override { states.push_back(s); }
+  void status(const msg::EstimatorStatus& s) override { statuses.push_back(s); }
+  void rejected(const char* what, const char* reason) override {
+    rejections.emplace_back(std::string(what) + ": " + reason);
+  }
+  std::vector<msg::VehicleState> states;
+  std::vector<msg::EstimatorStatus> statuses;
+  std::vector<std::string> rejections;
+};
+
+msg::Imu imu_at(std::uint64_t t_ns, std::uint64_t seq, std::uint64_t mocap_seq = 0,
+                std::uint32_t clock = kClock) {
+  msg::Imu imu{};
+  imu.hdr = {t_ns, t_ns, seq, clock};
+  imu.gyro_frd_rad_s[0] = 0.001;
+  imu.accel_frd_m_s2[2] = -9.80665;
+  imu.mocap_seq = mocap_seq;
+  return imu;
+}
+
+msg::MocapPose pose_at(std::uint64_t t_ns, std::uint64_t seq, double north = 0.0,
+                       std::uint32_t clock = kClock) {
+  msg::MocapPose p{};
+  p.hdr = {t_ns, t_ns, seq, clock};
+  p.position_ned_m[0] = north;
+  p.position_ned_m[2] = -1.0;
+  p.attitude_wxyz[0] = 1.0;
+  p.tracking_valid = true;
+  p.mean_error_m = 0.0005;
+  return p;
+}
+
+// 1 kHz imu, a pose every 8 ms published before the step's imu, `ms` steps from `t0_ms`.
+void feed(EstimatorPipeline& p, PipelineSink& sink, std::uint64_t t0_ms, std::uint64_t ms,
+          std::uint64_t& imu_seq, std::uint64_t& pose_seq, std::uint32_t clock = kClock) {
+  for (std::uint64_t k = t0_ms; k < t0_ms + ms; ++k) {
+    if (k % 8 == 0) p.on_mocap(pose_at(k * kMs, ++pose_seq, 0.0, clock), sink);
+    p.on_imu(imu_at(k * kMs, ++imu_seq, pose_seq, clock), sink);
   }
 }
 
+bool all_finite(const msg::VehicleState& s) {
+  for (double v : s.position_ned_m)
+    if (!std::isfinite(v)) return false;
+  for (double v : s.velocity_ned_m_s)
+    if (!std::isfinite(v)) return false;
+  for (double v : s.attitude_wxyz)
+    if (!std::isfinite(v)) return false;
+  for (double v : s.angular_velocity_frd_rad_s)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+TEST(EstimatorPipeline, AnswersEveryImuCarryingItsOriginEvenUninitialised) {
+  EstimatorPipeline est;
+  Collect sink;
+  for (std::uint64_t k = 1; k <= 5; ++k) {
+    msg::Imu imu = imu_at(k * 1000, k);
+    imu.hdr.origin_ns = k * 1000 + 7;
+    est.on_imu(imu, sink);
+    ASSERT_EQ(sink.states.size(), k);
+    const msg::VehicleState& s = sink.states.back();
+    EXPECT_EQ(s.hdr.origin_ns, imu.hdr.origin_ns);
+    EXPECT_EQ(s.hdr.stamp_ns, imu.hdr.stamp_ns);
+    EXPECT_EQ(s.hdr.clock_id, kClock);
+    EXPECT_EQ(s.hdr.seq, k);
+    EXPECT_EQ(s.status, msg::ESTIMATE_UNINITIALISED);
+    EXPECT_EQ(s.attitude_wxyz[0], 1.0);
+  }
+}
+
+TEST(EstimatorPipeline, InitialisesFromPosesAndReportsOk) {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 100, imu_seq, pose_seq);
+  const msg::VehicleState& s = sink.states.back();
+  EXPECT_EQ(s.status, msg::ESTIMATE_OK);
+  EXPECT_EQ(s.reset_count, 1u);
+  EXPECT_NEAR(s.position_ned_m[2], -1.0, 1e-3);
+  EXPECT_GT(s.position_var_m2[0], 0.0);
+  EXPECT_NEAR(s.angular_velocity_frd_rad_s[0], 0.001, 1e-3);
+  EXPECT_EQ(sink.states.size(), 100u);
+}
+
+TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
+  EstimatorPipeline clean, dirty;
+  Collect clean_sink, dirty_sink;
+  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
+  feed(clean, clean_sink, 0, 200, ci, cp);
+  feed(dirty, dirty_sink, 0, 200, di, dp);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::uint64_t t = 199 * kMs;
+
+  msg::Imu bad = imu_at(t + 500'000, ++di, dp);
+  bad.gyro_frd_rad_s[1] = nan;
+  dirty.on_imu(bad, dirty_sink);
+  bad = imu_at(t + 600'000, ++di, dp);
+  bad.accel_frd_m_s2[0] = std::numeric_limits<double>::infinity();
+  dirty.on_imu(bad, dirty_sink);
+  bad = imu_at(t + 700'000, ++di, dp);
+  bad.gyro_frd_rad_s[2] = 100.0;  // beyond any gyro's full scale
+  dirty.on_imu(bad, dirty_sink);
+  dirty.on_imu(imu_at(t - kMs, ++di, dp), dirty_sink);  // stamp goes back
+  dirty.on_imu(imu_at(t, ++di, dp), dirty_sink);        // stamp repeats
+  EXPECT_EQ(dirty.counters().imu_rejected, 5u);
+
+  msg::MocapPose p = pose_at(t - 3 * kMs, ++dp);
+  p.position_ned_m[1] = nan;
+  dirty.on_mocap(p, dirty_sink);
+  p = pose_at(t - 3 * kMs, ++dp);
+  p.attitude_wxyz[0] = 0.9;  // |q| = 0.9
+  dirty.on_mocap(p, dirty_sink);
+  p = pose_at(t - 3 * kMs, ++dp);
+  p.position_ned_m[0] = 1e5;  // absurd for an indoor mocap volume
+  dirty.on_mocap(p, dirty_sink);
+  p = pose_at(t - 50 * kMs, ++dp);  // older than the last pose
+  dirty.on_mocap(p, dirty_sink);
+  p = pose_at(t + 10'000 * kMs, ++dp);  // ten seconds in the future of the imu
+  dirty.on_mocap(p, dirty_sink);
+  EXPECT_EQ(dirty.counters().mocap_rejected, 5u);
+  EXPECT_EQ(dirty.rejected_total(), 10u);
+  EXPECT_EQ(dirty_sink.rejections.size(), 10u);
+
+  // One answer per imu, bad ones included, every one finite.
+  EXPECT_EQ(dirty_sink.states.size(), 205u);
+  for (const auto& s : dirty_sink.states) ASSERT_TRUE(all_finite(s));
+  // The filter never saw them: the next good imu gives the clean run's state exactly.
+  clean.on_imu(imu_at(t + kMs, ++ci, cp), clean_sink);
+  dirty.on_imu(imu_at(t + kMs, ++di, dp), dirty_sink);
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
+                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().attitude_wxyz.data(),
+                           dirty_sink.states.back().attitude_wxyz.data(), sizeof(double) * 4));
+}
+
+TEST(EstimatorPipeline, TrackingInvalidPosesAreNotFusedNorCountedAsErrors) {
+  EstimatorPipeline est;
+  Collect sink;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    if (k % 8 == 0) {
+      msg::MocapPose p = pose_at(k * kMs, k / 8 + 1);
+      p.tracking_valid = false;
+      est.on_mocap(p, sink);
+    }
+    est.on_imu(imu_at(k * kMs, k + 1), sink);
+  }
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+  EXPECT_EQ(est.counters().mocap_not_tracked, 13u);
+  EXPECT_EQ(est.rejected_total(), 0u);
+}
+
+TEST(EstimatorPipeline, ANewClockIdStartsOver) {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 100, imu_seq, pose_seq);
+  ASSERT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  // A new HAL: its stamps restart near zero, which would otherwise be "going back".
+  est.on_imu(imu_at(1 * kMs, 1, 0, kClock + 1), sink);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock + 1);
+  EXPECT_EQ(est.counters().clock_changes, 1u);
+  EXPECT_EQ(est.counters().imu_rejected, 0u);
+  imu_seq = 1;
+  pose_seq = 0;
+  feed(est, sink, 2, 100, imu_seq, pose_seq, kClock + 1);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(sink.states.back().reset_count, 2u);
+}
+
+TEST(EstimatorPipeline, StatusGoesOutAtTenHertzOfDataTime) {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 1000, imu_seq, pose_seq);
+  EXPECT_EQ(sink.statuses.size(), 10u);
+  const msg::EstimatorStatus& st = sink.statuses.back();
+  EXPECT_EQ(st.hdr.stamp_ns, 900 * kMs);
+  EXPECT_EQ(st.status, msg::ESTIMATE_OK);
+  EXPECT_GT(st.fused_count, 100u);
+  EXPECT_EQ(st.reset_count, 1u);
+  EXPECT_GE(st.mocap_age_s, 0.0);
+  EXPECT_LT(st.mocap_age_s, 0.009);
+}
+
+TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
+  EstimatorPipeline est({}, /*lockstep=*/true);
+  Collect sink;
+  est.on_imu(imu_at(0, 1, /*mocap_seq=*/1), sink);
+  est.on_imu(imu_at(kMs, 2, 1), sink);
+  EXPECT_TRUE(sink.states.empty());
+  EXPECT_EQ(est.counters().held, 2u);
+  est.on_mocap(pose_at(0, 1), sink);
+  ASSERT_EQ(sink.states.size(), 2u);
+  EXPECT_EQ(sink.states[0].hdr.stamp_ns, 0u);
+  EXPECT_EQ(sink.states[1].hdr.stamp_ns, kMs);
+  // In real time the same imu is answered at once.
+  EstimatorPipeline rt;
+  Collect rt_sink;
+  rt.on_imu(imu_at(0, 1, 1), rt_sink);
+  EXPECT_EQ(rt_sink.states.size(), 1u);
+}
+
+TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
+  // The same stream twice: once in publish order, once with every pose arriving late (after
+  // the imu that names it, and after the next pose's imu too). Lockstep pairing must make
+  // both runs produce identical bytes.
+  struct Event {
+    bool is_pose;
+    msg::Imu imu;
+    msg::MocapPose pose;
+  };
+  std::vector<Event> ordered;
+  std::uint64_t pose_seq = 0;
+  for (std::uint64_t k = 0; k < 400; ++k) {
+    if (k % 8 == 3) {
+      // 5 ms latency: stamped in the past, published now.
+      const std::uint64_t stamp = k >= 5 ? (k - 5) * kMs : 0;
+      ++pose_seq;
+      msg::MocapPose p =
+          pose_at(stamp + pose_seq * 10, pose_seq, 0.001 * std::sin(0.1 * static_cast<double>(k)));
+      ordered.push_back({true, {}, p});
+    }
+    msg::Imu imu = imu_at(k * kMs, k + 1, pose_seq);
+    imu.accel_frd_m_s2[0] = 0.05 * std::cos(0.05 * static_cast<double>(k));
+    ordered.push_back({false, imu, {}});
+  }
+  std::vector<Event> shuffled;
+  std::vector<Event> late;
+  for (const Event& e : ordered) {
+    if (e.is_pose) {
+      late.push_back(e);
+      if (late.size() > 2) {
+        shuffled.push_back(late.front());
+        late.erase(late.begin());
+      }
+    } else {
+      shuffled.push_back(e);
+    }
+  }
+  for (const Event& e : late) shuffled.push_back(e);
+
+  auto run = [](const std::vector<Event>& events) {
+    EstimatorPipeline est({}, true);
+    Collect sink;
+    for (const Event& e : events) {
+      if (e.is_pose) {
+        est.on_mocap(e.pose, sink);
+      } else {
+        est.on_imu(e.imu, sink);
+      }
+    }
+    return sink.states;
+  };
+  const auto a = run(ordered);
+  const auto b = run(shuffled);
+  ASSERT_EQ(a.size(), 400u);
+  ASSERT_EQ(b.size(), 400u);
+  EXPECT_EQ(a.back().status, msg::ESTIMATE_OK);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;
+  }
+}
+
+TEST(EstimatorPipelineLockstep, FusesOnlyThePosesUpToTheImusSeq) {
+  PipelineConfig cfg;
+  cfg.filter.init_poses = 1;
+  EstimatorPipeline est(cfg, true);
+  Collect sink;
+  est.on_mocap(pose_at(0, 1), sink);
+  est.on_imu(imu_at(kMs, 1, 1), sink);  // initialises on pose 1
+  ASSERT_TRUE(est.filter().initialised());
+  est.on_mocap(pose_at(kMs + kMs / 2, 2), sink);
+  est.on_mocap(pose_at(kMs + kMs * 8 / 10, 3), sink);  // arrived early: belongs to a later imu
+  est.on_imu(imu_at(2 * kMs, 2, 2), sink);
+  ASSERT_EQ(sink.states.size(), 2u);
+  EXPECT_EQ(est.filter().counters().fused, 1u);
+  EXPECT_EQ(est.filter().pending_size(), 1u);
+  est.on_imu(imu_at(3 * kMs, 3, 3), sink);
+  EXPECT_EQ(est.filter().pending_size(), 0u);
+  EXPECT_EQ(est.filter().counters().fused, 2u);
+}
+
 }  // namespace
-}  // namespace omni
+}  // namespace omni::estimator

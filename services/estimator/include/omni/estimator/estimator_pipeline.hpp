@@ -1,29 +1,98 @@
 #ifndef OMNI_ESTIMATOR_ESTIMATOR_PIPELINE_HPP
 #define OMNI_ESTIMATOR_ESTIMATOR_PIPELINE_HPP
 
+// The estimator service on wire types, without DDS: checks every input, follows the clock_id,
+// pairs imu with mocap_pose in lockstep, and answers each imu with one vehicle_state
+// (DESIGN.md §5 rule 1), even before initialisation or when the imu itself is rejected.
+//
+// Lockstep (DESIGN.md §5 rule 2): an imu whose mocap_seq has not arrived yet is held, in order,
+// until it does (bounded: when the hold is full the oldest goes ahead without waiting, and is
+// counted); the filter then fuses exactly the poses up to that seq, so arrival order never
+// changes the result. In real time nothing waits: each imu fuses what has arrived.
+//
+// estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
+// in lockstep and costs nothing per sample.
+
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
+#include "omni/estimator/filter_config.hpp"
+#include "omni/estimator/input_checks.hpp"
+#include "omni/estimator/pose_imu_filter.hpp"
 #include "omni/msg/imu.hpp"
 #include "omni/msg/mocap_pose.hpp"
 #include "omni/msg/vehicle_state.hpp"
 
 namespace omni::estimator {
 
-// The estimator's place in the pipeline before its filter exists: one
-// vehicle_state per imu sample (DESIGN.md §5 rule 1), flagged
-// UNINITIALISED, so the graph steps and nothing downstream mistakes it for
-// an estimate.
+struct PipelineConfig {
+  FilterConfig filter;
+  InputLimits limits;
+  std::uint64_t status_period_ns = 100'000'000;  // 10 Hz of data time
+  // A pose stamped further ahead of the newest imu than this is refused (a wrong clock).
+  std::uint64_t max_pose_lead_ns = 1'000'000'000;
+};
+
+// Where the pipeline's outputs go; main.cpp writes them to the bus, tests collect them.
+class PipelineSink {
+ public:
+  virtual ~PipelineSink() = default;
+  virtual void state(const msg::VehicleState& state) = 0;
+  virtual void status(const msg::EstimatorStatus& status) = 0;
+  // An input was refused; `what` names the stream, `reason` is a static string.
+  virtual void rejected(const char* /*what*/, const char* /*reason*/) {}
+};
+
+struct PipelineCounters {
+  std::uint64_t imu_rejected = 0;
+  std::uint64_t mocap_rejected = 0;     // bad values, non-monotonic or wrong-clock stamps
+  std::uint64_t mocap_not_tracked = 0;  // tracking_valid = false: not fused, not an error
+  std::uint64_t clock_changes = 0;
+  std::uint64_t held = 0;            // imu held in lockstep for its mocap_pose
+  std::uint64_t hold_overflows = 0;  // imu released without its mocap_pose
+};
+
 class EstimatorPipeline {
  public:
-  msg::VehicleState on_imu(const msg::Imu& imu);
-  void on_mocap(const msg::MocapPose& pose);
-  std::uint64_t mocap_seen() const { return mocap_seen_; }
+  static constexpr std::size_t kHoldCapacity = 64;
+
+  explicit EstimatorPipeline(const PipelineConfig& config = {}, bool lockstep = false);
+
+  void on_imu(const msg::Imu& imu, PipelineSink& sink);
+  void on_mocap(const msg::MocapPose& pose, PipelineSink& sink);
+
+  // Gate rejections included: the count for the health message.
+  std::uint64_t rejected_total() const;
+  const PipelineCounters& counters() const { return counters_; }
+  const PoseImuFilter& filter() const { return filter_; }
+  std::uint32_t clock_id() const { return clock_id_; }
+  bool lockstep() const { return lockstep_; }
 
  private:
-  std::uint64_t seq_ = 0;
-  std::uint64_t mocap_seen_ = 0;
+  bool follow_clock(std::uint32_t clock_id, PipelineSink& sink);
+  void process_imu(const msg::Imu& imu, PipelineSink& sink);
+  void release_held(PipelineSink& sink);
+  void answer(const msg::Imu& imu, PipelineSink& sink);
+
+  PipelineConfig config_;
+  bool lockstep_;
+  PoseImuFilter filter_;
+  PipelineCounters counters_;
+  bool have_clock_ = false;
+  std::uint32_t clock_id_ = 0;
+  bool have_imu_stamp_ = false;
+  std::uint64_t last_imu_stamp_ns_ = 0;
+  std::uint64_t newest_mocap_seq_ = 0;
+  std::array<msg::Imu, kHoldCapacity> held_{};
+  std::size_t held_head_ = 0;
+  std::size_t held_count_ = 0;
+  std::uint64_t state_seq_ = 0;
+  std::uint64_t status_seq_ = 0;
+  bool status_due_ = true;
+  std::uint64_t last_status_ns_ = 0;
 };
 
 }  // namespace omni::estimator
 
-#endif
+#endif  // OMNI_ESTIMATOR_ESTIMATOR_PIPELINE_HPP

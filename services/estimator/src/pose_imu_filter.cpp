@@ -1,0 +1,264 @@
+#include "omni/estimator/pose_imu_filter.hpp"
+
+#include <stdexcept>
+
+#include "omni/estimator/rotation.hpp"
+
+namespace omni::estimator {
+namespace {
+
+double seconds_between(std::uint64_t from_ns, std::uint64_t to_ns) {
+  return to_ns >= from_ns ? static_cast<double>(to_ns - from_ns) * 1e-9
+                          : -static_cast<double>(from_ns - to_ns) * 1e-9;
+}
+
+bool poses_agree(const PoseInput& a, const PoseInput& b, double max_m, double max_rad) {
+  if ((a.position_ned_m - b.position_ned_m).norm() > max_m) return false;
+  return a.attitude.angularDistance(b.attitude) <= max_rad;
+}
+
+}  // namespace
+
+PoseImuFilter::PoseImuFilter(const FilterConfig& config) : config_(config) {
+  if (const std::string problem = validate(config); !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+  history_.resize(config_.history_length);
+  pending_.resize(config_.pending_poses);
+}
+
+void PoseImuFilter::restart() {
+  initialised_ = false;
+  have_imu_ = false;
+  clear_history();
+  pending_head_ = 0;
+  pending_count_ = 0;
+  have_pose_ = false;
+  have_fused_ = false;
+  init_agreeing_ = 0;
+  rejected_in_row_ = 0;
+  status_ = EstimateStatus::kUninitialised;
+}
+
+PoseImuFilter::Entry& PoseImuFilter::entry(std::size_t i) {
+  return history_[(history_head_ + i) % history_.size()];
+}
+
+const PoseImuFilter::Entry& PoseImuFilter::entry(std::size_t i) const {
+  return history_[(history_head_ + i) % history_.size()];
+}
+
+void PoseImuFilter::push_entry(const ImuInput& imu, const FilterState& state) {
+  if (history_count_ == history_.size()) {
+    history_head_ = (history_head_ + 1) % history_.size();
+    --history_count_;
+  }
+  Entry& e = entry(history_count_);
+  ++history_count_;
+  e.stamp_ns = imu.stamp_ns;
+  e.gyro = imu.gyro_frd_rad_s;
+  e.accel = imu.accel_frd_m_s2;
+  e.state = state;
+}
+
+void PoseImuFilter::clear_history() {
+  history_head_ = 0;
+  history_count_ = 0;
+}
+
+const PoseInput& PoseImuFilter::pending(std::size_t i) const {
+  return pending_[(pending_head_ + i) % pending_.size()];
+}
+
+void PoseImuFilter::pop_pending() {
+  pending_head_ = (pending_head_ + 1) % pending_.size();
+  --pending_count_;
+}
+
+const FilterState& PoseImuFilter::current() const {
+  return history_count_ > 0 ? entry(history_count_ - 1).state : scratch_;
+}
+
+double PoseImuFilter::mocap_age_s() const {
+  return have_fused_ ? seconds_between(last_fused_stamp_ns_, last_imu_.stamp_ns) : -1.0;
+}
+
+PoseVerdict PoseImuFilter::add_pose(const PoseInput& pose) {
+  if (have_pose_ && pose.stamp_ns <= last_pose_stamp_ns_) {
+    ++counters_.not_monotonic;
+    return PoseVerdict::kNotMonotonic;
+  }
+  have_pose_ = true;
+  last_pose_stamp_ns_ = pose.stamp_ns;
+  if (pending_count_ == pending_.size()) {
+    pop_pending();
+    ++counters_.stale;
+  }
+  pending_[(pending_head_ + pending_count_) % pending_.size()] = pose;
+  ++pending_count_;
+  return PoseVerdict::kQueued;
+}
+
+void PoseImuFilter::add_imu(const ImuInput& imu, std::uint64_t max_pose_seq) {
+  if (initialised_) {
+    const double dt = seconds_between(last_imu_.stamp_ns, imu.stamp_ns);
+    if (dt > config_.max_imu_gap_s) {
+      ++counters_.imu_gaps;
+      initialised_ = false;
+      have_fused_ = false;
+      clear_history();
+    } else {
+      scratch_ = entry(history_count_ - 1).state;
+      propagate(scratch_, 0.5 * (last_imu_.gyro_frd_rad_s + imu.gyro_frd_rad_s),
+                0.5 * (last_imu_.accel_frd_m_s2 + imu.accel_frd_m_s2), dt, config_.imu);
+      push_entry(imu, scratch_);
+      last_imu_ = imu;
+      fuse_ready(max_pose_seq);
+      update_status();
+      return;
+    }
+  }
+  last_imu_ = imu;
+  have_imu_ = true;
+  try_initialise(imu, max_pose_seq);
+  update_status();
+}
+
+void PoseImuFilter::try_initialise(const ImuInput& imu, std::uint64_t max_pose_seq) {
+  while (pending_count_ > 0 && pending(0).stamp_ns <= imu.stamp_ns &&
+         pending(0).seq <= max_pose_seq) {
+    const PoseInput pose = pending(0);
+    pop_pending();
+    const bool agrees =
+        init_agreeing_ > 0 &&
+        poses_agree(pose, init_last_, config_.init_agreement_m, config_.init_agreement_rad);
+    init_agreeing_ = agrees ? init_agreeing_ + 1 : 1;
+    init_last_ = pose;
+    if (init_agreeing_ < config_.init_poses) continue;
+
+    // The pose is a latency old; anchoring it at the IMU's stamp costs that much motion once,
+    // which the next fused poses take out.
+    clear_history();
+    push_entry(imu, initial_state(pose));
+    initialised_ = true;
+    ++counters_.resets;
+    have_fused_ = true;
+    last_fused_stamp_ns_ = pose.stamp_ns;
+    init_agreeing_ = 0;
+    rejected_in_row_ = 0;
+    fuse_ready(max_pose_seq);
+    return;
+  }
+}
+
+void PoseImuFilter::fuse_ready(std::uint64_t max_pose_seq) {
+  const std::uint64_t newest_ns = entry(history_count_ - 1).stamp_ns;
+  std::size_t n = 0;
+  while (n < pending_count_ && pending(n).stamp_ns <= newest_ns && pending(n).seq <= max_pose_seq) {
+    ++n;
+  }
+  while (n > 0 && pending(0).stamp_ns < entry(0).stamp_ns) {
+    pop_pending();
+    ++counters_.stale;
+    --n;
+  }
+  if (n == 0) return;
+
+  // Rewind to the last stored step at or before the oldest pose, then replay every later step
+  // from its stored IMU samples, splitting a step where a pose falls inside it.
+  std::size_t i = history_count_ - 1;
+  while (entry(i).stamp_ns > pending(0).stamp_ns) --i;
+  FilterState& s = scratch_;
+  s = entry(i).state;
+  std::uint64_t t_ns = entry(i).stamp_ns;
+  std::size_t k = 0;
+  while (k < n && pending(k).stamp_ns == t_ns) fuse_one(s, pending(k++));
+  entry(i).state = s;
+  for (std::size_t j = i + 1; j < history_count_; ++j) {
+    Entry& before = entry(j - 1);
+    Entry& after = entry(j);
+    const Eigen::Vector3d gyro = 0.5 * (before.gyro + after.gyro);
+    const Eigen::Vector3d accel = 0.5 * (before.accel + after.accel);
+    while (k < n && pending(k).stamp_ns <= after.stamp_ns) {
+      propagate(s, gyro, accel, seconds_between(t_ns, pending(k).stamp_ns), config_.imu);
+      t_ns = pending(k).stamp_ns;
+      fuse_one(s, pending(k++));
+    }
+    propagate(s, gyro, accel, seconds_between(t_ns, after.stamp_ns), config_.imu);
+    t_ns = after.stamp_ns;
+    after.state = s;
+  }
+  for (std::size_t m = 0; m < n; ++m) pop_pending();
+}
+
+void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
+  if (seconds_between(last_fused_stamp_ns_, pose.stamp_ns) > config_.lost_after_s) {
+    anchor(s, pose);
+    return;
+  }
+  const PoseInnovation innovation =
+      pose_innovation(s, pose.position_ned_m, pose.attitude, config_.mocap);
+  last_innovation_ = innovation;
+  if (innovation.nis > config_.gate_nis) {
+    ++counters_.gated;
+    const bool same_jump =
+        rejected_in_row_ > 0 &&
+        (pose.position_ned_m - rejected_last_.position_ned_m).norm() <= config_.reset_agreement_m;
+    rejected_in_row_ = same_jump ? rejected_in_row_ + 1 : 1;
+    rejected_last_ = pose;
+    if (rejected_in_row_ >= config_.reset_after_rejections) anchor(s, pose);
+    return;
+  }
+  apply_pose(s, innovation, config_.mocap);
+  ++counters_.fused;
+  last_fused_stamp_ns_ = pose.stamp_ns;
+  rejected_in_row_ = 0;
+}
+
+void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose) {
+  using namespace block;
+  // Velocity and biases stay (they were not what jumped); their trust, and every correlation
+  // with the old position and attitude, goes.
+  const FilterState fresh = initial_state(pose);
+  s.x.position_ned_m = pose.position_ned_m;
+  s.x.attitude = pose.attitude.normalized();
+  const Eigen::Matrix<double, 6, 6> biases = s.P.bottomRightCorner<6, 6>();
+  s.P = fresh.P;
+  s.P.bottomRightCorner<6, 6>() = biases;
+  ++counters_.resets;
+  last_fused_stamp_ns_ = pose.stamp_ns;
+  rejected_in_row_ = 0;
+}
+
+FilterState PoseImuFilter::initial_state(const PoseInput& pose) const {
+  using namespace block;
+  FilterState s;
+  s.x.position_ned_m = pose.position_ned_m;
+  s.x.attitude = pose.attitude.normalized();
+  const InitialSigmas& sig = config_.initial;
+  s.P.setZero();
+  auto d = s.P.diagonal();
+  d.segment<3>(kPosition).setConstant(sig.position_m * sig.position_m);
+  d.segment<3>(kVelocity).setConstant(sig.velocity_m_s * sig.velocity_m_s);
+  d.segment<3>(kAttitude).setConstant(sig.attitude_rad * sig.attitude_rad);
+  d.segment<3>(kGyroBias).setConstant(sig.gyro_bias_rad_s * sig.gyro_bias_rad_s);
+  d.segment<3>(kAccelBias).setConstant(sig.accel_bias_m_s2 * sig.accel_bias_m_s2);
+  return s;
+}
+
+void PoseImuFilter::update_status() {
+  if (!initialised_) {
+    status_ = EstimateStatus::kUninitialised;
+    return;
+  }
+  const double age = mocap_age_s();
+  if (age > config_.lost_after_s) {
+    status_ = EstimateStatus::kLost;
+  } else if (age > config_.degraded_after_s) {
+    status_ = EstimateStatus::kDegraded;
+  } else {
+    status_ = EstimateStatus::kOk;
+  }
+}
+
+}  // namespace omni::estimator

@@ -1,0 +1,196 @@
+// PoseImuFilter: latency compensation by replay, queue rules, initialisation, re-anchoring.
+#include <gtest/gtest.h>
+
+#include "omni/estimator/pose_imu_filter.hpp"
+
+namespace omni::estimator {
+namespace {
+
+constexpr std::uint64_t kMs = 1'000'000;
+
+ImuInput rest_imu(std::uint64_t t_ns) {
+  ImuInput in;
+  in.stamp_ns = t_ns;
+  in.gyro_frd_rad_s = Eigen::Vector3d(0.001, -0.002, 0.0005);
+  in.accel_frd_m_s2 = Eigen::Vector3d(0.01, 0.02, -kGravityNed);
+  return in;
+}
+
+PoseInput pose_at(std::uint64_t t_ns, std::uint64_t seq, const Eigen::Vector3d& p) {
+  PoseInput pose;
+  pose.stamp_ns = t_ns;
+  pose.seq = seq;
+  pose.position_ned_m = p;
+  return pose;
+}
+
+FilterConfig quick_init() {
+  FilterConfig c;
+  c.init_poses = 1;
+  return c;
+}
+
+TEST(PoseImuFilter, ALatePoseGivesBitForBitTheStateItWouldHaveGivenOnTime) {
+  PoseImuFilter a(quick_init()), b(quick_init());
+  // The same poses (stamps 0..200 ms every 8 ms), added to `a` when stamped and to `b` 10 ms
+  // later (but for the first, which initialises both), then both advanced to 220 ms: b
+  // re-propagated every step after each pose, and must agree with a exactly.
+  std::uint64_t seq_a = 0, seq_b = 0;
+  for (std::uint64_t ms = 0; ms <= 220; ++ms) {
+    if (ms <= 200 && ms % 8 == 0) {
+      ++seq_a;
+      a.add_pose(pose_at(ms * kMs, seq_a, Eigen::Vector3d(0.001 * seq_a, 0.0, -1.0)));
+    }
+    if (ms == 0) b.add_pose(pose_at(0, ++seq_b, Eigen::Vector3d(0.001, 0.0, -1.0)));
+    if (ms >= 18 && ms - 10 <= 200 && (ms - 10) % 8 == 0) {
+      ++seq_b;
+      b.add_pose(pose_at((ms - 10) * kMs, seq_b, Eigen::Vector3d(0.001 * seq_b, 0.0, -1.0)));
+    }
+    a.add_imu(rest_imu(ms * kMs));
+    b.add_imu(rest_imu(ms * kMs));
+  }
+  ASSERT_EQ(a.counters().fused, b.counters().fused);
+  EXPECT_GT(a.counters().fused, 20u);
+  EXPECT_EQ(a.current().x.position_ned_m, b.current().x.position_ned_m);
+  EXPECT_EQ(a.current().x.velocity_ned_m_s, b.current().x.velocity_ned_m_s);
+  EXPECT_EQ(a.current().x.attitude.coeffs(), b.current().x.attitude.coeffs());
+  EXPECT_EQ(a.current().P, b.current().P);
+}
+
+TEST(PoseImuFilter, APoseBetweenTwoImuStampsIsFusedAtItsOwnTime) {
+  // A vehicle moving at 1 m/s north: a pose stamped 0.5 ms after an IMU sample must be
+  // fused as a position 0.5 mm further on than the one at the sample.
+  FilterConfig c = quick_init();
+  PoseImuFilter f(c);
+  std::uint64_t seq = 0;
+  ImuInput imu;
+  imu.accel_frd_m_s2 = Eigen::Vector3d(0.0, 0.0, -kGravityNed);
+  // Initialise at rest, then fuse a long series of consistent moving poses.
+  for (std::uint64_t k = 0; k <= 4000; ++k) {
+    const std::uint64_t t_ns = k * kMs;
+    if (k % 8 == 0 && k >= 8) {
+      const std::uint64_t stamp = t_ns - 8 * kMs + 500'000;  // between two IMU samples
+      const double t = static_cast<double>(stamp) * 1e-9;
+      f.add_pose(pose_at(stamp, ++seq, Eigen::Vector3d(1.0 * t, 0.0, -1.0)));
+    }
+    if (k == 0) f.add_pose(pose_at(0, ++seq, Eigen::Vector3d(0.0, 0.0, -1.0)));
+    imu.stamp_ns = t_ns;
+    f.add_imu(imu);
+  }
+  const double t_end = 4.0;
+  EXPECT_NEAR(f.current().x.velocity_ned_m_s.x(), 1.0, 2e-3);
+  EXPECT_NEAR(f.current().x.position_ned_m.x(), t_end, 5e-4);
+  EXPECT_EQ(f.counters().gated, 0u);
+}
+
+TEST(PoseImuFilter, PosesOlderThanTheHistoryAreStaleAndOutOfOrderOnesAreRefused) {
+  FilterConfig c = quick_init();
+  c.history_length = 20;
+  PoseImuFilter f(c);
+  f.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));
+  for (std::uint64_t ms = 0; ms <= 50; ++ms) f.add_imu(rest_imu(ms * kMs));
+  ASSERT_TRUE(f.initialised());
+  EXPECT_EQ(f.add_pose(pose_at(10 * kMs, 2, Eigen::Vector3d(0, 0, -1))), PoseVerdict::kQueued);
+  f.add_imu(rest_imu(51 * kMs));
+  EXPECT_EQ(f.counters().stale, 1u);
+  EXPECT_EQ(f.counters().fused, 0u);
+  EXPECT_EQ(f.add_pose(pose_at(9 * kMs, 3, Eigen::Vector3d(0, 0, -1))), PoseVerdict::kNotMonotonic);
+  EXPECT_EQ(f.add_pose(pose_at(45 * kMs, 4, Eigen::Vector3d(0, 0, -1))), PoseVerdict::kQueued);
+  f.add_imu(rest_imu(52 * kMs));
+  EXPECT_EQ(f.counters().fused, 1u);
+  EXPECT_EQ(f.counters().not_monotonic, 1u);
+}
+
+TEST(PoseImuFilter, InitialisationWaitsForAgreeingPoses) {
+  FilterConfig c;
+  c.init_poses = 3;
+  PoseImuFilter f(c);
+  std::uint64_t seq = 0;
+  const Eigen::Vector3d here(1.0, 2.0, -1.0);
+  // A wild pose between good ones restarts the count.
+  const Eigen::Vector3d poses[] = {here, here, here + Eigen::Vector3d(0.5, 0, 0), here, here, here};
+  for (int i = 0; i < 6; ++i) {
+    f.add_pose(pose_at(static_cast<std::uint64_t>(i) * 8 * kMs, ++seq, poses[i]));
+    f.add_imu(rest_imu(static_cast<std::uint64_t>(i) * 8 * kMs));
+    if (i < 5) {
+      EXPECT_FALSE(f.initialised()) << i;
+      EXPECT_EQ(f.status(), EstimateStatus::kUninitialised);
+    }
+  }
+  EXPECT_TRUE(f.initialised());
+  EXPECT_EQ(f.counters().resets, 1u);
+  EXPECT_LT((f.current().x.position_ned_m - here).norm(), 1e-12);
+}
+
+TEST(PoseImuFilter, APersistentJumpReanchorsAfterTheConfiguredRejections) {
+  FilterConfig c = quick_init();
+  c.reset_after_rejections = 5;
+  PoseImuFilter f(c);
+  std::uint64_t seq = 0;
+  const Eigen::Vector3d a(0, 0, -1), b(2.0, 0, -1);
+  std::uint64_t ms = 0;
+  for (; ms <= 400; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, a));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  const std::uint64_t gated_before = f.counters().gated;
+  ASSERT_EQ(f.counters().resets, 1u);
+  for (int n = 0; n < 5; ++n, ms += 8) {
+    f.add_pose(pose_at(ms * kMs, ++seq, b));
+    for (std::uint64_t k = 0; k < 8; ++k) f.add_imu(rest_imu((ms + k) * kMs));
+    if (n < 4) {
+      EXPECT_LT(f.current().x.position_ned_m.x(), 0.01) << n;
+    }
+  }
+  EXPECT_EQ(f.counters().gated - gated_before, 5u);
+  EXPECT_EQ(f.counters().resets, 2u);
+  EXPECT_NEAR(f.current().x.position_ned_m.x(), 2.0, 1e-3);
+  EXPECT_EQ(f.status(), EstimateStatus::kOk);
+}
+
+TEST(PoseImuFilter, AHoleInTheImuStreamStartsOver) {
+  PoseImuFilter f(quick_init());
+  f.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));
+  f.add_imu(rest_imu(0));
+  f.add_imu(rest_imu(1 * kMs));
+  ASSERT_TRUE(f.initialised());
+  f.add_imu(rest_imu(500 * kMs));
+  EXPECT_FALSE(f.initialised());
+  EXPECT_EQ(f.counters().imu_gaps, 1u);
+  f.add_pose(pose_at(501 * kMs, 2, Eigen::Vector3d(0, 0, -1)));
+  f.add_imu(rest_imu(501 * kMs));
+  EXPECT_TRUE(f.initialised());
+  EXPECT_EQ(f.counters().resets, 2u);
+}
+
+TEST(PoseImuFilter, StatusFollowsTheDataTimeSinceTheLastFusedPose) {
+  FilterConfig c = quick_init();
+  c.degraded_after_s = 0.05;
+  c.lost_after_s = 0.2;
+  PoseImuFilter f(c);
+  f.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));
+  for (std::uint64_t ms = 0; ms <= 300; ++ms) {
+    f.add_imu(rest_imu(ms * kMs));
+    const EstimateStatus expect = ms <= 50    ? EstimateStatus::kOk
+                                  : ms <= 200 ? EstimateStatus::kDegraded
+                                              : EstimateStatus::kLost;
+    ASSERT_EQ(f.status(), expect) << ms;
+  }
+}
+
+TEST(PoseImuFilter, BadConfigNamesTheField) {
+  FilterConfig c;
+  c.gate_nis = -1.0;
+  try {
+    PoseImuFilter f(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("filter.gate_nis"), std::string::npos) << e.what();
+  }
+  c = FilterConfig{};
+  c.lost_after_s = 0.01;
+  EXPECT_NE(validate(c).find("filter.lost_after_s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omni::estimator
