@@ -4,14 +4,19 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "omni/bus/node.hpp"
 #include "omni/bus/signals.hpp"
 #include "omni/bus/topics.hpp"
+#include "omni/ctl/command_verbs.hpp"
 #include "omni/ctl/graph_status.hpp"
 #include "omni/msg/schema.hpp"
 #include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/logging.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 
 namespace {
 
@@ -78,6 +83,57 @@ int run_status(const omni::bus::NodeOptions& options, const StatusFlags& flags) 
   return verdict(Clock::now());
 }
 
+struct VerbFlags {
+  std::vector<std::string> args;
+  double timeout_s = 5.0;
+};
+
+// Sends one command once the graph can hear it, then collects acks until the
+// primary responder answered (and a moment more for the others) or timeout.
+int run_command(const omni::bus::NodeOptions& options, const std::string& verb,
+                const VerbFlags& flags) {
+  using namespace omni;
+  const std::uint64_t id = (static_cast<std::uint64_t>(::getpid()) << 32) ^ runtime::monotonic_ns();
+  ctl::CommandRequest req;
+  try {
+    req = ctl::make_request(verb, flags.args, id);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "omnictl: " << e.what() << "\n";
+    return ctl::kBadArguments;
+  }
+  bus::Node node("omnictl", options);
+  ctl::AckCollector acks(id, req.primary);
+  auto sub =
+      node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) { acks.on_ack(a); });
+  auto pub = node.publish(bus::topics::command);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(flags.timeout_s));
+  // Reliable delivery needs the endpoints matched first.
+  while (Clock::now() < deadline && (pub.matched() == 0 || sub.matched() == 0) &&
+         node.spin_once(std::chrono::milliseconds(20))) {
+  }
+  if (pub.matched() == 0) {
+    std::cout << "no service listens to command\n";
+    return ctl::kNoAnswer;
+  }
+  // Give the other readers (HAL, allocator) a moment to match too.
+  const auto settle = std::min(deadline, Clock::now() + std::chrono::milliseconds(300));
+  while (Clock::now() < settle && node.spin_once(std::chrono::milliseconds(20))) {
+  }
+  req.command.hdr.stamp_ns = runtime::monotonic_ns();
+  req.command.hdr.origin_ns = req.command.hdr.stamp_ns;
+  req.command.hdr.seq = 1;
+  pub.write(req.command);
+  Clock::time_point done{};
+  while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
+    if (acks.primary_answered() && done == Clock::time_point{})
+      done = Clock::now() + std::chrono::milliseconds(300);
+    if (done != Clock::time_point{} && Clock::now() >= done) break;
+  }
+  std::cout << acks.report() << std::flush;
+  return acks.exit_code();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -101,6 +157,37 @@ int main(int argc, char** argv) {
       "Exit status: 0 all heard services healthy, 1 not (or fewer than --expect), 3 schema "
       "mismatch.");
 
+  struct Verb {
+    const char* name;
+    const char* help;
+    const char* args;
+  };
+  const Verb verbs[] = {
+      {"arm", "Arm (controller and HAL)", ""},
+      {"disarm", "Disarm (on the ground)", ""},
+      {"takeoff", "Take off to HEIGHT_M above the take-off point (default: controller file)",
+       "HEIGHT_M"},
+      {"land", "Land and disarm at touchdown", ""},
+      {"hold", "Hold the current position", ""},
+      {"mission", "Fly the mission FILE (deploy/missions/*.yaml) from hold", "FILE"},
+      {"mode", "Control mode: omni or conventional", "MODE"},
+      {"allocator", "Switch the allocator to NAME", "NAME"},
+      {"kill", "Motors off at once, wherever the vehicle is", ""},
+      {"param", "Set the controller parameter NAME to VALUE", "NAME VALUE"},
+  };
+  VerbFlags verb_flags;
+  std::vector<std::pair<std::string, CLI::App*>> verb_cmds;
+  for (const auto& v : verbs) {
+    auto* cmd = app.add_subcommand(v.name, v.help);
+    if (v.args[0] != '\0') cmd->add_option("args", verb_flags.args, v.args);
+    cmd->add_option("--timeout", verb_flags.timeout_s, "Seconds to wait for the acks")
+        ->check(CLI::PositiveNumber);
+    cmd->footer(
+        "Exit status: 0 accepted by the primary responder (the controller; the allocator for "
+        "`allocator`) and refused by nobody, 1 refused, 2 bad arguments, 4 no answer in time.");
+    verb_cmds.emplace_back(v.name, cmd);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -111,6 +198,8 @@ int main(int argc, char** argv) {
     const auto options = omni::runtime::resolve_node_options(common);
     omni::bus::install_shutdown_handlers();
     if (*status_cmd) return run_status(options, status);
+    for (const auto& [name, cmd] : verb_cmds)
+      if (*cmd) return run_command(options, name, verb_flags);
   } catch (const std::exception& e) {
     std::cerr << "omnictl: " << e.what() << "\n";
     return 2;

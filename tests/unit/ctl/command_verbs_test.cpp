@@ -1,0 +1,101 @@
+#include "omni/ctl/command_verbs.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "omni/msg/wrench_setpoint.hpp"
+
+namespace omni::ctl {
+namespace {
+
+msg::CommandAck ack(std::uint64_t id, const char* who, std::uint8_t result, const char* why = "") {
+  msg::CommandAck a;
+  a.command_id = id;
+  a.responder.assign(who);
+  a.result = result;
+  a.reason.assign(why);
+  return a;
+}
+
+TEST(CommandVerbs, EachVerbBuildsItsCommand) {
+  auto r = make_request("arm", {}, 7);
+  EXPECT_EQ(r.command.kind, msg::CMD_ARM);
+  EXPECT_TRUE(r.command.target.empty()) << "broadcast: the HAL arms too";
+  EXPECT_EQ(r.primary, "controller");
+  EXPECT_EQ(r.command.command_id, 7u);
+  EXPECT_TRUE(make_request("kill", {}, 1).command.target.empty());
+  EXPECT_TRUE(make_request("disarm", {}, 1).command.target.empty());
+
+  r = make_request("takeoff", {"2.5"}, 1);
+  EXPECT_EQ(r.command.kind, msg::CMD_TAKEOFF);
+  EXPECT_EQ(r.command.target.view(), "controller");
+  EXPECT_DOUBLE_EQ(r.command.param[0], 2.5);
+  EXPECT_DOUBLE_EQ(make_request("takeoff", {}, 1).command.param[0], 0.0) << "controller default";
+
+  r = make_request("mission", {"square.yaml"}, 1);
+  EXPECT_EQ(r.command.kind, msg::CMD_MISSION);
+  EXPECT_TRUE(std::filesystem::path(std::string(r.command.text.view())).is_absolute());
+
+  EXPECT_DOUBLE_EQ(make_request("mode", {"conventional"}, 1).command.param[0],
+                   msg::CONTROL_MODE_CONVENTIONAL);
+  EXPECT_DOUBLE_EQ(make_request("mode", {"omni"}, 1).command.param[0], msg::CONTROL_MODE_OMNI);
+
+  r = make_request("allocator", {"qp"}, 1);
+  EXPECT_EQ(r.command.kind, msg::CMD_SET_ALLOCATOR);
+  EXPECT_EQ(r.command.target.view(), "allocator");
+  EXPECT_EQ(r.primary, "allocator");
+  EXPECT_EQ(r.command.text.view(), "qp");
+
+  r = make_request("param", {"velocity.xy_p", "1.5"}, 1);
+  EXPECT_EQ(r.command.kind, msg::CMD_SET_PARAM);
+  EXPECT_EQ(r.command.text.view(), "velocity.xy_p");
+  EXPECT_DOUBLE_EQ(r.command.param[0], 1.5);
+  EXPECT_EQ(make_request("land", {}, 1).command.kind, msg::CMD_LAND);
+  EXPECT_EQ(make_request("hold", {}, 1).command.kind, msg::CMD_HOLD);
+}
+
+TEST(CommandVerbs, BadArgumentsAreRefusedBeforeSending) {
+  EXPECT_THROW(make_request("takeoff", {"high"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("takeoff", {"nan"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("takeoff", {"-1"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("mode", {"sideways"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("mission", {}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("param", {"x"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("param", {"x", "inf"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("arm", {"now"}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("fly", {}, 1), std::invalid_argument);
+  EXPECT_THROW(make_request("mission", {std::string(200, 'a')}, 1), std::invalid_argument);
+}
+
+TEST(AckCollector, PrimaryAcceptedAndNobodyRefusedIsSuccess) {
+  AckCollector c(5, "controller");
+  EXPECT_FALSE(c.on_ack(ack(6, "controller", msg::ACK_REJECTED))) << "another command's";
+  EXPECT_EQ(c.exit_code(), kNoAnswer);
+  EXPECT_TRUE(c.on_ack(ack(5, "hal-sim", msg::ACK_ACCEPTED)));
+  EXPECT_EQ(c.exit_code(), kNoAnswer) << "the HAL alone does not decide";
+  EXPECT_TRUE(c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED, "armed")));
+  EXPECT_EQ(c.exit_code(), kAccepted);
+  EXPECT_NE(c.report().find("controller: ACCEPTED (armed)"), std::string::npos) << c.report();
+  EXPECT_NE(c.report().find("hal-sim: ACCEPTED"), std::string::npos);
+}
+
+TEST(AckCollector, ARefusalAnywhereFails) {
+  AckCollector c(5, "controller");
+  c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED));
+  c.on_ack(ack(5, "hal-sim", msg::ACK_REJECTED, "not ready"));
+  EXPECT_EQ(c.exit_code(), kRefused);
+  AckCollector d(5, "controller");
+  d.on_ack(ack(5, "controller", msg::ACK_REJECTED, "estimate not ok (lost)"));
+  EXPECT_EQ(d.exit_code(), kRefused);
+  EXPECT_NE(d.report().find("REJECTED (estimate not ok (lost))"), std::string::npos);
+}
+
+TEST(AckCollector, SilenceIsReportedAsATimeout) {
+  AckCollector c(5, "allocator");
+  EXPECT_EQ(c.exit_code(), kNoAnswer);
+  EXPECT_NE(c.report().find("no answer from allocator (timed out)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omni::ctl

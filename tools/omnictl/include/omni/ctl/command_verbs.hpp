@@ -1,0 +1,64 @@
+#ifndef OMNI_CTL_COMMAND_VERBS_HPP
+#define OMNI_CTL_COMMAND_VERBS_HPP
+
+// omnictl's command verbs: what each sends on `command`, whom it waits for,
+// and how the acks that come back decide its exit status.
+//
+//   arm, disarm, kill       broadcast (the HAL acts on them too); primary: controller
+//   takeoff [h], land, hold, mission FILE, mode omni|conventional, param NAME VALUE
+//                           to the controller
+//   allocator NAME          CMD_SET_ALLOCATOR to the allocator
+//
+// Exit status: 0 when the primary responder accepted and nobody rejected or
+// failed; 1 when someone refused; 4 when the primary did not answer in time.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni/msg/command.hpp"
+
+namespace omni::ctl {
+
+inline constexpr int kAccepted = 0;
+inline constexpr int kRefused = 1;
+inline constexpr int kBadArguments = 2;
+inline constexpr int kNoAnswer = 4;
+
+struct CommandRequest {
+  msg::Command command{};
+  std::string primary;  // the responder whose ack decides
+};
+
+// Builds the request for a verb and its arguments; throws
+// std::invalid_argument with a message for the user on bad arguments.
+CommandRequest make_request(const std::string& verb, const std::vector<std::string>& args,
+                            std::uint64_t command_id);
+
+const char* ack_result_name(std::uint8_t result);
+
+// The acks of one command, as they come.
+class AckCollector {
+ public:
+  AckCollector(std::uint64_t command_id, std::string primary)
+      : id_(command_id), primary_(std::move(primary)) {}
+  // Returns false for an ack of another command.
+  bool on_ack(const msg::CommandAck& ack);
+  bool primary_answered() const { return primary_answered_; }
+  int exit_code() const;
+  // One line per responder: "controller: ACCEPTED (reason)"; then a line
+  // naming the primary when it never answered.
+  std::string report() const;
+
+ private:
+  std::uint64_t id_;
+  std::string primary_;
+  bool primary_answered_ = false;
+  bool primary_accepted_ = false;
+  bool anyone_refused_ = false;
+  std::vector<msg::CommandAck> acks_;
+};
+
+}  // namespace omni::ctl
+
+#endif
