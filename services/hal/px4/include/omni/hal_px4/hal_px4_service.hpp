@@ -1,0 +1,97 @@
+#ifndef OMNI_HAL_PX4_HAL_PX4_SERVICE_HPP
+#define OMNI_HAL_PX4_HAL_PX4_SERVICE_HPP
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "omni/bus/node.hpp"
+#include "omni/hal_px4/actuator_mapping.hpp"
+#include "omni/hal_px4/offboard_link.hpp"
+#include "omni/hal_px4/px4_clock.hpp"
+#include "omni/hal_px4/px4_plausibility.hpp"
+#include "omni/hal_px4/px4_topics.hpp"
+#include "omni/hal_sim/actuator_command_gate.hpp"
+#include "omni/model/vehicle.hpp"
+#include "omni/msg/all.hpp"
+#include "omni/runtime/health_reporter.hpp"
+#include "omni/runtime/logging.hpp"
+
+namespace omni::hal_px4 {
+
+struct HalPx4Options {
+  std::string px4_namespace;  // "" = rt/fmu/..., else rt/<ns>/fmu/...
+  LinkConfig link;
+  std::uint32_t clock_id = 1;
+  bool forward_mocap = true;  // mocap_pose -> fmu/in/vehicle_visual_odometry
+};
+
+// omni-hal-px4: the graph's HAL contract (in actuator_command, command; out
+// imu, actuator_feedback, hal_status, command_ack) over PX4's uXRCE-DDS bridge.
+// Everything runs on the node's executor thread.
+class HalPx4Service {
+ public:
+  HalPx4Service(bus::Node& node, runtime::HealthReporter& health, const model::VehicleSpec& vehicle,
+                HalPx4Options options);
+
+  msg::HalStatus status(std::uint64_t now_ns) const;
+  const OffboardLink& link() const { return link_; }
+
+ private:
+  void on_tick();
+  void on_sensor_combined(const px4::SensorCombined_& s);
+  void on_vehicle_status(const px4::VehicleStatus_& s);
+  void on_actuator_command(const msg::ActuatorCommand& cmd);
+  void on_command(const msg::Command& cmd);
+  void on_mocap(const msg::MocapPose& pose);
+  void flush(OffboardLink::Outbox& out, std::uint64_t now_ns);
+  void publish_setpoints(const px4::ActuatorMotors_& motors, const px4::ActuatorServos_& servos,
+                         std::uint64_t now_ns);
+  void publish_status(std::uint64_t now_ns);
+  std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
+
+  bus::Node& node_;
+  runtime::HealthReporter& health_;
+  HalPx4Options options_;
+  ActuatorMapping mapping_;
+  hal_sim::ActuatorCommandGate gate_;
+  OffboardLink link_;
+  Px4Clock clock_;
+  Px4Plausibility plausibility_;
+  Px4Topics topics_;
+
+  bus::Publisher<px4::OffboardControlMode_> heartbeat_pub_;
+  bus::Publisher<px4::ActuatorMotors_> motors_pub_;
+  bus::Publisher<px4::ActuatorServos_> servos_pub_;
+  bus::Publisher<px4::VehicleCommand_> vehicle_command_pub_;
+  bus::Publisher<px4::VehicleOdometry_> visual_odometry_pub_;
+  bus::Publisher<msg::Imu> imu_pub_;
+  bus::Publisher<msg::ActuatorFeedback> feedback_pub_;
+  bus::Publisher<msg::HalStatus> status_pub_;
+  bus::Publisher<msg::CommandAck> ack_pub_;
+
+  // The PX4 stamp of each recent imu, so ActuatorMotors.timestamp_sample can
+  // name the SensorCombined its command answers (PX4's lockstep pairing).
+  struct StampPair {
+    std::uint64_t graph_ns = 0;
+    std::uint64_t px4_us = 0;
+  };
+  std::array<StampPair, 64> recent_{};
+  std::size_t recent_next_ = 0;
+
+  std::uint64_t imu_seq_ = 0;
+  std::uint64_t feedback_seq_ = 0;
+  std::uint64_t status_seq_ = 0;
+  std::uint64_t last_setpoint_ns_ = 0;
+  std::uint64_t last_status_pub_ns_ = 0;
+  std::uint64_t rejected_commands_ = 0;
+  double battery_v_ = 0.0;
+  double battery_remaining_ = -1.0;
+  double battery_scale_ = 1.0;
+  Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
+  runtime::RateLimitedLog reject_log_;
+};
+
+}  // namespace omni::hal_px4
+
+#endif

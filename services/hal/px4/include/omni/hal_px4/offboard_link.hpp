@@ -1,0 +1,140 @@
+#ifndef OMNI_HAL_PX4_OFFBOARD_LINK_HPP
+#define OMNI_HAL_PX4_OFFBOARD_LINK_HPP
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "omni/msg/command.hpp"
+#include "px4_msgs/msg/VehicleCommand.hpp"
+#include "px4_msgs/msg/VehicleCommandAck.hpp"
+#include "px4_msgs/msg/VehicleStatus.hpp"
+
+namespace omni::hal_px4 {
+
+// What the HAL does when the graph's actuator_command goes stale in flight.
+enum class StaleFallback : std::uint8_t { kLand, kHold };
+
+struct LinkConfig {
+  std::uint64_t heartbeat_period_ns = 50'000'000;  // OffboardControlMode at 20 Hz
+  // PX4 needs more than 1 s of heartbeat before it allows offboard or arming
+  // (commander: offboard_control_mode must be fresh and the mode "available").
+  std::uint64_t warmup_ns = 1'100'000'000;
+  std::uint64_t command_deadline_ns = 50'000'000;
+  std::uint64_t ack_timeout_ns = 1'000'000'000;
+  std::uint64_t status_timeout_ns = 1'000'000'000;
+  StaleFallback fallback = StaleFallback::kLand;
+  std::uint8_t target_system = 1;
+  std::uint8_t target_component = 1;
+  std::uint8_t source_system = 1;
+  std::uint16_t source_component = 191;  // MAV_COMP_ID_ONBOARD_COMPUTER
+};
+
+// The offboard handshake and its safety rules, as pure logic over data time
+// (the graph clock): no DDS, so every rule is testable with made-up times.
+//
+//   connecting --status+plausible--> ready --CMD_ARM--> starting
+//   starting: DO_SET_MODE offboard (176, p1 1, p2 6), then ARM (400, p1 1),
+//             each awaiting its VehicleCommandAck --> active
+//   active: setpoints flow. PX4 leaves offboard (pilot, PX4 failsafe) -->
+//           taken_over; actuator_command stale --> fallback (Land or Hold is
+//           commanded). Both stop the setpoints at once and stay until an
+//           explicit CMD_ARM re-enters. PX4 disarming --> ready.
+class OffboardLink {
+ public:
+  enum class Phase : std::uint8_t {
+    kConnecting,
+    kRefused,
+    kReady,
+    kStarting,
+    kActive,
+    kTakenOver,
+    kFallback,
+  };
+
+  struct Outbox {
+    std::vector<px4_msgs::msg::dds_::VehicleCommand_> commands;
+    std::vector<msg::CommandAck> acks;  // final answers to our commands
+    std::vector<std::string> events;    // for the log and hal_status
+  };
+
+  LinkConfig config;
+
+  explicit OffboardLink(LinkConfig config, std::string responder = "hal-px4");
+
+  // Time passes: heartbeat bookkeeping, ack timeouts, stale commands.
+  void on_tick(std::uint64_t now_ns, Outbox& out);
+  // Set by the caller when the heartbeat has been published.
+  void heartbeat_sent(std::uint64_t now_ns);
+  bool heartbeat_due(std::uint64_t now_ns) const;
+
+  void on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s, std::uint64_t now_ns,
+                         Outbox& out);
+  void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
+              Outbox& out);
+  void on_actuator_command(std::uint64_t now_ns);
+  // The data did not decode as PX4 1.16: refuse for good.
+  void refuse(const std::string& reason, Outbox& out);
+  void plausible() { plausible_ = true; }
+
+  // The immediate ack result for a graph command; a command that needs PX4
+  // answers ACK_IN_PROGRESS here and its final ack comes through the Outbox.
+  std::uint8_t on_command(const msg::Command& cmd, std::uint64_t now_ns, std::string& reason,
+                          Outbox& out);
+
+  Phase phase() const { return phase_; }
+  // Actuator setpoints may be published at all (NaN or values).
+  bool setpoints_allowed() const;
+  // Setpoints may carry thrust: we are active and PX4 says armed in offboard.
+  bool flying_allowed() const;
+  bool px4_armed() const { return armed_; }
+  std::uint8_t nav_state() const { return nav_state_; }
+  bool px4_failsafe() const { return failsafe_; }
+  bool link_ok(std::uint64_t now_ns) const;
+  std::uint8_t hal_failsafe() const;  // omni::msg::FAILSAFE_*
+  const std::string& refusal() const { return refusal_; }
+  double heartbeat_age_s(std::uint64_t now_ns) const;
+
+ private:
+  enum class Step : std::uint8_t { kSetMode, kArm, kDisarm, kFallbackMode };
+  struct Pending {
+    msg::Command cmd;
+    bool answer;  // a graph command waits for the final ack
+    Step step;
+    std::uint32_t px4_command;
+    std::uint64_t sent_ns;
+  };
+
+  px4_msgs::msg::dds_::VehicleCommand_ make(std::uint32_t command, float p1, float p2 = 0.f,
+                                            float p3 = 0.f) const;
+  void send(const msg::Command& cmd, bool answer, Step step,
+            px4_msgs::msg::dds_::VehicleCommand_ vc, std::uint64_t now_ns, Outbox& out);
+  void finish(std::uint8_t result, const std::string& reason, Outbox& out);
+  void enter_fallback(std::uint64_t now_ns, Outbox& out);
+
+  std::string responder_;
+  Phase phase_ = Phase::kConnecting;
+  bool plausible_ = false;
+  std::string refusal_;
+  std::optional<std::uint64_t> heartbeat_since_ns_;
+  std::uint64_t last_heartbeat_ns_ = 0;
+  std::uint64_t last_status_ns_ = 0;
+  bool have_status_ = false;
+  bool armed_ = false;
+  bool failsafe_ = false;
+  std::uint8_t nav_state_ = 0;
+  // Seen since the last (re-)entry, so a status older than our command does
+  // not read as a takeover.
+  bool seen_offboard_ = false;
+  bool seen_armed_ = false;
+  std::uint64_t last_command_ns_ = 0;
+  std::optional<Pending> pending_;
+};
+
+const char* to_string(OffboardLink::Phase phase);
+const char* px4_result_name(std::uint8_t result);
+
+}  // namespace omni::hal_px4
+
+#endif

@@ -1,0 +1,49 @@
+#ifndef OMNI_HAL_PX4_PX4_CLOCK_HPP
+#define OMNI_HAL_PX4_PX4_CLOCK_HPP
+
+#include <cstdint>
+
+#include "px4_msgs/msg/TimesyncStatus.hpp"
+
+namespace omni::hal_px4 {
+
+// PX4 stamps in microseconds since its boot (hrt_absolute_time); the graph
+// runs on CLOCK_MONOTONIC ns (DESIGN.md §2). Two ways to relate them:
+//
+//  1. Time sync (preferred). PX4's uXRCE-DDS client runs the XRCE time-sync
+//     protocol with the agent and publishes TimesyncStatus, whose
+//     estimated_offset is the smoothed (companion clock - PX4 clock) in us.
+//     The agent answers with the companion's CLOCK_REALTIME, so
+//       graph_ns = (px4_us + estimated_offset) * 1000 - (realtime - monotonic)
+//     where (realtime - monotonic) is read on this host each time.
+//  2. Arrival (fallback, before the first TimesyncStatus or with
+//     UXRCE_DDS_SYNCT = 0): the smallest (arrival - PX4 stamp) seen, i.e. the
+//     least-delayed sample defines the offset. That overstates every stamp by
+//     the link's minimum latency, well under a millisecond on Ethernet and a
+//     few on a serial link; hal_status keeps link_ok but the log says which
+//     method is in use.
+class Px4Clock {
+ public:
+  enum class Method : std::uint8_t { kNone, kArrival, kTimesync };
+
+  // realtime_minus_monotonic_ns: this host's CLOCK_REALTIME - CLOCK_MONOTONIC now.
+  void on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
+                   std::int64_t realtime_minus_monotonic_ns);
+  // Every PX4 sample with its arrival time on the graph clock.
+  void on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns);
+
+  Method method() const { return method_; }
+  bool valid() const { return method_ != Method::kNone; }
+  std::uint64_t to_graph_ns(std::uint64_t px4_us) const;
+  std::uint64_t to_px4_us(std::uint64_t graph_ns) const;
+  // graph_ns - px4_ns.
+  std::int64_t offset_ns() const { return offset_ns_; }
+
+ private:
+  Method method_ = Method::kNone;
+  std::int64_t offset_ns_ = 0;
+};
+
+}  // namespace omni::hal_px4
+
+#endif

@@ -1,0 +1,323 @@
+#include "omni/hal_px4/offboard_link.hpp"
+
+#include <fmt/format.h>
+
+#include "omni/msg/health.hpp"
+#include "omni/runtime/command_ack.hpp"
+
+namespace omni::hal_px4 {
+
+namespace {
+namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
+namespace Ack = px4_msgs::msg::VehicleCommandAck_Constants;
+namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+
+// MAVLink MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, and PX4's custom main modes
+// (px4_custom_mode.h): 6 = OFFBOARD, 4 = AUTO with sub mode 3 = LOITER.
+constexpr float kCustomModeEnabled = 1.f;
+constexpr float kMainModeOffboard = 6.f;
+constexpr float kMainModeAuto = 4.f;
+constexpr float kAutoLoiter = 3.f;
+// MAV_CMD_COMPONENT_ARM_DISARM param2 that forces a disarm in the air.
+constexpr float kForceDisarm = 21196.f;
+}  // namespace
+
+const char* to_string(OffboardLink::Phase phase) {
+  switch (phase) {
+    case OffboardLink::Phase::kConnecting:
+      return "connecting";
+    case OffboardLink::Phase::kRefused:
+      return "refused";
+    case OffboardLink::Phase::kReady:
+      return "ready";
+    case OffboardLink::Phase::kStarting:
+      return "starting";
+    case OffboardLink::Phase::kActive:
+      return "active";
+    case OffboardLink::Phase::kTakenOver:
+      return "taken over";
+    case OffboardLink::Phase::kFallback:
+      return "fallback";
+  }
+  return "?";
+}
+
+const char* px4_result_name(std::uint8_t result) {
+  switch (result) {
+    case Ack::VEHICLE_CMD_RESULT_ACCEPTED:
+      return "ACCEPTED";
+    case Ack::VEHICLE_CMD_RESULT_TEMPORARILY_REJECTED:
+      return "TEMPORARILY_REJECTED";
+    case Ack::VEHICLE_CMD_RESULT_DENIED:
+      return "DENIED";
+    case Ack::VEHICLE_CMD_RESULT_UNSUPPORTED:
+      return "UNSUPPORTED";
+    case Ack::VEHICLE_CMD_RESULT_FAILED:
+      return "FAILED";
+    case Ack::VEHICLE_CMD_RESULT_IN_PROGRESS:
+      return "IN_PROGRESS";
+    case Ack::VEHICLE_CMD_RESULT_CANCELLED:
+      return "CANCELLED";
+  }
+  return "unknown result";
+}
+
+OffboardLink::OffboardLink(LinkConfig c, std::string responder)
+    : config(c), responder_(std::move(responder)) {}
+
+bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
+  return !heartbeat_since_ns_ || now_ns >= last_heartbeat_ns_ + config.heartbeat_period_ns;
+}
+
+void OffboardLink::heartbeat_sent(std::uint64_t now_ns) {
+  if (!heartbeat_since_ns_) heartbeat_since_ns_ = now_ns;
+  last_heartbeat_ns_ = now_ns;
+}
+
+double OffboardLink::heartbeat_age_s(std::uint64_t now_ns) const {
+  return heartbeat_since_ns_ && now_ns > *heartbeat_since_ns_
+             ? static_cast<double>(now_ns - *heartbeat_since_ns_) * 1e-9
+             : 0.0;
+}
+
+bool OffboardLink::link_ok(std::uint64_t now_ns) const {
+  return have_status_ && phase_ != Phase::kRefused &&
+         now_ns <= last_status_ns_ + config.status_timeout_ns;
+}
+
+bool OffboardLink::setpoints_allowed() const {
+  return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused;
+}
+
+bool OffboardLink::flying_allowed() const {
+  return phase_ == Phase::kActive && armed_ && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
+}
+
+std::uint8_t OffboardLink::hal_failsafe() const {
+  switch (phase_) {
+    case Phase::kTakenOver:
+      return msg::FAILSAFE_PILOT_TAKEOVER;
+    case Phase::kFallback:
+      return msg::FAILSAFE_FALLBACK_LAND;
+    default:
+      return msg::FAILSAFE_NONE;
+  }
+}
+
+px4_msgs::msg::dds_::VehicleCommand_ OffboardLink::make(std::uint32_t command, float p1, float p2,
+                                                        float p3) const {
+  px4_msgs::msg::dds_::VehicleCommand_ vc{};
+  vc.command = command;
+  vc.param1 = p1;
+  vc.param2 = p2;
+  vc.param3 = p3;
+  vc.param4 = 0.f;
+  vc.param5 = 0.0;
+  vc.param6 = 0.0;
+  vc.param7 = 0.f;
+  vc.target_system = config.target_system;
+  vc.target_component = config.target_component;
+  vc.source_system = config.source_system;
+  vc.source_component = config.source_component;
+  vc.confirmation = 0;
+  vc.from_external = true;
+  return vc;
+}
+
+void OffboardLink::send(const msg::Command& cmd, bool answer, Step step,
+                        px4_msgs::msg::dds_::VehicleCommand_ vc, std::uint64_t now_ns,
+                        Outbox& out) {
+  pending_ = Pending{cmd, answer, step, vc.command, now_ns};
+  out.commands.push_back(vc);
+}
+
+void OffboardLink::finish(std::uint8_t result, const std::string& reason, Outbox& out) {
+  if (pending_ && pending_->answer) {
+    out.acks.push_back(runtime::make_ack(pending_->cmd, responder_, result, reason));
+  }
+  pending_.reset();
+}
+
+void OffboardLink::refuse(const std::string& reason, Outbox& out) {
+  if (phase_ == Phase::kRefused) return;
+  phase_ = Phase::kRefused;
+  refusal_ = reason;
+  finish(msg::ACK_REJECTED, reason, out);
+  out.events.push_back("refusing PX4: " + reason);
+}
+
+void OffboardLink::on_actuator_command(std::uint64_t now_ns) {
+  last_command_ns_ = now_ns;
+}
+
+void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out) {
+  phase_ = Phase::kFallback;
+  // A graph command waiting on PX4 is overtaken by the fallback.
+  finish(msg::ACK_FAILED, "overtaken by the stale-command fallback", out);
+  msg::Command none{};
+  if (config.fallback == StaleFallback::kLand) {
+    send(none, false, Step::kFallbackMode, make(Cmd::VEHICLE_CMD_NAV_LAND, 0.f), now_ns, out);
+    out.events.push_back("actuator_command stale: setpoints stopped, PX4 commanded to Land");
+  } else {
+    send(none, false, Step::kFallbackMode,
+         make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeAuto, kAutoLoiter), now_ns,
+         out);
+    out.events.push_back("actuator_command stale: setpoints stopped, PX4 commanded to Hold");
+  }
+}
+
+void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
+  if (pending_ && now_ns > pending_->sent_ns + config.ack_timeout_ns) {
+    const std::string what = fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
+                                         pending_->px4_command, config.ack_timeout_ns * 1e-9);
+    out.events.push_back(what);
+    const bool starting = phase_ == Phase::kStarting;
+    finish(msg::ACK_FAILED, what, out);
+    if (starting) phase_ = Phase::kReady;
+  }
+  if (phase_ == Phase::kActive && flying_allowed() &&
+      now_ns > last_command_ns_ + config.command_deadline_ns) {
+    enter_fallback(now_ns, out);
+  }
+}
+
+void OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s,
+                                     std::uint64_t now_ns, Outbox& out) {
+  have_status_ = true;
+  last_status_ns_ = now_ns;
+  const bool was_armed = armed_;
+  armed_ = s.arming_state == Status::ARMING_STATE_ARMED;
+  nav_state_ = s.nav_state;
+  failsafe_ = s.failsafe;
+  if (phase_ == Phase::kConnecting && plausible_) {
+    phase_ = Phase::kReady;
+    out.events.push_back("PX4 connected");
+  }
+  const bool offboard = nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
+  if (phase_ == Phase::kStarting || phase_ == Phase::kActive) {
+    if (offboard) seen_offboard_ = true;
+    if (armed_) seen_armed_ = true;
+  }
+  if (phase_ == Phase::kActive) {
+    if (seen_armed_ && !armed_) {
+      phase_ = Phase::kReady;
+      out.events.push_back("PX4 disarmed");
+    } else if (seen_offboard_ && !offboard) {
+      phase_ = Phase::kTakenOver;
+      out.events.push_back(fmt::format(
+          "PX4 left offboard (nav_state {}{}): setpoints stopped, re-entry needs CMD_ARM",
+          nav_state_, failsafe_ ? ", PX4 failsafe" : ", pilot"));
+    }
+  } else if ((phase_ == Phase::kTakenOver || phase_ == Phase::kFallback) && was_armed && !armed_) {
+    out.events.push_back("PX4 disarmed after " + std::string(to_string(phase_)));
+    phase_ = Phase::kReady;
+  }
+}
+
+void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
+                          Outbox& out) {
+  if (!pending_ || ack.command != pending_->px4_command) return;
+  if (ack.result == Ack::VEHICLE_CMD_RESULT_IN_PROGRESS) return;
+  const bool ok = ack.result == Ack::VEHICLE_CMD_RESULT_ACCEPTED;
+  const std::string result = px4_result_name(ack.result);
+  switch (pending_->step) {
+    case Step::kSetMode:
+      if (!ok) {
+        phase_ = Phase::kReady;
+        finish(msg::ACK_REJECTED, "PX4 refused offboard mode: " + result, out);
+        return;
+      }
+      {
+        const msg::Command cmd = pending_->cmd;
+        send(cmd, true, Step::kArm, make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 1.f), now_ns, out);
+      }
+      return;
+    case Step::kArm:
+      if (!ok) {
+        phase_ = Phase::kReady;
+        finish(msg::ACK_REJECTED, "PX4 refused to arm: " + result, out);
+        return;
+      }
+      phase_ = Phase::kActive;
+      // The graph has the deadline from now on to answer.
+      last_command_ns_ = now_ns;
+      out.events.push_back("armed in offboard");
+      finish(msg::ACK_ACCEPTED, "armed in PX4 offboard", out);
+      return;
+    case Step::kDisarm:
+      if (ok) phase_ = Phase::kReady;
+      finish(ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
+             ok ? "disarmed" : "PX4 refused to disarm: " + result, out);
+      return;
+    case Step::kFallbackMode:
+      out.events.push_back(std::string("PX4 answered the fallback command: ") + result);
+      finish(ok ? msg::ACK_ACCEPTED : msg::ACK_FAILED, result, out);
+      return;
+  }
+}
+
+std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now_ns,
+                                      std::string& reason, Outbox& out) {
+  switch (cmd.kind) {
+    case msg::CMD_ARM: {
+      if (phase_ == Phase::kRefused) {
+        reason = refusal_;
+        return msg::ACK_REJECTED;
+      }
+      if (!link_ok(now_ns)) {
+        reason = "no vehicle_status_v1 from PX4 (is the agent running, and is it PX4 1.16?)";
+        return msg::ACK_REJECTED;
+      }
+      if (phase_ == Phase::kConnecting) {
+        reason = "PX4 data not yet checked";
+        return msg::ACK_REJECTED;
+      }
+      if (pending_) {
+        reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
+        return msg::ACK_REJECTED;
+      }
+      if (phase_ == Phase::kActive) {
+        reason = "already armed in offboard";
+        return msg::ACK_ACCEPTED;
+      }
+      const double age = heartbeat_age_s(now_ns);
+      if (heartbeat_age_s(now_ns) * 1e9 < static_cast<double>(config.warmup_ns)) {
+        reason = fmt::format(
+            "offboard heartbeat has run {:.2f} s; PX4 needs more than 1 s before offboard", age);
+        return msg::ACK_REJECTED;
+      }
+      phase_ = Phase::kStarting;
+      seen_offboard_ = false;
+      seen_armed_ = false;
+      send(cmd, true, Step::kSetMode,
+           make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeOffboard), now_ns, out);
+      reason = "switching PX4 to offboard, then arming";
+      return msg::ACK_IN_PROGRESS;
+    }
+    case msg::CMD_DISARM:
+    case msg::CMD_KILL: {
+      const bool kill = cmd.kind == msg::CMD_KILL || cmd.param[0] == kForceDisarm;
+      if (!link_ok(now_ns)) {
+        reason = "no link to PX4";
+        return msg::ACK_FAILED;
+      }
+      if (pending_ && !kill) {
+        reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
+        return msg::ACK_REJECTED;
+      }
+      finish(msg::ACK_FAILED, "overtaken by a disarm", out);
+      // Motors go to NaN at once, whatever PX4 answers.
+      if (phase_ == Phase::kActive || phase_ == Phase::kStarting) phase_ = Phase::kReady;
+      send(cmd, true, Step::kDisarm,
+           make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,
+           out);
+      reason = kill ? "force disarm sent to PX4" : "disarm sent to PX4";
+      return msg::ACK_IN_PROGRESS;
+    }
+    default:
+      reason = "not a HAL command";
+      return msg::ACK_UNSUPPORTED;
+  }
+}
+
+}  // namespace omni::hal_px4

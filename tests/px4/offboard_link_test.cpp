@@ -1,0 +1,229 @@
+// The offboard handshake and its safety rules over made-up data time.
+#include <gtest/gtest.h>
+
+#include "omni/hal_px4/offboard_link.hpp"
+#include "omni/msg/health.hpp"
+
+namespace omni::hal_px4 {
+namespace {
+
+namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
+namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
+namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+constexpr std::uint64_t kMs = 1'000'000;
+
+px4_msgs::msg::dds_::VehicleStatus_ status(bool armed, std::uint8_t nav) {
+  px4_msgs::msg::dds_::VehicleStatus_ s{};
+  s.timestamp = 1;
+  s.arming_state = armed ? Status::ARMING_STATE_ARMED : Status::ARMING_STATE_DISARMED;
+  s.nav_state = nav;
+  return s;
+}
+
+px4_msgs::msg::dds_::VehicleCommandAck_ ack(std::uint32_t command, std::uint8_t result) {
+  px4_msgs::msg::dds_::VehicleCommandAck_ a{};
+  a.command = command;
+  a.result = result;
+  return a;
+}
+
+msg::Command graph_command(std::uint8_t kind, std::uint64_t id = 7) {
+  msg::Command c{};
+  c.kind = kind;
+  c.command_id = id;
+  c.target.assign("hal-px4");
+  return c;
+}
+
+// A link with the heartbeat running from t = 0 and PX4 connected, disarmed.
+struct Fixture {
+  OffboardLink link{LinkConfig{}};
+  std::uint64_t t = 0;
+  OffboardLink::Outbox out;
+
+  Fixture() {
+    link.plausible();
+    advance(0);
+    link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
+  }
+  void advance(std::uint64_t dt_ns) {
+    const std::uint64_t end = t + dt_ns;
+    do {
+      if (link.heartbeat_due(t)) link.heartbeat_sent(t);
+      link.on_tick(t, out);
+      t += kMs;
+    } while (t <= end);
+    t = end;
+  }
+  std::uint8_t command(std::uint8_t kind, std::string& reason) {
+    return link.on_command(graph_command(kind), t, reason, out);
+  }
+  // Runs the whole arm sequence with PX4 accepting.
+  void arm() {
+    std::string reason;
+    ASSERT_EQ(command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+    link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), t, out);
+    link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), t, out);
+    link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), t,
+                out);
+    link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), t, out);
+    ASSERT_TRUE(link.flying_allowed());
+  }
+};
+
+TEST(OffboardLink, ArmBeforeOneSecondOfHeartbeatIsRefused) {
+  Fixture f;
+  f.advance(500 * kMs);
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("more than 1 s"), std::string::npos) << reason;
+  EXPECT_TRUE(f.out.commands.empty());
+}
+
+TEST(OffboardLink, HandshakeSendsOffboardThenArmWithPx4Fields) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  const auto& mode = f.out.commands[0];
+  EXPECT_EQ(mode.command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+  EXPECT_EQ(mode.param1, 1.f);
+  EXPECT_EQ(mode.param2, 6.f);
+  EXPECT_EQ(mode.target_system, 1);
+  EXPECT_EQ(mode.target_component, 1);
+  EXPECT_TRUE(mode.from_external);
+  EXPECT_FALSE(f.link.flying_allowed());
+
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  ASSERT_EQ(f.out.commands.size(), 2u);
+  EXPECT_EQ(f.out.commands[1].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
+  EXPECT_EQ(f.out.commands[1].param1, 1.f);
+  EXPECT_TRUE(f.out.acks.empty()) << "the graph's ack waits for PX4's arm ack";
+
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
+  EXPECT_EQ(f.out.acks[0].command_id, 7u);
+  EXPECT_FALSE(f.link.flying_allowed()) << "not before PX4's status says armed in offboard";
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_TRUE(f.link.flying_allowed());
+}
+
+TEST(OffboardLink, Px4RefusalBecomesARejectedAckNamingTheResult) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
+                f.out);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_REJECTED);
+  EXPECT_NE(f.out.acks[0].reason.view().find("DENIED"), std::string_view::npos);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kReady);
+}
+
+TEST(OffboardLink, MissingAckFailsAfterTheTimeout) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t + 500 * kMs, f.out);
+  f.advance(1100 * kMs);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_FAILED);
+}
+
+TEST(OffboardLink, StaleCommandsStopSetpointsAndCommandLandWithinTheDeadline) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.arm();
+  f.out.commands.clear();
+  for (int i = 0; i < 20; ++i) {
+    f.link.on_actuator_command(f.t);
+    f.advance(10 * kMs);
+  }
+  EXPECT_TRUE(f.link.setpoints_allowed());
+  const std::uint64_t last = f.t - 10 * kMs;
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.advance(40 * kMs);
+  EXPECT_TRUE(f.out.commands.empty()) << "within the deadline nothing happens";
+  f.advance(30 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_NAV_LAND);
+  EXPECT_LE(f.t - last, 50 * kMs + f.link.config.heartbeat_period_ns);
+  EXPECT_FALSE(f.link.setpoints_allowed());
+  EXPECT_EQ(f.link.hal_failsafe(), msg::FAILSAFE_FALLBACK_LAND);
+}
+
+TEST(OffboardLink, HoldFallbackCommandsLoiter) {
+  Fixture f;
+  f.link.config.fallback = StaleFallback::kHold;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.arm();
+  f.out.commands.clear();
+  f.advance(100 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+  EXPECT_EQ(f.out.commands[0].param2, 4.f);
+  EXPECT_EQ(f.out.commands[0].param3, 3.f);
+}
+
+TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.arm();
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
+  EXPECT_FALSE(f.link.setpoints_allowed());
+  EXPECT_EQ(f.link.hal_failsafe(), msg::FAILSAFE_PILOT_TAKEOVER);
+  // Staying taken over: neither time nor fresh commands bring the setpoints back.
+  f.link.on_actuator_command(f.t);
+  f.advance(500 * kMs);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_FALSE(f.link.setpoints_allowed());
+  // Re-entry is the arm sequence again.
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.out.commands.clear();
+  f.arm();
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+}
+
+TEST(OffboardLink, RefusedLinkNeverArms) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.link.refuse("sensor_combined timestamps do not advance: needs PX4 v1.16", f.out);
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("1.16"), std::string::npos);
+  EXPECT_FALSE(f.link.setpoints_allowed());
+}
+
+TEST(OffboardLink, DisarmIsSentAndAcked) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.arm();
+  f.out = {};
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS);
+  EXPECT_FALSE(f.link.flying_allowed()) << "motors stop at once";
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].param1, 0.f);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
+}
+
+}  // namespace
+}  // namespace omni::hal_px4
