@@ -1,0 +1,292 @@
+// omni-px4-emulator: plays PX4 1.16's side of the uXRCE-DDS bridge for tests
+// (not shipped). It publishes what PX4's client publishes and follows the
+// rules of PX4 that omni-hal-px4 depends on, with PX4's QoS and topic names.
+//
+// Behaviour, from PX4's documentation and code (release/1.16):
+//  * Offboard is available only after OffboardControlMode has streamed for
+//    more than 1 s: docs.px4.io "Offboard Mode" ("The vehicle must be already
+//    be receiving a stream of MAVLink setpoint messages or ROS 2
+//    OffboardControlMode messages before arming in offboard mode or switching
+//    to offboard mode"; px4_ros_com's offboard example streams for 1 s first),
+//    and src/modules/commander/ModeUtil/control_mode / offboard checks.
+//    A mode switch before that is answered TEMPORARILY_REJECTED.
+//  * Arming outside offboard is DENIED when --arm-only-in-offboard (the
+//    companion then has no RC-free way to arm; COM_RC_IN_MODE without RC).
+//  * Loss of OffboardControlMode for COM_OF_LOSS_T (default 1 s) while in
+//    offboard triggers the COM_OBL_RC_ACT fallback (here: Land or Hold), with
+//    failsafe set (commander failsafe framework, "offboard_control_signal_lost").
+//  * VEHICLE_CMD_NAV_LAND switches to AUTO_LAND; after --land-time-s the land
+//    detector disarms (COM_DISARM_LAND).
+//  * Every VehicleCommand addressed to it is acked with VehicleCommandAck
+//    (commander's answer_command), target = the command's source.
+//  * SensorCombined at IMU_INTEG_RATE (200 Hz default), stamped with PX4's
+//    boot-time microseconds; TimesyncStatus with estimated_offset = companion
+//    CLOCK_REALTIME - PX4 time; BatteryStatus with a compensation scale.
+//  * SIGUSR1 plays the pilot switching to Position mode on the RC.
+//  * --garble plays an older PX4 whose layout differs: the fields arrive
+//    shifted, so timestamps and enums are nonsense (the HAL must refuse).
+// Its time rules run on the steady clock; lockstep against the physics of
+// lib/model is not emulated (see docs/px4.md).
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+
+#include "omni/hal_px4/px4_topics.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
+#include "omni/runtime/service_main.hpp"
+
+namespace {
+
+using namespace omni;
+namespace px4 = px4_msgs::msg::dds_;
+namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
+namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
+namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+
+std::atomic<bool> g_takeover{false};
+extern "C" void on_usr1(int) {
+  g_takeover = true;
+}
+
+std::int64_t realtime_minus_monotonic_ns() {
+  timespec rt{};
+  timespec mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  return (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000LL +
+         (static_cast<std::int64_t>(rt.tv_nsec) - mono.tv_nsec);
+}
+
+struct Options {
+  std::string ns;
+  double imu_rate_hz = 200.0;
+  double com_of_loss_t_s = 1.0;
+  std::string obl_action = "land";
+  bool arm_only_in_offboard = true;
+  double land_time_s = 1.0;
+  bool garble = false;
+};
+
+class Emulator {
+ public:
+  Emulator(bus::Node& node, Options o)
+      : o_(std::move(o)),
+        topics_(o_.ns),
+        boot_ns_(runtime::monotonic_ns() - 5'000'000'000ULL),  // PX4 booted 5 s ago
+        sensor_pub_(node.publish(topics_.sensor_combined)),
+        status_pub_(node.publish(topics_.vehicle_status)),
+        ack_pub_(node.publish(topics_.vehicle_command_ack)),
+        timesync_pub_(node.publish(topics_.timesync_status)),
+        battery_pub_(node.publish(topics_.battery_status)) {
+    node.subscribe(topics_.offboard_control_mode, [this](const px4::OffboardControlMode_& m) {
+      const std::uint64_t now = runtime::monotonic_ns();
+      if (!m.direct_actuator) return;
+      // A gap longer than the loss timeout restarts the "streaming for 1 s" clock.
+      if (heartbeat_since_ == 0 || now > last_heartbeat_ + loss_ns()) heartbeat_since_ = now;
+      last_heartbeat_ = now;
+    });
+    node.subscribe(topics_.actuator_motors, [this](const px4::ActuatorMotors_& m) {
+      ++motors_received_;
+      if (std::isfinite(m.control[0]) && !armed_) {
+        ++finite_while_disarmed_;
+        spdlog::error("finite motor value {} while disarmed", m.control[0]);
+      }
+    });
+    node.subscribe(topics_.vehicle_command,
+                   [this](const px4::VehicleCommand_& c) { on_command(c); });
+    node.executor().add_timer(
+        std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.imu_rate_hz)),
+        [this] { publish_sensor(); });
+    node.executor().add_timer(std::chrono::milliseconds(100), [this] { on_slow_tick(); });
+    publish_status();
+  }
+
+ private:
+  std::uint64_t loss_ns() const { return static_cast<std::uint64_t>(o_.com_of_loss_t_s * 1e9); }
+  std::uint64_t px4_us(std::uint64_t mono_ns) const { return (mono_ns - boot_ns_) / 1000; }
+  bool heartbeat_fresh(std::uint64_t now) const {
+    return heartbeat_since_ != 0 && now <= last_heartbeat_ + loss_ns();
+  }
+
+  void set_nav(std::uint8_t nav, const char* why) {
+    if (nav == nav_state_) return;
+    spdlog::info("nav_state {} -> {} ({})", nav_state_, nav, why);
+    nav_state_ = nav;
+    publish_status();
+  }
+
+  void ack(const px4::VehicleCommand_& c, std::uint8_t result) {
+    px4::VehicleCommandAck_ a{};
+    a.timestamp = px4_us(runtime::monotonic_ns());
+    a.command = c.command;
+    a.result = result;
+    a.target_system = c.source_system;
+    a.target_component = c.source_component;
+    ack_pub_.write(a);
+    spdlog::info("command {} p1 {} p2 {} -> result {}", c.command, c.param1, c.param2, result);
+  }
+
+  void on_command(const px4::VehicleCommand_& c) {
+    const std::uint64_t now = runtime::monotonic_ns();
+    if (c.target_system != 1 && c.target_system != 0) return;
+    switch (c.command) {
+      case Cmd::VEHICLE_CMD_DO_SET_MODE: {
+        const int main_mode = static_cast<int>(c.param2);
+        if (main_mode == 6) {
+          if (!heartbeat_fresh(now) || now - heartbeat_since_ <= 1'000'000'000ULL) {
+            return ack(c, AckC::VEHICLE_CMD_RESULT_TEMPORARILY_REJECTED);
+          }
+          set_nav(Status::NAVIGATION_STATE_OFFBOARD, "offboard requested");
+          failsafe_ = false;
+          return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+        }
+        if (main_mode == 4 && static_cast<int>(c.param3) == 3) {
+          set_nav(Status::NAVIGATION_STATE_AUTO_LOITER, "hold requested");
+          return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+        }
+        return ack(c, AckC::VEHICLE_CMD_RESULT_UNSUPPORTED);
+      }
+      case Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM:
+        if (c.param1 > 0.5f) {
+          if (o_.arm_only_in_offboard && nav_state_ != Status::NAVIGATION_STATE_OFFBOARD) {
+            return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
+          }
+          armed_ = true;
+        } else {
+          armed_ = false;
+        }
+        publish_status();
+        return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+      case Cmd::VEHICLE_CMD_NAV_LAND:
+        land_since_ = now;
+        set_nav(Status::NAVIGATION_STATE_AUTO_LAND, "land requested");
+        return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+      default:
+        return ack(c, AckC::VEHICLE_CMD_RESULT_UNSUPPORTED);
+    }
+  }
+
+  void publish_sensor() {
+    const std::uint64_t now = runtime::monotonic_ns();
+    px4::SensorCombined_ s{};
+    s.timestamp = px4_us(now);
+    // At rest, level: specific force is -g along FRD z.
+    s.gyro_rad = {0.001f, -0.002f, 0.0005f};
+    s.accelerometer_m_s2 = {0.01f, -0.02f, -9.81f};
+    s.gyro_integral_dt = static_cast<std::uint32_t>(1e6 / o_.imu_rate_hz);
+    s.accelerometer_integral_dt = s.gyro_integral_dt;
+    s.accelerometer_timestamp_relative = 0;
+    if (o_.garble) {
+      // Another layout read as this one: the stamp is gone, fields are shifted.
+      s.timestamp = 0;
+      std::memcpy(&s.gyro_rad[0], "\xff\xff\xff\x7f", 4);
+    }
+    sensor_pub_.write(s);
+  }
+
+  void publish_status() {
+    px4::VehicleStatus_ s{};
+    s.timestamp = px4_us(runtime::monotonic_ns());
+    s.arming_state = armed_ ? Status::ARMING_STATE_ARMED : Status::ARMING_STATE_DISARMED;
+    s.nav_state = nav_state_;
+    s.nav_state_user_intention = nav_state_;
+    s.failsafe = failsafe_;
+    s.vehicle_type = Status::VEHICLE_TYPE_ROTARY_WING;
+    s.system_id = 1;
+    s.component_id = 1;
+    s.pre_flight_checks_pass = true;
+    if (o_.garble) s.arming_state = 77;
+    status_pub_.write(s);
+  }
+
+  void on_slow_tick() {
+    const std::uint64_t now = runtime::monotonic_ns();
+    if (g_takeover.exchange(false)) set_nav(Status::NAVIGATION_STATE_POSCTL, "pilot took over");
+    if (nav_state_ == Status::NAVIGATION_STATE_OFFBOARD && !heartbeat_fresh(now)) {
+      failsafe_ = true;
+      if (o_.obl_action == "land") {
+        land_since_ = now;
+        set_nav(Status::NAVIGATION_STATE_AUTO_LAND, "offboard lost for COM_OF_LOSS_T");
+      } else {
+        set_nav(Status::NAVIGATION_STATE_AUTO_LOITER, "offboard lost for COM_OF_LOSS_T");
+      }
+    }
+    if (armed_ && nav_state_ == Status::NAVIGATION_STATE_AUTO_LAND &&
+        now > land_since_ + static_cast<std::uint64_t>(o_.land_time_s * 1e9)) {
+      armed_ = false;
+      spdlog::info("landed: disarmed by the land detector");
+    }
+    // vehicle_status at 10 Hz, as PX4's commander does while something changes.
+    publish_status();
+    px4::TimesyncStatus_ t{};
+    t.timestamp = px4_us(now);
+    t.source_protocol = px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS;
+    const std::int64_t companion_us =
+        (static_cast<std::int64_t>(now) + realtime_minus_monotonic_ns()) / 1000;
+    t.remote_timestamp = static_cast<std::uint64_t>(companion_us);
+    t.estimated_offset = companion_us - static_cast<std::int64_t>(px4_us(now));
+    t.observed_offset = t.estimated_offset;
+    t.round_trip_time = 200;
+    timesync_pub_.write(t);
+    if (++slow_ticks_ % 10 == 0) {
+      px4::BatteryStatus_ b{};
+      b.timestamp = t.timestamp;
+      b.connected = true;
+      b.voltage_v = 15.6f;
+      b.remaining = 0.8f;
+      b.scale = 1.05f;
+      b.cell_count = 4;
+      battery_pub_.write(b);
+      spdlog::info("motors received {}, finite while disarmed {}", motors_received_,
+                   finite_while_disarmed_);
+    }
+  }
+
+  Options o_;
+  hal_px4::Px4Topics topics_;
+  std::uint64_t boot_ns_;
+  bus::Publisher<px4::SensorCombined_> sensor_pub_;
+  bus::Publisher<px4::VehicleStatus_> status_pub_;
+  bus::Publisher<px4::VehicleCommandAck_> ack_pub_;
+  bus::Publisher<px4::TimesyncStatus_> timesync_pub_;
+  bus::Publisher<px4::BatteryStatus_> battery_pub_;
+  std::uint64_t heartbeat_since_ = 0;
+  std::uint64_t last_heartbeat_ = 0;
+  std::uint64_t land_since_ = 0;
+  bool armed_ = false;
+  bool failsafe_ = false;
+  std::uint8_t nav_state_ = Status::NAVIGATION_STATE_POSCTL;
+  std::uint64_t motors_received_ = 0;
+  std::uint64_t finite_while_disarmed_ = 0;
+  std::uint64_t slow_ticks_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  runtime::ServiceMain svc("px4-emulator", "Test double of PX4 1.16 behind the uXRCE-DDS agent");
+  Options o;
+  svc.app().add_option("--px4-namespace", o.ns, "rt/<ns>/fmu/...");
+  svc.app()
+      .add_option("--imu-rate-hz", o.imu_rate_hz, "IMU_INTEG_RATE")
+      ->check(CLI::Range(50.0, 1000.0));
+  svc.app()
+      .add_option("--com-of-loss-t", o.com_of_loss_t_s, "COM_OF_LOSS_T, s")
+      ->check(CLI::Range(0.1, 60.0));
+  svc.app()
+      .add_option("--obl-action", o.obl_action, "COM_OBL_RC_ACT: land or hold")
+      ->check(CLI::IsMember({"land", "hold"}));
+  svc.app().add_flag("--allow-arm-outside-offboard{false}", o.arm_only_in_offboard,
+                     "Accept ARM in any mode");
+  svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
+  svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  if (auto rc = svc.parse(argc, argv)) return *rc;
+  std::signal(SIGUSR1, on_usr1);
+  Emulator emulator(svc.node(), o);
+  svc.health().set_state(msg::SERVICE_OK, "emulating PX4 1.16");
+  return svc.spin();
+}
