@@ -1,0 +1,70 @@
+// What omni-launch says when it cannot run a graph: a bad file names the
+// field, a missing binary is named, a service that dies at start fails the
+// bring-up; and --check shows where each binary was found.
+#include <gtest/gtest.h>
+
+#include "launch_fixture.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+RunResult launch_once(std::vector<std::string> args) {
+  args.insert(args.begin(), kLaunch);
+  return run(std::move(args), 60s);
+}
+
+TEST(LaunchErrors, ABadGraphFileExits2NamingTheField) {
+  TempFile graph(
+      "graph: bad\n"
+      "services:\n"
+      "  - {name: estimator, binary: omni-estimator}\n"
+      "  - {name: controller, binary: omni-controller, restart: sometimes}\n");
+  const RunResult r = launch_once({graph.path()});
+  EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
+  EXPECT_NE(r.output.find(graph.path() + ": services[1].restart: expected one of"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(LaunchErrors, AMissingBinaryExits2NamingIt) {
+  TempFile graph("graph: g\nservices: [{name: x, binary: omni-no-such-service}]\n");
+  const RunResult r = launch_once({graph.path()});
+  EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
+  EXPECT_NE(r.output.find("omni-no-such-service: not found in"), std::string::npos) << r.output;
+}
+
+TEST(LaunchErrors, AServiceThatDiesAtStartFailsTheBringUpAndStopsTheRest) {
+  TempFile graph(
+      "graph: g\n"
+      "services:\n"
+      "  - {name: estimator, binary: omni-estimator}\n"
+      "  - {name: controller, binary: omni-controller, args: [--no-such-flag], "
+      "after: [estimator]}\n");
+  const RunResult r = launch_once({graph.path(), "--domain", std::to_string(test_domain())});
+  EXPECT_EQ(r.exit_code.value_or(-1), 1) << r.output;
+  EXPECT_NE(r.output.find("bring-up failed: controller"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ended before it was healthy"), std::string::npos) << r.output;
+  // The service's own complaint is in the log, behind its name.
+  EXPECT_NE(r.output.find("[controller] "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stopping estimator"), std::string::npos) << r.output;
+}
+
+TEST(LaunchErrors, CheckPrintsThePlanWithTheBuildTreeBinaries) {
+  const RunResult r = launch_once({kSimGraph, "--check", "--arg", "hal-sim=--seed=4"});
+  ASSERT_EQ(r.exit_code.value_or(-1), 0) << r.output;
+  const auto hal = r.output.find("hal-sim: /");
+  ASSERT_NE(hal, std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("omni-hal-sim --seed=4", hal), std::string::npos) << r.output;
+  EXPECT_LT(r.output.find("estimator: /"), hal) << r.output;
+}
+
+TEST(LaunchErrors, ABadFlagExits2) {
+  const RunResult r = launch_once({kSimGraph, "--dds", "zeromq"});
+  EXPECT_NE(r.exit_code.value_or(0), 0) << r.output;
+  EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace omni::test

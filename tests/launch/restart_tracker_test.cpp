@@ -1,0 +1,60 @@
+#include "omni/launch/restart_tracker.hpp"
+
+#include <gtest/gtest.h>
+
+namespace omni::launch {
+namespace {
+
+constexpr ExitStatus kClean{0, 0};
+constexpr ExitStatus kCrashed{0, 9};
+constexpr ExitStatus kFailed{1, 0};
+
+TEST(RestartTracker, NeverRestartsNothing) {
+  RestartTracker t(RestartPolicy::kNever, {}, -1);
+  EXPECT_FALSE(t.on_exit(kCrashed, 1.0));
+  EXPECT_FALSE(t.on_exit(kClean, 1.0));
+  EXPECT_EQ(t.restarts(), 0);
+}
+
+TEST(RestartTracker, OnFailureRestartsCrashesAndErrorsButNotACleanStop) {
+  RestartTracker t(RestartPolicy::kOnFailure, {}, -1);
+  EXPECT_TRUE(t.on_exit(kCrashed, 1.0));
+  EXPECT_TRUE(t.on_exit(kFailed, 1.0));
+  EXPECT_FALSE(t.on_exit(kClean, 1.0));
+  EXPECT_EQ(t.restarts(), 2);
+}
+
+TEST(RestartTracker, AlwaysRestartsACleanStopToo) {
+  RestartTracker t(RestartPolicy::kAlways, {}, -1);
+  EXPECT_TRUE(t.on_exit(kClean, 1.0));
+  EXPECT_EQ(t.restarts(), 1);
+}
+
+TEST(RestartTracker, BackoffDoublesUpToItsCap) {
+  RestartTracker t(RestartPolicy::kAlways, Backoff{0.5, 3.0, 30.0}, -1);
+  std::vector<double> delays;
+  for (int i = 0; i < 5; ++i) delays.push_back(*t.on_exit(kCrashed, 0.1));
+  EXPECT_EQ(delays, (std::vector<double>{0.5, 1.0, 2.0, 3.0, 3.0}));
+}
+
+TEST(RestartTracker, AStableRunStartsTheBackoffOver) {
+  RestartTracker t(RestartPolicy::kAlways, Backoff{0.5, 10.0, 30.0}, -1);
+  t.on_exit(kCrashed, 0.1);
+  t.on_exit(kCrashed, 0.1);
+  EXPECT_DOUBLE_EQ(*t.on_exit(kCrashed, 0.1), 2.0);
+  EXPECT_DOUBLE_EQ(*t.on_exit(kCrashed, 31.0), 0.5);
+  EXPECT_EQ(t.restarts(), 4);  // the count itself never resets: health reports it
+}
+
+TEST(RestartTracker, MaxRestartsIsALimit) {
+  RestartTracker t(RestartPolicy::kAlways, {}, 2);
+  EXPECT_TRUE(t.on_exit(kCrashed, 0.1));
+  EXPECT_TRUE(t.on_exit(kCrashed, 0.1));
+  EXPECT_FALSE(t.limit_reached());
+  EXPECT_FALSE(t.on_exit(kCrashed, 0.1));
+  EXPECT_TRUE(t.limit_reached());
+  EXPECT_EQ(t.restarts(), 2);
+}
+
+}  // namespace
+}  // namespace omni::launch

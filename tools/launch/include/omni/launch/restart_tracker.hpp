@@ -1,0 +1,41 @@
+#ifndef OMNI_LAUNCH_RESTART_TRACKER_HPP
+#define OMNI_LAUNCH_RESTART_TRACKER_HPP
+
+#include <optional>
+
+#include "omni/launch/graph_spec.hpp"
+
+namespace omni::launch {
+
+// How a child ended: an exit code, or the signal that killed it.
+struct ExitStatus {
+  int code = 0;
+  int signal = 0;
+  bool failed() const { return code != 0 || signal != 0; }
+};
+
+// Applies a service's restart policy and backoff to the ends of its runs.
+class RestartTracker {
+ public:
+  RestartTracker() : RestartTracker(RestartPolicy::kNever, Backoff{}, 0) {}
+  RestartTracker(RestartPolicy policy, Backoff backoff, int max_restarts)
+      : policy_(policy), backoff_(backoff), max_restarts_(max_restarts) {}
+
+  // The delay before the next start, or nullopt when the service stays down.
+  std::optional<double> on_exit(ExitStatus status, double ran_for_s);
+  // Restarts granted so far: what the next run learns as OMNI_RESTART_COUNT.
+  int restarts() const { return restarts_; }
+  bool limit_reached() const { return limit_reached_; }
+
+ private:
+  RestartPolicy policy_;
+  Backoff backoff_;
+  int max_restarts_;
+  int restarts_ = 0;
+  int consecutive_ = 0;
+  bool limit_reached_ = false;
+};
+
+}  // namespace omni::launch
+
+#endif

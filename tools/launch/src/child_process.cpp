@@ -1,0 +1,99 @@
+#include "omni/launch/child_process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace omni::launch {
+
+std::map<std::string, std::string> current_environment() {
+  std::map<std::string, std::string> env;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    const std::string kv(*e);
+    const auto eq = kv.find('=');
+    if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return env;
+}
+
+ExitStatus exit_status_from_wait(int wait_status) {
+  ExitStatus s;
+  if (WIFEXITED(wait_status)) s.code = WEXITSTATUS(wait_status);
+  if (WIFSIGNALED(wait_status)) s.signal = WTERMSIG(wait_status);
+  return s;
+}
+
+SpawnedChild spawn_child(const SpawnRequest& request) {
+  // Everything the child needs is built before fork: between fork and exec
+  // a multithreaded parent's child may only make async-signal-safe calls.
+  std::vector<std::string> argv_store = request.argv;
+  std::vector<char*> argv;
+  for (auto& a : argv_store) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store;
+  for (const auto& [k, v] : request.env) env_store.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  int out[2];
+  int err[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+  if (::pipe2(err, O_CLOEXEC) != 0) {
+    ::close(out[0]);
+    ::close(out[1]);
+    throw std::runtime_error("pipe failed");
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    for (int fd : {out[0], out[1], err[0], err[1]}) ::close(fd);
+    throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // the launcher died before prctl
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    for (int s : {SIGPIPE, SIGINT, SIGTERM, SIGCHLD}) ::sigaction(s, &dfl, nullptr);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    ::dup2(out[1], STDOUT_FILENO);
+    ::dup2(out[1], STDERR_FILENO);
+    ::execve(request.path.c_str(), argv.data(), envp.data());
+    const int e = errno;
+    [[maybe_unused]] auto n = ::write(err[1], &e, sizeof e);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // from the parent too, so the group exists before it is signalled
+  ::close(out[1]);
+  ::close(err[1]);
+  int child_errno = 0;
+  ssize_t n;
+  do {
+    n = ::read(err[0], &child_errno, sizeof child_errno);
+  } while (n < 0 && errno == EINTR);
+  ::close(err[0]);
+  if (n == static_cast<ssize_t>(sizeof child_errno)) {
+    ::close(out[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    throw std::runtime_error(request.path + ": exec failed: " + std::strerror(child_errno));
+  }
+  ::fcntl(out[0], F_SETFL, ::fcntl(out[0], F_GETFL) | O_NONBLOCK);
+  return SpawnedChild{pid, out[0]};
+}
+
+}  // namespace omni::launch

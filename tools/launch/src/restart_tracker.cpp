@@ -1,0 +1,25 @@
+#include "omni/launch/restart_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace omni::launch {
+
+std::optional<double> RestartTracker::on_exit(ExitStatus status, double ran_for_s) {
+  const bool wanted = policy_ == RestartPolicy::kAlways ||
+                      (policy_ == RestartPolicy::kOnFailure && status.failed());
+  if (!wanted) return std::nullopt;
+  if (max_restarts_ >= 0 && restarts_ >= max_restarts_) {
+    limit_reached_ = true;
+    return std::nullopt;
+  }
+  // A crash loop backs off; a crash after a long stable run is a fresh start.
+  if (ran_for_s >= backoff_.reset_after_s) consecutive_ = 0;
+  const double delay =
+      std::min(backoff_.max_s, backoff_.initial_s * std::pow(2.0, std::min(consecutive_, 30)));
+  ++consecutive_;
+  ++restarts_;
+  return delay;
+}
+
+}  // namespace omni::launch
