@@ -1,0 +1,295 @@
+// omni-hal-px4 against the PX4 emulator, as separate processes on real DDS:
+// the offboard handshake and its timing, refusals and their acks, the
+// stale-command fallback, pilot takeover, and refusing a PX4 whose layout is
+// not 1.16's. Time bounds are loose (a loaded 2-core machine); the exact
+// deadline rule is checked over data time in offboard_link_test.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "domain_lease.hpp"
+#include "omni/bus/node.hpp"
+#include "omni/bus/topics.hpp"
+#include "omni/hal_px4/px4_topics.hpp"
+#include "process.hpp"
+#include "wait.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace px4 = px4_msgs::msg::dds_;
+namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
+namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
+
+std::vector<std::string> base_args(const std::string& bin) {
+  return {bin, "--domain", std::to_string(test_domain()), "--dds", "fastdds"};
+}
+
+struct Observed {
+  Clock::time_point at;
+  std::uint32_t command = 0;
+  bool finite = false;
+  float control0 = 0.f;
+};
+
+// The graph's side (what the controller and omnictl would do) plus a tap on
+// what the HAL sends PX4.
+struct Rig {
+  std::unique_ptr<Process> emulator;
+  std::unique_ptr<Process> hal;
+  bus::Node node{"px4-test", [] {
+                   bus::NodeOptions o;
+                   o.domain = test_domain();
+                   return o;
+                 }()};
+  hal_px4::Px4Topics topics{""};
+  std::optional<msg::HalStatus> status;
+  std::optional<msg::Imu> imu;
+  std::vector<msg::CommandAck> acks;
+  std::vector<Observed> motors;
+  std::vector<Observed> commands;
+  bus::Publisher<msg::Command> command_pub = node.publish(bus::topics::command);
+  bus::Publisher<msg::ActuatorCommand> actuator_pub = node.publish(bus::topics::actuator_command);
+  std::vector<bus::Subscription> subs;
+  std::uint64_t next_id = 1;
+
+  explicit Rig(std::vector<std::string> emulator_extra = {}) {
+    subs.push_back(node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
+      if (s.hal_kind == msg::HAL_PX4) status = s;
+    }));
+    subs.push_back(node.subscribe(bus::topics::imu, [this](const msg::Imu& m) { imu = m; }));
+    subs.push_back(node.subscribe(bus::topics::command_ack,
+                                  [this](const msg::CommandAck& a) { acks.push_back(a); }));
+    subs.push_back(node.subscribe(topics.actuator_motors, [this](const px4::ActuatorMotors_& m) {
+      motors.push_back({Clock::now(), 0, std::isfinite(m.control[0]), m.control[0]});
+    }));
+    subs.push_back(node.subscribe(topics.vehicle_command, [this](const px4::VehicleCommand_& c) {
+      commands.push_back({Clock::now(), c.command, true, c.param1});
+    }));
+    auto em = base_args(OMNI_BIN_PX4_EMULATOR);
+    em.insert(em.end(), emulator_extra.begin(), emulator_extra.end());
+    emulator = std::make_unique<Process>(em);
+    hal = std::make_unique<Process>(base_args(OMNI_BIN_HAL_PX4));
+  }
+
+  std::string logs() const {
+    return "---- emulator\n" + emulator->output() + "---- hal-px4\n" + hal->output();
+  }
+
+  template <class Pred>
+  bool spin_until(Pred p, std::chrono::milliseconds timeout) {
+    return test::spin_until(p, timeout, node);
+  }
+
+  std::uint64_t send(std::uint8_t kind) {
+    msg::Command c{};
+    c.command_id = next_id++;
+    c.kind = kind;
+    c.sender.assign("px4-test");
+    c.target.assign("hal-px4");
+    command_pub.write(c);
+    return c.command_id;
+  }
+
+  std::optional<msg::CommandAck> final_ack(std::uint64_t id, std::chrono::milliseconds timeout) {
+    std::optional<msg::CommandAck> got;
+    spin_until(
+        [&] {
+          for (const auto& a : acks) {
+            if (a.command_id == id && a.result != msg::ACK_IN_PROGRESS) got = a;
+          }
+          return got.has_value();
+        },
+        timeout);
+    return got;
+  }
+
+  void send_actuator(double thrust_n) {
+    if (!imu) return;
+    msg::ActuatorCommand c{};
+    c.hdr = imu->hdr;
+    c.rotor_count = 4;
+    c.armed = true;
+    for (int i = 0; i < 4; ++i) {
+      c.thrust_n[i] = thrust_n;
+      c.tilt_rad[i] = 0.1;
+    }
+    actuator_pub.write(c);
+  }
+
+  // Keeps the graph's actuator_command flowing (100 Hz) for `d`.
+  void stream(std::chrono::milliseconds d, double thrust_n = 5.0) {
+    const auto end = Clock::now() + d;
+    while (Clock::now() < end) {
+      send_actuator(thrust_n);
+      const auto next = Clock::now() + 10ms;
+      while (Clock::now() < next) node.spin_once(2ms);
+    }
+  }
+
+  void arm_when_ready() {
+    ASSERT_TRUE(spin_until([&] { return status && status->ready && imu; }, 40s))
+        << "hal-px4 never became ready\n"
+        << logs();
+    // PX4 wants more than 1 s of heartbeat; the HAL has sent it since start-up.
+    spin_until([] { return false; }, 1300ms);
+    const auto id = send(msg::CMD_ARM);
+    const auto ack = final_ack(id, 20s);
+    ASSERT_TRUE(ack) << logs();
+    ASSERT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view() << "\n" << logs();
+    ASSERT_TRUE(spin_until([&] { return status && status->armed; }, 10s)) << logs();
+  }
+};
+
+TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+  // Before arming only NaN went out.
+  for (const auto& m : rig.motors) ASSERT_FALSE(m.finite) << "a finite motor value before arming";
+  rig.stream(600ms);
+  int finite = 0;
+  float last = 0.f;
+  for (const auto& m : rig.motors) {
+    if (m.finite) {
+      ++finite;
+      last = m.control0;
+    }
+  }
+  ASSERT_GT(finite, 10) << rig.logs();
+  // 5 N of the X500's 13 N, times the emulator's battery scale 1.05.
+  EXPECT_NEAR(last, 5.0 / 13.0 * 1.05, 1e-3);
+
+  const auto stopped = Clock::now();
+  std::optional<Clock::time_point> land_at;
+  ASSERT_TRUE(rig.spin_until(
+      [&] {
+        for (const auto& c : rig.commands) {
+          if (c.command == Cmd::VEHICLE_CMD_NAV_LAND) land_at = c.at;
+        }
+        return land_at.has_value();
+      },
+      10s))
+      << rig.logs();
+  const double latency_ms = std::chrono::duration<double, std::milli>(*land_at - stopped).count();
+  std::printf("stale actuator_command to VehicleCommand NAV_LAND: %.1f ms\n", latency_ms);
+  // 50 ms deadline + one 50 ms heartbeat, with room for a loaded machine.
+  EXPECT_LT(latency_ms, 1000.0);
+  ASSERT_TRUE(rig.spin_until(
+      [&] { return rig.status && rig.status->failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s));
+  rig.spin_until([] { return false; }, 200ms);
+  for (const auto& m : rig.motors) {
+    if (m.at > *land_at + 20ms) {
+      EXPECT_FALSE(m.finite) << "setpoints after the fallback";
+    }
+  }
+  // The emulator's land detector disarms, and the HAL reports it.
+  EXPECT_TRUE(rig.spin_until([&] { return rig.status && !rig.status->armed; }, 10s)) << rig.logs();
+}
+
+TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+  rig.stream(300ms);
+  rig.emulator->signal(SIGUSR1);
+  std::optional<Clock::time_point> seen;
+  const auto until = Clock::now() + 10s;
+  while (!seen && Clock::now() < until) {
+    rig.stream(20ms);
+    if (rig.status && rig.status->failsafe == msg::FAILSAFE_PILOT_TAKEOVER) seen = Clock::now();
+  }
+  ASSERT_TRUE(seen) << rig.logs();
+  rig.stream(300ms);  // the graph keeps commanding; the HAL must not pass it on
+  for (const auto& m : rig.motors) {
+    if (m.at > *seen + 20ms) {
+      EXPECT_FALSE(m.finite) << "setpoints after the takeover";
+    }
+  }
+  // Re-entry is explicit: arming again puts PX4 back in offboard.
+  const auto id = rig.send(msg::CMD_ARM);
+  const auto ack = rig.final_ack(id, 20s);
+  ASSERT_TRUE(ack);
+  EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
+}
+
+TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
+  // No HAL: the test plays it, to pin the emulator's rules that the HAL's
+  // tests rely on.
+  bus::NodeOptions o;
+  o.domain = test_domain();
+  bus::Node node("px4-rules", o);
+  hal_px4::Px4Topics topics("");
+  Process emulator(base_args(OMNI_BIN_PX4_EMULATOR));
+  auto hb = node.publish(topics.offboard_control_mode);
+  auto vc = node.publish(topics.vehicle_command);
+  std::vector<px4::VehicleCommandAck_> acks;
+  auto sub = node.subscribe(topics.vehicle_command_ack,
+                            [&](const px4::VehicleCommandAck_& a) { acks.push_back(a); });
+  ASSERT_TRUE(spin_until([&] { return vc.matched() > 0 && sub.matched() > 0; }, 30s, node))
+      << emulator.output();
+  const auto beat = [&](std::chrono::milliseconds d) {
+    const auto end = Clock::now() + d;
+    while (Clock::now() < end) {
+      px4::OffboardControlMode_ m{};
+      m.direct_actuator = true;
+      hb.write(m);
+      spin_until([] { return false; }, 50ms, node);
+    }
+  };
+  const auto command = [&](std::uint32_t cmd, float p1, float p2) {
+    acks.clear();
+    px4::VehicleCommand_ c{};
+    c.command = cmd;
+    c.param1 = p1;
+    c.param2 = p2;
+    c.target_system = 1;
+    c.target_component = 1;
+    c.from_external = true;
+    std::optional<std::uint8_t> result;
+    spin_until(
+        [&] {
+          if (!result) vc.write(c);
+          for (const auto& a : acks) {
+            if (a.command == cmd) result = a.result;
+          }
+          if (!result) spin_until([] { return false; }, 100ms, node);
+          return result.has_value();
+        },
+        10s, node);
+    return result;
+  };
+  beat(300ms);
+  EXPECT_EQ(command(Cmd::VEHICLE_CMD_DO_SET_MODE, 1.f, 6.f),
+            AckC::VEHICLE_CMD_RESULT_TEMPORARILY_REJECTED)
+      << "offboard after less than 1 s of heartbeat";
+  EXPECT_EQ(command(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 1.f, 0.f),
+            AckC::VEHICLE_CMD_RESULT_DENIED)
+      << "arming outside offboard";
+  beat(1200ms);
+  EXPECT_EQ(command(Cmd::VEHICLE_CMD_DO_SET_MODE, 1.f, 6.f), AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+  EXPECT_EQ(command(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 1.f, 0.f),
+            AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+}
+
+TEST(HalPx4Emulator, RefusesAPx4WhoseLayoutIsNot116) {
+  Rig rig({"--garble"});
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status.has_value(); }, 30s)) << rig.logs();
+  rig.spin_until([] { return false; }, 2s);
+  EXPECT_FALSE(rig.status->ready);
+  const auto id = rig.send(msg::CMD_ARM);
+  const auto ack = rig.final_ack(id, 10s);
+  ASSERT_TRUE(ack) << rig.logs();
+  EXPECT_EQ(ack->result, msg::ACK_REJECTED);
+  EXPECT_NE(ack->reason.view().find("1.16"), std::string_view::npos) << ack->reason.view();
+  for (const auto& c : rig.commands) ADD_FAILURE() << "sent PX4 command " << c.command;
+}
+
+}  // namespace
+}  // namespace omni::test
