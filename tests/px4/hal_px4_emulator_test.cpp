@@ -29,8 +29,8 @@ namespace px4 = px4_msgs::msg::dds_;
 namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
 namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
 
-std::vector<std::string> base_args(const std::string& bin) {
-  return {bin, "--domain", std::to_string(test_domain()), "--dds", "fastdds"};
+std::vector<std::string> base_args(const std::string& bin, const std::string& dds = "fastdds") {
+  return {bin, "--domain", std::to_string(test_domain()), "--dds", dds};
 }
 
 struct Observed {
@@ -61,7 +61,9 @@ struct Rig {
   std::vector<bus::Subscription> subs;
   std::uint64_t next_id = 1;
 
-  explicit Rig(std::vector<std::string> emulator_extra = {}) {
+  // The emulator stays on Fast DDS, as PX4's agent is; the HAL may use either backend.
+  explicit Rig(std::vector<std::string> emulator_extra = {},
+               const std::string& hal_dds = "fastdds") {
     subs.push_back(node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
       if (s.hal_kind == msg::HAL_PX4) status = s;
     }));
@@ -77,7 +79,7 @@ struct Rig {
     auto em = base_args(OMNI_BIN_PX4_EMULATOR);
     em.insert(em.end(), emulator_extra.begin(), emulator_extra.end());
     emulator = std::make_unique<Process>(em);
-    hal = std::make_unique<Process>(base_args(OMNI_BIN_HAL_PX4));
+    hal = std::make_unique<Process>(base_args(OMNI_BIN_HAL_PX4, hal_dds));
   }
 
   std::string logs() const {
@@ -149,8 +151,8 @@ struct Rig {
   }
 };
 
-TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {
-  Rig rig;
+void arm_fly_and_fall_back(const std::string& hal_dds) {
+  Rig rig({}, hal_dds);
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
   // Before arming only NaN went out.
   for (const auto& m : rig.motors) ASSERT_FALSE(m.finite) << "a finite motor value before arming";
@@ -192,6 +194,14 @@ TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {
   }
   // The emulator's land detector disarms, and the HAL reports it.
   EXPECT_TRUE(rig.spin_until([&] { return rig.status && !rig.status->armed; }, 10s)) << rig.logs();
+}
+
+TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {
+  arm_fly_and_fall_back("fastdds");
+}
+
+TEST(HalPx4Emulator, SameWithTheHalOnCycloneDds) {
+  arm_fly_and_fall_back("cyclonedds");
 }
 
 TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
