@@ -1,10 +1,19 @@
-// omni-estimator: fuses imu and mocap_pose into vehicle_state and estimator_status.
+// omni-estimator: fuses imu and a mocap source (the mocap_pose topic, or Motive's NatNet stream
+// directly) into vehicle_state and estimator_status.
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <optional>
 
 #include "omni/bus/topics.hpp"
 #include "omni/estimator/estimator_pipeline.hpp"
+#include "omni/estimator/natnet/natnet_client.hpp"
+#include "omni/estimator/natnet/natnet_decoder.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"
 
@@ -28,7 +37,7 @@ const char* status_name(std::uint8_t s) {
 // Writes the pipeline's outputs to the bus and keeps health in step with the estimate.
 class BusSink : public estimator::PipelineSink {
  public:
-  BusSink(runtime::ServiceMain& svc)
+  explicit BusSink(runtime::ServiceMain& svc)
       : svc_(svc),
         state_pub_(svc.node().publish(bus::topics::vehicle_state)),
         status_pub_(svc.node().publish(bus::topics::estimator_status)) {}
@@ -55,15 +64,108 @@ class BusSink : public estimator::PipelineSink {
   std::uint8_t last_status_ = 255;
 };
 
+struct NatNetFlags {
+  estimator::natnet::ClientConfig client;
+  int rigid_body_id = -1;
+  std::string rigid_body_name;
+  std::string up_axis = "y";
+  double yaw_offset_deg = 0.0;
+  std::uint64_t clock_hz = 0;
+  double transit_ms = 0.0;
+};
+
+void add_natnet_flags(CLI::App& app, NatNetFlags& f) {
+  app.add_option("--natnet-server", f.client.server_address,
+                 "Motive's IPv4 address, for server info and model definitions");
+  app.add_option("--natnet-multicast", f.client.multicast_group,
+                 "multicast group of the data stream; empty for unicast")
+      ->capture_default_str();
+  app.add_option("--natnet-interface", f.client.interface_address,
+                 "local IPv4 address to receive on")
+      ->capture_default_str();
+  app.add_option("--natnet-data-port", f.client.data_port)->capture_default_str();
+  app.add_option("--natnet-command-port", f.client.command_port)->capture_default_str();
+  app.add_option("--natnet-rigid-body-id", f.rigid_body_id, "select the rigid body by id");
+  app.add_option("--natnet-rigid-body-name", f.rigid_body_name,
+                 "select the rigid body by name (from the model definitions)");
+  app.add_option("--natnet-up", f.up_axis, "Motive's up axis: y or z")
+      ->check(CLI::IsMember({"y", "z"}))
+      ->capture_default_str();
+  app.add_option("--natnet-yaw-offset-deg", f.yaw_offset_deg,
+                 "turn Motive's ground plane about down by this much")
+      ->capture_default_str();
+  app.add_option("--natnet-clock-hz", f.clock_hz,
+                 "server clock rate; 0 takes it from the server info")
+      ->capture_default_str();
+  app.add_option("--natnet-transit-ms", f.transit_ms,
+                 "network transit from Motive, subtracted from the arrival time")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+}
+
+// Datagrams cross from the NatNet thread to the executor through a small fixed ring; when the
+// executor falls behind, the oldest are dropped (a newer pose supersedes them anyway).
+class DatagramQueue {
+ public:
+  static constexpr std::size_t kSlots = 16;
+  static constexpr std::size_t kMaxBytes = 65536;
+  void push(std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
+    std::lock_guard<std::mutex> lock(m_);
+    if (count_ == kSlots) {
+      head_ = (head_ + 1) % kSlots;
+      --count_;
+      ++dropped_;
+    }
+    Slot& s = slots_[(head_ + count_) % kSlots];
+    s.size = std::min(d.size(), kMaxBytes);
+    std::copy_n(d.begin(), s.size, s.bytes.begin());
+    s.arrival_ns = arrival_ns;
+    ++count_;
+  }
+  template <class F>
+  void drain(F&& f) {
+    while (true) {
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        if (count_ == 0) return;
+        work_ = slots_[head_];
+        head_ = (head_ + 1) % kSlots;
+        --count_;
+      }
+      f(std::span<const std::uint8_t>(work_.bytes.data(), work_.size), work_.arrival_ns);
+    }
+  }
+
+ private:
+  struct Slot {
+    std::array<std::uint8_t, kMaxBytes> bytes{};
+    std::size_t size = 0;
+    std::uint64_t arrival_ns = 0;
+  };
+  std::mutex m_;
+  std::array<Slot, kSlots> slots_{};
+  Slot work_;
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  std::uint64_t dropped_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   runtime::ServiceMain svc("estimator", "Fuses IMU and mocap poses into vehicle_state");
+  std::string mocap_source = "topic";
+  svc.app()
+      .add_option("--mocap-source", mocap_source, "topic (mocap_pose) or natnet (Motive directly)")
+      ->check(CLI::IsMember({"topic", "natnet"}))
+      ->capture_default_str();
+  NatNetFlags natnet_flags;
+  add_natnet_flags(svc.app(), natnet_flags);
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
   const bool lockstep = svc.node().options().profile == bus::QosProfile::kLockstep;
   const auto pipeline = svc.load([&] {
-    return std::make_unique<estimator::EstimatorPipeline>(estimator::PipelineConfig{}, lockstep);
+    return std::make_shared<estimator::EstimatorPipeline>(estimator::PipelineConfig{}, lockstep);
   });
   if (!pipeline) return runtime::ServiceMain::kBadConfig;
   estimator::EstimatorPipeline& est = **pipeline;
@@ -75,10 +177,58 @@ int main(int argc, char** argv) {
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
             .count()));
   });
-  svc.node().subscribe(bus::topics::mocap_pose,
-                       [&](const msg::MocapPose& pose) { est.on_mocap(pose, sink); });
+
+  std::unique_ptr<DatagramQueue> queue;
+  std::unique_ptr<estimator::natnet::NatNetDecoder> decoder;
+  std::unique_ptr<estimator::natnet::NatNetClient> client;
+  runtime::RateLimitedLog natnet_log;
+  if (mocap_source == "topic") {
+    svc.node().subscribe(bus::topics::mocap_pose,
+                         [&](const msg::MocapPose& pose) { est.on_mocap(pose, sink); });
+  } else {
+    if (lockstep) {
+      spdlog::error("--mocap-source natnet streams in real time; it cannot run in lockstep");
+      return runtime::ServiceMain::kBadConfig;
+    }
+    estimator::natnet::DecoderConfig dc;
+    dc.rigid_body_id = natnet_flags.rigid_body_id;
+    dc.rigid_body_name = natnet_flags.rigid_body_name;
+    dc.conversion.up =
+        natnet_flags.up_axis == "z" ? estimator::natnet::UpAxis::kZ : estimator::natnet::UpAxis::kY;
+    dc.conversion.yaw_offset_rad = natnet_flags.yaw_offset_deg * std::numbers::pi / 180.0;
+    dc.clock_hz = natnet_flags.clock_hz;
+    dc.network_transit_ns = static_cast<std::uint64_t>(std::llround(natnet_flags.transit_ms * 1e6));
+    queue = std::make_unique<DatagramQueue>();
+    const std::optional<bool> ok = svc.load([&] {
+      decoder = std::make_unique<estimator::natnet::NatNetDecoder>(dc);
+      const auto source = svc.node().executor().add_source([&] {
+        queue->drain([&](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
+          const char* why = nullptr;
+          const auto pose = decoder->handle(d, arrival_ns, est.clock_id(), &why);
+          if (pose) {
+            est.on_mocap(*pose, sink);
+          } else if (why != nullptr) {
+            natnet_log.warn("natnet: {}", why);
+          }
+          client->set_satisfied(decoder->clock_hz() != 0 && decoder->selected_id() >= 0);
+        });
+      });
+      client = std::make_unique<estimator::natnet::NatNetClient>(
+          natnet_flags.client,
+          [&, source](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
+            queue->push(d, arrival_ns);
+            svc.node().executor().notify(source);
+          });
+      return true;
+    });
+    if (!ok) return runtime::ServiceMain::kBadConfig;
+    client->start();
+  }
   svc.health().set_state(msg::SERVICE_OK, status_name(msg::ESTIMATE_UNINITIALISED));
-  spdlog::info("estimator: mocap from topic mocap_pose, {} pairing",
+  spdlog::info("estimator: mocap from {}, {} pairing",
+               mocap_source == "topic" ? "topic mocap_pose" : "NatNet",
                lockstep ? "lockstep" : "real-time");
-  return svc.spin();
+  const int rc = svc.spin();
+  if (client) client->stop();
+  return rc;
 }

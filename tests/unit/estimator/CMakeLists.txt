@@ -26,3 +26,4 @@ target_include_directories(test_estimator_natnet_fuzz PRIVATE
   ${PROJECT_SOURCE_DIR}/services/estimator/include)
 target_compile_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address -fno-omit-frame-pointer)
 target_link_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address)
+omni_unit_test(test_estimator_natnet_decoder SOURCES natnet_decoder_test.cpp LIBS omni_estimator)

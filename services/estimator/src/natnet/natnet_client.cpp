@@ -40,7 +40,8 @@ in_addr parse_address(const std::string& text, const char* field) {
 
 NatNetClient::NatNetClient(ClientConfig config, Sink sink)
     : config_(std::move(config)), sink_(std::move(sink)) {
-  const in_addr iface = parse_address(config_.interface_address, "natnet.interface_address");
+  const in_addr iface =
+      parse_address(config_.interface_address, "natnet.interface_address (--natnet-interface)");
   data_fd_ = socket(AF_INET, SOCK_DGRAM, 0);
   if (data_fd_ < 0) fail("natnet: data socket");
   const int one = 1;
@@ -52,21 +53,22 @@ NatNetClient::NatNetClient(ClientConfig config, Sink sink)
   local.sin_port = htons(config_.data_port);
   local.sin_addr.s_addr = config_.multicast_group.empty() ? iface.s_addr : htonl(INADDR_ANY);
   if (bind(data_fd_, reinterpret_cast<sockaddr*>(&local), sizeof(local)) != 0) {
-    fail("natnet.data_port " + std::to_string(config_.data_port) + ": bind");
+    fail("natnet.data_port (--natnet-data-port) " + std::to_string(config_.data_port) + ": bind");
   }
   socklen_t len = sizeof(local);
   getsockname(data_fd_, reinterpret_cast<sockaddr*>(&local), &len);
   bound_data_port_ = ntohs(local.sin_port);
   if (!config_.multicast_group.empty()) {
     ip_mreq mreq{};
-    mreq.imr_multiaddr = parse_address(config_.multicast_group, "natnet.multicast_group");
+    mreq.imr_multiaddr =
+        parse_address(config_.multicast_group, "natnet.multicast_group (--natnet-multicast)");
     mreq.imr_interface = iface;
     if (setsockopt(data_fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof(mreq)) != 0) {
-      fail("natnet.multicast_group " + config_.multicast_group + ": join");
+      fail("natnet.multicast_group (--natnet-multicast) " + config_.multicast_group + ": join");
     }
   }
   if (!config_.server_address.empty()) {
-    parse_address(config_.server_address, "natnet.server_address");
+    parse_address(config_.server_address, "natnet.server_address (--natnet-server)");
     command_fd_ = socket(AF_INET, SOCK_DGRAM, 0);
     if (command_fd_ < 0) fail("natnet: command socket");
   }
@@ -93,7 +95,8 @@ void NatNetClient::send_command(std::span<const std::uint8_t> bytes) {
   sockaddr_in server{};
   server.sin_family = AF_INET;
   server.sin_port = htons(config_.command_port);
-  server.sin_addr = parse_address(config_.server_address, "natnet.server_address");
+  server.sin_addr =
+      parse_address(config_.server_address, "natnet.server_address (--natnet-server)");
   // A lost request is repeated by the loop; nothing to do on failure here.
   (void)sendto(command_fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&server),
                sizeof(server));

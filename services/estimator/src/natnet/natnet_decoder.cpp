@@ -11,7 +11,8 @@ NatNetDecoder::NatNetDecoder(DecoderConfig config)
       selected_id_(config_.rigid_body_id) {
   if (config_.rigid_body_id < 0 && config_.rigid_body_name.empty()) {
     throw std::invalid_argument(
-        "natnet.rigid_body_id / natnet.rigid_body_name: one must select the rigid body");
+        "natnet.rigid_body_id / natnet.rigid_body_name (--natnet-rigid-body-id / "
+        "--natnet-rigid-body-name): one must select the rigid body");
   }
   if (config_.version.major < 3) {
     throw std::invalid_argument("natnet.version: NatNet before 3.0 is not supported");
@@ -26,7 +27,12 @@ std::optional<msg::MocapPose> NatNetDecoder::handle(std::span<const std::uint8_t
     if (why != nullptr) *why = r;
     return std::nullopt;
   };
-  switch (message_id(datagram)) {
+  const int id = message_id(datagram);
+  if (id < 0) {
+    ++counters_.malformed;
+    return fail("shorter than its NatNet header says");
+  }
+  switch (id) {
     case kMsgServerInfo: {
       ServerInfo info;
       if ((reason = parse_server_info(datagram, info)) != nullptr) {
