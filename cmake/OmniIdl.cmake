@@ -54,7 +54,7 @@ function(omni_generate_idl)
   set(idlgen_outputs
       ${plain_headers}
       "${types}/omni/msg/all.hpp" "${types}/omni/msg/type_support.hpp"
-      "${types}/omni/msg/test_pattern.hpp"
+      "${types}/omni/msg/test_pattern.hpp" "${types}/omni/msg/fields.hpp"
       "${glue}/type_support.cpp" "${glue}/fastdds_convert.cpp" "${glue}/cyclone_convert.cpp"
       "${OMNI_GEN_DIR}/omni/schema/schema_hash.cpp")
   # idlgen writes into omni/{types,glue,schema}; --out names their parent.

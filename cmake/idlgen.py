@@ -17,6 +17,7 @@ Outputs (under --out):
   types/omni/msg/all.hpp    every generated header
   types/omni/msg/type_support.hpp  declarations tying each type to its glue
   types/omni/msg/test_pattern.hpp  non-trivial fill values for interop tests
+  types/omni/msg/fields.hpp        visit_fields(): every leaf field by name, for recorders
   glue/type_support.cpp     the definitions of those declarations
   glue/fastdds_convert.cpp  plain <-> fastddsgen classes
   glue/cyclone_convert.cpp  plain <-> idlc C structs
@@ -554,6 +555,37 @@ def pattern_member(m, idx):
     return f"  {body}\n"
 
 
+def gen_fields(model):
+    out = [BANNER, "#ifndef OMNI_GEN_FIELDS_HPP\n#define OMNI_GEN_FIELDS_HPP\n\n"]
+    out.append('#include <string_view>\n\n#include "omni/msg/all.hpp"\n\n')
+    out.append("// Every leaf field of a message in IDL order, as visit(\"name\", value): arrays by\n")
+    out.append("// element (\"name[i]\" is left to the visitor, which gets the index), nested structs\n")
+    out.append("// with their member name as a prefix. Recorders and tools use it to stay generic.\n")
+    out.append("namespace omni::msg {\n\n")
+    out.append("// The visitor is called as v(prefix, name, index, value); index is -1 for scalars.\n")
+    for s in model.structs():
+        out.append(f"template <class V>\nvoid visit_fields(const ::{s.qname}& m, std::string_view prefix, V&& v);\n")
+    out.append("\n")
+    for s in model.structs():
+        out.append(f"template <class V>\nvoid visit_fields(const ::{s.qname}& m, std::string_view prefix, V&& v) {{\n")
+        if not s.members:
+            out.append("  (void)m;\n  (void)prefix;\n  (void)v;\n")
+        for m in s.members:
+            n = m.dims[0] if m.dims else None
+            if m.kind == "struct":
+                if n:
+                    out.append(f"  for (int i = 0; i < {n}; ++i) visit_fields(m.{m.name}[i], \"{m.name}.\", v);\n")
+                else:
+                    out.append(f"  visit_fields(m.{m.name}, \"{m.name}.\", v);\n")
+            elif n:
+                out.append(f"  for (int i = 0; i < {n}; ++i) v(prefix, \"{m.name}\", i, m.{m.name}[i]);\n")
+            else:
+                out.append(f"  v(prefix, \"{m.name}\", -1, m.{m.name});\n")
+        out.append("}\n\n")
+    out.append("}  // namespace omni::msg\n\n#endif\n")
+    return "".join(out)
+
+
 def gen_all(model):
     out = [BANNER, "#ifndef OMNI_GEN_ALL_HPP\n#define OMNI_GEN_ALL_HPP\n\n"]
     for f in model.files:
@@ -618,6 +650,7 @@ def main():
     write_if_changed(os.path.join(types, "omni", "msg", "all.hpp"), gen_all(model))
     write_if_changed(os.path.join(types, "omni", "msg", "type_support.hpp"), gen_type_support_header(model))
     write_if_changed(os.path.join(types, "omni", "msg", "test_pattern.hpp"), gen_test_pattern(model))
+    write_if_changed(os.path.join(types, "omni", "msg", "fields.hpp"), gen_fields(model))
     glue = os.path.join(args.out, "glue")
     write_if_changed(os.path.join(glue, "type_support.cpp"), gen_type_support_cpp(model))
     write_if_changed(os.path.join(glue, "fastdds_convert.cpp"), gen_fastdds(model))

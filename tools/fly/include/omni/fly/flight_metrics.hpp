@@ -1,0 +1,63 @@
+#ifndef OMNI_FLY_FLIGHT_METRICS_HPP
+#define OMNI_FLY_FLIGHT_METRICS_HPP
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "omni/msg/actuator_command.hpp"
+#include "omni/msg/allocator_status.hpp"
+#include "omni/msg/clock.hpp"
+#include "omni/msg/trajectory_setpoint.hpp"
+
+namespace omni::fly {
+
+// What a scripted flight recorded, in memory, for scoring.
+struct FlightRecord {
+  std::vector<msg::GroundTruth> truth;
+  std::vector<msg::TrajectorySetpoint> reference;  // trajectory_reference, by origin_ns
+  std::vector<msg::AllocatorStatus> allocator;
+  std::vector<msg::ActuatorCommand> actuator;
+  std::vector<std::uint64_t> latency_ns;  // imu receipt to its actuator_command's receipt
+  // The mission phase, in data time: from the mission's acknowledged start to the end of the
+  // last waypoint's hold. Zero when the mission never started or never ended.
+  std::uint64_t mission_start_ns = 0;
+  std::uint64_t mission_end_ns = 0;
+};
+
+struct Percentiles {
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double max = 0.0;
+};
+
+struct FlightMetrics {
+  // Tracking of the true position against the reference of the same step, over the mission.
+  double pos_rms_m = 0.0;
+  double pos_max_m = 0.0;
+  std::uint64_t tracked_samples = 0;
+  double max_abs_roll_deg = 0.0;
+  double max_abs_pitch_deg = 0.0;
+  double rms_tilt_deg = 0.0;  // angle of body z from the vertical
+  double yaw_rms_deg = 0.0;   // against the reference yaw
+  Percentiles latency_us;
+  double saturated_fraction = 0.0;  // allocator_status with `saturated`, over the mission
+  // A crash: not finite, tipped over (tilt > 70 deg), or a touchdown faster than 2 m/s.
+  bool crashed = false;
+  std::string crash_reason;
+  double max_touchdown_speed_m_s = 0.0;
+};
+
+FlightMetrics score(const FlightRecord& record);
+
+// Roll, pitch, yaw (ZYX, as PX4 reports them) of a body-to-NED quaternion, in degrees.
+struct EulerDeg {
+  double roll = 0.0;
+  double pitch = 0.0;
+  double yaw = 0.0;
+};
+EulerDeg euler_deg(const std::array<double, 4>& wxyz);
+
+}  // namespace omni::fly
+
+#endif

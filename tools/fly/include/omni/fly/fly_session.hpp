@@ -1,0 +1,57 @@
+#ifndef OMNI_FLY_FLY_SESSION_HPP
+#define OMNI_FLY_FLY_SESSION_HPP
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "omni/fly/flight_metrics.hpp"
+
+namespace omni::fly {
+
+struct FlyOptions {
+  std::string graph;
+  std::string vehicle;
+  std::string mission;
+  std::string mode = "omni";  // omni | conventional
+  std::string allocator = "pseudo_inverse";
+  std::string scenario;  // empty: the calm default
+  std::uint64_t seed = 1;
+  std::string dds = "fastdds";
+  int domain = 0;
+  bool realtime = false;  // the HAL on the wall clock instead of lockstep
+  std::string out;
+  double takeoff_m = 1.5;
+  double timeout_s = 600.0;  // wall clock, the whole flight
+  // Live allocator swaps: (seconds of sim time after the mission's start, allocator name).
+  std::vector<std::pair<double, std::string>> swaps;
+  std::string launcher;                  // omni-launch to run the graph with
+  std::vector<std::string> launch_args;  // passed to it as they are
+  bool record_csv = true;
+};
+
+struct FlyResult {
+  bool completed = false;
+  std::string failure;  // why not, for the report and the exit status
+  FlightMetrics metrics;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::uint64_t missed_steps = 0;
+  std::uint64_t rejected_inputs = 0;
+  std::vector<std::string> swap_results;  // one line per swap: "t name: result reason"
+  double mission_start_s = 0.0;           // sim time
+  double mission_end_s = 0.0;
+};
+
+// Runs the whole scripted flight: graph up, mode and allocator set, arm, takeoff, mission,
+// land, graph down; records every topic to DIR/*.csv and scores the flight.
+// `keep`, when given, receives the in-memory recording (for plots).
+FlyResult fly(const FlyOptions& options, FlightRecord* keep = nullptr);
+
+// report.json: the keys the integration tests and users rely on (issue 7).
+std::string report_json(const FlyOptions& options, const FlyResult& result);
+
+}  // namespace omni::fly
+
+#endif

@@ -1,0 +1,112 @@
+// omni-fly: one scripted flight of the whole graph, recorded and scored.
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "omni/fly/fly_session.hpp"
+#include "omni/fly/plots.hpp"
+#include "omni/model/vehicle.hpp"
+#include "omni/runtime/data_path.hpp"
+
+namespace {
+
+// omni-launch: beside this binary when installed, in the build tree's tools/launch otherwise.
+std::string find_launcher() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  for (const auto& candidate : {self.parent_path() / "omni-launch",
+                                self.parent_path().parent_path() / "launch/omni-launch"}) {
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return OMNI_LAUNCH_BUILD_PATH;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace omni;
+  CLI::App app("Flies a mission with the whole graph in simulation, records and scores it");
+  fly::FlyOptions o;
+  std::vector<std::string> swaps;
+  bool plots = true;
+  o.graph = runtime::data_path("graphs/sim.yaml");
+  o.vehicle = runtime::data_path("vehicles/x500-gimbal.yaml");
+  o.mission = runtime::data_path("missions/square.yaml");
+  app.add_option("--graph", o.graph, "Graph file for omni-launch")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--vehicle", o.vehicle, "Vehicle file")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--mission", o.mission, "Mission file")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  app.add_option("--mode", o.mode, "Control mode")
+      ->check(CLI::IsMember({"omni", "conventional"}))
+      ->capture_default_str();
+  app.add_option("--allocator", o.allocator, "Allocator")->capture_default_str();
+  app.add_option("--scenario", o.scenario, "Scenario file for the simulated HAL")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seed", o.seed, "Seed of the simulation")->capture_default_str();
+  app.add_option("--dds", o.dds, "DDS backend of every process")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}))
+      ->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_flag("--realtime", o.realtime, "HAL on the wall clock instead of lockstep");
+  app.add_option("--out", o.out, "Directory for the recording, report.json and plots")->required();
+  app.add_option("--takeoff-m", o.takeoff_m, "Take-off height")
+      ->check(CLI::Range(0.3, 20.0))
+      ->capture_default_str();
+  app.add_option("--timeout-s", o.timeout_s, "Wall-clock limit of the whole flight")
+      ->check(CLI::Range(10.0, 7200.0))
+      ->capture_default_str();
+  app.add_option("--swap", swaps,
+                 "Live allocator swap T:NAME, T seconds of sim time after the mission starts")
+      ->each([&](const std::string& s) {
+        const auto colon = s.find(':');
+        if (colon == std::string::npos) throw CLI::ValidationError("--swap", "expected T:NAME");
+        o.swaps.emplace_back(std::stod(s.substr(0, colon)), s.substr(colon + 1));
+      });
+  app.add_option("--launcher", o.launcher, "omni-launch binary (default: found beside omni-fly)");
+  app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
+  app.add_flag("!--no-csv", o.record_csv, "Do not record the topics to CSV (for benchmarks)");
+  app.add_flag("!--no-plots", plots, "Do not draw the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+  if (o.launcher.empty()) o.launcher = find_launcher();
+  for (std::string* p : {&o.graph, &o.vehicle, &o.mission, &o.scenario}) {
+    if (!p->empty()) *p = std::filesystem::absolute(*p).string();
+  }
+
+  model::VehicleSpec vehicle;
+  try {
+    vehicle = model::load_vehicle_file(o.vehicle);
+  } catch (const std::exception& e) {
+    std::cerr << "omni-fly: " << e.what() << "\n";
+    return 2;
+  }
+  fly::FlightRecord record;
+  fly::FlyResult r;
+  try {
+    r = fly::fly(o, &record);
+  } catch (const std::exception& e) {
+    std::cerr << "omni-fly: " << e.what() << "\n";
+    return 2;
+  }
+  std::ofstream(o.out + "/report.json") << fly::report_json(o, r);
+  if (plots) {
+    const std::string title = o.mode + " / " + o.allocator;
+    if (auto why = fly::plot_flight(record, vehicle, o.out, title); !why.empty()) {
+      spdlog::warn("plots: {}", why);
+    }
+  }
+  std::cout << fly::report_json(o, r);
+  if (r.completed) return 0;
+  std::cerr << "omni-fly: flight not completed: " << r.failure << "\n";
+  return r.metrics.crashed ? 3 : 1;
+}

@@ -1,0 +1,119 @@
+#include "omni/fly/flight_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+namespace omni::fly {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kTipOverDeg = 70.0;
+constexpr double kCrashTouchdownM_s = 2.0;
+
+double wrap_deg(double a) {
+  while (a > 180.0) a -= 360.0;
+  while (a < -180.0) a += 360.0;
+  return a;
+}
+
+bool in_mission(const FlightRecord& r, std::uint64_t stamp) {
+  return r.mission_end_ns > r.mission_start_ns && stamp >= r.mission_start_ns &&
+         stamp <= r.mission_end_ns;
+}
+
+Percentiles percentiles(std::vector<std::uint64_t> v) {
+  Percentiles p;
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return static_cast<double>(v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]) *
+           1e-3;
+  };
+  p.p50 = at(0.5);
+  p.p99 = at(0.99);
+  p.max = static_cast<double>(v.back()) * 1e-3;
+  return p;
+}
+
+}  // namespace
+
+EulerDeg euler_deg(const std::array<double, 4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  EulerDeg e;
+  e.roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y)) * kRadToDeg;
+  e.pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0)) * kRadToDeg;
+  e.yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)) * kRadToDeg;
+  return e;
+}
+
+FlightMetrics score(const FlightRecord& r) {
+  FlightMetrics m;
+  std::unordered_map<std::uint64_t, const msg::TrajectorySetpoint*> reference_at;
+  reference_at.reserve(r.reference.size());
+  for (const auto& ref : r.reference) reference_at[ref.hdr.origin_ns] = &ref;
+
+  double pos_sq = 0.0, tilt_sq = 0.0, yaw_sq = 0.0;
+  std::uint64_t attitude_samples = 0, yaw_samples = 0;
+  for (std::size_t i = 0; i < r.truth.size(); ++i) {
+    const msg::GroundTruth& t = r.truth[i];
+    bool finite = true;
+    for (double v : t.position_ned_m) finite &= std::isfinite(v);
+    for (double v : t.attitude_wxyz) finite &= std::isfinite(v);
+    if (!finite) {
+      m.crashed = true;
+      m.crash_reason = "the true state is not finite";
+      break;
+    }
+    const EulerDeg e = euler_deg(t.attitude_wxyz);
+    const double x = t.attitude_wxyz[1], y = t.attitude_wxyz[2];
+    const double tilt_deg =
+        std::acos(std::clamp(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)) * kRadToDeg;
+    if (tilt_deg > kTipOverDeg && !m.crashed) {
+      m.crashed = true;
+      m.crash_reason = "tipped over";
+    }
+    if (i > 0 && t.on_ground && !r.truth[i - 1].on_ground) {
+      const double vz = r.truth[i - 1].velocity_ned_m_s[2];
+      m.max_touchdown_speed_m_s = std::max(m.max_touchdown_speed_m_s, vz);
+      if (vz > kCrashTouchdownM_s && !m.crashed) {
+        m.crashed = true;
+        m.crash_reason = "hit the ground at " + std::to_string(vz) + " m/s";
+      }
+    }
+    if (!in_mission(r, t.hdr.stamp_ns)) continue;
+    m.max_abs_roll_deg = std::max(m.max_abs_roll_deg, std::abs(e.roll));
+    m.max_abs_pitch_deg = std::max(m.max_abs_pitch_deg, std::abs(e.pitch));
+    tilt_sq += tilt_deg * tilt_deg;
+    ++attitude_samples;
+    const auto ref = reference_at.find(t.hdr.stamp_ns);
+    if (ref == reference_at.end()) continue;
+    const auto& p = ref->second->position_ned_m;
+    const double err = std::hypot(t.position_ned_m[0] - p[0], t.position_ned_m[1] - p[1],
+                                  t.position_ned_m[2] - p[2]);
+    pos_sq += err * err;
+    m.pos_max_m = std::max(m.pos_max_m, err);
+    ++m.tracked_samples;
+    const double yaw_err = wrap_deg(e.yaw - ref->second->yaw_rad * kRadToDeg);
+    yaw_sq += yaw_err * yaw_err;
+    ++yaw_samples;
+  }
+  if (m.tracked_samples > 0)
+    m.pos_rms_m = std::sqrt(pos_sq / static_cast<double>(m.tracked_samples));
+  if (attitude_samples > 0)
+    m.rms_tilt_deg = std::sqrt(tilt_sq / static_cast<double>(attitude_samples));
+  if (yaw_samples > 0) m.yaw_rms_deg = std::sqrt(yaw_sq / static_cast<double>(yaw_samples));
+
+  std::uint64_t in = 0, saturated = 0;
+  for (const auto& s : r.allocator) {
+    if (!in_mission(r, s.hdr.origin_ns)) continue;
+    ++in;
+    saturated += s.saturated ? 1 : 0;
+  }
+  if (in > 0) m.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(in);
+  m.latency_us = percentiles(r.latency_ns);
+  return m;
+}
+
+}  // namespace omni::fly

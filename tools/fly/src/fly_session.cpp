@@ -1,0 +1,452 @@
+#include "omni/fly/fly_session.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "graph_process.hpp"
+#include "omni/bus/node.hpp"
+#include "omni/bus/topics.hpp"
+#include "omni/fly/csv_writer.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
+
+namespace omni::fly {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+const std::array<const char*, 4> kServices = {"estimator", "controller", "allocator", "hal-sim"};
+
+// Wall-clock receipt of each imu, so the command answering it gives the pipeline's latency
+// whatever the time base (sim time in lockstep). A ring indexed by stamp: only the last few
+// hundred samples can still be answered.
+class LatencyProbe {
+ public:
+  void on_imu(std::uint64_t stamp) {
+    Slot& s = slots_[index(stamp)];
+    s = {stamp, runtime::monotonic_ns()};
+  }
+  std::optional<std::uint64_t> on_command(std::uint64_t origin) const {
+    const Slot& s = slots_[index(origin)];
+    if (s.stamp != origin) return std::nullopt;
+    return runtime::monotonic_ns() - s.received_ns;
+  }
+
+ private:
+  struct Slot {
+    std::uint64_t stamp = 0;
+    std::uint64_t received_ns = 0;
+  };
+  static std::size_t index(std::uint64_t stamp) { return (stamp / 1000) % 4096; }
+  std::array<Slot, 4096> slots_{};
+};
+
+template <class T>
+std::unique_ptr<CsvWriter<T>> csv(const FlyOptions& o, const char* topic) {
+  if (!o.record_csv) return nullptr;
+  return std::make_unique<CsvWriter<T>>(o.out + "/" + topic + ".csv");
+}
+
+class Session {
+ public:
+  explicit Session(const FlyOptions& o)
+      : o_(o), node_("fly", node_options(o)), command_pub_(node_.publish(bus::topics::command)) {
+    record(bus::topics::ground_truth, truth_csv_, [this](const msg::GroundTruth& t) {
+      rec_.truth.push_back(t);
+      sim_ns_ = std::max(sim_ns_, t.hdr.stamp_ns);
+    });
+    record(bus::topics::trajectory_reference, reference_csv_,
+           [this](const msg::TrajectorySetpoint& r) { rec_.reference.push_back(r); });
+    record(bus::topics::allocator_status, allocator_csv_,
+           [this](const msg::AllocatorStatus& s) { rec_.allocator.push_back(s); });
+    record(bus::topics::imu, imu_csv_,
+           [this](const msg::Imu& i) { probe_.on_imu(i.hdr.stamp_ns); });
+    record(bus::topics::actuator_command, actuator_csv_, [this](const msg::ActuatorCommand& c) {
+      if (auto l = probe_.on_command(c.hdr.origin_ns)) rec_.latency_ns.push_back(*l);
+      rec_.actuator.push_back(c);
+    });
+    record(bus::topics::vehicle_state, state_csv_, [](const msg::VehicleState&) {});
+    record(bus::topics::wrench_setpoint, wrench_csv_, [](const msg::WrenchSetpoint&) {});
+    record(bus::topics::mocap_pose, mocap_csv_, [](const msg::MocapPose&) {});
+    record(bus::topics::actuator_feedback, feedback_csv_, [](const msg::ActuatorFeedback&) {});
+    record(bus::topics::estimator_status, estimator_csv_, [](const msg::EstimatorStatus&) {});
+    record(bus::topics::controller_status, controller_csv_,
+           [this](const msg::ControllerStatus& s) { on_controller_status(s); });
+    record(bus::topics::hal_status, hal_csv_, [this](const msg::HalStatus& s) { hal_ = s; });
+    record(bus::topics::command_ack, ack_csv_,
+           [this](const msg::CommandAck& a) { acks_[a.command_id].push_back(a); });
+    record(bus::topics::health, health_csv_,
+           [this](const msg::Health& h) { health_[std::string(h.service.view())] = h; });
+  }
+
+  static bus::NodeOptions node_options(const FlyOptions& o) {
+    bus::NodeOptions n;
+    n.backend = o.dds == "cyclonedds" ? bus::Backend::kCycloneDds : bus::Backend::kFastDds;
+    n.domain = o.domain;
+    n.profile = o.realtime ? bus::QosProfile::kRealtime : bus::QosProfile::kLockstep;
+    return n;
+  }
+
+  // Spins (and pumps the graph's log) until `done` or the wall-clock limit; false on timeout
+  // or when the graph has exited.
+  bool wait(const std::function<bool()>& done, std::chrono::milliseconds limit,
+            GraphProcess* graph) {
+    const auto deadline = Clock::now() + limit;
+    while (!done()) {
+      if (Clock::now() > deadline || Clock::now() > overall_deadline_) return false;
+      if (graph && !graph->pump()) return false;
+      node_.spin_once(5ms);
+    }
+    return true;
+  }
+
+  void set_overall_deadline(Clock::time_point t) { overall_deadline_ = t; }
+
+  // Sends a command until `primary` answers it; the ack, or nullopt when nobody did.
+  std::optional<msg::CommandAck> command(std::uint8_t kind, const std::string& target,
+                                         const std::string& primary, GraphProcess* graph,
+                                         double p0 = 0.0, const std::string& text = {}) {
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      msg::Command c;
+      c.hdr.stamp_ns = sim_ns_;
+      c.command_id = ++command_id_;
+      c.sender.assign("omni-fly");
+      c.target.assign(target);
+      c.kind = kind;
+      c.param[0] = p0;
+      c.text.assign(text);
+      command_pub_.write(c);
+      std::optional<msg::CommandAck> got;
+      const auto answered = [&] {
+        for (const auto& a : acks_[c.command_id]) {
+          if (a.responder.view() == primary) got = a;
+        }
+        return got.has_value();
+      };
+      if (wait(answered, 2s, graph)) {
+        last_command_id_ = c.command_id;
+        return got;
+      }
+    }
+    return std::nullopt;
+  }
+
+  // Every other responder's refusal of the last command, or empty.
+  std::string refusals() {
+    std::string out;
+    for (const auto& a : acks_[last_command_id_]) {
+      if (a.result == msg::ACK_REJECTED || a.result == msg::ACK_FAILED) {
+        out += fmt::format("{}: {}; ", a.responder.view(), a.reason.view());
+      }
+    }
+    return out;
+  }
+
+  bool graph_up() {
+    for (const char* s : kServices) {
+      const auto it = health_.find(s);
+      if (it == health_.end()) return false;
+      const auto st = it->second.state;
+      if (st != msg::SERVICE_OK && st != msg::SERVICE_DEGRADED &&
+          st != msg::SERVICE_NOT_IMPLEMENTED) {
+        return false;
+      }
+    }
+    return command_pub_.matched() >= 3;
+  }
+
+  const msg::ControllerStatus& controller() const { return controller_; }
+  const msg::HalStatus& hal() const { return hal_; }
+  bool has_controller_status() const { return has_controller_; }
+  std::uint64_t sim_ns() const { return sim_ns_; }
+  FlightRecord& record() { return rec_; }
+  std::uint64_t rejected_inputs() const {
+    std::uint64_t n = 0;
+    for (const auto& [name, h] : health_) n += h.rejected_inputs;
+    return n;
+  }
+  void watch_mission(std::uint64_t command_id) { mission_command_id_ = command_id; }
+  std::uint64_t last_command_id() const { return last_command_id_; }
+
+  bool flush_all() {
+    bool ok = true;
+    const auto f = [&](auto& w) {
+      if (w) ok &= w->flush();
+    };
+    f(truth_csv_), f(reference_csv_), f(allocator_csv_), f(imu_csv_), f(actuator_csv_);
+    f(state_csv_), f(wrench_csv_), f(mocap_csv_), f(feedback_csv_), f(estimator_csv_);
+    f(controller_csv_), f(hal_csv_), f(ack_csv_), f(health_csv_);
+    return ok;
+  }
+
+ private:
+  template <class T, class F>
+  void record(const bus::Topic<T>& topic, std::unique_ptr<CsvWriter<T>>& writer, F&& on) {
+    writer = csv<T>(o_, topic.name);
+    node_.subscribe(topic, [this, &writer, on = std::forward<F>(on)](const T& sample) mutable {
+      if (writer) writer->write(sample);
+      on(sample);
+    });
+  }
+
+  void on_controller_status(const msg::ControllerStatus& s) {
+    controller_ = s;
+    has_controller_ = true;
+    if (mission_command_id_ == 0 || s.mission_command_id != mission_command_id_) return;
+    if (s.flight_mode == msg::FLIGHT_MISSION && rec_.mission_start_ns == 0) {
+      rec_.mission_start_ns = s.hdr.stamp_ns;
+    }
+    if (s.mission_complete && rec_.mission_start_ns != 0 && rec_.mission_end_ns == 0) {
+      rec_.mission_end_ns = s.hdr.stamp_ns;
+    }
+  }
+
+  const FlyOptions& o_;
+  bus::Node node_;
+  bus::Publisher<msg::Command> command_pub_;
+  FlightRecord rec_;
+  LatencyProbe probe_;
+  std::uint64_t sim_ns_ = 0;
+  msg::ControllerStatus controller_{};
+  bool has_controller_ = false;
+  msg::HalStatus hal_{};
+  std::map<std::uint64_t, std::vector<msg::CommandAck>> acks_;
+  std::map<std::string, msg::Health> health_;
+  std::uint64_t command_id_ = 0;
+  std::uint64_t last_command_id_ = 0;
+  std::uint64_t mission_command_id_ = 0;
+  Clock::time_point overall_deadline_ = Clock::time_point::max();
+
+  std::unique_ptr<CsvWriter<msg::GroundTruth>> truth_csv_;
+  std::unique_ptr<CsvWriter<msg::TrajectorySetpoint>> reference_csv_;
+  std::unique_ptr<CsvWriter<msg::AllocatorStatus>> allocator_csv_;
+  std::unique_ptr<CsvWriter<msg::Imu>> imu_csv_;
+  std::unique_ptr<CsvWriter<msg::ActuatorCommand>> actuator_csv_;
+  std::unique_ptr<CsvWriter<msg::VehicleState>> state_csv_;
+  std::unique_ptr<CsvWriter<msg::WrenchSetpoint>> wrench_csv_;
+  std::unique_ptr<CsvWriter<msg::MocapPose>> mocap_csv_;
+  std::unique_ptr<CsvWriter<msg::ActuatorFeedback>> feedback_csv_;
+  std::unique_ptr<CsvWriter<msg::EstimatorStatus>> estimator_csv_;
+  std::unique_ptr<CsvWriter<msg::ControllerStatus>> controller_csv_;
+  std::unique_ptr<CsvWriter<msg::HalStatus>> hal_csv_;
+  std::unique_ptr<CsvWriter<msg::CommandAck>> ack_csv_;
+  std::unique_ptr<CsvWriter<msg::Health>> health_csv_;
+};
+
+std::vector<std::string> launch_args(const FlyOptions& o) {
+  std::vector<std::string> a{o.graph,
+                             "--dds",
+                             o.dds,
+                             "--domain",
+                             std::to_string(o.domain),
+                             "--qos-profile",
+                             o.realtime ? "realtime" : "lockstep"};
+  const auto arg = [&](const char* service, const std::string& flag) {
+    a.push_back("--arg");
+    a.push_back(std::string(service) + "=" + flag);
+  };
+  arg("hal-sim", o.realtime ? "--realtime" : "--lockstep");
+  arg("hal-sim", "--seed=" + std::to_string(o.seed));
+  if (!o.scenario.empty()) arg("hal-sim", "--scenario=" + o.scenario);
+  if (!o.vehicle.empty()) {
+    for (const char* s : {"hal-sim", "estimator", "controller", "allocator"}) {
+      arg(s, "--vehicle=" + o.vehicle);
+    }
+  }
+  a.insert(a.end(), o.launch_args.begin(), o.launch_args.end());
+  return a;
+}
+
+double seconds(std::uint64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+}  // namespace
+
+FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
+  FlyResult r;
+  const auto wall0 = Clock::now();
+  std::filesystem::create_directories(o.out);
+  Session s(o);
+  s.set_overall_deadline(wall0 + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3)));
+  GraphProcess graph(o.launcher, launch_args(o), o.out + "/launch.log");
+  std::uint64_t sim0 = 0;
+
+  const auto fail = [&](std::string why) {
+    r.failure = std::move(why);
+    spdlog::error("{}", r.failure);
+  };
+  const auto fly_script = [&]() -> bool {
+    if (!s.wait([&] { return s.graph_up(); }, 120s, &graph)) {
+      fail(graph.pump() ? "the graph did not come up (see launch.log)"
+                        : "omni-launch exited with " + std::to_string(graph.exit_code()));
+      return false;
+    }
+    spdlog::info("graph up on {} domain {}", o.dds, o.domain);
+    const double mode =
+        o.mode == "conventional" ? msg::CONTROL_MODE_CONVENTIONAL : msg::CONTROL_MODE_OMNI;
+    // The allocator first when leaving omni for conventional (it refuses a tilt-locked
+    // allocator under omni mode), the mode first otherwise.
+    const auto set_allocator = [&] {
+      const auto ack =
+          s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, o.allocator);
+      if (!ack || ack->result != msg::ACK_ACCEPTED) {
+        fail("allocator " + o.allocator +
+             " refused: " + (ack ? std::string(ack->reason.view()) : "no answer"));
+        return false;
+      }
+      return true;
+    };
+    const auto set_mode = [&] {
+      const auto ack = s.command(msg::CMD_SET_MODE, "controller", "controller", &graph, mode);
+      if (!ack || ack->result != msg::ACK_ACCEPTED) {
+        fail("mode " + o.mode +
+             " refused: " + (ack ? std::string(ack->reason.view()) : "no answer"));
+        return false;
+      }
+      return true;
+    };
+    if (o.mode == "conventional") {
+      if (!set_mode() || !set_allocator()) return false;
+    } else {
+      if (!set_allocator() || !set_mode()) return false;
+    }
+    // The estimator needs its first poses before the controller lets it arm.
+    std::optional<msg::CommandAck> armed;
+    for (int attempt = 0; attempt < 60; ++attempt) {
+      armed = s.command(msg::CMD_ARM, "", "controller", &graph);
+      if (armed && armed->result == msg::ACK_ACCEPTED && s.refusals().empty()) break;
+      s.wait([] { return false; }, 250ms, &graph);
+    }
+    if (!armed || armed->result != msg::ACK_ACCEPTED || !s.refusals().empty()) {
+      fail("refused arm: " +
+           (armed ? std::string(armed->reason.view()) + "; " + s.refusals() : "no answer"));
+      return false;
+    }
+    sim0 = s.sim_ns();
+    const auto takeoff =
+        s.command(msg::CMD_TAKEOFF, "controller", "controller", &graph, o.takeoff_m);
+    if (!takeoff || takeoff->result != msg::ACK_ACCEPTED) {
+      fail("takeoff refused: " + (takeoff ? std::string(takeoff->reason.view()) : "no answer"));
+      return false;
+    }
+    if (!s.wait([&] { return s.controller().flight_mode == msg::FLIGHT_HOLD; }, 300s, &graph)) {
+      fail("takeoff did not reach hold (flight mode " + std::to_string(s.controller().flight_mode) +
+           ")");
+      return false;
+    }
+    const auto mission =
+        s.command(msg::CMD_MISSION, "controller", "controller", &graph, 0.0, o.mission);
+    if (!mission || mission->result != msg::ACK_ACCEPTED) {
+      fail("mission refused: " + (mission ? std::string(mission->reason.view()) : "no answer"));
+      return false;
+    }
+    s.watch_mission(s.last_command_id());
+    if (!s.wait([&] { return s.record().mission_start_ns != 0; }, 60s, &graph)) {
+      fail("the mission did not start");
+      return false;
+    }
+    for (const auto& [at_s, name] : o.swaps) {
+      const std::uint64_t when =
+          s.record().mission_start_ns + static_cast<std::uint64_t>(at_s * 1e9);
+      if (!s.wait([&] { return s.sim_ns() >= when || s.record().mission_end_ns != 0; }, 600s,
+                  &graph)) {
+        break;
+      }
+      const auto ack =
+          s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, name);
+      r.swap_results.push_back(fmt::format(
+          "{:.3f} {}: {}", seconds(s.sim_ns() - s.record().mission_start_ns), name,
+          ack ? (ack->result == msg::ACK_ACCEPTED ? "accepted" : std::string(ack->reason.view()))
+              : "no answer"));
+    }
+    if (!s.wait([&] { return s.record().mission_end_ns != 0; }, 900s, &graph)) {
+      fail("the mission did not complete (flight mode " +
+           std::to_string(s.controller().flight_mode) + ")");
+      return false;
+    }
+    const auto land = s.command(msg::CMD_LAND, "controller", "controller", &graph);
+    if (!land || land->result != msg::ACK_ACCEPTED) {
+      fail("land refused: " + (land ? std::string(land->reason.view()) : "no answer"));
+      return false;
+    }
+    if (!s.wait(
+            [&] {
+              return s.controller().flight_mode == msg::FLIGHT_DISARMED && !s.hal().armed &&
+                     s.hal().on_ground;
+            },
+            300s, &graph)) {
+      fail("the landing did not end disarmed on the ground");
+      return false;
+    }
+    return true;
+  };
+
+  r.completed = fly_script();
+  r.missed_steps = s.hal().missed_steps;
+  r.rejected_inputs = s.rejected_inputs();
+  graph.stop();
+  if (!s.flush_all()) {
+    r.completed = false;
+    fail("writing the recording failed");
+  }
+  r.metrics = score(s.record());
+  if (r.metrics.crashed) {
+    r.completed = false;
+    if (r.failure.empty()) fail("crashed: " + r.metrics.crash_reason);
+  }
+  r.sim_time_s = seconds(s.sim_ns() > sim0 ? s.sim_ns() - sim0 : 0);
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  r.mission_start_s = seconds(s.record().mission_start_ns);
+  r.mission_end_s = seconds(s.record().mission_end_ns);
+  if (keep) *keep = std::move(s.record());
+  return r;
+}
+
+std::string report_json(const FlyOptions& o, const FlyResult& r) {
+  const FlightMetrics& m = r.metrics;
+  const auto str = [](const std::string& v) {
+    std::string out = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+    return out + "\"";
+  };
+  std::string swaps = "[";
+  for (std::size_t i = 0; i < r.swap_results.size(); ++i) {
+    swaps += (i ? ", " : "") + str(r.swap_results[i]);
+  }
+  swaps += "]";
+  return fmt::format(
+      "{{\n"
+      "  \"vehicle\": {}, \"mission\": {}, \"mode\": {}, \"allocator\": {}, \"dds\": {},\n"
+      "  \"seed\": {}, \"scenario\": {}, \"lockstep\": {},\n"
+      "  \"completed\": {}, \"crashed\": {}, \"failure\": {},\n"
+      "  \"sim_time_s\": {:.3f}, \"wall_time_s\": {:.3f}, \"realtime_factor\": {:.3f},\n"
+      "  \"mission_start_s\": {:.3f}, \"mission_end_s\": {:.3f},\n"
+      "  \"tracking\": {{\"pos_rms_m\": {:.6f}, \"pos_max_m\": {:.6f}, \"samples\": {}}},\n"
+      "  \"attitude\": {{\"max_abs_roll_deg\": {:.4f}, \"max_abs_pitch_deg\": {:.4f}, "
+      "\"rms_tilt_deg\": {:.4f}, \"yaw_rms_deg\": {:.4f}}},\n"
+      "  \"latency_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
+      "  \"missed_steps\": {}, \"rejected_inputs\": {}, \"saturated_fraction\": {:.6f},\n"
+      "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {}\n"
+      "}}\n",
+      str(o.vehicle), str(o.mission), str(o.mode), str(o.allocator), str(o.dds), o.seed,
+      str(o.scenario), o.realtime ? "false" : "true", r.completed ? "true" : "false",
+      m.crashed ? "true" : "false", str(r.failure), r.sim_time_s, r.wall_time_s,
+      r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
+      m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,
+      m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50, m.latency_us.p99, m.latency_us.max,
+      r.missed_steps, r.rejected_inputs, m.saturated_fraction, m.max_touchdown_speed_m_s, swaps);
+}
+
+}  // namespace omni::fly

@@ -1,0 +1,73 @@
+#include "graph_process.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "omni/launch/child_process.hpp"
+
+namespace omni::fly {
+
+GraphProcess::GraphProcess(const std::string& launcher, const std::vector<std::string>& args,
+                           const std::string& log_path) {
+  log_ = std::fopen(log_path.c_str(), "w");
+  if (!log_) throw std::runtime_error("cannot write " + log_path);
+  launch::SpawnRequest req;
+  req.path = launcher;
+  req.argv.push_back(launcher);
+  req.argv.insert(req.argv.end(), args.begin(), args.end());
+  req.env = launch::current_environment();
+  const launch::SpawnedChild child = launch::spawn_child(req);
+  pid_ = child.pid;
+  fd_ = child.output_fd;
+}
+
+GraphProcess::~GraphProcess() {
+  stop();
+  if (log_) std::fclose(log_);
+}
+
+bool GraphProcess::pump() {
+  char buf[8192];
+  for (;;) {
+    const ssize_t n = fd_ >= 0 ? ::read(fd_, buf, sizeof buf) : 0;
+    if (n <= 0) break;
+    std::fwrite(buf, 1, static_cast<std::size_t>(n), log_);
+  }
+  if (pid_ < 0) return false;
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    pid_ = -1;
+    return false;
+  }
+  return true;
+}
+
+void GraphProcess::stop() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGTERM);
+    // The launcher stops the services in reverse order; give it their stop timeouts.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (pump() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (pid_ > 0) {
+      ::kill(-pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+      pid_ = -1;
+    }
+  }
+  pump();
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (log_) std::fflush(log_);
+}
+
+}  // namespace omni::fly
