@@ -6,8 +6,9 @@
 #   name                optional  default: the file name
 #   frame               required  takeoff: positions are NED offsets from the take-off point (where
 #                                 the vehicle was at CMD_TAKEOFF); absolute: world NED positions
-#   speed_max_m_s       required  (0, 10]; each leg is a rest-to-rest minimum-snap segment whose
-#   accel_max_m_s2      required  (0, 10]  peaks stay within these limits
+#   speed_max_m_s       required  (0, 10]; each leg is a rest-to-rest jerk-limited segment
+#   accel_max_m_s2      required  (0, 10]  (double S) that stays within these limits
+#   jerk_max_m_s3       optional  default 10
 #   yaw_rate_max_deg_s  optional  default 45
 #   attitude            optional  level (default) | min_tilt: the strategy of every waypoint
 #   geofence            optional  {min_ned_m, max_ned_m}, world NED; intersected with the vehicle's

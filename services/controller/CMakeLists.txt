@@ -5,7 +5,7 @@ add_library(omni_controller STATIC
   src/controller_config.cpp
   src/input_checks.cpp
   src/lockstep_gate.cpp
-  src/min_snap_segment.cpp
+  src/jerk_limited_segment.cpp
   src/mission.cpp
   src/position_control.cpp
   src/rate_control.cpp

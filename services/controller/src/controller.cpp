@@ -663,7 +663,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
       takeoff_point_ = est_.position_ned_m;
       SegmentLimits lim{config_.takeoff_speed_m_s, config_.mission_accel_max_m_s2, 1.0};
       const double yaw = yaw_of(est_.attitude);
-      takeoff_segment_ = MinSnapSegment(takeoff_point_, yaw, target, yaw, lim);
+      takeoff_segment_ = JerkLimitedSegment(takeoff_point_, yaw, target, yaw, lim);
       cascade_.reset();
       set_mode(msg::FLIGHT_TAKEOFF, "take-off");
       return msg::ACK_ACCEPTED;

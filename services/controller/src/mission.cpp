@@ -71,8 +71,8 @@ Mission parse_mission_yaml(const std::string& text, const std::string& origin) {
     throw MissionError(origin + ": not valid YAML: " + e.what());
   }
   r.only(root, "",
-         {"name", "frame", "speed_max_m_s", "accel_max_m_s2", "yaw_rate_max_deg_s", "attitude",
-          "geofence", "waypoints"});
+         {"name", "frame", "speed_max_m_s", "accel_max_m_s2", "yaw_rate_max_deg_s", "jerk_max_m_s3",
+          "attitude", "geofence", "waypoints"});
   Mission m;
   m.name =
       root["name"] ? root["name"].as<std::string>() : std::filesystem::path(origin).stem().string();
@@ -92,6 +92,8 @@ Mission parse_mission_yaml(const std::string& text, const std::string& origin) {
   if (root["yaw_rate_max_deg_s"])
     m.limits.yaw_rate_max_rad_s =
         r.number(root["yaw_rate_max_deg_s"], "yaw_rate_max_deg_s", 1.0, 360.0) * kDeg;
+  if (root["jerk_max_m_s3"])
+    m.limits.jerk_max_m_s3 = r.number(root["jerk_max_m_s3"], "jerk_max_m_s3", 0.1, 1000.0);
   const std::uint8_t default_mode =
       root["attitude"] ? r.attitude_mode(root["attitude"], "attitude") : msg::ATTITUDE_LEVEL;
   if (default_mode == msg::ATTITUDE_FIXED)
@@ -158,7 +160,7 @@ MissionTrack::MissionTrack(const Mission& mission, const Eigen::Vector3d& start,
     Leg leg;
     leg.target = mission.relative_to_takeoff ? Eigen::Vector3d(takeoff_point + w.position_ned_m)
                                              : w.position_ned_m;
-    leg.segment = MinSnapSegment(from, yaw, leg.target, w.yaw_rad, mission.limits);
+    leg.segment = JerkLimitedSegment(from, yaw, leg.target, w.yaw_rad, mission.limits);
     leg.start_s = t;
     leg.hold_s = w.hold_s;
     leg.attitude_mode = w.attitude_mode;

@@ -98,6 +98,8 @@ Flight fly_square(std::uint8_t control_mode) {
     sim.step(cmd);
   }
   f.final_position = sim.state().position_ned_m;
+  ::testing::Test::RecordProperty("max_tilt_deg", std::to_string(f.max_tilt_in_mission_rad / kDeg));
+  ::testing::Test::RecordProperty("max_tracking_error_m", std::to_string(f.max_tracking_error_m));
   return f;
 }
 
@@ -117,12 +119,11 @@ TEST(MissionFlight, OmniFliesTheSquareLevelAndLandsWhereItStarted) {
 TEST(MissionFlight, ConventionalTiltsOnTheSquare) {
   const Flight f = fly_square(msg::CONTROL_MODE_CONVENTIONAL);
   EXPECT_TRUE(f.completed);
-  // A rest-to-rest minimum-snap leg of 2 m at <= 1 m/s is speed-bound: it
-  // peaks at 0.79 m/s^2, so about 4.6 degrees (the paper's 11 degrees is a
-  // profile that reaches 2 m/s^2).
-  EXPECT_GT(f.max_tilt_in_mission_rad, 3.0 * kDeg);
+  // The paper: about 11 degrees at 2 m/s^2 (atan(2 / 9.81) = 11.5).
+  EXPECT_GT(f.max_tilt_in_mission_rad, 9.0 * kDeg);
   EXPECT_LT(f.max_tilt_in_mission_rad, 16.0 * kDeg);
-  EXPECT_LT(f.max_tracking_error_m, 0.15);
+  // It lags while it rotates into each acceleration: more error than omni.
+  EXPECT_LT(f.max_tracking_error_m, 0.25);
 }
 
 }  // namespace

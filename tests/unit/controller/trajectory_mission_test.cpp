@@ -14,14 +14,21 @@ namespace omni::controller::test {
 namespace {
 
 struct Peaks {
-  double speed = 0.0, accel = 0.0, yaw_rate = 0.0;
+  double speed = 0.0, accel = 0.0, yaw_rate = 0.0, jerk = 0.0, yaw_accel = 0.0;
 };
 
-Peaks scan(const MinSnapSegment& seg) {
+Peaks scan(const JerkLimitedSegment& seg) {
   Peaks p;
   Reference r;
+  Eigen::Vector3d last_accel = Eigen::Vector3d::Zero();
+  double last_yaw_rate = 0.0;
+  const double dt = seg.duration_s() / 20000.0;
   for (int i = 0; i <= 20000; ++i) {
-    seg.sample(seg.duration_s() * i / 20000.0, r);
+    seg.sample(dt * i, r);
+    if (i > 0) p.jerk = std::max(p.jerk, (r.acceleration_ned_m_s2 - last_accel).norm() / dt);
+    if (i > 0) p.yaw_accel = std::max(p.yaw_accel, std::abs(r.yaw_rate_rad_s - last_yaw_rate) / dt);
+    last_accel = r.acceleration_ned_m_s2;
+    last_yaw_rate = r.yaw_rate_rad_s;
     p.speed = std::max(p.speed, r.velocity_ned_m_s.norm());
     p.accel = std::max(p.accel, r.acceleration_ned_m_s2.norm());
     p.yaw_rate = std::max(p.yaw_rate, std::abs(r.yaw_rate_rad_s));
@@ -35,14 +42,17 @@ TEST(Trajectory, SegmentsRespectTheirLimitsAndEndAtRestOnTheWaypoint) {
        {std::pair{Eigen::Vector3d(2.0, 0.0, -1.5), SegmentLimits{1.0, 2.0, 1.0}},
         std::pair{Eigen::Vector3d(0.3, 0.1, -1.5), SegmentLimits{1.0, 2.0, 1.0}},
         std::pair{Eigen::Vector3d(8.0, -3.0, -4.0), SegmentLimits{2.0, 0.5, 1.0}}}) {
-    const MinSnapSegment seg(a, 0.0, to, 0.5, lim);
+    const JerkLimitedSegment seg(a, 0.0, to, 0.5, lim);
     const Peaks p = scan(seg);
     EXPECT_LE(p.speed, lim.speed_max_m_s * (1.0 + 1e-9));
     EXPECT_LE(p.accel, lim.accel_max_m_s2 * (1.0 + 1e-9));
     EXPECT_LE(p.yaw_rate, lim.yaw_rate_max_rad_s * (1.0 + 1e-9));
+    EXPECT_LE(p.jerk, lim.jerk_max_m_s3 * (1.0 + 1e-6));
+    EXPECT_LE(p.yaw_accel, lim.yaw_accel_max_rad_s2 * (1.0 + 1e-6));
     // At least one limit is reached: the segment is not slower than needed.
     EXPECT_GT(std::max({p.speed / lim.speed_max_m_s, p.accel / lim.accel_max_m_s2,
-                        p.yaw_rate / lim.yaw_rate_max_rad_s}),
+                        p.yaw_rate / lim.yaw_rate_max_rad_s, p.jerk / lim.jerk_max_m_s3,
+                        p.yaw_accel / lim.yaw_accel_max_rad_s2}),
               0.99);
     Reference end;
     seg.sample(seg.duration_s() + 1.0, end);
@@ -53,8 +63,17 @@ TEST(Trajectory, SegmentsRespectTheirLimitsAndEndAtRestOnTheWaypoint) {
   }
 }
 
+TEST(Trajectory, TheSquaresLegReachesItsAccelerationLimit) {
+  // Long enough for the paper's 2 m/s^2 and 1 m/s: what makes the
+  // conventional vehicle tilt by about 11 degrees.
+  const JerkLimitedSegment seg({0, 0, -1.5}, 0.0, {2, 0, -1.5}, 0.0, {1.0, 2.0, 1.0});
+  const Peaks p = scan(seg);
+  EXPECT_NEAR(p.speed, 1.0, 1e-9);
+  EXPECT_NEAR(p.accel, 2.0, 1e-9);
+}
+
 TEST(Trajectory, YawTakesTheShortWayRound) {
-  const MinSnapSegment seg({0, 0, 0}, 3.0, {0, 0, 0}, -3.0, {1.0, 1.0, 1.0});
+  const JerkLimitedSegment seg({0, 0, 0}, 3.0, {0, 0, 0}, -3.0, {1.0, 1.0, 1.0});
   Reference mid;
   seg.sample(seg.duration_s() / 2.0, mid);
   EXPECT_GT(std::abs(mid.yaw_rad), 3.0) << "through pi, not through zero";

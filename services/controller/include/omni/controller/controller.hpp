@@ -31,7 +31,7 @@
 #include "omni/controller/cascade.hpp"
 #include "omni/controller/control_types.hpp"
 #include "omni/controller/controller_config.hpp"
-#include "omni/controller/min_snap_segment.hpp"
+#include "omni/controller/jerk_limited_segment.hpp"
 #include "omni/controller/mission.hpp"
 #include "omni/controller/vehicle_limits.hpp"
 #include "omni/model/vehicle.hpp"
@@ -152,7 +152,7 @@ class Controller {
   Reference ref_;
   double phase_start_s_ = 0.0;
   Eigen::Vector3d takeoff_point_ = Eigen::Vector3d::Zero();
-  MinSnapSegment takeoff_segment_;
+  JerkLimitedSegment takeoff_segment_;
   Eigen::Vector3d hold_position_ = Eigen::Vector3d::Zero();
   double hold_yaw_ = 0.0;
   MissionTrack mission_;

@@ -3,7 +3,7 @@
 
 // Waypoint missions (deploy/missions/*.yaml; the format is described in
 // deploy/missions/square.yaml) and the trajectory that flies them: one
-// rest-to-rest minimum-snap segment to each waypoint, then its hold.
+// rest-to-rest jerk-limited segment to each waypoint, then its hold.
 
 #include <cstdint>
 #include <filesystem>
@@ -16,7 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "omni/controller/control_types.hpp"
-#include "omni/controller/min_snap_segment.hpp"
+#include "omni/controller/jerk_limited_segment.hpp"
 #include "omni/model/vehicle.hpp"
 
 namespace omni::controller {
@@ -71,7 +71,7 @@ class MissionTrack {
 
  private:
   struct Leg {
-    MinSnapSegment segment;
+    JerkLimitedSegment segment;
     Eigen::Vector3d target;
     double start_s = 0.0;
     double hold_s = 0.0;
