@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -194,6 +195,23 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
   }
   // The emulator's land detector disarms, and the HAL reports it.
   EXPECT_TRUE(rig.spin_until([&] { return rig.status && !rig.status->armed; }, 10s)) << rig.logs();
+
+  // Every finite setpoint named the SensorCombined it answered (PX4's pairing).
+  std::string line;
+  rig.spin_until(
+      [&] {
+        const std::string out = rig.emulator->output();
+        const auto at = out.rfind(", paired ");
+        if (at == std::string::npos) return false;
+        line = out.substr(at + 2, out.find('\n', at) - at - 2);
+        return !line.starts_with("paired 0 ");
+      },
+      5s);
+  unsigned long paired = 0;
+  unsigned long unpaired = 1;
+  ASSERT_EQ(std::sscanf(line.c_str(), "paired %lu unpaired %lu", &paired, &unpaired), 2) << line;
+  EXPECT_GT(paired, 10u) << line;
+  EXPECT_EQ(unpaired, 0u) << line;
 }
 
 TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {

@@ -29,6 +29,7 @@
 // lib/model is not emulated (see docs/px4.md).
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -91,6 +92,12 @@ class Emulator {
     });
     node.subscribe(topics_.actuator_motors, [this](const px4::ActuatorMotors_& m) {
       ++motors_received_;
+      // PX4's lockstep pairing: a setpoint names the SensorCombined it answers.
+      if (std::isfinite(m.control[0])) {
+        bool found = false;
+        for (std::uint64_t t : sent_stamps_) found = found || (t == m.timestamp_sample);
+        ++(found ? paired_ : unpaired_);
+      }
       if (std::isfinite(m.control[0]) && !armed_) {
         ++finite_while_disarmed_;
         spdlog::error("finite motor value {} while disarmed", m.control[0]);
@@ -185,6 +192,8 @@ class Emulator {
       s.timestamp = 0;
       std::memcpy(&s.gyro_rad[0], "\xff\xff\xff\x7f", 4);
     }
+    sent_stamps_[sent_next_] = s.timestamp;
+    sent_next_ = (sent_next_ + 1) % sent_stamps_.size();
     sensor_pub_.write(s);
   }
 
@@ -241,8 +250,8 @@ class Emulator {
       b.scale = 1.05f;
       b.cell_count = 4;
       battery_pub_.write(b);
-      spdlog::info("motors received {}, finite while disarmed {}", motors_received_,
-                   finite_while_disarmed_);
+      spdlog::info("motors received {}, finite while disarmed {}, paired {} unpaired {}",
+                   motors_received_, finite_while_disarmed_, paired_, unpaired_);
     }
   }
 
@@ -263,6 +272,10 @@ class Emulator {
   std::uint64_t motors_received_ = 0;
   std::uint64_t finite_while_disarmed_ = 0;
   std::uint64_t slow_ticks_ = 0;
+  std::array<std::uint64_t, 256> sent_stamps_{};
+  std::size_t sent_next_ = 0;
+  std::uint64_t paired_ = 0;
+  std::uint64_t unpaired_ = 0;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@ add_library(omni_hal_px4 STATIC
   src/actuator_mapping.cpp
   src/hal_px4_service.cpp
   src/offboard_link.cpp
+  src/px4_input_checks.cpp
   src/px4_clock.cpp
   src/px4_plausibility.cpp
 )

@@ -11,6 +11,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/msg/stamp_rules.hpp"
 
+#include "omni/hal_px4/px4_input_checks.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
@@ -70,11 +71,13 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
     flush(out, now);
   });
   node.subscribe(topics_.timesync_status, [this](const px4::TimesyncStatus_& t) {
+    if (const auto bad = check_timesync(t)) return reject_input(*bad);
     clock_.on_timesync(t, realtime_minus_monotonic_ns());
   });
   node.subscribe(topics_.battery_status, [this](const px4::BatteryStatus_& b) {
-    if (!b.connected || !std::isfinite(b.voltage_v) || b.voltage_v < 0.f || b.voltage_v > 100.f) {
-      return;
+    if (!b.connected) return;
+    if (!std::isfinite(b.voltage_v) || b.voltage_v < 0.f || b.voltage_v > 100.f) {
+      return reject_input("battery_status voltage_v " + std::to_string(b.voltage_v));
     }
     battery_v_ = b.voltage_v;
     battery_remaining_ =
@@ -152,6 +155,8 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   plausibility_.on_sensor_combined(s);
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kImplausible) return;
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
+  if (const auto bad = check_sensor_combined(s, last_sensor_us_)) return reject_input(*bad);
+  last_sensor_us_ = s.timestamp;
   clock_.on_arrival(s.timestamp, now);
   msg::Imu imu{};
   imu.hdr.stamp_ns = clock_.to_graph_ns(s.timestamp);
@@ -171,11 +176,17 @@ void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
   const std::uint64_t now = runtime::monotonic_ns();
   plausibility_.on_vehicle_status(s);
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
+  if (const auto bad = check_vehicle_status(s)) return reject_input(*bad);
   OffboardLink::Outbox out;
   const auto before = link_.phase();
   link_.on_vehicle_status(s, now, out);
   if (link_.phase() != before && link_.phase() != OffboardLink::Phase::kActive) gate_.reset();
   flush(out, now);
+}
+
+void HalPx4Service::reject_input(const std::string& why) {
+  health_.count_rejected();
+  input_log_.warn("PX4 sample rejected: {}", why);
 }
 
 std::uint64_t HalPx4Service::px4_sample_for(std::uint64_t origin_ns) const {

@@ -48,6 +48,7 @@ class HalPx4Service {
   void publish_setpoints(const px4::ActuatorMotors_& motors, const px4::ActuatorServos_& servos,
                          std::uint64_t now_ns);
   void publish_status(std::uint64_t now_ns);
+  void reject_input(const std::string& why);
   std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
 
   bus::Node& node_;
@@ -90,6 +91,8 @@ class HalPx4Service {
   double battery_scale_ = 1.0;
   Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
   runtime::RateLimitedLog reject_log_;
+  runtime::RateLimitedLog input_log_;
+  std::uint64_t last_sensor_us_ = 0;
 };
 
 }  // namespace omni::hal_px4

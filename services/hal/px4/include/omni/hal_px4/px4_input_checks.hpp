@@ -1,0 +1,24 @@
+#ifndef OMNI_HAL_PX4_PX4_INPUT_CHECKS_HPP
+#define OMNI_HAL_PX4_PX4_INPUT_CHECKS_HPP
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "px4_msgs/msg/SensorCombined.hpp"
+#include "px4_msgs/msg/TimesyncStatus.hpp"
+#include "px4_msgs/msg/VehicleStatus.hpp"
+
+namespace omni::hal_px4 {
+
+// Per-sample checks of what PX4 sends, after the connect-time plausibility
+// verdict: a bad sample is rejected (counted, logged at a limited rate) and
+// never reaches the graph. Each returns why a sample is bad, or nothing.
+std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
+                                                 std::uint64_t last_timestamp_us);
+std::optional<std::string> check_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s);
+std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& t);
+
+}  // namespace omni::hal_px4
+
+#endif

@@ -1,0 +1,54 @@
+#include "omni/hal_px4/px4_input_checks.hpp"
+
+#include <cmath>
+
+namespace omni::hal_px4 {
+
+namespace {
+namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+
+bool finite3(const std::array<float, 3>& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+double norm3(const std::array<float, 3>& v) {
+  return std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
+}
+}  // namespace
+
+std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
+                                                 std::uint64_t last_timestamp_us) {
+  if (s.timestamp == 0) return "sensor_combined timestamp is 0";
+  if (s.timestamp <= last_timestamp_us) {
+    return "sensor_combined timestamp " + std::to_string(s.timestamp) + " does not advance past " +
+           std::to_string(last_timestamp_us);
+  }
+  if (!finite3(s.gyro_rad)) return "sensor_combined gyro_rad is not finite";
+  if (!finite3(s.accelerometer_m_s2)) return "sensor_combined accelerometer_m_s2 is not finite";
+  // +-2000 deg/s and +-16 g bound every IMU PX4 supports.
+  if (norm3(s.gyro_rad) > 60.0) return "sensor_combined gyro_rad beyond any IMU's range";
+  if (norm3(s.accelerometer_m_s2) > 400.0) {
+    return "sensor_combined accelerometer_m_s2 beyond any IMU's range";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> check_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s) {
+  if (s.arming_state != Status::ARMING_STATE_DISARMED &&
+      s.arming_state != Status::ARMING_STATE_ARMED) {
+    return "vehicle_status arming_state " + std::to_string(s.arming_state) + " is unknown";
+  }
+  if (s.nav_state >= Status::NAVIGATION_STATE_MAX) {
+    return "vehicle_status nav_state " + std::to_string(s.nav_state) + " is out of range";
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& t) {
+  // A round trip of a second is no sync; PX4 itself discards such samples.
+  if (t.round_trip_time > 1'000'000) {
+    return "timesync_status round trip " + std::to_string(t.round_trip_time) + " us";
+  }
+  return std::nullopt;
+}
+
+}  // namespace omni::hal_px4

@@ -1,0 +1,104 @@
+// Per-sample checks of PX4's data and the connect-time 1.16 plausibility verdict.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "omni/hal_px4/px4_input_checks.hpp"
+#include "omni/hal_px4/px4_plausibility.hpp"
+
+namespace omni::hal_px4 {
+namespace {
+
+namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+
+px4_msgs::msg::dds_::SensorCombined_ resting(std::uint64_t t_us) {
+  px4_msgs::msg::dds_::SensorCombined_ s{};
+  s.timestamp = t_us;
+  s.gyro_rad = {0.01f, 0.f, -0.01f};
+  s.accelerometer_m_s2 = {0.f, 0.f, -9.81f};
+  s.gyro_integral_dt = 5000;
+  s.accelerometer_integral_dt = 5000;
+  return s;
+}
+
+px4_msgs::msg::dds_::VehicleStatus_ status(std::uint64_t t_us) {
+  px4_msgs::msg::dds_::VehicleStatus_ s{};
+  s.timestamp = t_us;
+  s.arming_state = Status::ARMING_STATE_DISARMED;
+  s.nav_state = Status::NAVIGATION_STATE_POSCTL;
+  s.vehicle_type = Status::VEHICLE_TYPE_ROTARY_WING;
+  return s;
+}
+
+TEST(Px4InputChecks, SensorCombinedRejectsBadSamples) {
+  EXPECT_FALSE(check_sensor_combined(resting(2000), 1000));
+  EXPECT_TRUE(check_sensor_combined(resting(1000), 1000)) << "stamp must advance";
+  EXPECT_TRUE(check_sensor_combined(resting(0), 0));
+  auto s = resting(2000);
+  s.gyro_rad[1] = std::nanf("");
+  EXPECT_TRUE(check_sensor_combined(s, 1000));
+  s = resting(2000);
+  s.accelerometer_m_s2[2] = 1e4f;
+  EXPECT_TRUE(check_sensor_combined(s, 1000));
+}
+
+TEST(Px4InputChecks, VehicleStatusAndTimesync) {
+  EXPECT_FALSE(check_vehicle_status(status(1)));
+  auto s = status(1);
+  s.arming_state = 0;
+  EXPECT_TRUE(check_vehicle_status(s));
+  s = status(1);
+  s.nav_state = Status::NAVIGATION_STATE_MAX;
+  EXPECT_TRUE(check_vehicle_status(s));
+  px4_msgs::msg::dds_::TimesyncStatus_ t{};
+  t.round_trip_time = 500;
+  EXPECT_FALSE(check_timesync(t));
+  t.round_trip_time = 2'000'000;
+  EXPECT_TRUE(check_timesync(t));
+}
+
+TEST(Px4Plausibility, A116StreamIsPlausible) {
+  Px4Plausibility p;
+  for (int i = 0; i < Px4Plausibility::kSensorSamples; ++i) {
+    p.on_sensor_combined(resting(1'000'000 + 5000 * static_cast<std::uint64_t>(i)));
+    EXPECT_NE(p.verdict(), Px4Plausibility::Verdict::kImplausible) << p.reason();
+  }
+  EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPending) << "status still missing";
+  p.on_vehicle_status(status(1'000'000));
+  p.on_vehicle_status(status(1'100'000));
+  EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPlausible);
+}
+
+TEST(Px4Plausibility, ShiftedLayoutsAreRefusedNamingPx4_116) {
+  {
+    Px4Plausibility p;
+    p.on_sensor_combined(resting(1'000'000));
+    p.on_sensor_combined(resting(900'000));
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
+    EXPECT_NE(p.reason().find("PX4 v1.16"), std::string::npos) << p.reason();
+  }
+  {
+    Px4Plausibility p;
+    auto s = status(1);
+    s.arming_state = 77;
+    p.on_vehicle_status(s);
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
+  }
+  {
+    Px4Plausibility p;
+    px4_msgs::msg::dds_::VehicleOdometry_ o{};
+    o.q = {0.5f, 0.5f, 0.5f, 0.9f};
+    p.on_vehicle_odometry(o);
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
+  }
+  {
+    Px4Plausibility p;
+    auto s = resting(1'000'000);
+    s.gyro_integral_dt = 0;
+    p.on_sensor_combined(s);
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
+  }
+}
+
+}  // namespace
+}  // namespace omni::hal_px4
