@@ -135,6 +135,10 @@ void Controller::set_mode(std::uint8_t mode, const char* why) {
   if (mode != mode_) {
     spdlog::info("flight mode {} -> {}: {}", flight_mode_name(mode_), flight_mode_name(mode), why);
   }
+  // An interrupted mission leaves no current waypoint; a completed one keeps
+  // its last, with mission_complete.
+  if (mode_ == msg::FLIGHT_MISSION && mode != msg::FLIGHT_MISSION && !mission_complete_)
+    waypoint_index_ = -1;
   if (mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED ||
       mode == msg::FLIGHT_ARMED_IDLE) {
     failsafe_ = msg::CONTROLLER_FAILSAFE_NONE;

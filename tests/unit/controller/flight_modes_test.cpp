@@ -49,6 +49,9 @@ TEST(FlightModes, FullFlightThroughEveryMode) {
   EXPECT_EQ(st.mission_command_id, h.id);
   ASSERT_EQ(h.command(msg::CMD_HOLD), msg::ACK_ACCEPTED);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  st = h.ctl.publish_status();
+  EXPECT_EQ(st.waypoint_index, -1) << "an interrupted mission has no current waypoint";
+  EXPECT_FALSE(st.mission_complete);
   ASSERT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
   h.seconds(1.0);
