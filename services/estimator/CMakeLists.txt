@@ -6,6 +6,7 @@ add_library(omni_estimator STATIC
   src/filter_config.cpp
   src/input_checks.cpp
   src/pose_imu_filter.cpp
+  src/ros2_pose.cpp
   src/natnet/motive_frame.cpp
   src/natnet/natnet_client.cpp
   src/natnet/natnet_decoder.cpp
@@ -14,5 +15,5 @@ target_include_directories(omni_estimator PUBLIC include)
 target_link_libraries(omni_estimator PUBLIC omni_msg Eigen3::Eigen Threads::Threads)
 
 add_executable(omni-estimator main.cpp)
-target_link_libraries(omni-estimator PRIVATE omni_estimator omni_runtime)
+target_link_libraries(omni-estimator PRIVATE omni_estimator omni_runtime omni_ros2_msgs)
 install(TARGETS omni-estimator)

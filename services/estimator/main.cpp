@@ -2,7 +2,9 @@
 // directly) into vehicle_state and estimator_status.
 #include <spdlog/spdlog.h>
 
+#include <time.h>
 #include <array>
+
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -14,7 +16,10 @@
 #include "omni/estimator/estimator_pipeline.hpp"
 #include "omni/estimator/natnet/natnet_client.hpp"
 #include "omni/estimator/natnet/natnet_decoder.hpp"
+#include "omni/estimator/ros2_pose.hpp"
+#include "omni/foreign/ros2_msgs.hpp"
 #include "omni/runtime/logging.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
 namespace {
@@ -156,8 +161,20 @@ int main(int argc, char** argv) {
   runtime::ServiceMain svc("estimator", "Fuses IMU and mocap poses into vehicle_state");
   std::string mocap_source = "topic";
   svc.app()
-      .add_option("--mocap-source", mocap_source, "topic (mocap_pose) or natnet (Motive directly)")
-      ->check(CLI::IsMember({"topic", "natnet"}))
+      .add_option("--mocap-source", mocap_source,
+                  "topic (mocap_pose), natnet (Motive directly) or ros2 (a ROS 2 PoseStamped)")
+      ->check(CLI::IsMember({"topic", "natnet", "ros2"}))
+      ->capture_default_str();
+  std::string ros2_topic = "/vrpn_mocap/omnirotor/pose";
+  double ros2_max_age_ms = 200.0;
+  svc.app()
+      .add_option("--ros2-topic", ros2_topic,
+                  "ROS 2 topic of the geometry_msgs/PoseStamped (ENU/FLU), read as rt/<topic>")
+      ->capture_default_str();
+  svc.app()
+      .add_option("--ros2-max-age-ms", ros2_max_age_ms,
+                  "older (or future) ROS stamps are replaced by the arrival time")
+      ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
   NatNetFlags natnet_flags;
   add_natnet_flags(svc.app(), natnet_flags);
@@ -182,9 +199,37 @@ int main(int argc, char** argv) {
   std::unique_ptr<estimator::natnet::NatNetDecoder> decoder;
   std::unique_ptr<estimator::natnet::NatNetClient> client;
   runtime::RateLimitedLog natnet_log;
+  std::uint64_t ros2_seq = 0;
   if (mocap_source == "topic") {
     svc.node().subscribe(bus::topics::mocap_pose,
                          [&](const msg::MocapPose& pose) { est.on_mocap(pose, sink); });
+  } else if (mocap_source == "ros2") {
+    const auto topic = svc.load(
+        [&] { return bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(ros2_topic); });
+    if (!topic) return runtime::ServiceMain::kBadConfig;
+    const auto max_age_ns = static_cast<std::uint64_t>(std::llround(ros2_max_age_ms * 1e6));
+    svc.node().subscribe(*topic, [&, max_age_ns](const geometry_msgs::msg::dds_::PoseStamped_& m) {
+      timespec rt{};
+      clock_gettime(CLOCK_REALTIME, &rt);
+      const std::uint64_t mono = runtime::monotonic_ns();
+      const std::uint64_t realtime = static_cast<std::uint64_t>(rt.tv_sec) * 1'000'000'000ull +
+                                     static_cast<std::uint64_t>(rt.tv_nsec);
+      const auto& p = m.pose.position;
+      const auto& q = m.pose.orientation;
+      const estimator::Ros2Pose ned = estimator::enu_flu_to_ned_frd(
+          Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z));
+      msg::MocapPose pose{};
+      const std::uint64_t stamp = estimator::ros_stamp_to_monotonic_ns(
+          m.header.stamp.sec, m.header.stamp.nanosec, realtime, mono, max_age_ns);
+      pose.hdr = {stamp, stamp, ++ros2_seq, est.clock_id()};
+      pose.position_ned_m = {ned.position_ned_m.x(), ned.position_ned_m.y(),
+                             ned.position_ned_m.z()};
+      pose.attitude_wxyz = {ned.attitude.w(), ned.attitude.x(), ned.attitude.y(), ned.attitude.z()};
+      // A NaN orientation (some drivers' "not tracked") fails the pipeline's checks.
+      pose.tracking_valid = true;
+      pose.source = msg::MOCAP_SOURCE_ROS2;
+      est.on_mocap(pose, sink);
+    });
   } else {
     if (lockstep) {
       spdlog::error("--mocap-source natnet streams in real time; it cannot run in lockstep");
@@ -226,7 +271,9 @@ int main(int argc, char** argv) {
   }
   svc.health().set_state(msg::SERVICE_OK, status_name(msg::ESTIMATE_UNINITIALISED));
   spdlog::info("estimator: mocap from {}, {} pairing",
-               mocap_source == "topic" ? "topic mocap_pose" : "NatNet",
+               mocap_source == "topic"  ? "topic mocap_pose"
+               : mocap_source == "ros2" ? "ROS 2 PoseStamped rt" + ros2_topic
+                                        : std::string("NatNet"),
                lockstep ? "lockstep" : "real-time");
   const int rc = svc.spin();
   if (client) client->stop();

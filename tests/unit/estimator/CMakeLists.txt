@@ -9,7 +9,7 @@ omni_unit_test(test_estimator_filter SOURCES pose_imu_filter_test.cpp LIBS omni_
 omni_unit_test(test_estimator_pipeline SOURCES estimator_pipeline_test.cpp LIBS omni_estimator)
 
 omni_unit_test(test_estimator_process SOURCES estimator_process_test.cpp
-  LIBS omni_test_support LABEL integration TIMEOUT 120)
+  LIBS omni_test_support omni_ros2_msgs omni_runtime LABEL integration TIMEOUT 120)
 target_compile_definitions(test_estimator_process PRIVATE
   OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>")
 add_dependencies(test_estimator_process omni-estimator)
@@ -27,3 +27,4 @@ target_include_directories(test_estimator_natnet_fuzz PRIVATE
 target_compile_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address -fno-omit-frame-pointer)
 target_link_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address)
 omni_unit_test(test_estimator_natnet_decoder SOURCES natnet_decoder_test.cpp LIBS omni_estimator)
+omni_unit_test(test_estimator_ros2_pose SOURCES ros2_pose_test.cpp LIBS omni_estimator)

@@ -2,8 +2,10 @@
 // out (with its origin), estimator_status at its cadence, in the lockstep profile where the
 // estimator pairs each imu with the pose it names.
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <thread>
 #include <vector>
@@ -11,6 +13,8 @@
 #include "domain_lease.hpp"
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
+#include "omni/foreign/ros2_msgs.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
 #include "wait.hpp"
 
@@ -93,6 +97,64 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
   const auto rc = est.wait(20s);
   ASSERT_TRUE(rc.has_value());
   EXPECT_EQ(*rc, 0) << est.output();
+}
+
+// A ROS 2 mocap driver without ROS: a plain DDS writer with ROS 2's type name
+// (geometry_msgs::msg::dds_::PoseStamped_) on rt/<topic>, publishing ENU/FLU with
+// CLOCK_REALTIME stamps, as vrpn_mocap does. The estimator must take it in and report the pose
+// in NED.
+TEST_P(EstimatorProcess, ARos2PoseStampedWriterReachesTheEstimatorInNed) {
+  Process est({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
+               "--mocap-source", "ros2", "--ros2-topic", "/vrpn_mocap/quad/pose"});
+  bus::NodeOptions opts;
+  opts.domain = test_domain();
+  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
+  bus::Node node("ros2-driver", opts);
+  const auto topic =
+      bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>("/vrpn_mocap/quad/pose");
+  ASSERT_EQ(topic.name, "rt/vrpn_mocap/quad/pose");
+  auto pose_pub = node.publish(topic);
+  auto imu_pub = node.publish(bus::topics::imu);
+  msg::VehicleState last{};
+  std::size_t states = 0;
+  const bus::Subscription state_sub =
+      node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
+        last = s;
+        ++states;
+      });
+  ASSERT_TRUE(spin_until(
+      [&] { return pose_pub.matched() > 0 && imu_pub.matched() > 0 && state_sub.matched() > 0; },
+      20s, node))
+      << est.output();
+  // Real time: imu at ~1 kHz stamped on CLOCK_MONOTONIC, poses at ~125 Hz on CLOCK_REALTIME.
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  std::uint64_t k = 0;
+  while (std::chrono::steady_clock::now() < until &&
+         !(states > 200 && last.status == msg::ESTIMATE_OK)) {
+    if (k % 8 == 0) {
+      geometry_msgs::msg::dds_::PoseStamped_ m{};
+      timespec rt{};
+      clock_gettime(CLOCK_REALTIME, &rt);
+      m.header.stamp.sec = static_cast<std::int32_t>(rt.tv_sec);
+      m.header.stamp.nanosec = static_cast<std::uint32_t>(rt.tv_nsec);
+      m.pose.position = {1.0, 2.0, 3.0};          // ENU
+      m.pose.orientation = {0.0, 0.0, 0.0, 1.0};  // x, y, z, w: nose east
+      pose_pub.write(m);
+    }
+    msg::Imu imu{};
+    const std::uint64_t t = runtime::monotonic_ns();
+    imu.hdr = {t, t, ++k, 5};
+    imu.accel_frd_m_s2 = {0.0, 0.0, -9.80665};
+    imu_pub.write(imu);
+    node.spin_once(1ms);
+  }
+  ASSERT_EQ(last.status, msg::ESTIMATE_OK) << states << " states\n" << est.output();
+  EXPECT_NEAR(last.position_ned_m[0], 2.0, 0.01);
+  EXPECT_NEAR(last.position_ned_m[1], 1.0, 0.01);
+  EXPECT_NEAR(last.position_ned_m[2], -3.0, 0.01);
+  // Nose east: yaw +90° about down.
+  EXPECT_NEAR(last.attitude_wxyz[0], std::sqrt(0.5), 0.01);
+  EXPECT_NEAR(last.attitude_wxyz[3], std::sqrt(0.5), 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, EstimatorProcess, ::testing::Values("fastdds", "cyclonedds"),

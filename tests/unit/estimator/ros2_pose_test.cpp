@@ -1,0 +1,51 @@
+// ROS 2 (ENU/FLU, CLOCK_REALTIME stamps) to the estimator's NED/FRD pose on CLOCK_MONOTONIC.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "omni/estimator/ros2_pose.hpp"
+
+namespace omni::estimator {
+namespace {
+
+TEST(Ros2Pose, AKnownEnuFluPoseBecomesTheExpectedNedFrdPose) {
+  // FLU aligned with ENU: the body's nose points east.
+  const Ros2Pose a =
+      enu_flu_to_ned_frd(Eigen::Vector3d(1.0, 2.0, 3.0), Eigen::Quaterniond::Identity());
+  EXPECT_LT((a.position_ned_m - Eigen::Vector3d(2.0, 1.0, -3.0)).norm(), 1e-12);
+  const Eigen::Quaterniond east(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  EXPECT_LT(a.attitude.angularDistance(east), 1e-12);
+  // Nose north (ENU yaw +90° about up) and rolled 10° to the left (negative about FLU x): a
+  // turn about the shared forward axis keeps its sign in FRD.
+  const Eigen::Quaterniond q_enu =
+      Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()) *
+      Eigen::AngleAxisd(-10.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX());
+  const Ros2Pose b = enu_flu_to_ned_frd(Eigen::Vector3d::Zero(), q_enu);
+  const Eigen::Quaterniond expected(
+      Eigen::AngleAxisd(-10.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()));
+  EXPECT_LT(b.attitude.angularDistance(expected), 1e-12);
+  EXPECT_GE(b.attitude.w(), 0.0);
+  // The body's FRD down axis is the world's down when level.
+  EXPECT_LT((a.attitude * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST(Ros2Pose, StampsMoveFromTheRealtimeToTheMonotonicClock) {
+  constexpr std::uint64_t kRt = 1'700'000'000'000'000'000ull;
+  constexpr std::uint64_t kMono = 50'000'000'000ull;
+  bool fallback = true;
+  // 3 ms old on the ROS clock -> 3 ms before now on the monotonic one.
+  const std::uint64_t s =
+      ros_stamp_to_monotonic_ns(1'700'000'000, 0, kRt + 3'000'000, kMono, 200'000'000, &fallback);
+  EXPECT_EQ(s, kMono - 3'000'000);
+  EXPECT_FALSE(fallback);
+  // A zero stamp, a future one and a stale one fall back to the arrival time.
+  EXPECT_EQ(ros_stamp_to_monotonic_ns(0, 0, kRt, kMono, 200'000'000, &fallback), kMono);
+  EXPECT_TRUE(fallback);
+  EXPECT_EQ(ros_stamp_to_monotonic_ns(1'700'000'001, 0, kRt, kMono, 200'000'000), kMono);
+  EXPECT_EQ(ros_stamp_to_monotonic_ns(1'699'999'999, 0, kRt, kMono, 200'000'000), kMono);
+  EXPECT_EQ(ros_stamp_to_monotonic_ns(1'700'000'000, 2'000'000'000u, kRt, kMono, 200'000'000),
+            kMono);
+}
+
+}  // namespace
+}  // namespace omni::estimator
