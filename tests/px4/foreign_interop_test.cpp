@@ -3,6 +3,7 @@
 // under the peer's type name and topic naming, with the peer's QoS.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -44,8 +45,11 @@ void cross_all(Backend from, Backend to, std::uint32_t seed) {
   auto one = [&]<class T>(T*) {
     const ForeignTopic<T> topic = topic_for<T>(index++);
     auto pub = writer_node.publish(topic);
-    std::optional<T> got;
-    auto sub = reader_node.subscribe(topic, [&](const T& m) { got = m; });
+    // The node keeps the subscription after this type's turn, and a repeated
+    // best-effort write may still arrive then: the slot outlives the turn.
+    auto slot = std::make_shared<std::optional<T>>();
+    auto& got = *slot;
+    auto sub = reader_node.subscribe(topic, [slot](const T& m) { *slot = m; });
     ASSERT_TRUE(test::spin_until([&] { return pub.matched() == 1 && sub.matched() == 1; }, 15s,
                                  reader_node))
         << T::kTypeName << " on " << topic.name << " did not match";

@@ -5,6 +5,7 @@
 // deadline rule is checked over data time in offboard_link_test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -30,6 +31,8 @@ namespace px4 = px4_msgs::msg::dds_;
 namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
 namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
 
+constexpr int kDeadlineMs = 250;
+
 std::vector<std::string> base_args(const std::string& bin, const std::string& dds = "fastdds") {
   return {bin, "--domain", std::to_string(test_domain()), "--dds", dds};
 }
@@ -54,6 +57,7 @@ struct Rig {
   hal_px4::Px4Topics topics{""};
   std::optional<msg::HalStatus> status;
   std::optional<msg::Imu> imu;
+  double min_accel_z = 0.0;  // the strongest upward specific force seen
   std::vector<msg::CommandAck> acks;
   std::vector<Observed> motors;
   std::vector<Observed> commands;
@@ -68,7 +72,10 @@ struct Rig {
     subs.push_back(node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
       if (s.hal_kind == msg::HAL_PX4) status = s;
     }));
-    subs.push_back(node.subscribe(bus::topics::imu, [this](const msg::Imu& m) { imu = m; }));
+    subs.push_back(node.subscribe(bus::topics::imu, [this](const msg::Imu& m) {
+      imu = m;
+      min_accel_z = std::min(min_accel_z, m.accel_frd_m_s2[2]);
+    }));
     subs.push_back(node.subscribe(bus::topics::command_ack,
                                   [this](const msg::CommandAck& a) { acks.push_back(a); }));
     subs.push_back(node.subscribe(topics.actuator_motors, [this](const px4::ActuatorMotors_& m) {
@@ -80,16 +87,34 @@ struct Rig {
     auto em = base_args(OMNI_BIN_PX4_EMULATOR);
     em.insert(em.end(), emulator_extra.begin(), emulator_extra.end());
     emulator = std::make_unique<Process>(em);
-    hal = std::make_unique<Process>(base_args(OMNI_BIN_HAL_PX4, hal_dds));
+    // A deadline a loaded 2-core machine keeps; 50 ms is checked over data
+    // time in offboard_link_test.
+    auto h = base_args(OMNI_BIN_HAL_PX4, hal_dds);
+    h.insert(h.end(), {"--command-deadline-ms", std::to_string(kDeadlineMs)});
+    hal = std::make_unique<Process>(h);
   }
 
   std::string logs() const {
     return "---- emulator\n" + emulator->output() + "---- hal-px4\n" + hal->output();
   }
 
+  // Like the allocator, which answers every imu whether armed or not: while
+  // set, every wait keeps actuator_command flowing at about 100 Hz.
+  bool streaming = false;
+  double streaming_thrust_n = 5.0;
+  Clock::time_point last_sent{};
+
   template <class Pred>
   bool spin_until(Pred p, std::chrono::milliseconds timeout) {
-    return test::spin_until(p, timeout, node);
+    return test::spin_until(
+        [&] {
+          if (streaming && Clock::now() > last_sent + 10ms) {
+            send_actuator(streaming_thrust_n);
+            last_sent = Clock::now();
+          }
+          return p();
+        },
+        timeout, node);
   }
 
   std::uint64_t send(std::uint8_t kind) {
@@ -144,6 +169,7 @@ struct Rig {
         << logs();
     // PX4 wants more than 1 s of heartbeat; the HAL has sent it since start-up.
     spin_until([] { return false; }, 1300ms);
+    streaming = true;
     const auto id = send(msg::CMD_ARM);
     const auto ack = final_ack(id, 20s);
     ASSERT_TRUE(ack) << logs();
@@ -155,9 +181,9 @@ struct Rig {
 void arm_fly_and_fall_back(const std::string& hal_dds) {
   Rig rig({}, hal_dds);
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
-  // Before arming only NaN went out.
-  for (const auto& m : rig.motors) ASSERT_FALSE(m.finite) << "a finite motor value before arming";
-  rig.stream(600ms);
+  // 1.3 times the X500's hover thrust: the emulated vehicle must lift off.
+  constexpr double kThrust = 6.5;
+  rig.stream(600ms, kThrust);
   int finite = 0;
   float last = 0.f;
   for (const auto& m : rig.motors) {
@@ -167,15 +193,19 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
     }
   }
   ASSERT_GT(finite, 10) << rig.logs();
-  // 5 N of the X500's 13 N, times the emulator's battery scale 1.05.
-  EXPECT_NEAR(last, 5.0 / 13.0 * 1.05, 1e-3);
+  // 6.5 N of the X500's 13 N, times the emulator's battery scale 1.05.
+  EXPECT_NEAR(last, kThrust / 13.0 * 1.05, 1e-3);
+  // Through PX4's thrust curve, the motors and the sagging battery back to
+  // 4 x 6.5 N on 2.045 kg: the HAL's imu shows the climb's specific force.
+  EXPECT_NEAR(rig.min_accel_z, -4.0 * kThrust / 2.045, 0.5) << rig.logs();
 
+  rig.streaming = false;
   const auto stopped = Clock::now();
   std::optional<Clock::time_point> land_at;
   ASSERT_TRUE(rig.spin_until(
       [&] {
         for (const auto& c : rig.commands) {
-          if (c.command == Cmd::VEHICLE_CMD_NAV_LAND) land_at = c.at;
+          if (c.command == Cmd::VEHICLE_CMD_NAV_LAND && !land_at) land_at = c.at;
         }
         return land_at.has_value();
       },
@@ -183,8 +213,11 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
       << rig.logs();
   const double latency_ms = std::chrono::duration<double, std::milli>(*land_at - stopped).count();
   std::printf("stale actuator_command to VehicleCommand NAV_LAND: %.1f ms\n", latency_ms);
-  // 50 ms deadline + one 50 ms heartbeat, with room for a loaded machine.
-  EXPECT_LT(latency_ms, 1000.0);
+  ASSERT_GT(latency_ms, 0.0) << "the fallback fired while commands were flowing (a stall longer "
+                                "than the deadline)\n"
+                             << rig.logs();
+  // The deadline + one 50 ms heartbeat, with room for a loaded machine.
+  EXPECT_LT(latency_ms, kDeadlineMs + 50.0 + 500.0);
   ASSERT_TRUE(rig.spin_until(
       [&] { return rig.status && rig.status->failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s));
   rig.spin_until([] { return false; }, 200ms);
@@ -198,12 +231,14 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
 
   // Every finite setpoint named the SensorCombined it answered (PX4's pairing).
   std::string line;
+  std::string disarmed_line;
   rig.spin_until(
       [&] {
         const std::string out = rig.emulator->output();
         const auto at = out.rfind(", paired ");
         if (at == std::string::npos) return false;
         line = out.substr(at + 2, out.find('\n', at) - at - 2);
+        disarmed_line = out.substr(out.rfind("finite while disarmed", at));
         return !line.starts_with("paired 0 ");
       },
       5s);
@@ -212,6 +247,8 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
   ASSERT_EQ(std::sscanf(line.c_str(), "paired %lu unpaired %lu", &paired, &unpaired), 2) << line;
   EXPECT_GT(paired, 10u) << line;
   EXPECT_EQ(unpaired, 0u) << line;
+  // And the emulator never saw a finite motor value while PX4 was disarmed.
+  EXPECT_TRUE(disarmed_line.starts_with("finite while disarmed 0,")) << disarmed_line;
 }
 
 TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {

@@ -25,10 +25,18 @@
 //  * SIGUSR1 plays the pilot switching to Position mode on the RC.
 //  * --garble plays an older PX4 whose layout differs: the fields arrive
 //    shifted, so timestamps and enums are nonsense (the HAL must refuse).
-// Its time rules run on the steady clock; lockstep against the physics of
-// lib/model is not emulated (see docs/px4.md).
+//  * The vehicle is lib/model's SimulatorCore, stepped on the steady clock:
+//    PX4 turns each ActuatorMotors fraction into an ESC signal with
+//    THR_MDL_FAC (FunctionMotors::updateValues), the motor answers with the
+//    vehicle file's curve, and the battery sags by the scale it reports, so
+//    the HAL's compensation is what brings the commanded thrust back. Servo
+//    controls map to tilts through the vehicle file. SensorCombined carries
+//    the body's gyro and specific force. Outside offboard, armed, PX4's own
+//    controller is stood in for by a level, slightly sub-hover thrust.
+// Its time rules run on the steady clock; lockstep is not emulated.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -36,7 +44,10 @@
 #include <csignal>
 #include <cstring>
 
+#include "omni/hal_px4/actuator_mapping.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
+#include "omni/model/physical_constants.hpp"
+#include "omni/model/simulator_core.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
@@ -74,8 +85,13 @@ struct Options {
 
 class Emulator {
  public:
-  Emulator(bus::Node& node, Options o)
+  Emulator(bus::Node& node, Options o, const model::VehicleSpec& vehicle)
       : o_(std::move(o)),
+        vehicle_(vehicle),
+        mapping_(vehicle),
+        core_(vehicle),
+        command_(core_.make_command()),
+        last_step_ns_(runtime::monotonic_ns()),
         topics_(o_.ns),
         boot_ns_(runtime::monotonic_ns() - 5'000'000'000ULL),  // PX4 booted 5 s ago
         sensor_pub_(node.publish(topics_.sensor_combined)),
@@ -98,11 +114,16 @@ class Emulator {
         for (std::uint64_t t : sent_stamps_) found = found || (t == m.timestamp_sample);
         ++(found ? paired_ : unpaired_);
       }
+      motors_ = m;
       if (std::isfinite(m.control[0]) && !armed_) {
         ++finite_while_disarmed_;
         spdlog::error("finite motor value {} while disarmed", m.control[0]);
       }
     });
+    node.subscribe(topics_.actuator_servos, [this](const px4::ActuatorServos_& m) { servos_ = m; });
+    motors_.control.fill(std::nanf(""));
+    servos_.control.fill(0.f);
+    node.executor().add_timer(std::chrono::milliseconds(2), [this] { step_physics(); });
     node.subscribe(topics_.vehicle_command,
                    [this](const px4::VehicleCommand_& c) { on_command(c); });
     node.executor().add_timer(
@@ -177,13 +198,47 @@ class Emulator {
     }
   }
 
+  void step_physics() {
+    const std::uint64_t now = runtime::monotonic_ns();
+    const double dt = core_.dt_s();
+    int steps = static_cast<int>(static_cast<double>(now - last_step_ns_) * 1e-9 / dt);
+    if (steps <= 0) return;
+    last_step_ns_ += static_cast<std::uint64_t>(steps * dt * 1e9);
+    steps = std::min(steps, 50);  // a stalled process does not replay seconds at once
+    const bool offboard = nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
+    const double f = vehicle_.thrust_curve_factor;
+    command_.armed = armed_;
+    for (std::size_t i = 0; i < vehicle_.rotors.size(); ++i) {
+      const auto& r = vehicle_.rotors[i];
+      double thrust = 0.0;
+      double tilt = 0.0;
+      if (armed_ && offboard) {
+        const float c = motors_.control[r.motor_output];
+        if (std::isfinite(c)) {
+          const double signal = hal_px4::px4_motor_signal(c, f);
+          thrust = r.thrust_max_n * hal_px4::thrust_fraction_from_signal(signal, f) / kBatteryScale;
+        }
+        tilt = mapping_.tilt_from_servo_control(i, servos_.control[r.servo_output]);
+      } else if (armed_) {
+        thrust = 0.97 * vehicle_.hover_thrust_n();
+      }
+      command_.thrust_n[static_cast<Eigen::Index>(i)] = thrust;
+      command_.tilt_rad[static_cast<Eigen::Index>(i)] = tilt;
+    }
+    for (int k = 0; k < steps; ++k) core_.step(command_);
+  }
+
   void publish_sensor() {
     const std::uint64_t now = runtime::monotonic_ns();
     px4::SensorCombined_ s{};
     s.timestamp = px4_us(now);
-    // At rest, level: specific force is -g along FRD z.
-    s.gyro_rad = {0.001f, -0.002f, 0.0005f};
-    s.accelerometer_m_s2 = {0.01f, -0.02f, -9.81f};
+    const auto& x = core_.state();
+    const Eigen::Vector3d g(0.0, 0.0, model::kStandardGravity_m_s2);
+    const Eigen::Vector3d f_frd = x.attitude.conjugate() * (core_.acceleration_ned_m_s2() - g);
+    for (int i = 0; i < 3; ++i) {
+      s.gyro_rad[i] = static_cast<float>(x.angular_velocity_frd_rad_s[i]);
+      s.accelerometer_m_s2[i] = static_cast<float>(f_frd[i]);
+    }
     s.gyro_integral_dt = static_cast<std::uint32_t>(1e6 / o_.imu_rate_hz);
     s.accelerometer_integral_dt = s.gyro_integral_dt;
     s.accelerometer_timestamp_relative = 0;
@@ -247,7 +302,7 @@ class Emulator {
       b.connected = true;
       b.voltage_v = 15.6f;
       b.remaining = 0.8f;
-      b.scale = 1.05f;
+      b.scale = static_cast<float>(kBatteryScale);
       b.cell_count = 4;
       battery_pub_.write(b);
       spdlog::info("motors received {}, finite while disarmed {}, paired {} unpaired {}",
@@ -255,7 +310,15 @@ class Emulator {
     }
   }
 
+  static constexpr double kBatteryScale = 1.05;
   Options o_;
+  model::VehicleSpec vehicle_;
+  hal_px4::ActuatorMapping mapping_;
+  model::SimulatorCore core_;
+  model::ActuatorCommand command_;
+  std::uint64_t last_step_ns_;
+  px4::ActuatorMotors_ motors_{};
+  px4::ActuatorServos_ servos_{};
   hal_px4::Px4Topics topics_;
   std::uint64_t boot_ns_;
   bus::Publisher<px4::SensorCombined_> sensor_pub_;
@@ -283,6 +346,7 @@ class Emulator {
 int main(int argc, char** argv) {
   runtime::ServiceMain svc("px4-emulator", "Test double of PX4 1.16 behind the uXRCE-DDS agent");
   Options o;
+  const std::string& vehicle_file = svc.add_vehicle_flag();
   svc.app().add_option("--px4-namespace", o.ns, "rt/<ns>/fmu/...");
   svc.app()
       .add_option("--imu-rate-hz", o.imu_rate_hz, "IMU_INTEG_RATE")
@@ -299,7 +363,9 @@ int main(int argc, char** argv) {
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
   if (auto rc = svc.parse(argc, argv)) return *rc;
   std::signal(SIGUSR1, on_usr1);
-  Emulator emulator(svc.node(), o);
+  const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
+  if (!vehicle) return runtime::ServiceMain::kBadConfig;
+  Emulator emulator(svc.node(), o, *vehicle);
   svc.health().set_state(msg::SERVICE_OK, "emulating PX4 1.16");
   return svc.spin();
 }
