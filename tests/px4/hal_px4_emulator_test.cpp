@@ -358,3 +358,25 @@ TEST(HalPx4Emulator, RefusesAPx4WhoseLayoutIsNot116) {
 
 }  // namespace
 }  // namespace omni::test
+
+namespace omni::test {
+namespace {
+
+TEST(HalPx4Flags, BadConfigIsAClearError) {
+  auto bad_vehicle = base_args(OMNI_BIN_HAL_PX4);
+  bad_vehicle.insert(bad_vehicle.end(), {"--vehicle", "/nonexistent/vehicle.yaml"});
+  const auto r = run(bad_vehicle, std::chrono::seconds(30));
+  ASSERT_TRUE(r.exit_code);
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("vehicle.yaml"), std::string::npos) << r.output;
+
+  auto bad_flag = base_args(OMNI_BIN_HAL_PX4);
+  bad_flag.insert(bad_flag.end(), {"--stale-fallback", "hover"});
+  const auto f = run(bad_flag, std::chrono::seconds(30));
+  ASSERT_TRUE(f.exit_code);
+  EXPECT_NE(*f.exit_code, 0) << f.output;
+  EXPECT_NE(f.output.find("stale-fallback"), std::string::npos) << f.output;
+}
+
+}  // namespace
+}  // namespace omni::test
