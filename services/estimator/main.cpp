@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "omni/bus/topics.hpp"
+#include "omni/estimator/estimator_config_file.hpp"
 #include "omni/estimator/estimator_pipeline.hpp"
 #include "omni/estimator/natnet/natnet_client.hpp"
 #include "omni/estimator/natnet/natnet_decoder.hpp"
@@ -176,13 +177,19 @@ int main(int argc, char** argv) {
                   "older (or future) ROS stamps are replaced by the arrival time")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
+  std::string config_file;
+  svc.app().add_option("--config", config_file,
+                       "estimator settings (YAML, see deploy/estimator.yaml); defaults without");
   NatNetFlags natnet_flags;
   add_natnet_flags(svc.app(), natnet_flags);
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
   const bool lockstep = svc.node().options().profile == bus::QosProfile::kLockstep;
   const auto pipeline = svc.load([&] {
-    return std::make_shared<estimator::EstimatorPipeline>(estimator::PipelineConfig{}, lockstep);
+    const estimator::PipelineConfig config = config_file.empty()
+                                                 ? estimator::PipelineConfig{}
+                                                 : estimator::load_estimator_config(config_file);
+    return std::make_shared<estimator::EstimatorPipeline>(config, lockstep);
   });
   if (!pipeline) return runtime::ServiceMain::kBadConfig;
   estimator::EstimatorPipeline& est = **pipeline;
