@@ -66,5 +66,19 @@ TEST(LaunchErrors, ABadFlagExits2) {
   EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
 }
 
+TEST(LaunchErrors, AServiceThatNeverReportsHealthFailsTheBringUp) {
+  // `sleep` runs but publishes no health: as an omnirotor service it is not up.
+  TempFile graph(
+      "graph: g\n"
+      "services:\n"
+      "  - {name: mute, binary: sleep, args: ['60'], health_timeout_s: 0.5}\n");
+  const RunResult r = launch_once({graph.path(), "--domain", std::to_string(test_domain())});
+  EXPECT_EQ(r.exit_code.value_or(-1), 1) << r.output;
+  EXPECT_NE(r.output.find("did not report healthy within 0.5 s (health_timeout_s)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("stopped mute"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace omni::test

@@ -114,5 +114,31 @@ TEST(LaunchSim, AMixedGraphRunsEachServiceOnItsOwnBackend) {
   EXPECT_EQ(launch.process().wait(30s).value_or(-1), 0) << launch.output();
 }
 
+TEST(LaunchSim, AProcessWithoutHealthIsReadyAfterItsDelayAndStoppedInOrder) {
+  // As the XRCE agent in companion.yaml: found on PATH, no health of its own.
+  TempFile graph(
+      "graph: agent\n"
+      "services:\n"
+      "  - {name: agent, binary: sleep, args: ['600'], health: false, ready_after_s: 0.3}\n"
+      "  - {name: estimator, binary: omni-estimator, after: [agent]}\n");
+  Launch launch(graph.path());
+  ASSERT_TRUE(launch.wait_ready(2, 60s)) << launch.output();
+  const auto pids = launch.pids();
+  const std::string up = launch.output();
+  const auto agent_ready = up.find("agent running (pid " + std::to_string(pids.at("agent")));
+  ASSERT_NE(agent_ready, std::string::npos) << up;
+  EXPECT_LT(agent_ready, up.find("started estimator")) << up;
+  launch.process().signal(SIGTERM);
+  ASSERT_EQ(launch.process().wait(30s).value_or(-1), 0) << launch.output();
+  const std::string out = launch.output();
+  EXPECT_LT(out.find("stopping estimator"), out.find("stopping agent")) << out;
+  // sleep does not catch SIGTERM, and that is how it ended.
+  EXPECT_NE(
+      out.find("stopped agent (pid " + std::to_string(pids.at("agent")) + ", killed by signal 15)"),
+      std::string::npos)
+      << out;
+  for (const auto& [name, pid] : pids) EXPECT_FALSE(pid_alive(pid)) << name << " survived";
+}
+
 }  // namespace
 }  // namespace omni::test

@@ -178,8 +178,8 @@ void Supervisor::step(Service& s) {
       } else if (seconds_since(s.started) > s.spec->health_timeout_s && !s.warned_slow) {
         s.warned_slow = true;
         const std::string what =
-            s.spec->name + " (pid " + std::to_string(s.pid) + ") did not report healthy within " +
-            std::to_string(static_cast<int>(s.spec->health_timeout_s)) + " s (health_timeout_s)";
+            fmt::format("{} (pid {}) did not report healthy within {:g} s (health_timeout_s)",
+                        s.spec->name, s.pid, s.spec->health_timeout_s);
         if (bringing_up_) {
           failure_ = what;
         } else {
