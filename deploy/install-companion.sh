@@ -77,7 +77,11 @@ if [ "$BINARIES" -eq 1 ]; then
     echo "install-companion: $BUILD_DIR is not a configured build tree (give --build-dir, or --no-binaries)" >&2
     exit 2
   fi
-  DESTDIR="$DESTDIR" cmake --install "$BUILD_DIR" --prefix "$PREFIX" > "$TMP/cmake-install.log"
+  if ! DESTDIR="$DESTDIR" cmake --install "$BUILD_DIR" --prefix "$PREFIX" > "$TMP/cmake-install.log" 2>&1; then
+    tail -n 20 "$TMP/cmake-install.log" >&2
+    echo "install-companion: cmake --install failed; is $BUILD_DIR fully built (make build)?" >&2
+    exit 1
+  fi
   n=$(grep -c -- '-- Installing:' "$TMP/cmake-install.log" || true)
   [ "$n" -gt 0 ] && say "cmake --install: $n file(s) under $DESTDIR$PREFIX"
   changed=$((changed + n))
