@@ -1,5 +1,6 @@
 // omni-controller: flight modes, missions and cascaded control -> wrench_setpoint.
 #include <filesystem>
+#include <optional>
 
 #include "omni/bus/topics.hpp"
 #include "omni/controller/controller.hpp"
@@ -101,9 +102,19 @@ int main(int argc, char** argv) {
     ctl.on_trajectory_setpoint(sp);
     after_input();
   });
+  // omnictl re-sends a command until it hears from us: a repeat of the last
+  // one gets the same answer again, not a second action.
+  std::optional<msg::CommandAck> last_ack;
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
+    if (last_ack && cmd.command_id == last_ack->command_id && cmd.kind == last_ack->kind) {
+      ack_pub.write(*last_ack);
+      return;
+    }
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
-    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
+    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) {
+      ack_pub.write(*ack);
+      last_ack = ack;
+    }
     if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
     after_input();
   });

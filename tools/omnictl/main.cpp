@@ -124,8 +124,16 @@ int run_command(const omni::bus::NodeOptions& options, const std::string& verb,
   req.command.hdr.origin_ns = req.command.hdr.stamp_ns;
   req.command.hdr.seq = 1;
   pub.write(req.command);
+  // A reader discovered late misses the first write: re-send, with the same
+  // command_id, until the primary answers (services answer a repeat from
+  // their cache instead of acting twice).
+  auto resend = Clock::now() + std::chrono::seconds(1);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
+    if (!acks.primary_answered() && Clock::now() >= resend) {
+      pub.write(req.command);
+      resend = Clock::now() + std::chrono::seconds(1);
+    }
     if (acks.primary_answered() && done == Clock::time_point{})
       done = Clock::now() + std::chrono::milliseconds(300);
     if (done != Clock::time_point{} && Clock::now() >= done) break;

@@ -91,6 +91,14 @@ TEST(AckCollector, ARefusalAnywhereFails) {
   EXPECT_NE(d.report().find("REJECTED (estimate not ok (lost))"), std::string::npos);
 }
 
+TEST(AckCollector, TheFirstAnswerOfEachResponderStands) {
+  AckCollector c(5, "controller");
+  c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED));
+  c.on_ack(ack(5, "controller", msg::ACK_REJECTED, "already flying"));  // a re-send's answer
+  EXPECT_EQ(c.exit_code(), kAccepted);
+  EXPECT_EQ(c.report().find("already flying"), std::string::npos);
+}
+
 TEST(AckCollector, SilenceIsReportedAsATimeout) {
   AckCollector c(5, "allocator");
   EXPECT_EQ(c.exit_code(), kNoAnswer);

@@ -111,6 +111,9 @@ const char* ack_result_name(std::uint8_t result) {
 
 bool AckCollector::on_ack(const msg::CommandAck& ack) {
   if (ack.command_id != id_) return false;
+  // A re-sent command may be answered twice; the first answer stands.
+  for (const auto& seen : acks_)
+    if (seen.responder.view() == ack.responder.view()) return true;
   acks_.push_back(ack);
   const bool refused = ack.result == msg::ACK_REJECTED || ack.result == msg::ACK_FAILED ||
                        (ack.result == msg::ACK_UNSUPPORTED && ack.responder.view() == primary_);
