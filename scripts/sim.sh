@@ -1,42 +1,32 @@
 #!/usr/bin/env bash
-# make sim, for now: start the four services on a private DDS domain, show the
-# graph's health as omnictl sees it, then stop everything in reverse order.
+# make sim: the paper's experiment in simulation. omni-fly flies deploy/missions/square.yaml
+# with the X500-gimbal twice through the whole graph in lockstep - conventional (tilts locked,
+# the paper's baseline) and omni (pseudo-inverse, level attitude) - then overlays the two.
 set -euo pipefail
 BUILD_DIR=${1:-build/release}
 DOMAIN=${OMNI_DOMAIN:-$(( (RANDOM % 80) + 20 ))}
 DDS=${OMNI_DDS:-fastdds}
-export OMNI_DOMAIN=$DOMAIN OMNI_DDS=$DDS
+SEED=${OMNI_SEED:-1}
+FLY=$BUILD_DIR/tools/fly/omni-fly
+RUNS=runs
+mkdir -p "$RUNS"
 
-SERVICES=(
-  "hal-sim:services/hal/sim/omni-hal-sim"
-  "estimator:services/estimator/omni-estimator"
-  "controller:services/controller/omni-controller"
-  "allocator:services/allocator/omni-allocator"
-)
-PIDS=()
-cleanup() {
-  for (( i=${#PIDS[@]}-1; i>=0; i-- )); do kill -TERM "${PIDS[$i]}" 2>/dev/null || true; done
-  for pid in "${PIDS[@]}"; do wait "$pid" 2>/dev/null || true; done
+fly() {
+  local name=$1 mode=$2 allocator=$3
+  echo "== $name: mode $mode, allocator $allocator, $DDS, domain $DOMAIN, seed $SEED"
+  rm -rf "$RUNS/latest-$name"
+  "$FLY" --graph deploy/graphs/sim.yaml --vehicle deploy/vehicles/x500-gimbal.yaml \
+    --mission deploy/missions/square.yaml --mode "$mode" --allocator "$allocator" \
+    --dds "$DDS" --domain "$DOMAIN" --seed "$SEED" --out "$RUNS/latest-$name" > /dev/null
 }
-trap cleanup EXIT INT TERM
 
-echo "== starting the graph on $DDS, DDS domain $DOMAIN"
-for entry in "${SERVICES[@]}"; do
-  name=${entry%%:*}
-  bin=$BUILD_DIR/${entry#*:}
-  # Process substitution, so $! is the service itself and not the prefixer.
-  "$bin" > >(sed -u "s/^/[$name] /") 2>&1 &
-  PIDS+=($!)
-done
-
-echo "== omnictl status"
-set +e
-"$BUILD_DIR/tools/omnictl/omnictl" status --expect ${#SERVICES[@]} --timeout 20
-rc=$?
-set -e
-echo "== stopping"
-cleanup
-PIDS=()
-trap - EXIT
-if [ $rc -eq 0 ]; then echo "== all ${#SERVICES[@]} services were healthy"; else echo "== graph not healthy (omnictl exit $rc)"; fi
-exit $rc
+status=0
+fly conventional conventional conventional || status=$?
+fly omni omni pseudo_inverse || status=$?
+echo
+"$FLY" --compare "$RUNS/latest-conventional" --compare "$RUNS/latest-omni" --out "$RUNS/compare" \
+  || status=$?
+echo
+echo "Recordings, report.json and plots: $RUNS/latest-conventional/ $RUNS/latest-omni/"
+echo "Overlays: $RUNS/compare/compare_roll.png compare_pitch.png compare_track.png"
+exit $status

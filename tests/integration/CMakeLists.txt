@@ -25,3 +25,11 @@ target_compile_definitions(test_integration_hal_sim PRIVATE
   OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
   OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
 add_dependencies(test_integration_hal_sim omni-hal-sim)
+
+omni_unit_test(test_integration_fly
+  SOURCES fly_test.cpp
+  LIBS omni_test_support yaml-cpp
+  LABEL integration TIMEOUT 900)
+target_compile_definitions(test_integration_fly PRIVATE OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>")
+add_dependencies(test_integration_fly omni-fly omni-launch omni-estimator omni-controller
+  omni-allocator omni-hal-sim)

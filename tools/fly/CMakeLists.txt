@@ -3,9 +3,10 @@ add_library(omni_fly STATIC
   src/flight_metrics.cpp
   src/fly_session.cpp
   src/graph_process.cpp
-  src/plots.cpp)
+  src/plots.cpp
+  src/compare.cpp)
 target_include_directories(omni_fly PUBLIC include PRIVATE src)
-target_link_libraries(omni_fly PUBLIC omni_msg omni_model PRIVATE omni_bus omni_runtime omni_launch
+target_link_libraries(omni_fly PUBLIC omni_msg omni_model PRIVATE omni_bus omni_runtime omni_launch yaml-cpp
   spdlog::spdlog)
 
 add_executable(omni-fly main.cpp)

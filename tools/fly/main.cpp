@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "omni/fly/compare.hpp"
 #include "omni/fly/fly_session.hpp"
 #include "omni/fly/plots.hpp"
 #include "omni/model/vehicle.hpp"
@@ -77,7 +78,12 @@ int main(int argc, char** argv) {
   app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
   app.add_flag("!--no-csv", o.record_csv, "Do not record the topics to CSV (for benchmarks)");
   app.add_flag("!--no-plots", plots, "Do not draw the PNG plots");
+  std::vector<std::string> compare;
+  app.add_option("--compare", compare,
+                 "Instead of flying: overlay these flights' directories into --out and print "
+                 "their reports side by side");
   CLI11_PARSE(app, argc, argv);
+  if (!compare.empty()) return fly::compare_flights(compare, o.out);
   if (o.launcher.empty()) o.launcher = find_launcher();
   for (std::string* p : {&o.graph, &o.vehicle, &o.mission, &o.scenario}) {
     if (!p->empty()) *p = std::filesystem::absolute(*p).string();

@@ -110,10 +110,13 @@ class Session {
 
   void set_overall_deadline(Clock::time_point t) { overall_deadline_ = t; }
 
-  // Sends a command until `primary` answers it; the ack, or nullopt when nobody did.
+  // Sends a command until `primary` (and every service in `also`) answers it: commands are
+  // not latched, so one sent before a reader has matched is lost. The primary's ack, or
+  // nullopt when it never came.
   std::optional<msg::CommandAck> command(std::uint8_t kind, const std::string& target,
                                          const std::string& primary, GraphProcess* graph,
-                                         double p0 = 0.0, const std::string& text = {}) {
+                                         double p0 = 0.0, const std::string& text = {},
+                                         const std::vector<std::string>& also = {}) {
     for (int attempt = 0; attempt < 10; ++attempt) {
       msg::Command c;
       c.hdr.stamp_ns = sim_ns_;
@@ -126,10 +129,12 @@ class Session {
       command_pub_.write(c);
       std::optional<msg::CommandAck> got;
       const auto answered = [&] {
+        std::size_t others = 0;
         for (const auto& a : acks_[c.command_id]) {
           if (a.responder.view() == primary) got = a;
+          for (const auto& o : also) others += a.responder.view() == o ? 1 : 0;
         }
-        return got.has_value();
+        return got.has_value() && others == also.size();
       };
       if (wait(answered, 2s, graph)) {
         last_command_id_ = c.command_id;
@@ -257,7 +262,7 @@ std::vector<std::string> launch_args(const FlyOptions& o) {
   arg("hal-sim", "--seed=" + std::to_string(o.seed));
   if (!o.scenario.empty()) arg("hal-sim", "--scenario=" + o.scenario);
   if (!o.vehicle.empty()) {
-    for (const char* s : {"hal-sim", "estimator", "controller", "allocator"}) {
+    for (const char* s : {"hal-sim", "controller", "allocator"}) {
       arg(s, "--vehicle=" + o.vehicle);
     }
   }
@@ -322,7 +327,7 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
     // The estimator needs its first poses before the controller lets it arm.
     std::optional<msg::CommandAck> armed;
     for (int attempt = 0; attempt < 60; ++attempt) {
-      armed = s.command(msg::CMD_ARM, "", "controller", &graph);
+      armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {"hal-sim"});
       if (armed && armed->result == msg::ACK_ACCEPTED && s.refusals().empty()) break;
       s.wait([] { return false; }, 250ms, &graph);
     }

@@ -1,0 +1,100 @@
+// The whole graph flies the paper's square through omni-fly (lockstep, DDS, every process),
+// and the report says what the paper saw: level in omni mode, tilted in conventional mode.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "domain_lease.hpp"
+#include "process.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Flight {
+  RunResult run;
+  YAML::Node report;
+  std::string dir;
+};
+
+Flight fly(const std::string& name, std::vector<std::string> args) {
+  Flight f;
+  f.dir = ::testing::TempDir() + "/fly-" + name;
+  std::filesystem::remove_all(f.dir);
+  std::vector<std::string> argv{OMNI_BIN_FLY,  "--domain", std::to_string(test_domain()),
+                                "--out",       f.dir,      "--no-plots",
+                                "--timeout-s", "400"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  f.run = run(argv, 420s);
+  try {
+    f.report = YAML::LoadFile(f.dir + "/report.json");
+  } catch (const std::exception&) {
+  }
+  return f;
+}
+
+std::string explain(const Flight& f) {
+  std::string log;
+  if (std::FILE* in = std::fopen((f.dir + "/launch.log").c_str(), "r")) {
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) log.append(buf, n);
+    std::fclose(in);
+  }
+  if (log.size() > 20000) log = log.substr(log.size() - 20000);
+  return f.run.output + "\n--- launch.log (tail)\n" + log;
+}
+
+double num(const Flight& f, const char* a, const char* b = nullptr) {
+  return b ? f.report[a][b].as<double>() : f.report[a].as<double>();
+}
+
+TEST(FlySquare, OmniModeFliesItLevel) {
+  const Flight f = fly("omni", {"--mode", "omni", "--allocator", "pseudo_inverse"});
+  ASSERT_TRUE(f.report) << explain(f);
+  ASSERT_TRUE(f.report["completed"].as<bool>()) << explain(f);
+  EXPECT_EQ(f.run.exit_code, 0);
+  EXPECT_FALSE(f.report["crashed"].as<bool>());
+  EXPECT_LE(num(f, "attitude", "max_abs_roll_deg"), 1.0) << explain(f);
+  EXPECT_LE(num(f, "attitude", "max_abs_pitch_deg"), 1.0);
+  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.03);
+  EXPECT_GT(num(f, "tracking", "samples"), 5000);
+  EXPECT_EQ(num(f, "missed_steps"), 0);
+  EXPECT_TRUE(std::filesystem::exists(f.dir + "/ground_truth.csv"));
+}
+
+TEST(FlySquare, ConventionalModeTiltsToFlyIt) {
+  const Flight f = fly("conventional", {"--mode", "conventional", "--allocator", "conventional"});
+  ASSERT_TRUE(f.report) << explain(f);
+  ASSERT_TRUE(f.report["completed"].as<bool>()) << explain(f);
+  EXPECT_GE(
+      std::max(num(f, "attitude", "max_abs_roll_deg"), num(f, "attitude", "max_abs_pitch_deg")),
+      5.0);
+  RecordProperty("pos_rms_m", std::to_string(num(f, "tracking", "pos_rms_m")));
+}
+
+TEST(FlySquare, TheConstrainedAllocatorFliesItLevelToo) {
+  const Flight f = fly("constrained", {"--mode", "omni", "--allocator", "constrained"});
+  ASSERT_TRUE(f.report) << explain(f);
+  ASSERT_TRUE(f.report["completed"].as<bool>()) << explain(f);
+  EXPECT_LE(num(f, "attitude", "max_abs_roll_deg"), 1.0);
+  EXPECT_LE(num(f, "attitude", "max_abs_pitch_deg"), 1.0);
+  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.03);
+}
+
+TEST(FlySquare, OnCycloneDdsAndOnAMixedGraph) {
+  const Flight cyclone = fly("cyclone", {"--dds", "cyclonedds"});
+  ASSERT_TRUE(cyclone.report) << explain(cyclone);
+  EXPECT_TRUE(cyclone.report["completed"].as<bool>()) << explain(cyclone);
+  EXPECT_LE(num(cyclone, "attitude", "max_abs_roll_deg"), 1.0);
+  const Flight mixed =
+      fly("mixed", {"--launch-arg=--arg", "--launch-arg=estimator=--dds=cyclonedds",
+                    "--launch-arg=--arg", "--launch-arg=allocator=--dds=cyclonedds"});
+  ASSERT_TRUE(mixed.report) << explain(mixed);
+  EXPECT_TRUE(mixed.report["completed"].as<bool>()) << explain(mixed);
+}
+
+}  // namespace
+}  // namespace omni::test
