@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
         if (colon == std::string::npos) throw CLI::ValidationError("--swap", "expected T:NAME");
         o.swaps.emplace_back(std::stod(s.substr(0, colon)), s.substr(colon + 1));
       });
+  app.add_option("--mark", o.marks,
+                 "Report the worst tracking error in the 0.5 s from T s after the mission starts");
   app.add_option("--launcher", o.launcher, "omni-launch binary (default: found beside omni-fly)");
   app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
   app.add_flag("!--no-csv", o.record_csv, "Do not record the topics to CSV (for benchmarks)");

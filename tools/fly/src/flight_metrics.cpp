@@ -50,6 +50,7 @@ EulerDeg euler_deg(const std::array<double, 4>& q) {
 
 FlightMetrics score(const FlightRecord& r) {
   FlightMetrics m;
+  m.window_pos_max_m.assign(r.window_start_ns.size(), 0.0);
   std::unordered_map<std::uint64_t, const msg::TrajectorySetpoint*> reference_at;
   reference_at.reserve(r.reference.size());
   for (const auto& ref : r.reference) reference_at[ref.hdr.origin_ns] = &ref;
@@ -92,6 +93,12 @@ FlightMetrics score(const FlightRecord& r) {
     const auto& p = ref->second->position_ned_m;
     const double err = std::hypot(t.position_ned_m[0] - p[0], t.position_ned_m[1] - p[1],
                                   t.position_ned_m[2] - p[2]);
+    for (std::size_t w = 0; w < r.window_start_ns.size(); ++w) {
+      const std::uint64_t w0 = r.window_start_ns[w];
+      if (t.hdr.stamp_ns >= w0 && t.hdr.stamp_ns < w0 + kWindowNs) {
+        m.window_pos_max_m[w] = std::max(m.window_pos_max_m[w], err);
+      }
+    }
     pos_sq += err * err;
     m.pos_max_m = std::max(m.pos_max_m, err);
     ++m.tracked_samples;

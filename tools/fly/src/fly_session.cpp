@@ -74,7 +74,8 @@ class Session {
       rec_.actuator.push_back(c);
     });
     record(bus::topics::vehicle_state, state_csv_, [](const msg::VehicleState&) {});
-    record(bus::topics::wrench_setpoint, wrench_csv_, [](const msg::WrenchSetpoint&) {});
+    record(bus::topics::wrench_setpoint, wrench_csv_,
+           [this](const msg::WrenchSetpoint& w) { wrench_mode_ = w.control_mode; });
     record(bus::topics::mocap_pose, mocap_csv_, [](const msg::MocapPose&) {});
     record(bus::topics::actuator_feedback, feedback_csv_, [](const msg::ActuatorFeedback&) {});
     record(bus::topics::estimator_status, estimator_csv_, [](const msg::EstimatorStatus&) {});
@@ -169,6 +170,7 @@ class Session {
   }
 
   const msg::ControllerStatus& controller() const { return controller_; }
+  int wrench_mode() const { return wrench_mode_; }
   const msg::HalStatus& hal() const { return hal_; }
   bool has_controller_status() const { return has_controller_; }
   std::uint64_t sim_ns() const { return sim_ns_; }
@@ -223,6 +225,7 @@ class Session {
   msg::ControllerStatus controller_{};
   bool has_controller_ = false;
   msg::HalStatus hal_{};
+  int wrench_mode_ = -1;
   std::map<std::uint64_t, std::vector<msg::CommandAck>> acks_;
   std::map<std::string, msg::Health> health_;
   std::uint64_t command_id_ = 0;
@@ -359,6 +362,10 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       fail("the mission did not start");
       return false;
     }
+    for (double at_s : o.marks) {
+      s.record().window_start_ns.push_back(s.record().mission_start_ns +
+                                           static_cast<std::uint64_t>(at_s * 1e9));
+    }
     for (const auto& [at_s, name] : o.swaps) {
       const std::uint64_t when =
           s.record().mission_start_ns + static_cast<std::uint64_t>(at_s * 1e9);
@@ -366,6 +373,7 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
                   &graph)) {
         break;
       }
+      s.record().window_start_ns.push_back(s.sim_ns());
       const auto ack =
           s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, name);
       r.swap_results.push_back(fmt::format(
@@ -431,6 +439,11 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
     swaps += (i ? ", " : "") + str(r.swap_results[i]);
   }
   swaps += "]";
+  std::string windows = "[";
+  for (std::size_t i = 0; i < m.window_pos_max_m.size(); ++i) {
+    windows += fmt::format("{}{:.6f}", i ? ", " : "", m.window_pos_max_m[i]);
+  }
+  windows += "]";
   return fmt::format(
       "{{\n"
       "  \"vehicle\": {}, \"mission\": {}, \"mode\": {}, \"allocator\": {}, \"dds\": {},\n"
@@ -443,7 +456,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       "\"rms_tilt_deg\": {:.4f}, \"yaw_rms_deg\": {:.4f}}},\n"
       "  \"latency_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
       "  \"missed_steps\": {}, \"rejected_inputs\": {}, \"saturated_fraction\": {:.6f},\n"
-      "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {}\n"
+      "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {},\n"
+      "  \"window_pos_max_m\": {}\n"
       "}}\n",
       str(o.vehicle), str(o.mission), str(o.mode), str(o.allocator), str(o.dds), o.seed,
       str(o.scenario), o.realtime ? "false" : "true", r.completed ? "true" : "false",
@@ -451,7 +465,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
       m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,
       m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50, m.latency_us.p99, m.latency_us.max,
-      r.missed_steps, r.rejected_inputs, m.saturated_fraction, m.max_touchdown_speed_m_s, swaps);
+      r.missed_steps, r.rejected_inputs, m.saturated_fraction, m.max_touchdown_speed_m_s, swaps,
+      windows);
 }
 
 }  // namespace omni::fly

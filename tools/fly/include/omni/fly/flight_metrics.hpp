@@ -23,6 +23,9 @@ struct FlightRecord {
   // last waypoint's hold. Zero when the mission never started or never ended.
   std::uint64_t mission_start_ns = 0;
   std::uint64_t mission_end_ns = 0;
+  // Starts (data time) of 0.5 s windows to report the worst tracking error in, e.g. after
+  // each live allocator swap.
+  std::vector<std::uint64_t> window_start_ns;
 };
 
 struct Percentiles {
@@ -46,7 +49,10 @@ struct FlightMetrics {
   bool crashed = false;
   std::string crash_reason;
   double max_touchdown_speed_m_s = 0.0;
+  std::vector<double> window_pos_max_m;  // one per FlightRecord::window_start_ns
 };
+
+inline constexpr std::uint64_t kWindowNs = 500'000'000;
 
 FlightMetrics score(const FlightRecord& record);
 

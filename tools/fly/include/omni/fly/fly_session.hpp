@@ -26,6 +26,9 @@ struct FlyOptions {
   double timeout_s = 600.0;  // wall clock, the whole flight
   // Live allocator swaps: (seconds of sim time after the mission's start, allocator name).
   std::vector<std::pair<double, std::string>> swaps;
+  // Windows of 0.5 s (seconds after the mission's start) whose worst tracking error is reported,
+  // to compare a flight without swaps against one with them. Each swap adds its own.
+  std::vector<double> marks;
   std::string launcher;                  // omni-launch to run the graph with
   std::vector<std::string> launch_args;  // passed to it as they are
   bool record_csv = true;
