@@ -1,6 +1,16 @@
-add_library(omni_allocator STATIC src/allocator_pipeline.cpp)
+add_library(omni_allocator STATIC
+  src/allocation_model.cpp
+  src/allocator_config.cpp
+  src/allocator_pipeline.cpp
+  src/allocator_registry.cpp
+  src/constrained_allocator.cpp
+  src/lateral_envelope.cpp
+  src/polytope_least_squares.cpp
+  src/pseudo_inverse_allocator.cpp
+  src/wrench_check.cpp
+)
 target_include_directories(omni_allocator PUBLIC include)
-target_link_libraries(omni_allocator PUBLIC omni_msg omni_model)
+target_link_libraries(omni_allocator PUBLIC omni_msg omni_model Eigen3::Eigen PRIVATE yaml-cpp)
 
 add_executable(omni-allocator main.cpp)
 target_link_libraries(omni-allocator PRIVATE omni_allocator omni_runtime)

@@ -1,38 +1,84 @@
-// omni-allocator: wrench_setpoint -> rotor thrusts and tilts.
+// omni-allocator: wrench_setpoint -> rotor thrusts and tilts, with live allocator swaps.
 #include <spdlog/spdlog.h>
 
+#include <string>
+
+#include "omni/allocator/allocator_config.hpp"
 #include "omni/allocator/allocator_pipeline.hpp"
+#include "omni/allocator/allocator_registry.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
   runtime::ServiceMain svc("allocator", "Turns the body wrench into rotor thrusts and tilt angles");
   const std::string& vehicle_file = svc.add_vehicle_flag();
+  std::string config_file;
+  std::string allocator_flag;
+  svc.app().add_option(
+      "--config", config_file,
+      "Allocator config file (allocator, blend_window_s), e.g. deploy/allocator.yaml");
+  svc.app().add_option(
+      "--allocator", allocator_flag,
+      "Start-up allocator, overriding the config: " + allocator::known_allocators());
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
   const auto loaded_vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!loaded_vehicle) return runtime::ServiceMain::kBadConfig;
-  const model::VehicleSpec& vehicle = *loaded_vehicle;
-  allocator::AllocatorPipeline pipeline(vehicle);
+  const auto pipeline_ptr = svc.load([&] {
+    allocator::PipelineOptions options;
+    if (!config_file.empty()) options = allocator::load_allocator_config(config_file);
+    if (!allocator_flag.empty()) {
+      try {
+        return std::make_shared<allocator::AllocatorPipeline>(
+            *loaded_vehicle, allocator::PipelineOptions{allocator_flag, options.blend_window_s});
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--allocator: ") + e.what());
+      }
+    }
+    return std::make_shared<allocator::AllocatorPipeline>(*loaded_vehicle, options);
+  });
+  if (!pipeline_ptr) return runtime::ServiceMain::kBadConfig;
+  allocator::AllocatorPipeline& pipeline = **pipeline_ptr;
+
   auto cmd_pub = svc.node().publish(bus::topics::actuator_command);
   auto status_pub = svc.node().publish(bus::topics::allocator_status);
   auto ack_pub = svc.node().publish(bus::topics::command_ack);
+  runtime::RateLimitedLog reject_log;
+  runtime::RateLimitedLog fallback_log;
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
     cmd_pub.write(out.command);
     status_pub.write(out.status);
     svc.health().count_loop();
+    if (out.rejected_because) {
+      svc.health().count_rejected();
+      reject_log.warn("rejected wrench_setpoint seq {}: {}", w.hdr.seq, out.rejected_because);
+    } else {
+      svc.health().record_latency_ns(out.status.solve_time_ns);
+    }
+    if (out.fell_back_because) {
+      fallback_log.warn("control mode {} on the wire: {}; now {}", w.control_mode,
+                        out.fell_back_because, pipeline.active_allocator());
+    }
   });
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    if (cmd.kind != msg::CMD_SET_ALLOCATOR || !runtime::addressed_to(cmd, svc.name())) return;
-    ack_pub.write(
-        runtime::make_ack(cmd, svc.name(), msg::ACK_REJECTED, "no allocators are implemented yet"));
+    const auto ack = runtime::answer_command(
+        cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
+          if (c.kind != msg::CMD_SET_ALLOCATOR) return msg::ACK_UNSUPPORTED;
+          return pipeline.request_swap(c.text.view(), reason);
+        });
+    if (!ack) return;
+    ack_pub.write(*ack);
+    spdlog::info("set allocator '{}': {} ({})", cmd.text.view(),
+                 ack->result == msg::ACK_ACCEPTED ? "accepted" : "rejected", ack->reason.view());
   });
-  svc.health().set_state(
-      msg::SERVICE_NOT_IMPLEMENTED,
-      "no allocator yet: motors safe, " + std::to_string(vehicle.rotors.size()) + " rotors");
+  spdlog::info("allocator {} for {} rotors of {}", pipeline.active_allocator(),
+               loaded_vehicle->rotors.size(), loaded_vehicle->name);
+  svc.health().set_state(msg::SERVICE_OK,
+                         std::string("allocator ") + std::string(pipeline.active_allocator()));
   return svc.spin();
 }

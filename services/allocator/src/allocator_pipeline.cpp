@@ -1,29 +1,219 @@
 #include "omni/allocator/allocator_pipeline.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "omni/allocator/allocator_registry.hpp"
+#include "omni/msg/command.hpp"
 #include "omni/msg/stamp_rules.hpp"
 
 namespace omni::allocator {
 
-AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle)
-    : rotor_count_(static_cast<std::uint8_t>(vehicle.rotors.size())) {}
+namespace {
+std::uint64_t steady_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count());
+}
 
-const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& wrench) {
-  msg::ActuatorCommand& cmd = out_.command;
-  cmd = msg::ActuatorCommand{};
-  cmd.hdr = msg::answering(wrench.hdr, ++seq_);
-  cmd.rotor_count = rotor_count_;
-  cmd.armed = false;
-  cmd.allocator.assign("none");
+model::WrenchVector demand_of(const msg::WrenchSetpoint& w) {
+  model::WrenchVector v;
+  v << w.torque_frd_nm[0], w.torque_frd_nm[1], w.torque_frd_nm[2], w.force_frd_n[0],
+      w.force_frd_n[1], w.force_frd_n[2];
+  return v;
+}
+}  // namespace
 
-  msg::AllocatorStatus& status = out_.status;
-  status = msg::AllocatorStatus{};
-  status.hdr = cmd.hdr;
-  status.allocator.assign("none");
-  status.rotor_count = rotor_count_;
-  // Nothing is allocated, so all of the demand is unallocated.
-  status.unallocated_force_frd_n = wrench.force_frd_n;
-  status.unallocated_torque_frd_nm = wrench.torque_frd_nm;
+AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle, PipelineOptions options)
+    : model_(vehicle), check_(model_) {
+  if (!(options.blend_window_s >= 0.0 && options.blend_window_s <= 1.0)) {
+    throw std::invalid_argument("blend_window_s must be within [0, 1] s");
+  }
+  blend_window_ns_ = static_cast<std::uint64_t>(std::llround(options.blend_window_s * 1e9));
+  for (std::string_view name : kAllocatorNames) allocators_.push_back(make_allocator(name, model_));
+  active_ = index_of(options.allocator);
+  if (active_ < 0) {
+    throw std::invalid_argument("unknown allocator '" + options.allocator +
+                                "'; known: " + known_allocators());
+  }
+  rotors_.rotor_count = model_.rotor_count();
+  old_rotors_.rotor_count = model_.rotor_count();
+  reason_.reserve(256);
+}
+
+int AllocatorPipeline::index_of(std::string_view name) const {
+  for (std::size_t i = 0; i < allocators_.size(); ++i) {
+    if (allocators_[i]->name() == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string_view AllocatorPipeline::active_allocator() const {
+  return allocators_[static_cast<std::size_t>(active_)]->name();
+}
+
+std::uint8_t AllocatorPipeline::request_swap(std::string_view name, const char*& reason) {
+  const int index = index_of(name);
+  if (index < 0) {
+    reason_ = "unknown allocator '" + std::string(name) + "'; known: " + known_allocators();
+    reason = reason_.c_str();
+    return msg::ACK_REJECTED;
+  }
+  if (const char* why = allocators_[static_cast<std::size_t>(index)]->refuses_mode(last_mode_)) {
+    reason_ = why;
+    reason = reason_.c_str();
+    return msg::ACK_REJECTED;
+  }
+  if (blending_ || pending_ >= 0) {
+    reason_ = "a swap to " + std::string(active_allocator()) +
+              " is still being blended in; retry after the blend window";
+    reason = reason_.c_str();
+    return msg::ACK_REJECTED;
+  }
+  if (index != active_) pending_ = index;
+  reason_ = std::string(name) + (index == active_ ? " is already active" : " from the next wrench");
+  reason = reason_.c_str();
+  return msg::ACK_ACCEPTED;
+}
+
+void AllocatorPipeline::begin_blend_to(int index, bool rotors_running) {
+  if (index == active_) return;
+  previous_ = active_;
+  active_ = index;
+  allocators_[static_cast<std::size_t>(active_)]->reset();
+  // Blend from the last command's stamp, so the first blended wrench already moves by one step.
+  blending_ = rotors_running && blend_window_ns_ > 0;
+  blend_start_ns_ = last_stamp_ns_;
+}
+
+void AllocatorPipeline::answer_rejected(const char* reason) {
+  ++rejected_;
+  ++rejected_in_a_row_;
+  out_.rejected_because = reason;
+  const bool hold = last_armed_ && rejected_in_a_row_ <= kHoldRejected;
+  if (!hold) {
+    last_armed_ = false;
+    blending_ = false;
+    for (auto& a : allocators_) a->reset();
+  }
+  // rotors_ still holds the last good answer. The rejected demand itself means nothing, so
+  // the status reports the held command's own wrench as its demand: nothing unallocated.
+  fill_outputs(model_.wrench(rotors_), hold, 0);
+}
+
+const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& w) {
+  out_.rejected_because = nullptr;
+  out_.fell_back_because = nullptr;
+  const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
+  out_.command.hdr = hdr;
+  out_.status.hdr = hdr;
+
+  if (has_stream_ && w.hdr.clock_id != clock_id_) {
+    // A new time base (DESIGN §2): start the stream over instead of rejecting it.
+    has_stream_ = false;
+    blending_ = false;
+    for (auto& a : allocators_) a->reset();
+  }
+  const char* reason = check_.reason_to_reject(w);
+  if (!reason && has_stream_ && w.hdr.stamp_ns < last_stamp_ns_) reason = "stamp_ns went back";
+  if (reason) {
+    answer_rejected(reason);
+    return out_;
+  }
+  rejected_in_a_row_ = 0;
+  has_stream_ = true;
+  clock_id_ = w.hdr.clock_id;
+  last_mode_ = w.control_mode;
+  const bool armed =
+      w.armed && (w.status == msg::WRENCH_ACTIVE || w.status == msg::WRENCH_FAILSAFE);
+
+  if (pending_ >= 0) {
+    begin_blend_to(pending_, last_armed_);
+    pending_ = -1;
+  }
+  if (const char* why = allocators_[static_cast<std::size_t>(active_)]->refuses_mode(last_mode_)) {
+    out_.fell_back_because = why;
+    begin_blend_to(index_of(kFallbackAllocator), last_armed_);
+  }
+
+  const model::WrenchVector demand = demand_of(w);
+  std::uint64_t solve_ns = 0;
+  if (armed) {
+    const std::uint64_t t0 = steady_ns();
+    allocators_[static_cast<std::size_t>(active_)]->allocate(demand, rotors_);
+    if (blending_) {
+      allocators_[static_cast<std::size_t>(previous_)]->allocate(demand, old_rotors_);
+      const double alpha = std::clamp(static_cast<double>(w.hdr.stamp_ns - blend_start_ns_) /
+                                          static_cast<double>(blend_window_ns_),
+                                      0.0, 1.0);
+      if (alpha >= 1.0) blending_ = false;
+      for (int i = 0; i < model_.rotor_count(); ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        rotors_.thrust_n[k] = (1.0 - alpha) * old_rotors_.thrust_n[k] + alpha * rotors_.thrust_n[k];
+        rotors_.tilt_rad[k] = (1.0 - alpha) * old_rotors_.tilt_rad[k] + alpha * rotors_.tilt_rad[k];
+        rotors_.thrust_saturation[k] |= old_rotors_.thrust_saturation[k];
+        rotors_.tilt_saturation[k] |= old_rotors_.tilt_saturation[k];
+      }
+    }
+    model_.enforce_limits(rotors_);
+    solve_ns = steady_ns() - t0;
+  } else {
+    if (last_armed_) {
+      for (auto& a : allocators_) a->reset();
+    }
+    blending_ = false;
+  }
+  last_armed_ = armed;
+  last_stamp_ns_ = w.hdr.stamp_ns;
+  fill_outputs(demand, armed, solve_ns);
   return out_;
+}
+
+void AllocatorPipeline::fill_outputs(const model::WrenchVector& demand, bool armed,
+                                     std::uint64_t solve_ns) {
+  msg::ActuatorCommand& cmd = out_.command;
+  msg::AllocatorStatus& status = out_.status;
+  const int n = model_.rotor_count();
+  const std::string_view name = active_allocator();
+  cmd.rotor_count = static_cast<std::uint8_t>(n);
+  cmd.armed = armed;
+  cmd.allocator.assign(name);
+  status.allocator.assign(name);
+  status.rotor_count = cmd.rotor_count;
+  status.blending = blending_;
+  status.solve_time_ns = static_cast<std::uint32_t>(std::min<std::uint64_t>(solve_ns, UINT32_MAX));
+  status.rejected_inputs = rejected_;
+  std::fill(std::begin(cmd.thrust_n), std::end(cmd.thrust_n), 0.0);
+  std::fill(std::begin(cmd.speed_rad_s), std::end(cmd.speed_rad_s), 0.0);
+  std::fill(std::begin(cmd.tilt_rad), std::end(cmd.tilt_rad), 0.0);
+  std::fill(std::begin(status.thrust_saturation), std::end(status.thrust_saturation), 0);
+  std::fill(std::begin(status.tilt_saturation), std::end(status.tilt_saturation), 0);
+
+  model::WrenchVector achieved = model::WrenchVector::Zero();
+  bool flagged = false;
+  if (armed) {
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const RotorLimits& lim = model_.limits(i);
+      cmd.thrust_n[k] = rotors_.thrust_n[k];
+      cmd.speed_rad_s[k] = std::min(std::sqrt(rotors_.thrust_n[k] / lim.k_T_n_per_rad2_s2),
+                                    std::sqrt(lim.thrust_max_n / lim.k_T_n_per_rad2_s2));
+      cmd.tilt_rad[k] = rotors_.tilt_rad[k];
+      status.thrust_saturation[k] = rotors_.thrust_saturation[k];
+      status.tilt_saturation[k] = rotors_.tilt_saturation[k];
+      flagged = flagged || rotors_.thrust_saturation[k] != 0 || rotors_.tilt_saturation[k] != 0;
+    }
+    achieved = model_.wrench(rotors_);
+  }
+  const model::WrenchVector missing = demand - achieved;
+  for (int a = 0; a < 3; ++a) {
+    status.unallocated_torque_frd_nm[a] = missing(a);
+    status.unallocated_force_frd_n[a] = missing(3 + a);
+  }
+  const double miss = missing.cwiseAbs().maxCoeff();
+  status.saturated = armed && (flagged || miss > 1e-6 * (1.0 + demand.cwiseAbs().maxCoeff()));
 }
 
 }  // namespace omni::allocator

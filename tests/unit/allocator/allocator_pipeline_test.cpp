@@ -1,31 +1,278 @@
-// DESIGN.md §5 rule 1: one actuator_command and one allocator_status per wrench.
+// The service's logic without DDS: one answer per wrench, arming, live swap, bad input.
 #include <gtest/gtest.h>
 
-#include "omni/allocator/allocator_pipeline.hpp"
-#include "omni/model/vehicle.hpp"
+#include <cmath>
+#include <limits>
+#include <random>
 
-namespace omni {
+#include "allocator_test_support.hpp"
+#include "omni/allocator/allocator_pipeline.hpp"
+#include "omni/msg/command.hpp"
+
+namespace omni::allocator {
 namespace {
 
-model::VehicleSpec x500() {
-  return model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) +
-                                  "/deploy/vehicles/x500-gimbal.yaml");
+using testing::hover;
+using testing::wrench_msg;
+
+void expect_within_limits(const AllocatorPipeline& p, const msg::ActuatorCommand& c) {
+  ASSERT_EQ(c.rotor_count, p.model().rotor_count());
+  for (int i = 0; i < c.rotor_count; ++i) {
+    const RotorLimits& lim = p.model().limits(i);
+    ASSERT_TRUE(std::isfinite(c.thrust_n[i]) && std::isfinite(c.tilt_rad[i]) &&
+                std::isfinite(c.speed_rad_s[i]));
+    EXPECT_GE(c.thrust_n[i], 0.0);
+    EXPECT_LE(c.thrust_n[i], lim.thrust_max_n);
+    EXPECT_LE(c.speed_rad_s[i], std::sqrt(lim.thrust_max_n / lim.k_T_n_per_rad2_s2));
+    EXPECT_GE(c.tilt_rad[i], lim.tilt_min_rad);
+    EXPECT_LE(c.tilt_rad[i], lim.tilt_max_rad);
+  }
+}
+
+bool motors_safe(const msg::ActuatorCommand& c) {
+  for (int i = 0; i < c.rotor_count; ++i) {
+    if (c.thrust_n[i] != 0.0 || c.speed_rad_s[i] != 0.0 || c.tilt_rad[i] != 0.0) return false;
+  }
+  return !c.armed;
 }
 
 TEST(AllocatorPipeline, AnswersEveryWrenchCarryingItsOrigin) {
-  allocator::AllocatorPipeline alloc(x500());
+  AllocatorPipeline alloc(testing::x500());
   for (std::uint64_t k = 1; k <= 5; ++k) {
-    msg::WrenchSetpoint w;
-    w.hdr = {k * 1000, k * 1000, k, 9};
+    msg::WrenchSetpoint w = wrench_msg(hover(alloc.model()), k);
+    w.hdr.origin_ns = 1000 + k;
     const auto& out = alloc.on_wrench(w);
     EXPECT_EQ(out.command.hdr.origin_ns, w.hdr.origin_ns);
     EXPECT_EQ(out.status.hdr.origin_ns, w.hdr.origin_ns);
-    EXPECT_EQ(out.command.hdr.clock_id, 9u);
-    EXPECT_FALSE(out.command.armed);
-    EXPECT_EQ(out.command.rotor_count, 4);
-    for (double t : out.command.thrust_n) EXPECT_EQ(t, 0.0);
+    EXPECT_EQ(out.command.hdr.stamp_ns, w.hdr.stamp_ns);
+    EXPECT_EQ(out.command.hdr.clock_id, 7u);
+    EXPECT_EQ(out.command.hdr.seq, k);
+    EXPECT_TRUE(out.command.armed);
+    EXPECT_EQ(out.command.allocator, "pseudo_inverse");
+    EXPECT_EQ(out.status.allocator, "pseudo_inverse");
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.command.thrust_n[i], 2.045 * 9.80665 / 4, 1e-9);
+    EXPECT_FALSE(out.status.saturated);
+  }
+}
+
+TEST(AllocatorPipeline, DisarmedKilledAndDisarmedStatusAreMotorsSafe) {
+  AllocatorPipeline alloc(testing::x500());
+  std::uint64_t k = 0;
+  msg::WrenchSetpoint w = wrench_msg(hover(alloc.model()), ++k);
+  w.armed = false;
+  EXPECT_TRUE(motors_safe(alloc.on_wrench(w).command));
+  w = wrench_msg(hover(alloc.model()), ++k);
+  w.status = msg::WRENCH_KILL;
+  EXPECT_TRUE(motors_safe(alloc.on_wrench(w).command));
+  w = wrench_msg(hover(alloc.model()), ++k);
+  w.status = msg::WRENCH_DISARMED;
+  EXPECT_TRUE(motors_safe(alloc.on_wrench(w).command));
+  w = wrench_msg(hover(alloc.model()), ++k);
+  w.status = msg::WRENCH_FAILSAFE;
+  EXPECT_TRUE(alloc.on_wrench(w).command.armed);
+}
+
+TEST(AllocatorPipeline, StartsWithTheConfiguredAllocatorAndRefusesUnknownNames) {
+  AllocatorPipeline alloc(testing::x500(), {.allocator = "constrained"});
+  EXPECT_EQ(alloc.active_allocator(), "constrained");
+  try {
+    AllocatorPipeline bad(testing::x500(), {.allocator = "magic"});
+    FAIL() << "an unknown allocator was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("magic"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pseudo_inverse, constrained, conventional"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(AllocatorPipeline, SwapRefusalsNameTheReason) {
+  AllocatorPipeline alloc(testing::x500());
+  alloc.on_wrench(wrench_msg(hover(alloc.model()), 1));
+  const char* reason = "";
+  EXPECT_EQ(alloc.request_swap("nonesuch", reason), msg::ACK_REJECTED);
+  EXPECT_NE(std::string(reason).find("pseudo_inverse, constrained, conventional"),
+            std::string::npos)
+      << reason;
+  EXPECT_EQ(alloc.request_swap("conventional", reason), msg::ACK_REJECTED);
+  EXPECT_NE(std::string(reason).find("lateral force"), std::string::npos) << reason;
+  // In conventional mode the same swap is fine.
+  alloc.on_wrench(wrench_msg(hover(alloc.model()), 2, 4'000'000, msg::CONTROL_MODE_CONVENTIONAL));
+  EXPECT_EQ(alloc.request_swap("conventional", reason), msg::ACK_ACCEPTED) << reason;
+  const auto& out = alloc.on_wrench(
+      wrench_msg(hover(alloc.model()), 3, 4'000'000, msg::CONTROL_MODE_CONVENTIONAL));
+  EXPECT_EQ(out.command.allocator, "conventional");
+}
+
+// A wrench the two allocators answer differently: beyond the pseudo-inverse's envelope on a
+// diagonal, inside the constrained one's.
+model::WrenchVector diagonal_push(const AllocationModel& m) {
+  model::WrenchVector v = hover(m);
+  v(kFx) = v(kFy) = m.mass_kg() * 5.0 / std::sqrt(2.0);
+  return v;
+}
+
+TEST(AllocatorPipeline, LiveSwapIsBumplessUnderASteadyWrench) {
+  const double window_s = 0.05;
+  const std::uint64_t period_ns = 4'000'000;  // 250 Hz
+  AllocatorPipeline alloc(testing::x500(),
+                          {.allocator = "pseudo_inverse", .blend_window_s = window_s});
+  const model::WrenchVector v = diagonal_push(alloc.model());
+  std::uint64_t k = 0;
+  msg::ActuatorCommand before{};
+  for (int n = 0; n < 10; ++n) before = alloc.on_wrench(wrench_msg(v, ++k, period_ns)).command;
+  EXPECT_TRUE(alloc.on_wrench(wrench_msg(v, ++k, period_ns)).status.saturated);
+
+  // Where the blend must end: the constrained allocator's own answer to v.
+  AllocatorPipeline reference(testing::x500(), {.allocator = "constrained"});
+  const msg::ActuatorCommand after = reference.on_wrench(wrench_msg(v, 1, period_ns)).command;
+  double largest_jump = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    largest_jump = std::max(largest_jump, std::abs(after.thrust_n[i] - before.thrust_n[i]));
+  }
+  ASSERT_GT(largest_jump, 0.5) << "the allocators agree; the test would prove nothing";
+
+  const char* reason = "";
+  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED) << reason;
+  const double steps_in_window = window_s * 1e9 / static_cast<double>(period_ns);
+  msg::ActuatorCommand last = before;
+  int blended = 0;
+  for (int n = 0; n < 30; ++n) {
+    const auto& out = alloc.on_wrench(wrench_msg(v, ++k, period_ns));
+    EXPECT_EQ(out.command.allocator, "constrained") << "not active from the next cycle";
+    expect_within_limits(alloc, out.command);
+    blended += out.status.blending;
+    for (int i = 0; i < 4; ++i) {
+      const double bound_t = std::abs(after.thrust_n[i] - before.thrust_n[i]) / steps_in_window;
+      const double bound_b = std::abs(after.tilt_rad[i] - before.tilt_rad[i]) / steps_in_window;
+      EXPECT_LE(std::abs(out.command.thrust_n[i] - last.thrust_n[i]), bound_t + 1e-9) << n;
+      EXPECT_LE(std::abs(out.command.tilt_rad[i] - last.tilt_rad[i]), bound_b + 1e-9) << n;
+    }
+    last = out.command;
+  }
+  EXPECT_NEAR(blended, steps_in_window, 1.0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(last.thrust_n[i], after.thrust_n[i], 1e-9);
+    EXPECT_NEAR(last.tilt_rad[i], after.tilt_rad[i], 1e-9);
+  }
+  // Once blended in, the demand is met.
+  const auto& settled = alloc.on_wrench(wrench_msg(v, ++k, period_ns));
+  for (double f : settled.status.unallocated_force_frd_n) EXPECT_NEAR(f, 0.0, 1e-6);
+}
+
+TEST(AllocatorPipeline, ASecondSwapDuringABlendIsRefused) {
+  AllocatorPipeline alloc(testing::x500());
+  const model::WrenchVector v = hover(alloc.model());
+  alloc.on_wrench(wrench_msg(v, 1));
+  const char* reason = "";
+  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED);
+  EXPECT_EQ(alloc.request_swap("pseudo_inverse", reason), msg::ACK_REJECTED);
+  alloc.on_wrench(wrench_msg(v, 2));
+  EXPECT_TRUE(alloc.blending());
+  EXPECT_EQ(alloc.request_swap("pseudo_inverse", reason), msg::ACK_REJECTED);
+  for (std::uint64_t k = 3; k < 20; ++k) alloc.on_wrench(wrench_msg(v, k));
+  EXPECT_FALSE(alloc.blending());
+  EXPECT_EQ(alloc.request_swap("pseudo_inverse", reason), msg::ACK_ACCEPTED) << reason;
+}
+
+TEST(AllocatorPipeline, OmniWrenchesMakeConventionalFallBackToThePseudoInverse) {
+  AllocatorPipeline alloc(testing::x500(), {.allocator = "conventional"});
+  const model::WrenchVector v = hover(alloc.model());
+  alloc.on_wrench(wrench_msg(v, 1, 4'000'000, msg::CONTROL_MODE_CONVENTIONAL));
+  const auto& out = alloc.on_wrench(wrench_msg(v, 2, 4'000'000, msg::CONTROL_MODE_OMNI));
+  EXPECT_NE(out.fell_back_because, nullptr);
+  EXPECT_EQ(out.command.allocator, "pseudo_inverse");
+}
+
+TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoSafe) {
+  AllocatorPipeline alloc(testing::x500());
+  std::uint64_t k = 0;
+  model::WrenchVector v = hover(alloc.model());
+  v(kTauX) = 0.2;
+  const msg::ActuatorCommand good = alloc.on_wrench(wrench_msg(v, ++k)).command;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const model::WrenchVector bad[] = {
+      model::WrenchVector::Constant(nan),
+      (model::WrenchVector() << 0, 0, 0, inf, 0, -20).finished(),
+      (model::WrenchVector() << 0, 0, 0, 0, 0, -1e9).finished(),
+      (model::WrenchVector() << 1e7, 0, 0, 0, 0, -20).finished(),
+  };
+  std::uint64_t rejected = 0;
+  for (const auto& b : bad) {
+    const auto& out = alloc.on_wrench(wrench_msg(b, ++k));
+    EXPECT_NE(out.rejected_because, nullptr) << b.transpose();
+    EXPECT_EQ(out.status.rejected_inputs, ++rejected);
+    EXPECT_TRUE(out.command.armed);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(out.command.thrust_n[i], good.thrust_n[i]);
+      EXPECT_EQ(out.command.tilt_rad[i], good.tilt_rad[i]);
+    }
+    EXPECT_EQ(out.command.hdr.origin_ns, k * 4'000'000);
+  }
+  msg::WrenchSetpoint enum_bad = wrench_msg(v, ++k);
+  enum_bad.control_mode = 9;
+  EXPECT_NE(alloc.on_wrench(enum_bad).rejected_because, nullptr);
+  EXPECT_EQ(alloc.on_wrench(wrench_msg(v, ++k)).rejected_because, nullptr);
+  msg::WrenchSetpoint back = wrench_msg(v, k - 1);
+  EXPECT_NE(alloc.on_wrench(back).rejected_because, nullptr);
+  EXPECT_EQ(alloc.rejected(), rejected + 2);
+
+  // A controller that keeps sending garbage gets the motors-safe state.
+  msg::ActuatorCommand last{};
+  for (int n = 0; n <= AllocatorPipeline::kHoldRejected; ++n) {
+    last = alloc.on_wrench(wrench_msg(bad[0], ++k)).command;
+  }
+  EXPECT_TRUE(motors_safe(last));
+  // And recovers on the next good wrench.
+  EXPECT_TRUE(alloc.on_wrench(wrench_msg(v, ++k)).command.armed);
+}
+
+TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
+  AllocatorPipeline alloc(testing::x500());
+  alloc.on_wrench(wrench_msg(hover(alloc.model()), 100));
+  msg::WrenchSetpoint w = wrench_msg(hover(alloc.model()), 1);
+  w.hdr.clock_id = 8;
+  EXPECT_EQ(alloc.on_wrench(w).rejected_because, nullptr);
+}
+
+TEST(AllocatorPipeline, EveryCommandIsWithinLimitsWhateverTheWrench) {
+  for (const char* name : {"pseudo_inverse", "constrained"}) {
+    AllocatorPipeline alloc(testing::x500(), {.allocator = name});
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> d(-1.0, 1.0);
+    std::uniform_int_distribution<int> exp10(-3, 4);
+    for (std::uint64_t k = 1; k <= 2000; ++k) {
+      model::WrenchVector v;
+      for (int a = 0; a < 6; ++a) v(a) = d(rng) * std::pow(10.0, exp10(rng));
+      if (k % 97 == 0) v(static_cast<int>(k % 6)) = std::numeric_limits<double>::quiet_NaN();
+      expect_within_limits(alloc, alloc.on_wrench(wrench_msg(v, k)).command);
+    }
+  }
+}
+
+TEST(AllocatorPipeline, EveryAllocatorWorksUnchangedOnTheHexarotor) {
+  const model::VehicleSpec hexa = testing::hexa();
+  for (const char* name : {"pseudo_inverse", "constrained", "conventional"}) {
+    AllocatorPipeline alloc(hexa, {.allocator = name});
+    const std::uint8_t mode = std::string(name) == "conventional" ? msg::CONTROL_MODE_CONVENTIONAL
+                                                                  : msg::CONTROL_MODE_OMNI;
+    model::WrenchVector v = hover(alloc.model());
+    v(kTauX) = 0.3;
+    v(kTauY) = -0.2;
+    v(kTauZ) = 0.05;
+    if (mode == msg::CONTROL_MODE_OMNI) v(kFx) = 2.0;
+    const auto& out = alloc.on_wrench(wrench_msg(v, 1, 4'000'000, mode));
+    EXPECT_EQ(out.command.rotor_count, 6) << name;
+    EXPECT_EQ(out.command.allocator, name);
+    expect_within_limits(alloc, out.command);
+    for (double f : out.status.unallocated_force_frd_n) EXPECT_NEAR(f, 0.0, 1e-6) << name;
+    for (double t : out.status.unallocated_torque_frd_nm) EXPECT_NEAR(t, 0.0, 1e-6) << name;
+    if (mode == msg::CONTROL_MODE_CONVENTIONAL) {
+      for (int i = 0; i < 6; ++i) EXPECT_EQ(out.command.tilt_rad[i], 0.0);
+    }
   }
 }
 
 }  // namespace
-}  // namespace omni
+}  // namespace omni::allocator

@@ -1,8 +1,30 @@
 #ifndef OMNI_ALLOCATOR_ALLOCATOR_PIPELINE_HPP
 #define OMNI_ALLOCATOR_ALLOCATOR_PIPELINE_HPP
 
-#include <cstdint>
+// The allocator service's logic, without DDS: one actuator_command and one allocator_status
+// per wrench_setpoint (DESIGN §5 rule 1), whatever the wrench holds.
+//
+// - Every allocator of the registry is built at start-up, so a swap only moves an index and
+//   the per-wrench path never allocates.
+// - A swap requested by command takes effect at the next wrench. When the rotors are running,
+//   the old and the new allocator both run for the blend window (wrench stamp time), and the
+//   command moves linearly from the old answer to the new one, so no step is larger than
+//   |new - old| * (stamp step / window).
+// - A rejected wrench (non-finite, absurd, bad enum, stamp going back) is counted and answered
+//   with the last good command for up to kHoldRejected wrenches in a row, then with the
+//   motors-safe state.
+// - A wrench whose control mode the active allocator cannot serve makes the pipeline fall back
+//   to pseudo_inverse (blended), because allocating it anyway would drop part of the wrench.
 
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "omni/allocator/allocation_model.hpp"
+#include "omni/allocator/allocator.hpp"
+#include "omni/allocator/wrench_check.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
@@ -10,22 +32,66 @@
 
 namespace omni::allocator {
 
-// The allocator's place in the pipeline before any allocator exists: one
-// motors-safe actuator_command and one allocator_status per wrench
-// (DESIGN.md §5 rule 1), sized for the vehicle file's rotors.
+struct PipelineOptions {
+  std::string allocator = "pseudo_inverse";
+  double blend_window_s = 0.05;
+};
+
 class AllocatorPipeline {
  public:
-  explicit AllocatorPipeline(const model::VehicleSpec& vehicle);
+  static constexpr int kHoldRejected = 50;
+  static constexpr std::string_view kFallbackAllocator = "pseudo_inverse";
+
+  // Throws std::invalid_argument naming the allocator and the known ones for an unknown name,
+  // or for a blend window outside [0, 1] s.
+  explicit AllocatorPipeline(const model::VehicleSpec& vehicle, PipelineOptions options = {});
 
   struct Output {
     msg::ActuatorCommand command;
     msg::AllocatorStatus status;
+    const char* rejected_because = nullptr;   // set when this wrench was rejected
+    const char* fell_back_because = nullptr;  // set when this wrench forced a mode fallback
   };
   const Output& on_wrench(const msg::WrenchSetpoint& wrench);
 
+  // The judge of a CMD_SET_ALLOCATOR for runtime::answer_command: ACK_ACCEPTED, or
+  // ACK_REJECTED with the reason (unknown name with the known list, a mode the allocator
+  // cannot serve, a blend still running). `reason` stays valid until the next call.
+  std::uint8_t request_swap(std::string_view name, const char*& reason);
+
+  std::string_view active_allocator() const;
+  bool blending() const { return blending_; }
+  std::uint64_t rejected() const { return rejected_; }
+  const AllocationModel& model() const { return model_; }
+
  private:
-  std::uint8_t rotor_count_;
+  int index_of(std::string_view name) const;
+  void begin_blend_to(int index, bool rotors_running);
+  void answer_rejected(const char* reason);
+  void fill_outputs(const model::WrenchVector& demand, bool armed, std::uint64_t solve_ns);
+
+  AllocationModel model_;
+  WrenchCheck check_;
+  std::vector<std::unique_ptr<Allocator>> allocators_;
+  int active_ = 0;
+  int pending_ = -1;
+  int previous_ = -1;
+  bool blending_ = false;
+  std::uint64_t blend_window_ns_;
+  std::uint64_t blend_start_ns_ = 0;
+
+  std::uint8_t last_mode_ = 0;  // CONTROL_MODE_OMNI until a wrench says otherwise
+  bool has_stream_ = false;
+  std::uint32_t clock_id_ = 0;
+  std::uint64_t last_stamp_ns_ = 0;
+  bool last_armed_ = false;
+  int rejected_in_a_row_ = 0;
+  std::uint64_t rejected_ = 0;
   std::uint64_t seq_ = 0;
+
+  RotorSetpoints rotors_;
+  RotorSetpoints old_rotors_;
+  std::string reason_;
   Output out_{};
 };
 

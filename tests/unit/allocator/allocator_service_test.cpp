@@ -1,0 +1,130 @@
+// omni-allocator as a process on real DDS: start-up flags, one command per wrench carrying its
+// origin, and the live swap by command with its acks.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "domain_lease.hpp"
+#include "omni/bus/node.hpp"
+#include "omni/bus/topics.hpp"
+#include "process.hpp"
+#include "wait.hpp"
+
+namespace omni::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::vector<std::string> service_args(std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {OMNI_BIN_ALLOCATOR, "--domain", std::to_string(test_domain()),
+                                "--dds", "fastdds"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+TEST(AllocatorService, AnUnknownStartUpAllocatorIsABadConfig) {
+  const RunResult r = run(service_args({"--allocator", "magic"}), 60s);
+  ASSERT_TRUE(r.exit_code.has_value()) << r.output;
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--allocator"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("pseudo_inverse, constrained, conventional"), std::string::npos)
+      << r.output;
+}
+
+TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
+  Process service(service_args({"--allocator", "pseudo_inverse", "--config",
+                                std::string(OMNI_SOURCE_DIR) + "/deploy/allocator.yaml"}));
+  bus::NodeOptions o;
+  o.domain = test_domain();
+  bus::Node node("allocator-test", o);
+  auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
+  auto command_pub = node.publish(bus::topics::command);
+  std::vector<msg::ActuatorCommand> commands;
+  std::vector<msg::AllocatorStatus> statuses;
+  std::vector<msg::CommandAck> acks;
+  auto s1 = node.subscribe(bus::topics::actuator_command,
+                           [&](const msg::ActuatorCommand& c) { commands.push_back(c); });
+  auto s2 = node.subscribe(bus::topics::allocator_status,
+                           [&](const msg::AllocatorStatus& s) { statuses.push_back(s); });
+  auto s3 = node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) {
+    if (a.responder == "allocator") acks.push_back(a);
+  });
+
+  std::uint64_t k = 0;
+  const auto send_wrench = [&] {
+    ++k;
+    msg::WrenchSetpoint w;
+    w.hdr = {k * 4'000'000, 555'000'000 + k, k, 3};
+    w.force_frd_n[2] = -2.045 * 9.80665;
+    w.control_mode = msg::CONTROL_MODE_OMNI;
+    w.status = msg::WRENCH_ACTIVE;
+    w.armed = true;
+    wrench_pub.write(w);
+  };
+  const auto answered_with = [&](const char* allocator) {
+    for (const auto& c : commands) {
+      if (c.allocator == allocator && c.hdr.origin_ns > 555'000'000) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(spin_until(
+      [&] {
+        send_wrench();
+        return answered_with("pseudo_inverse");
+      },
+      30s, node))
+      << service.output();
+  for (const auto& c : commands) {
+    ASSERT_TRUE(c.armed);
+    EXPECT_EQ(c.rotor_count, 4);
+    EXPECT_EQ(c.hdr.clock_id, 3u);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(c.thrust_n[i], 2.045 * 9.80665 / 4, 1e-9);
+  }
+  EXPECT_FALSE(statuses.empty());
+
+  const auto swap = [&](const char* name, std::uint64_t id) -> std::optional<msg::CommandAck> {
+    msg::Command cmd;
+    cmd.command_id = id;
+    cmd.sender.assign("allocator-test");
+    cmd.target.assign("allocator");
+    cmd.kind = msg::CMD_SET_ALLOCATOR;
+    cmd.text.assign(name);
+    command_pub.write(cmd);
+    std::optional<msg::CommandAck> ack;
+    spin_until(
+        [&] {
+          for (const auto& a : acks) {
+            if (a.command_id == id) ack = a;
+          }
+          return ack.has_value();
+        },
+        20s, node);
+    return ack;
+  };
+  const auto unknown = swap("nonesuch", 1);
+  ASSERT_TRUE(unknown) << service.output();
+  EXPECT_EQ(unknown->result, msg::ACK_REJECTED);
+  EXPECT_NE(unknown->reason.view().find("pseudo_inverse, constrained, conventional"),
+            std::string::npos)
+      << unknown->reason.view();
+  const auto wrong_mode = swap("conventional", 2);
+  ASSERT_TRUE(wrong_mode);
+  EXPECT_EQ(wrong_mode->result, msg::ACK_REJECTED);
+
+  const auto accepted = swap("constrained", 3);
+  ASSERT_TRUE(accepted) << service.output();
+  EXPECT_EQ(accepted->result, msg::ACK_ACCEPTED) << accepted->reason.view();
+  ASSERT_TRUE(spin_until(
+      [&] {
+        send_wrench();
+        return answered_with("constrained");
+      },
+      30s, node))
+      << service.output();
+}
+
+}  // namespace
+}  // namespace omni::test
