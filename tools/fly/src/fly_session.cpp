@@ -304,8 +304,14 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
     // The allocator first when leaving omni for conventional (it refuses a tilt-locked
     // allocator under omni mode), the mode first otherwise.
     const auto set_allocator = [&] {
-      const auto ack =
-          s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, o.allocator);
+      // The allocator judges a swap by the mode of the wrenches it has seen, which may lag the
+      // controller's switch by a few samples: ask again a few times.
+      std::optional<msg::CommandAck> ack;
+      for (int attempt = 0; attempt < 10; ++attempt) {
+        ack = s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, o.allocator);
+        if (ack && ack->result == msg::ACK_ACCEPTED) break;
+        s.wait([] { return false; }, 300ms, &graph);
+      }
       if (!ack || ack->result != msg::ACK_ACCEPTED) {
         fail("allocator " + o.allocator +
              " refused: " + (ack ? std::string(ack->reason.view()) : "no answer"));
