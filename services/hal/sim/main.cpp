@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double step_timeout_ms = 200.0;
   std::uint32_t fallback_after = 5;
-  double command_timeout_ms = 100.0;
+  double command_timeout_ms = 50.0;
   auto* mode = svc.app().add_option_group("stepping", "How the simulation steps (DESIGN.md §5)");
   mode->add_flag("--lockstep", lockstep,
                  "Wait for each step's actuator_command (needs --qos-profile lockstep)");

@@ -133,7 +133,7 @@ TEST(SimHal, CommandsThatStopInFlightBringThePx4StyleLandingThenDisarm) {
   f.fly(1500, 1.3 * f.hover());
   f.fly(300, f.hover());
   ASSERT_LT(f.z(), -0.5);
-  f.fly(150, -1.0);  // silence for 150 ms, beyond the 100 ms limit
+  f.fly(150, -1.0);  // silence for 150 ms, beyond the 50 ms limit
   EXPECT_TRUE(f.hal->fallback_engaged());
   EXPECT_EQ(f.hal->status().failsafe, msg::FAILSAFE_FALLBACK_LAND);
   double worst_touchdown = 0.0;

@@ -31,7 +31,7 @@ struct SimHalOptions {
   // mocap_seq and several consumers reserve), CLOCK_MONOTONIC at start in real time.
   std::uint64_t epoch_ns = 1'000'000'000;
   // Real time: armed and no fresh actuator_command for this long (data time) -> the fallback.
-  double command_timeout_s = 0.1;
+  double command_timeout_s = 0.05;
   // Lockstep: this many missed steps in a row (each a wall-clock timeout) -> the fallback.
   std::uint32_t fallback_after_missed = 5;
 };
