@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <functional>
 #include <random>
 
 #include "omni/bus/topics.hpp"
@@ -24,6 +25,9 @@ struct BusSink : hal_sim::SimDriver::Sink {
   bus::Publisher<msg::ActuatorFeedback> feedback;
   bus::Publisher<msg::GroundTruth> truth;
   bus::Publisher<msg::SimClock> clock;
+  // hal_status every 100 ms of sim time as well as of wall time: a lockstep run many times
+  // faster than real time must not look stale to consumers judging by data time.
+  std::function<void()> every_tenth_s;
 
   explicit BusSink(bus::Node& node)
       : imu(node.publish(bus::topics::imu)),
@@ -42,6 +46,7 @@ struct BusSink : hal_sim::SimDriver::Sink {
     }
     truth.write(out.truth);
     clock.write(out.clock);
+    if (every_tenth_s && out.clock.sim_time_ns % 100'000'000 == 0) every_tenth_s();
   }
 };
 
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
       std::chrono::nanoseconds(static_cast<std::int64_t>(step_timeout_ms * 1e6));
   hal_sim::SimDriver driver(hal, sink, driver_options);
   auto status_pub = node.publish(bus::topics::hal_status);
+  if (lockstep) sink.every_tenth_s = [&] { status_pub.write(hal.status()); };
   auto ack_pub = node.publish(bus::topics::command_ack);
   runtime::RateLimitedLog reject_log;
   std::string last_event;
