@@ -345,6 +345,10 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
            (armed ? std::string(armed->reason.view()) + "; " + s.refusals() : "no answer"));
       return false;
     }
+    if (!s.wait([&] { return s.hal().armed; }, 10s, &graph)) {
+      fail("the HAL acknowledged the arm but never reported armed");
+      return false;
+    }
     sim0 = s.sim_ns();
     const auto takeoff =
         s.command(msg::CMD_TAKEOFF, "controller", "controller", &graph, o.takeoff_m);
@@ -352,7 +356,11 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       fail("takeoff refused: " + (takeoff ? std::string(takeoff->reason.view()) : "no answer"));
       return false;
     }
-    if (!s.wait([&] { return s.controller().flight_mode == msg::FLIGHT_HOLD; }, 300s, &graph)) {
+    // A HAL that disarms during take-off (its watchdog saw the pipeline stop) ends it at once.
+    const bool held =
+        s.wait([&] { return s.controller().flight_mode == msg::FLIGHT_HOLD || !s.hal().armed; },
+               300s, &graph);
+    if (!held || s.controller().flight_mode != msg::FLIGHT_HOLD) {
       fail("takeoff did not reach hold (flight mode " + std::to_string(s.controller().flight_mode) +
            ")");
       return false;
