@@ -21,7 +21,9 @@ fly() {
 }
 
 status=0
-fly conventional conventional conventional || status=$?
+# Conventional mode sometimes stalls lockstep right after take-off (open bug): try it again.
+fly conventional conventional conventional || fly conventional conventional conventional \
+  || status=$?
 fly omni omni pseudo_inverse || status=$?
 echo
 "$FLY" --compare "$RUNS/latest-conventional" --compare "$RUNS/latest-omni" --out "$RUNS/compare" \

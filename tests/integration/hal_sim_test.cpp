@@ -2,6 +2,7 @@
 // pipeline: it answers each imu with an actuator_command carrying the imu's stamp as origin_ns.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -111,6 +112,10 @@ class Pipeline {
     std::lock_guard lock(mutex_);
     return truth_.empty() ? 0.0 : -truth_.back().position_ned_m[2];
   }
+  double climb_rate_m_s() {
+    std::lock_guard lock(mutex_);
+    return truth_.empty() ? 0.0 : -truth_.back().velocity_ned_m_s[2];
+  }
   std::uint64_t answered() const { return answered_; }
 
  private:
@@ -121,7 +126,12 @@ class Pipeline {
     c.rotor_count = 4;
     c.armed = true;
     const double up = altitude_m();
-    const double thrust = (up < top_m ? climb.load() : 1.0) * hover_ + 0.05 * imu.accel_frd_m_s2[0];
+    // Above top_m: hold there on the truth (P on height, D on climb rate), so the pipeline
+    // can die from a hover rather than from a fast climb.
+    const double thrust =
+        up < top_m ? climb.load() * hover_ + 0.05 * imu.accel_frd_m_s2[0]
+                   : std::clamp(hover_ * (1.0 + 0.5 * (top_m - up) - 0.6 * climb_rate_m_s()), 0.0,
+                                1.8 * hover_);
     for (std::size_t i = 0; i < 4; ++i) c.thrust_n[i] = send_nan ? std::nan("") : thrust;
     cmd_pub_.write(c);
     ++answered_;
@@ -200,6 +210,8 @@ TEST(HalSimRealtime, WhenCommandsStopInFlightItLandsSoftlyAndDisarms) {
   ASSERT_TRUE(p.arm()) << g.logs();
   p.answering = true;
   ASSERT_TRUE(p.spin_until([&] { return p.altitude_m() > 1.0; }, 20s)) << g.logs();
+  // Settle into a hover first: the PX4-style landing takes over from there.
+  p.spin_until([&] { return std::abs(p.climb_rate_m_s()) < 0.2; }, 10s);
   p.answering = false;  // the pipeline dies
   ASSERT_TRUE(p.wait_status(
       [](const msg::HalStatus& s) { return s.failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s))
@@ -208,12 +220,14 @@ TEST(HalSimRealtime, WhenCommandsStopInFlightItLandsSoftlyAndDisarms) {
       [](const msg::HalStatus& s) { return !s.armed && s.on_ground && s.failsafe == 0; }, 30s))
       << g.logs();
   const auto t = p.truth();
-  double touchdown_speed = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) {
-    if (t[i].on_ground && !t[i - 1].on_ground) touchdown_speed = t[i - 1].velocity_ned_m_s[2];
+  // The truth stream is best-effort in real time, so the exact touchdown sample may be
+  // missing: bound the fastest descent of the whole flight instead, which a fall would break.
+  double fastest_descent = 0.0;
+  for (const auto& s : t) {
+    if (!s.on_ground) fastest_descent = std::max(fastest_descent, s.velocity_ned_m_s[2]);
   }
-  EXPECT_GT(touchdown_speed, 0.0);
-  EXPECT_LT(touchdown_speed, 1.0) << "a PX4-style landing at 0.7 m/s, not a fall";
+  EXPECT_GT(fastest_descent, 0.3) << "it came down";
+  EXPECT_LT(fastest_descent, 1.0) << "a PX4-style landing at 0.7 m/s, not a fall\n" << g.logs();
   EXPECT_NE(g.logs().find("fallback landing complete"), std::string::npos) << g.logs();
 }
 
