@@ -1,23 +1,10 @@
 // omni-hal-px4: the real vehicle's HAL, over PX4's uXRCE-DDS bridge (docs/px4.md).
 #include <spdlog/spdlog.h>
 
-#include <random>
-
 #include "omni/hal_px4/hal_px4_service.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/service_main.hpp"
-
-namespace {
-
-// A new time base per start (DESIGN.md §2), so consumers reset instead of rejecting stamps.
-std::uint32_t fresh_clock_id() {
-  std::random_device rd;
-  std::uint32_t id = 0;
-  while (id == 0) id = rd();
-  return id;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace omni;
@@ -55,7 +42,7 @@ int main(int argc, char** argv) {
 
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
-  options.clock_id = fresh_clock_id();
+  options.clock_id = runtime::fresh_clock_id();
   options.link.heartbeat_period_ns = static_cast<std::uint64_t>(1e9 / heartbeat_hz);
   options.link.command_deadline_ns = static_cast<std::uint64_t>(deadline_ms * 1e6);
   options.link.fallback =

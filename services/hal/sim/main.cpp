@@ -3,13 +3,13 @@
 
 #include <chrono>
 #include <functional>
-#include <random>
 
 #include "omni/bus/topics.hpp"
 #include "omni/hal_sim/scenario.hpp"
 #include "omni/hal_sim/sim_driver.hpp"
 #include "omni/hal_sim/sim_hal.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
@@ -49,14 +49,6 @@ struct BusSink : hal_sim::SimDriver::Sink {
     if (every_tenth_s && out.clock.sim_time_ns % 100'000'000 == 0) every_tenth_s();
   }
 };
-
-// A new time base per start (DESIGN.md §2), so consumers reset instead of rejecting stamps.
-std::uint32_t fresh_clock_id() {
-  std::random_device rd;
-  std::uint32_t id = 0;
-  while (id == 0) id = rd();
-  return id;
-}
 
 }  // namespace
 
@@ -109,7 +101,7 @@ int main(int argc, char** argv) {
   hal_sim::SimHalOptions options;
   options.scenario = *scenario;
   options.seed = seed;
-  options.clock_id = fresh_clock_id();
+  options.clock_id = runtime::fresh_clock_id();
   options.lockstep = lockstep;
   options.epoch_ns = lockstep ? 1'000'000'000ULL : runtime::monotonic_ns();
   options.command_timeout_s = command_timeout_ms * 1e-3;

@@ -1,0 +1,20 @@
+#ifndef OMNI_RUNTIME_CLOCK_ID_HPP
+#define OMNI_RUNTIME_CLOCK_ID_HPP
+
+#include <cstdint>
+#include <random>
+
+namespace omni::runtime {
+
+// A new time base per HAL start (DESIGN.md §2), so consumers reset instead of rejecting
+// stamps. Never 0, which headers use for "no clock".
+inline std::uint32_t fresh_clock_id() {
+  std::random_device rd;
+  std::uint32_t id = 0;
+  while (id == 0) id = rd();
+  return id;
+}
+
+}  // namespace omni::runtime
+
+#endif
