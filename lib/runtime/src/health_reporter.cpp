@@ -22,8 +22,11 @@ HealthReporter::HealthReporter(bus::Node& node, std::string service,
   if (const char* restarts = std::getenv("OMNI_RESTART_COUNT")) {
     health_.restarts = static_cast<std::uint32_t>(std::strtoul(restarts, nullptr, 10));
   }
-  last_publish_ns_ = start_ns_;
-  node.executor().add_timer(period, [this] { publish_now(); });
+  last_period_ns_ = start_ns_;
+  node.executor().add_timer(period, [this] {
+    take_period_figures(monotonic_ns());
+    publish_now();
+  });
 }
 
 void HealthReporter::set_state(std::uint8_t state, std::string_view detail) {
@@ -37,6 +40,17 @@ void HealthReporter::set_error(std::string_view error) {
   health_.last_error.assign(error);
 }
 
+void HealthReporter::take_period_figures(std::uint64_t now) {
+  const double dt = static_cast<double>(now - last_period_ns_) * 1e-9;
+  health_.loop_rate_hz = dt > 0 ? static_cast<double>(loop_count_ - last_loop_count_) / dt : 0.0;
+  last_loop_count_ = loop_count_;
+  last_period_ns_ = now;
+  const LatencyStats::Summary s = latency_.take();
+  health_.latency_p50_ns = s.p50;
+  health_.latency_p99_ns = s.p99;
+  health_.latency_max_ns = s.max;
+}
+
 void HealthReporter::publish_now() {
   const std::uint64_t now = monotonic_ns();
   health_.hdr.stamp_ns = now;
@@ -45,15 +59,7 @@ void HealthReporter::publish_now() {
   health_.hdr.clock_id = 0;
   health_.uptime_ns = now - start_ns_;
   health_.loop_count = loop_count_;
-  const double dt = static_cast<double>(now - last_publish_ns_) * 1e-9;
-  health_.loop_rate_hz = dt > 0 ? static_cast<double>(loop_count_ - last_loop_count_) / dt : 0.0;
-  last_loop_count_ = loop_count_;
-  last_publish_ns_ = now;
   health_.rejected_inputs = rejected_;
-  const LatencyStats::Summary s = latency_.take();
-  health_.latency_p50_ns = s.p50;
-  health_.latency_p99_ns = s.p99;
-  health_.latency_max_ns = s.max;
   pub_.write(health_);
 }
 

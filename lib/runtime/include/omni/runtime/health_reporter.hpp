@@ -14,7 +14,11 @@ namespace omni::runtime {
 
 // Publishes a service's `health` once per period on the node's executor
 // (DESIGN.md §3): name, pid, state, the schema hash this binary was built
-// from, loop statistics and the last error. A state change goes out at once.
+// from, loop statistics and the last error. A state change goes out at once,
+// carrying the figures of the last whole period: the loop rate and latency
+// percentiles are taken once per period only, so a service whose state detail
+// changes often (hal-sim: every 100 ms) still reports percentiles of a full
+// second of samples, not of the few since the previous state change.
 class HealthReporter {
  public:
   HealthReporter(bus::Node& node, std::string service,
@@ -32,12 +36,14 @@ class HealthReporter {
   void publish_now();
 
  private:
+  void take_period_figures(std::uint64_t now);
+
   bus::Publisher<msg::Health> pub_;
   msg::Health health_{};
   std::uint64_t start_ns_;
   std::uint64_t loop_count_ = 0;
   std::uint64_t last_loop_count_ = 0;
-  std::uint64_t last_publish_ns_ = 0;
+  std::uint64_t last_period_ns_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t seq_ = 0;
   LatencyStats latency_;
