@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <sys/eventfd.h>
+#include <sys/prctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -79,6 +80,25 @@ void Executor::add_timer(std::chrono::nanoseconds period, std::function<void()> 
   timers_.push_back(Timer{period, Clock::now() + period, std::move(callback)});
 }
 
+void Executor::start_timers() {
+  // A service adds its timers while it sets up and then spins. Counted from the first spin,
+  // a timer's phase is that of whatever the service started just before spinning (hal-sim
+  // starts its wall clock there) rather than a random offset from set-up, and a set-up slower
+  // than one period does not make every timer due at once.
+  const auto now = Clock::now();
+  for (Timer& t : timers_) t.next = now + t.period;
+  timers_started_ = true;
+}
+
+void Executor::precise_timers() {
+  // Linux lets a normal thread's timed wait end up to 50 us late (timer slack) to batch
+  // wake-ups. A 1 kHz loop stepped from a timer (hal-sim in real time) pays that on every
+  // step, as latency between a sample's stamp and its publication; 1 ns is the minimum.
+  // Only a thread that runs timers asks for it.
+  thread_local bool precise = false;
+  if (!precise && !timers_.empty()) precise = ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL) == 0;
+}
+
 void Executor::spin() {
   while (spin_once(std::chrono::hours(1))) {
   }
@@ -89,6 +109,8 @@ bool Executor::spin_once(std::chrono::nanoseconds timeout) {
   auto deadline = Clock::now() + timeout;
   std::unique_lock dispatch(dispatch_);
   owner_ = std::this_thread::get_id();
+  if (!timers_started_) start_timers();
+  precise_timers();
   for (const Timer& t : timers_) deadline = std::min(deadline, t.next);
   bool idle;
   {

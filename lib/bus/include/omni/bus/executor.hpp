@@ -41,8 +41,10 @@ class Executor {
   // Thread-safe and cheap; repeated notifications before the drain coalesce.
   void notify(SourceId id);
 
-  // Runs `callback` every `period`, first after one period. Missed periods are
-  // skipped rather than bunched up.
+  // Runs `callback` every `period`, first one period after the first spin (or
+  // after this call, once spinning). Missed periods are skipped rather than
+  // bunched up. The thread spinning timers gets the minimum timer slack, so
+  // they fire within microseconds of their deadline.
   void add_timer(std::chrono::nanoseconds period, std::function<void()> callback);
 
   // Spins until stop() or a SIGINT/SIGTERM (see signals.hpp).
@@ -66,6 +68,8 @@ class Executor {
     std::function<void()> callback;
   };
 
+  void start_timers();
+  void precise_timers();
   void wait_for_work(Clock::time_point deadline);
   void run_ready_sources();
   void run_due_timers();
@@ -81,7 +85,8 @@ class Executor {
   std::deque<Source> sources_;  // deque: references stay valid as sources are added
   std::vector<SourceId> ready_;
   std::vector<SourceId> serving_;
-  std::vector<Timer> timers_;
+  std::vector<Timer> timers_;  // only the spinning thread touches them
+  bool timers_started_ = false;
   bool stopped_ = false;
 };
 
