@@ -33,7 +33,32 @@
 //    controls map to tilts through the vehicle file. SensorCombined carries
 //    the body's gyro and specific force. Outside offboard, armed, PX4's own
 //    controller is stood in for by a level, slightly sub-hover thrust.
-// Its time rules run on the steady clock; lockstep is not emulated.
+//  * --lockstep (needs --qos-profile lockstep) runs it the way PX4's own
+//    lockstep simulation does (docs.px4.io/main/en/simulation/ "Lockstep
+//    Simulation": the simulator and PX4 wait on each other, sensor data out,
+//    actuator controls back, so sim time replaces the wall clock), with the
+//    companion in PX4's place: SensorCombined k goes out, and the physics
+//    advances one IMU_INTEG_RATE period only once the ActuatorMotors and
+//    ActuatorServos whose timestamp_sample equals that SensorCombined's
+//    timestamp have come (ActuatorMotors.msg: "timestamp_sample: the timestamp
+//    the data this control response is based on was sampled"). A step that is
+//    not answered within --step-timeout-ms of wall time is counted missed and
+//    flown on the last controls. Every PX4 time rule (the >1 s heartbeat
+//    before offboard, COM_OF_LOSS_T, the land detector, vehicle_status at
+//    10 Hz) then runs in sim time, and PX4's clock is sim time from 1 s (no
+//    stamp is ever 0). Nobody is waited for while no OffboardControlMode
+//    streams, or while PX4 flies by itself (armed outside offboard): those
+//    steps go at the wall clock's pace, as a PX4 without a companion would.
+//  * In lockstep it also plays the room around PX4: hal-sim's sensor models
+//    (services/hal/sim sensors, the same --scenario and --seed) give the IMU
+//    noise of SensorCombined and an emulated OptiTrack, published as the
+//    graph's mocap_pose, with ground_truth and clock as hal-sim publishes them,
+//    so the estimator and omni-fly see what they see with hal-sim. The mocap
+//    carries the clock_id of omni-hal-px4's hal_status (the estimator restarts
+//    on any other), and is published before the SensorCombined of the step it
+//    is due in, so omni-hal-px4 names it in that imu's mocap_seq.
+// In real time (the default) the time rules run on the steady clock and the
+// IMU is noiseless, without mocap.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -43,9 +68,15 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <optional>
 
+#include "omni/bus/topics.hpp"
 #include "omni/hal_px4/actuator_mapping.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
+#include "omni/hal_sim/disturbance_field.hpp"
+#include "omni/hal_sim/scenario.hpp"
+#include "omni/hal_sim/sensors/imu_model.hpp"
+#include "omni/hal_sim/sensors/mocap_model.hpp"
 #include "omni/model/physical_constants.hpp"
 #include "omni/model/simulator_core.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
@@ -58,6 +89,7 @@ namespace px4 = px4_msgs::msg::dds_;
 namespace Cmd = px4_msgs::msg::VehicleCommand_Constants;
 namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
 namespace Status = px4_msgs::msg::VehicleStatus_Constants;
+using SteadyClock = std::chrono::steady_clock;
 
 std::atomic<bool> g_takeover{false};
 extern "C" void on_usr1(int) {
@@ -73,6 +105,13 @@ std::int64_t realtime_minus_monotonic_ns() {
          (static_cast<std::int64_t>(rt.tv_nsec) - mono.tv_nsec);
 }
 
+void put3(std::array<double, 3>& out, const Eigen::Vector3d& v) {
+  out = {v.x(), v.y(), v.z()};
+}
+void put_q(std::array<double, 4>& out, const Eigen::Quaterniond& q) {
+  out = {q.w(), q.x(), q.y(), q.z()};
+}
+
 struct Options {
   std::string ns;
   double imu_rate_hz = 200.0;
@@ -81,7 +120,14 @@ struct Options {
   bool arm_only_in_offboard = true;
   double land_time_s = 1.0;
   bool garble = false;
+  bool lockstep = false;
+  double step_timeout_ms = 200.0;
+  hal_sim::Scenario scenario;
+  std::uint64_t seed = 1;
 };
+
+// Sim time 0 is PX4 time 1 s in lockstep, as hal-sim's epoch.
+constexpr std::uint64_t kLockstepEpochNs = 1'000'000'000ULL;
 
 class Emulator {
  public:
@@ -89,18 +135,49 @@ class Emulator {
       : o_(std::move(o)),
         vehicle_(vehicle),
         mapping_(vehicle),
-        core_(vehicle),
+        core_(vehicle, o_.scenario.physics),
+        disturbance_(o_.scenario, o_.seed),
+        imu_model_([&] {
+          hal_sim::ImuConfig c = o_.scenario.imu;
+          c.rate_hz = o_.imu_rate_hz;
+          c.seed = o_.seed;
+          return c;
+        }()),
+        mocap_model_([&] {
+          hal_sim::MocapConfig c = o_.scenario.mocap;
+          c.seed = o_.seed;
+          return c;
+        }()),
         command_(core_.make_command()),
         last_step_ns_(runtime::monotonic_ns()),
         topics_(o_.ns),
-        boot_ns_(runtime::monotonic_ns() - 5'000'000'000ULL),  // PX4 booted 5 s ago
+        // Real time: PX4 booted 5 s ago. Lockstep: PX4's clock is the sim clock.
+        boot_ns_(o_.lockstep ? 0 : runtime::monotonic_ns() - 5'000'000'000ULL),
         sensor_pub_(node.publish(topics_.sensor_combined)),
         status_pub_(node.publish(topics_.vehicle_status)),
         ack_pub_(node.publish(topics_.vehicle_command_ack)),
         timesync_pub_(node.publish(topics_.timesync_status)),
         battery_pub_(node.publish(topics_.battery_status)) {
+    steps_per_imu_ =
+        std::max(1, static_cast<int>(std::lround(1.0 / (o_.imu_rate_hz * core_.dt_s()))));
+    if (o_.lockstep) {
+      const hal_sim::InitialState& init = o_.scenario.initial;
+      model::RigidBodyState s;
+      s.position_ned_m = init.position_ned_m;
+      s.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(init.yaw_rad, Eigen::Vector3d::UnitZ()));
+      core_.reset(s);
+      imu_model_.sample(truth_sample(), last_imu_);
+      mocap_model_.sample(truth_sample());
+      mocap_pub_.emplace(node.publish(bus::topics::mocap_pose));
+      truth_pub_.emplace(node.publish(bus::topics::ground_truth));
+      clock_pub_.emplace(node.publish(bus::topics::clock));
+      // The graph's clock_id is omni-hal-px4's: learn it from its status.
+      node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& h) {
+        if (h.hal_kind == msg::HAL_PX4 && h.hdr.clock_id != 0) graph_clock_id_ = h.hdr.clock_id;
+      });
+    }
     node.subscribe(topics_.offboard_control_mode, [this](const px4::OffboardControlMode_& m) {
-      const std::uint64_t now = runtime::monotonic_ns();
+      const std::uint64_t now = now_ns();
       if (!m.direct_actuator) return;
       // A gap longer than the loss timeout restarts the "streaming for 1 s" clock.
       if (heartbeat_since_ == 0 || now > last_heartbeat_ + loss_ns()) heartbeat_since_ = now;
@@ -114,18 +191,44 @@ class Emulator {
         for (std::uint64_t t : sent_stamps_) found = found || (t == m.timestamp_sample);
         ++(found ? paired_ : unpaired_);
       }
-      motors_ = m;
       if (std::isfinite(m.control[0]) && !armed_) {
         ++finite_while_disarmed_;
         spdlog::error("finite motor value {} while disarmed", m.control[0]);
       }
+      if (!o_.lockstep) {
+        motors_ = m;
+        return;
+      }
+      // Only the answer to the awaited step moves the physics; anything else (the periodic
+      // stopped setpoint, a late answer) would make the flight depend on arrival order.
+      if (awaiting_ && m.timestamp_sample == awaited_us_) {
+        next_motors_ = m;
+        got_motors_ = true;
+        try_advance();
+      }
     });
-    node.subscribe(topics_.actuator_servos, [this](const px4::ActuatorServos_& m) { servos_ = m; });
+    node.subscribe(topics_.actuator_servos, [this](const px4::ActuatorServos_& m) {
+      if (!o_.lockstep) {
+        servos_ = m;
+        return;
+      }
+      if (awaiting_ && m.timestamp_sample == awaited_us_) {
+        next_servos_ = m;
+        got_servos_ = true;
+        try_advance();
+      }
+    });
     motors_.control.fill(std::nanf(""));
     servos_.control.fill(0.f);
-    node.executor().add_timer(std::chrono::milliseconds(2), [this] { step_physics(); });
     node.subscribe(topics_.vehicle_command,
                    [this](const px4::VehicleCommand_& c) { on_command(c); });
+    if (o_.lockstep) {
+      node.executor().add_timer(std::chrono::milliseconds(1), [this] { lockstep_tick(); });
+      publish_status();
+      send_step();
+      return;
+    }
+    node.executor().add_timer(std::chrono::milliseconds(2), [this] { step_physics(); });
     node.executor().add_timer(
         std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.imu_rate_hz)),
         [this] { publish_sensor(); });
@@ -134,8 +237,14 @@ class Emulator {
   }
 
  private:
+  // PX4's time: the steady clock in real time, sim time in lockstep.
+  std::uint64_t now_ns() const {
+    return o_.lockstep ? kLockstepEpochNs + static_cast<std::uint64_t>(core_.step_count()) *
+                                                static_cast<std::uint64_t>(core_.dt_s() * 1e9 + 0.5)
+                       : runtime::monotonic_ns();
+  }
   std::uint64_t loss_ns() const { return static_cast<std::uint64_t>(o_.com_of_loss_t_s * 1e9); }
-  std::uint64_t px4_us(std::uint64_t mono_ns) const { return (mono_ns - boot_ns_) / 1000; }
+  std::uint64_t px4_us(std::uint64_t ns) const { return (ns - boot_ns_) / 1000; }
   bool heartbeat_fresh(std::uint64_t now) const {
     return heartbeat_since_ != 0 && now <= last_heartbeat_ + loss_ns();
   }
@@ -149,7 +258,7 @@ class Emulator {
 
   void ack(const px4::VehicleCommand_& c, std::uint8_t result) {
     px4::VehicleCommandAck_ a{};
-    a.timestamp = px4_us(runtime::monotonic_ns());
+    a.timestamp = px4_us(now_ns());
     a.command = c.command;
     a.result = result;
     a.target_system = c.source_system;
@@ -159,7 +268,7 @@ class Emulator {
   }
 
   void on_command(const px4::VehicleCommand_& c) {
-    const std::uint64_t now = runtime::monotonic_ns();
+    const std::uint64_t now = now_ns();
     if (c.target_system != 1 && c.target_system != 0) return;
     switch (c.command) {
       case Cmd::VEHICLE_CMD_DO_SET_MODE: {
@@ -193,18 +302,34 @@ class Emulator {
         land_since_ = now;
         set_nav(Status::NAVIGATION_STATE_AUTO_LAND, "land requested");
         return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+      case Cmd::VEHICLE_CMD_ACTUATOR_TEST:
+        return on_actuator_test(c);
       default:
         return ack(c, AckC::VEHICLE_CMD_RESULT_UNSUPPORTED);
     }
   }
 
-  void step_physics() {
-    const std::uint64_t now = runtime::monotonic_ns();
-    const double dt = core_.dt_s();
-    int steps = static_cast<int>(static_cast<double>(now - last_step_ns_) * 1e-9 / dt);
-    if (steps <= 0) return;
-    last_step_ns_ += static_cast<std::uint64_t>(steps * dt * 1e9);
-    steps = std::min(steps, 50);  // a stalled process does not replay seconds at once
+  // PX4's actuator test (MAV_CMD_ACTUATOR_TEST, 310; commander's handle_command and
+  // src/lib/mixer_module "actuator_test"): param1 the value (-1..1, NaN = off), param2 the
+  // timeout in s, param5 the output function (Motor1 = 101..., Servo1 = 201...). Refused while
+  // armed, as commander does.
+  void on_actuator_test(const px4::VehicleCommand_& c) {
+    if (armed_) return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
+    const int function = static_cast<int>(c.param5);
+    const bool motor = function >= 101 && function <= 112;
+    const bool servo = function >= 201 && function <= 208;
+    if ((!motor && !servo) || !(std::isnan(c.param1) || std::abs(c.param1) <= 1.f) ||
+        !(c.param2 >= 0.f && c.param2 <= 10.f)) {
+      return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
+    }
+    spdlog::info("actuator test: {} {} = {} for {} s", motor ? "motor" : "servo",
+                 function - (motor ? 100 : 200), c.param1, c.param2);
+    ++actuator_tests_;
+    return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+  }
+
+  // What the motors and servos do for the next physics steps.
+  void apply_controls() {
     const bool offboard = nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
     const double f = vehicle_.thrust_curve_factor;
     command_.armed = armed_;
@@ -225,8 +350,155 @@ class Emulator {
       command_.thrust_n[static_cast<Eigen::Index>(i)] = thrust;
       command_.tilt_rad[static_cast<Eigen::Index>(i)] = tilt;
     }
+  }
+
+  void step_physics() {
+    const std::uint64_t now = runtime::monotonic_ns();
+    const double dt = core_.dt_s();
+    int steps = static_cast<int>(static_cast<double>(now - last_step_ns_) * 1e-9 / dt);
+    if (steps <= 0) return;
+    last_step_ns_ += static_cast<std::uint64_t>(steps * dt * 1e9);
+    steps = std::min(steps, 50);  // a stalled process does not replay seconds at once
+    apply_controls();
     for (int k = 0; k < steps; ++k) core_.step(command_);
   }
+
+  hal_sim::TruthSample truth_sample() const {
+    const auto& x = core_.state();
+    hal_sim::TruthSample t;
+    t.t_s = core_.time_s();
+    t.position_ned_m = x.position_ned_m;
+    t.velocity_ned_m_s = x.velocity_ned_m_s;
+    t.acceleration_ned_m_s2 = core_.acceleration_ned_m_s2();
+    t.attitude = x.attitude;
+    t.angular_velocity_frd_rad_s = x.angular_velocity_frd_rad_s;
+    return t;
+  }
+
+  // --- lockstep -------------------------------------------------------------------------
+
+  // The companion is in the loop: it streams the heartbeat and PX4 is not flying by itself.
+  bool answer_expected() const {
+    const bool flying_itself = armed_ && nav_state_ != Status::NAVIGATION_STATE_OFFBOARD;
+    // A companion that stopped answering (it died, or is being swapped) is not waited for on
+    // every step until COM_OF_LOSS_T of sim time has passed at 200 ms a step.
+    return heartbeat_fresh(now_ns()) && !flying_itself && consecutive_missed_ < kMaxMissedInARow;
+  }
+
+  // Sensors at the current sim time: the mocap due by now, then SensorCombined k, then wait.
+  void send_step() {
+    const hal_sim::TruthSample truth = truth_sample();
+    hal_sim::MocapFrame frame;
+    while (mocap_model_.pop_ready(truth.t_s, frame)) {
+      if (graph_clock_id_ == 0) continue;  // no graph to stamp it for yet
+      msg::MocapPose m{};
+      const std::uint64_t stamp =
+          kLockstepEpochNs + static_cast<std::uint64_t>(std::llround(frame.stamp_s * 1e9));
+      m.hdr = {stamp, stamp, ++mocap_published_, graph_clock_id_};
+      put3(m.position_ned_m, frame.position_ned_m);
+      put_q(m.attitude_wxyz, frame.attitude);
+      m.tracking_valid = frame.tracking_valid;
+      m.mean_error_m = frame.mean_error_m;
+      m.rigid_body_id = 1;
+      m.source = msg::MOCAP_SOURCE_SIM;
+      mocap_pub_->write(m);
+    }
+    const std::uint64_t now = now_ns();
+    px4::SensorCombined_ s{};
+    s.timestamp = px4_us(now);
+    for (int i = 0; i < 3; ++i) {
+      s.gyro_rad[i] = static_cast<float>(last_imu_.gyro_frd_rad_s[i]);
+      s.accelerometer_m_s2[i] = static_cast<float>(last_imu_.accel_frd_m_s2[i]);
+    }
+    s.gyro_integral_dt = static_cast<std::uint32_t>(1e6 / o_.imu_rate_hz);
+    s.accelerometer_integral_dt = s.gyro_integral_dt;
+    sent_stamps_[sent_next_] = s.timestamp;
+    sent_next_ = (sent_next_ + 1) % sent_stamps_.size();
+    awaited_us_ = s.timestamp;
+    awaiting_ = true;
+    got_motors_ = got_servos_ = false;
+    step_sent_at_ = SteadyClock::now();
+    sensor_pub_.write(s);
+
+    msg::GroundTruth g{};
+    g.hdr = {now, now, ++truth_seq_, graph_clock_id_};
+    put3(g.position_ned_m, truth.position_ned_m);
+    put3(g.velocity_ned_m_s, truth.velocity_ned_m_s);
+    put3(g.acceleration_ned_m_s2, truth.acceleration_ned_m_s2);
+    put_q(g.attitude_wxyz, truth.attitude);
+    put3(g.angular_velocity_frd_rad_s, truth.angular_velocity_frd_rad_s);
+    g.on_ground = core_.ground().on_ground;
+    truth_pub_->write(g);
+    msg::SimClock c{};
+    c.hdr = g.hdr;
+    c.sim_time_ns = now - kLockstepEpochNs;
+    c.step = static_cast<std::uint64_t>(core_.step_count());
+    clock_pub_->write(c);
+  }
+
+  void try_advance() {
+    if (!got_motors_ || !got_servos_) return;
+    motors_ = next_motors_;
+    servos_ = next_servos_;
+    ++answered_steps_;
+    consecutive_missed_ = 0;
+    advance();
+  }
+
+  // One IMU period of physics with the controls in force, then the next step's sensors.
+  void advance() {
+    awaiting_ = false;
+    apply_controls();
+    const double dt = core_.dt_s();
+    // PX4's land detector with COM_DISARM_LAND (2 s default, commander): armed on the ground
+    // with the motors stopped disarms, as hal-sim does when the graph lands.
+    bool stopped = true;
+    for (const auto& r : vehicle_.rotors)
+      stopped = stopped && !std::isfinite(motors_.control[r.motor_output]);
+    if (armed_ && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD && stopped &&
+        core_.ground().on_ground) {
+      idle_on_ground_s_ += dt * steps_per_imu_;
+      if (idle_on_ground_s_ >= kComDisarmLandS) {
+        armed_ = false;
+        idle_on_ground_s_ = 0.0;
+        spdlog::info("landed: disarmed after COM_DISARM_LAND");
+        publish_status();
+      }
+    } else {
+      idle_on_ground_s_ = 0.0;
+    }
+    for (int k = 0; k < steps_per_imu_; ++k) {
+      core_.step(command_, disturbance_.step(core_.time_s(), dt));
+      const hal_sim::TruthSample truth = truth_sample();
+      hal_sim::ImuSample imu;
+      if (imu_model_.sample(truth, imu)) last_imu_ = imu;
+      mocap_model_.sample(truth);
+      // Commander's rules every 100 ms of sim time.
+      if (core_.step_count() % static_cast<std::int64_t>(std::lround(0.1 / dt)) == 0) {
+        on_slow_tick();
+      }
+    }
+    send_step();
+  }
+
+  void lockstep_tick() {
+    if (!awaiting_) return;
+    const auto waited = SteadyClock::now() - step_sent_at_;
+    if (!answer_expected()) {
+      // Nobody in the loop: keep the wall clock's pace rather than spin.
+      if (waited >= std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.imu_rate_hz))) {
+        advance();
+      }
+      return;
+    }
+    if (waited >= std::chrono::microseconds(static_cast<std::int64_t>(o_.step_timeout_ms * 1e3))) {
+      ++missed_steps_;
+      ++consecutive_missed_;
+      advance();
+    }
+  }
+
+  // --- real time ------------------------------------------------------------------------
 
   void publish_sensor() {
     const std::uint64_t now = runtime::monotonic_ns();
@@ -254,7 +526,7 @@ class Emulator {
 
   void publish_status() {
     px4::VehicleStatus_ s{};
-    s.timestamp = px4_us(runtime::monotonic_ns());
+    s.timestamp = px4_us(now_ns());
     s.arming_state = armed_ ? Status::ARMING_STATE_ARMED : Status::ARMING_STATE_DISARMED;
     s.nav_state = nav_state_;
     s.nav_state_user_intention = nav_state_;
@@ -268,7 +540,7 @@ class Emulator {
   }
 
   void on_slow_tick() {
-    const std::uint64_t now = runtime::monotonic_ns();
+    const std::uint64_t now = now_ns();
     if (g_takeover.exchange(false)) set_nav(Status::NAVIGATION_STATE_POSCTL, "pilot took over");
     if (nav_state_ == Status::NAVIGATION_STATE_OFFBOARD && !heartbeat_fresh(now)) {
       failsafe_ = true;
@@ -290,7 +562,7 @@ class Emulator {
     t.timestamp = px4_us(now);
     t.source_protocol = px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS;
     const std::int64_t companion_us =
-        (static_cast<std::int64_t>(now) + realtime_minus_monotonic_ns()) / 1000;
+        (static_cast<std::int64_t>(runtime::monotonic_ns()) + realtime_minus_monotonic_ns()) / 1000;
     t.remote_timestamp = static_cast<std::uint64_t>(companion_us);
     t.estimated_offset = companion_us - static_cast<std::int64_t>(px4_us(now));
     t.observed_offset = t.estimated_offset;
@@ -305,16 +577,24 @@ class Emulator {
       b.scale = static_cast<float>(kBatteryScale);
       b.cell_count = 4;
       battery_pub_.write(b);
-      spdlog::info("motors received {}, finite while disarmed {}, paired {} unpaired {}",
-                   motors_received_, finite_while_disarmed_, paired_, unpaired_);
+      spdlog::info(
+          "motors received {}, finite while disarmed {}, paired {} unpaired {}, lockstep answered "
+          "{} missed {}, actuator tests {}",
+          motors_received_, finite_while_disarmed_, paired_, unpaired_, answered_steps_,
+          missed_steps_, actuator_tests_);
     }
   }
 
   static constexpr double kBatteryScale = 1.05;
+  static constexpr double kComDisarmLandS = 2.0;
+  static constexpr std::uint32_t kMaxMissedInARow = 5;
   Options o_;
   model::VehicleSpec vehicle_;
   hal_px4::ActuatorMapping mapping_;
   model::SimulatorCore core_;
+  hal_sim::DisturbanceField disturbance_;
+  hal_sim::ImuModel imu_model_;
+  hal_sim::MocapModel mocap_model_;
   model::ActuatorCommand command_;
   std::uint64_t last_step_ns_;
   px4::ActuatorMotors_ motors_{};
@@ -326,6 +606,9 @@ class Emulator {
   bus::Publisher<px4::VehicleCommandAck_> ack_pub_;
   bus::Publisher<px4::TimesyncStatus_> timesync_pub_;
   bus::Publisher<px4::BatteryStatus_> battery_pub_;
+  std::optional<bus::Publisher<msg::MocapPose>> mocap_pub_;
+  std::optional<bus::Publisher<msg::GroundTruth>> truth_pub_;
+  std::optional<bus::Publisher<msg::SimClock>> clock_pub_;
   std::uint64_t heartbeat_since_ = 0;
   std::uint64_t last_heartbeat_ = 0;
   std::uint64_t land_since_ = 0;
@@ -339,6 +622,24 @@ class Emulator {
   std::size_t sent_next_ = 0;
   std::uint64_t paired_ = 0;
   std::uint64_t unpaired_ = 0;
+  std::uint64_t actuator_tests_ = 0;
+  // Lockstep.
+  int steps_per_imu_ = 1;
+  bool awaiting_ = false;
+  std::uint64_t awaited_us_ = 0;
+  bool got_motors_ = false;
+  bool got_servos_ = false;
+  px4::ActuatorMotors_ next_motors_{};
+  px4::ActuatorServos_ next_servos_{};
+  SteadyClock::time_point step_sent_at_{};
+  std::uint64_t answered_steps_ = 0;
+  std::uint64_t missed_steps_ = 0;
+  std::uint32_t consecutive_missed_ = 0;
+  std::uint32_t graph_clock_id_ = 0;
+  std::uint64_t mocap_published_ = 0;
+  std::uint64_t truth_seq_ = 0;
+  hal_sim::ImuSample last_imu_{};
+  double idle_on_ground_s_ = 0.0;
 };
 
 }  // namespace
@@ -346,6 +647,7 @@ class Emulator {
 int main(int argc, char** argv) {
   runtime::ServiceMain svc("px4-emulator", "Test double of PX4 1.16 behind the uXRCE-DDS agent");
   Options o;
+  std::string scenario_file;
   const std::string& vehicle_file = svc.add_vehicle_flag();
   svc.app().add_option("--px4-namespace", o.ns, "rt/<ns>/fmu/...");
   svc.app()
@@ -361,11 +663,34 @@ int main(int argc, char** argv) {
                      "Accept ARM in any mode");
   svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  auto* mode = svc.app().add_option_group("stepping", "How the emulated vehicle steps");
+  mode->add_flag("--lockstep", o.lockstep,
+                 "Sim time, paired with the companion's answers (needs --qos-profile lockstep)");
+  mode->add_flag("--realtime{false}", o.lockstep, "Step on the steady clock (the default)");
+  svc.app()
+      .add_option("--step-timeout-ms", o.step_timeout_ms, "Lockstep: wait this long for an answer")
+      ->check(CLI::Range(1.0, 60000.0));
+  svc.app()
+      .add_option("--scenario", scenario_file, "hal-sim scenario file (lockstep: sensors, start)")
+      ->check(CLI::ExistingFile);
+  svc.app().add_option("--seed", o.seed, "Seed of the sensor noise (lockstep)");
   if (auto rc = svc.parse(argc, argv)) return *rc;
+  if (o.lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
+    spdlog::error("--lockstep needs --qos-profile lockstep: a best-effort stream may drop a step");
+    return runtime::ServiceMain::kBadConfig;
+  }
   std::signal(SIGUSR1, on_usr1);
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
-  Emulator emulator(svc.node(), o, *vehicle);
-  svc.health().set_state(msg::SERVICE_OK, "emulating PX4 1.16");
+  const auto scenario = svc.load([&] {
+    return scenario_file.empty() ? hal_sim::Scenario{} : hal_sim::load_scenario_file(scenario_file);
+  });
+  if (!scenario) return runtime::ServiceMain::kBadConfig;
+  o.scenario = *scenario;
+  const auto emulator =
+      svc.load([&] { return std::make_unique<Emulator>(svc.node(), o, *vehicle); });
+  if (!emulator) return runtime::ServiceMain::kBadConfig;
+  svc.health().set_state(msg::SERVICE_OK,
+                         o.lockstep ? "emulating PX4 1.16, lockstep" : "emulating PX4 1.16");
   return svc.spin();
 }

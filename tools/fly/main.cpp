@@ -79,6 +79,11 @@ int main(int argc, char** argv) {
   app.add_option("--launcher", o.launcher, "omni-launch binary (default: found beside omni-fly)");
   app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
   app.add_flag("!--no-csv", o.record_csv, "Do not record the topics to CSV (for benchmarks)");
+  app.add_option("--hal", o.hal,
+                 "The graph's HAL service (default: hal-px4 if the graph has one, else hal-sim)");
+  app.add_flag("--attach", o.attach,
+               "Fly the graph already running on --domain (started by hand or by a test) "
+               "instead of launching --graph; give --hal if it is not hal-sim");
   app.add_flag("!--no-plots", plots, "Do not draw the PNG plots");
   std::vector<std::string> compare;
   app.add_option("--compare", compare,

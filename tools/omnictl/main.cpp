@@ -2,8 +2,10 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/signals.hpp"
 #include "omni/bus/topics.hpp"
+#include "omni/ctl/actuator_test.hpp"
 #include "omni/ctl/command_verbs.hpp"
 #include "omni/ctl/graph_status.hpp"
 #include "omni/msg/schema.hpp"
@@ -88,26 +91,16 @@ struct VerbFlags {
   double timeout_s = 5.0;
 };
 
-// Sends one command once the graph can hear it, then collects acks until the
-// primary responder answered (and a moment more for the others) or timeout.
-int run_command(const omni::bus::NodeOptions& options, const std::string& verb,
-                const VerbFlags& flags) {
+// Sends one command once the graph can hear it, then collects acks until the primary responder
+// answered (and a moment more for the others) or timeout.
+int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout_s) {
   using namespace omni;
-  const std::uint64_t id = (static_cast<std::uint64_t>(::getpid()) << 32) ^ runtime::monotonic_ns();
-  ctl::CommandRequest req;
-  try {
-    req = ctl::make_request(verb, flags.args, id);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "omnictl: " << e.what() << "\n";
-    return ctl::kBadArguments;
-  }
-  bus::Node node("omnictl", options);
-  ctl::AckCollector acks(id, req.primary);
+  ctl::AckCollector acks(req.command.command_id, req.primary);
   auto sub =
       node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) { acks.on_ack(a); });
   auto pub = node.publish(bus::topics::command);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(flags.timeout_s));
+                                           std::chrono::duration<double>(timeout_s));
   // Reliable delivery needs the endpoints matched first.
   while (Clock::now() < deadline && (pub.matched() == 0 || sub.matched() == 0) &&
          node.spin_once(std::chrono::milliseconds(20))) {
@@ -140,6 +133,60 @@ int run_command(const omni::bus::NodeOptions& options, const std::string& verb,
   }
   std::cout << acks.report() << std::flush;
   return acks.exit_code();
+}
+
+// A verb's command, to the graph.
+int run_command(const omni::bus::NodeOptions& options, const std::string& verb,
+                const VerbFlags& flags) {
+  using namespace omni;
+  const std::uint64_t id = (static_cast<std::uint64_t>(::getpid()) << 32) ^ runtime::monotonic_ns();
+  ctl::CommandRequest req;
+  try {
+    req = ctl::make_request(verb, flags.args, id);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "omnictl: " << e.what() << "\n";
+    return ctl::kBadArguments;
+  }
+  bus::Node node("omnictl", options);
+  return deliver(node, req, flags.timeout_s);
+}
+
+// Props-off actuator test: the HAL's status first (refused while armed), then the command.
+int run_actuator_test(const omni::bus::NodeOptions& options, const omni::ctl::ActuatorTestArgs& a,
+                      double timeout_s) {
+  using namespace omni;
+  const std::uint64_t id = (static_cast<std::uint64_t>(::getpid()) << 32) ^ runtime::monotonic_ns();
+  try {
+    (void)ctl::make_actuator_test(a, "hal", id);  // bad arguments before any DDS
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "omnictl: " << e.what() << "\n";
+    return ctl::kBadArguments;
+  }
+  bus::Node node("omnictl", options);
+  std::optional<msg::HalStatus> hal;
+  auto status_sub = node.subscribe(bus::topics::hal_status, [&](const msg::HalStatus& s) {
+    if (a.hal.empty() || ctl::hal_name(s) == a.hal) hal = s;
+  });
+  // hal_status is transient-local and comes at 10 Hz: a second is plenty once matched.
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  while (Clock::now() < deadline && !hal && node.spin_once(std::chrono::milliseconds(20))) {
+  }
+  if (!hal) {
+    std::cout << "no HAL" << (a.hal.empty() ? "" : " " + a.hal) << " heard on hal_status\n";
+    return ctl::kNoAnswer;
+  }
+  // The newest status decides, not the first one matched.
+  const auto settle = std::min(deadline, Clock::now() + std::chrono::milliseconds(200));
+  while (Clock::now() < settle && node.spin_once(std::chrono::milliseconds(20))) {
+  }
+  if (const auto why = ctl::actuator_test_refusal(*hal)) {
+    std::cout << "refused: " << *why << "\n";
+    return ctl::kRefused;
+  }
+  const ctl::CommandRequest req = ctl::make_actuator_test(a, ctl::hal_name(*hal), id);
+  const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+  return deliver(node, req, std::max(left, 1.0));
 }
 
 }  // namespace
@@ -196,6 +243,25 @@ int main(int argc, char** argv) {
     verb_cmds.emplace_back(v.name, cmd);
   }
 
+  omni::ctl::ActuatorTestArgs actuator_test;
+  double actuator_test_timeout_s = 5.0;
+  auto* actuator_cmd = app.add_subcommand(
+      "actuator-test",
+      "Props off: run one motor (thrust fraction 0..1) or move one servo (tilt, deg) of the "
+      "vehicle file, disarmed, in PX4's actuator-test style");
+  actuator_cmd->add_flag("--props-off", actuator_test.props_off,
+                         "Confirm the propellers are off (required)");
+  actuator_cmd->add_option("args", actuator_test.args, "motor|servo INDEX VALUE")->expected(3);
+  actuator_cmd->add_option("--duration", actuator_test.duration_s, "Seconds, at most 10")
+      ->capture_default_str();
+  actuator_cmd->add_option("--hal", actuator_test.hal,
+                           "hal-sim or hal-px4 (default: the one heard)");
+  actuator_cmd->add_option("--timeout", actuator_test_timeout_s, "Seconds to wait for the HAL")
+      ->check(CLI::PositiveNumber);
+  actuator_cmd->footer(
+      "Exit status: 0 accepted by the HAL, 1 refused (armed, not ready, out of range), 2 bad "
+      "arguments or no --props-off, 4 no HAL or no answer in time.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -206,6 +272,7 @@ int main(int argc, char** argv) {
     const auto options = omni::runtime::resolve_node_options(common);
     omni::bus::install_shutdown_handlers();
     if (*status_cmd) return run_status(options, status);
+    if (*actuator_cmd) return run_actuator_test(options, actuator_test, actuator_test_timeout_s);
     for (const auto& [name, cmd] : verb_cmds)
       if (*cmd) return run_command(options, name, verb_flags);
   } catch (const std::exception& e) {

@@ -38,7 +38,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   svc.app().add_flag("--no-mocap-forward{false}", options.forward_mocap,
                      "Do not forward mocap_pose to fmu/in/vehicle_visual_odometry");
+  auto* mode = svc.app().add_option_group("stepping", "How time runs");
+  mode->add_flag("--lockstep", options.lockstep,
+                 "Against omni-px4-emulator --lockstep only: PX4 time is the graph clock and "
+                 "every rule runs in data time (needs --qos-profile lockstep)");
+  mode->add_flag("--realtime{false}", options.lockstep, "PX4 time by time sync (the default)");
   if (auto rc = svc.parse(argc, argv)) return *rc;
+  if (options.lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
+    spdlog::error("--lockstep needs --qos-profile lockstep: a best-effort stream may drop a step");
+    return runtime::ServiceMain::kBadConfig;
+  }
 
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
@@ -52,8 +61,9 @@ int main(int argc, char** argv) {
     return std::make_unique<hal_px4::HalPx4Service>(svc.node(), svc.health(), *vehicle, options);
   });
   if (!service) return runtime::ServiceMain::kBadConfig;
-  spdlog::info("PX4 bridge topics under rt/{}fmu/, {} rotors, heartbeat {} Hz, deadline {} ms",
+  spdlog::info("PX4 bridge topics under rt/{}fmu/, {} rotors, heartbeat {} Hz, deadline {} ms{}",
                options.px4_namespace.empty() ? "" : options.px4_namespace + "/",
-               vehicle->rotors.size(), heartbeat_hz, deadline_ms);
+               vehicle->rotors.size(), heartbeat_hz, deadline_ms,
+               options.lockstep ? ", lockstep" : "");
   return svc.spin();
 }

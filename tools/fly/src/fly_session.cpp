@@ -5,6 +5,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -15,6 +16,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
+#include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace omni::fly {
@@ -23,7 +25,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-const std::array<const char*, 4> kServices = {"estimator", "controller", "allocator", "hal-sim"};
+const std::array<const char*, 3> kServices = {"estimator", "controller", "allocator"};
 
 // Wall-clock receipt of each imu, so the command answering it gives the pipeline's latency
 // whatever the time base (sim time in lockstep). A ring indexed by stamp: only the last few
@@ -72,6 +74,7 @@ class Session {
     record(bus::topics::actuator_command, actuator_csv_, [this](const msg::ActuatorCommand& c) {
       if (auto l = probe_.on_command(c.hdr.origin_ns)) rec_.latency_ns.push_back(*l);
       rec_.actuator.push_back(c);
+      last_actuator_ns_ = std::max(last_actuator_ns_, c.hdr.origin_ns);
     });
     record(bus::topics::vehicle_state, state_csv_, [](const msg::VehicleState&) {});
     record(bus::topics::wrench_setpoint, wrench_csv_,
@@ -81,7 +84,12 @@ class Session {
     record(bus::topics::estimator_status, estimator_csv_, [](const msg::EstimatorStatus&) {});
     record(bus::topics::controller_status, controller_csv_,
            [this](const msg::ControllerStatus& s) { on_controller_status(s); });
-    record(bus::topics::hal_status, hal_csv_, [this](const msg::HalStatus& s) { hal_ = s; });
+    record(bus::topics::hal_status, hal_csv_, [this](const msg::HalStatus& s) {
+      hal_ = s;
+      have_hal_ = true;
+      // Latched: a HAL paused before we joined still tells us where it stands.
+      sim_ns_ = std::max(sim_ns_, s.hdr.stamp_ns);
+    });
     record(bus::topics::command_ack, ack_csv_,
            [this](const msg::CommandAck& a) { acks_[a.command_id].push_back(a); });
     record(bus::topics::health, health_csv_,
@@ -110,6 +118,56 @@ class Session {
   }
 
   void set_overall_deadline(Clock::time_point t) { overall_deadline_ = t; }
+
+  // Stepping: the HAL pauses wherever the flight has something to decide or send, so every
+  // command takes effect at the same step in every run with the same seed (DESIGN.md §5),
+  // whatever the machine's load. Without it the flight just waits on the wall clock.
+  void enable_stepping(bool on) { stepping_ = on; }
+  bool stepping() const { return stepping_; }
+
+  // Moves the simulation on to `stamp` (the HAL's time base) and waits there until that step
+  // has been answered and the rest of its data has arrived.
+  bool run_to(std::uint64_t stamp, GraphProcess* graph) {
+    const std::uint64_t keep = last_command_id_;
+    const auto ack =
+        command(msg::CMD_SIM_RUN_UNTIL, o_.physics, o_.physics, graph, static_cast<double>(stamp));
+    last_command_id_ = keep;
+    if (!ack || ack->result != msg::ACK_ACCEPTED) {
+      spdlog::error("{} would not run until {}: {}", o_.physics, stamp,
+                    ack ? std::string(ack->reason.view()) : "no answer");
+      return false;
+    }
+    if (!wait([&] { return sim_ns_ >= stamp; }, 300s, graph)) return false;
+    // A pipeline that has died never answers; the HAL then steps on by itself.
+    wait([&] { return last_actuator_ns_ >= stamp; }, 1s, graph);
+    settle(graph);
+    return true;
+  }
+  bool run_for(std::chrono::nanoseconds d, GraphProcess* graph) {
+    return run_to(sim_ns_ + static_cast<std::uint64_t>(d.count()), graph);
+  }
+
+  // Until `done`. Stepping, the simulation moves on `chunk` at a time and `done` is judged at
+  // the pauses only, so the decision falls on the same step in every run.
+  bool until(const std::function<bool()>& done, std::chrono::nanoseconds chunk,
+             std::chrono::milliseconds limit, GraphProcess* graph) {
+    if (!stepping_) return wait(done, limit, graph);
+    const auto deadline = Clock::now() + limit;
+    settle(graph);
+    while (!done()) {
+      if (Clock::now() > deadline || !run_for(chunk, graph)) return false;
+    }
+    return true;
+  }
+  // A pause between retries: sim time when stepping, wall time otherwise.
+  void pass(std::chrono::milliseconds d, GraphProcess* graph) {
+    if (stepping_) {
+      run_for(d, graph);
+    } else {
+      wait([] { return false; }, d, graph);
+    }
+  }
+  bool have_hal() const { return have_hal_; }
 
   // Sends a command until `primary` (and every service in `also`) answers it: commands are
   // not latched, so one sent before a reader has matched is lost. The primary's ack, or
@@ -157,7 +215,8 @@ class Session {
   }
 
   bool graph_up() {
-    for (const char* s : kServices) {
+    for (const std::string& s : {std::string(kServices[0]), std::string(kServices[1]),
+                                 std::string(kServices[2]), o_.hal}) {
       const auto it = health_.find(s);
       if (it == health_.end()) return false;
       const auto st = it->second.state;
@@ -204,6 +263,12 @@ class Session {
     });
   }
 
+  // Long enough for the last step's other topics (sent before its actuator command, by other
+  // writers) to land, and for a lost datagram to be repaired (10 ms heartbeat).
+  void settle(GraphProcess* graph) {
+    wait([] { return false; }, 15ms, graph);
+  }
+
   void on_controller_status(const msg::ControllerStatus& s) {
     controller_ = s;
     has_controller_ = true;
@@ -222,6 +287,9 @@ class Session {
   FlightRecord rec_;
   LatencyProbe probe_;
   std::uint64_t sim_ns_ = 0;
+  std::uint64_t last_actuator_ns_ = 0;
+  bool have_hal_ = false;
+  bool stepping_ = false;
   msg::ControllerStatus controller_{};
   bool has_controller_ = false;
   msg::HalStatus hal_{};
@@ -249,6 +317,14 @@ class Session {
   std::unique_ptr<CsvWriter<msg::Health>> health_csv_;
 };
 
+// Where a stepped flight first pauses: the estimate has settled on the ground by then.
+constexpr double kFirstPauseS = 1.0;
+
+// Only hal-sim pauses on CMD_SIM_RUN_UNTIL; another physics process steps freely.
+bool can_step(const FlyOptions& o) {
+  return !o.realtime && o.physics == "hal-sim";
+}
+
 std::vector<std::string> launch_args(const FlyOptions& o) {
   std::vector<std::string> a{o.graph,
                              "--dds",
@@ -261,13 +337,16 @@ std::vector<std::string> launch_args(const FlyOptions& o) {
     a.push_back("--arg");
     a.push_back(std::string(service) + "=" + flag);
   };
-  arg("hal-sim", o.realtime ? "--realtime" : "--lockstep");
-  arg("hal-sim", "--seed=" + std::to_string(o.seed));
-  if (!o.scenario.empty()) arg("hal-sim", "--scenario=" + o.scenario);
+  const char* stepping = o.realtime ? "--realtime" : "--lockstep";
+  arg(o.physics.c_str(), stepping);
+  if (o.hal != o.physics) arg(o.hal.c_str(), stepping);
+  arg(o.physics.c_str(), "--seed=" + std::to_string(o.seed));
+  if (!o.scenario.empty()) arg(o.physics.c_str(), "--scenario=" + o.scenario);
+  if (can_step(o)) arg(o.physics.c_str(), fmt::format("--run-until={}", kFirstPauseS));
   if (!o.vehicle.empty()) {
-    for (const char* s : {"hal-sim", "controller", "allocator"}) {
-      arg(s, "--vehicle=" + o.vehicle);
-    }
+    arg(o.physics.c_str(), "--vehicle=" + o.vehicle);
+    if (o.hal != o.physics) arg(o.hal.c_str(), "--vehicle=" + o.vehicle);
+    for (const char* s : {"controller", "allocator"}) arg(s, "--vehicle=" + o.vehicle);
   }
   a.insert(a.end(), o.launch_args.begin(), o.launch_args.end());
   return a;
@@ -279,13 +358,15 @@ double seconds(std::uint64_t ns) {
 
 }  // namespace
 
-FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
+FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
+  FlyOptions o = options;
+  resolve_hal_roles(o.graph, o.hal, o.physics);
   FlyResult r;
   const auto wall0 = Clock::now();
   std::filesystem::create_directories(o.out);
   Session s(o);
   s.set_overall_deadline(wall0 + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3)));
-  GraphProcess graph(o.launcher, launch_args(o), o.out + "/launch.log");
+  GraphProcess graph(o.attach ? std::string() : o.launcher, launch_args(o), o.out + "/launch.log");
   std::uint64_t sim0 = 0;
 
   const auto fail = [&](std::string why) {
@@ -299,6 +380,19 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       return false;
     }
     spdlog::info("graph up on {} domain {}", o.dds, o.domain);
+    if (can_step(o)) {
+      if (!s.wait([&] { return s.have_hal(); }, 30s, &graph)) {
+        fail("no hal_status from " + o.physics);
+        return false;
+      }
+      s.enable_stepping(true);
+      // Launched, it has paused by itself there already; attached, it pauses where it is.
+      const auto first = runtime::kLockstepEpochNs + static_cast<std::uint64_t>(kFirstPauseS * 1e9);
+      if (!s.run_to(first, &graph)) {
+        fail("the simulation did not reach its first pause");
+        return false;
+      }
+    }
     const double mode =
         o.mode == "conventional" ? msg::CONTROL_MODE_CONVENTIONAL : msg::CONTROL_MODE_OMNI;
     // The allocator first when leaving omni for conventional (it refuses a tilt-locked
@@ -310,7 +404,7 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       for (int attempt = 0; attempt < 10; ++attempt) {
         ack = s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, o.allocator);
         if (ack && ack->result == msg::ACK_ACCEPTED) break;
-        s.wait([] { return false; }, 300ms, &graph);
+        s.pass(s.stepping() ? 50ms : 300ms, &graph);
       }
       if (!ack || ack->result != msg::ACK_ACCEPTED) {
         fail("allocator " + o.allocator +
@@ -336,16 +430,16 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
     // The estimator needs its first poses before the controller lets it arm.
     std::optional<msg::CommandAck> armed;
     for (int attempt = 0; attempt < 60; ++attempt) {
-      armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {"hal-sim"});
+      armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {o.hal});
       if (armed && armed->result == msg::ACK_ACCEPTED && s.refusals().empty()) break;
-      s.wait([] { return false; }, 250ms, &graph);
+      s.pass(250ms, &graph);
     }
     if (!armed || armed->result != msg::ACK_ACCEPTED || !s.refusals().empty()) {
       fail("refused arm: " +
            (armed ? std::string(armed->reason.view()) + "; " + s.refusals() : "no answer"));
       return false;
     }
-    if (!s.wait([&] { return s.hal().armed; }, 10s, &graph)) {
+    if (!s.until([&] { return s.hal().armed; }, 10ms, 10s, &graph)) {
       fail("the HAL acknowledged the arm but never reported armed");
       return false;
     }
@@ -358,8 +452,8 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
     }
     // A HAL that disarms during take-off (its watchdog saw the pipeline stop) ends it at once.
     const bool held =
-        s.wait([&] { return s.controller().flight_mode == msg::FLIGHT_HOLD || !s.hal().armed; },
-               300s, &graph);
+        s.until([&] { return s.controller().flight_mode == msg::FLIGHT_HOLD || !s.hal().armed; },
+                100ms, 300s, &graph);
     if (!held || s.controller().flight_mode != msg::FLIGHT_HOLD) {
       fail("takeoff did not reach hold (flight mode " + std::to_string(s.controller().flight_mode) +
            ")");
@@ -372,7 +466,7 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       return false;
     }
     s.watch_mission(s.last_command_id());
-    if (!s.wait([&] { return s.record().mission_start_ns != 0; }, 60s, &graph)) {
+    if (!s.until([&] { return s.record().mission_start_ns != 0; }, 10ms, 60s, &graph)) {
       fail("the mission did not start");
       return false;
     }
@@ -383,8 +477,10 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
     for (const auto& [at_s, name] : o.swaps) {
       const std::uint64_t when =
           s.record().mission_start_ns + static_cast<std::uint64_t>(at_s * 1e9);
-      if (!s.wait([&] { return s.sim_ns() >= when || s.record().mission_end_ns != 0; }, 600s,
-                  &graph)) {
+      if (s.stepping()) {
+        if (!s.run_to(when, &graph)) break;
+      } else if (!s.wait([&] { return s.sim_ns() >= when || s.record().mission_end_ns != 0; }, 600s,
+                         &graph)) {
         break;
       }
       s.record().window_start_ns.push_back(s.sim_ns());
@@ -395,7 +491,7 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
           ack ? (ack->result == msg::ACK_ACCEPTED ? "accepted" : std::string(ack->reason.view()))
               : "no answer"));
     }
-    if (!s.wait([&] { return s.record().mission_end_ns != 0; }, 900s, &graph)) {
+    if (!s.until([&] { return s.record().mission_end_ns != 0; }, 100ms, 900s, &graph)) {
       fail("the mission did not complete (flight mode " +
            std::to_string(s.controller().flight_mode) + ")");
       return false;
@@ -405,12 +501,12 @@ FlyResult fly(const FlyOptions& o, FlightRecord* keep) {
       fail("land refused: " + (land ? std::string(land->reason.view()) : "no answer"));
       return false;
     }
-    if (!s.wait(
+    if (!s.until(
             [&] {
               return s.controller().flight_mode == msg::FLIGHT_DISARMED && !s.hal().armed &&
                      s.hal().on_ground;
             },
-            300s, &graph)) {
+            100ms, 300s, &graph)) {
       fail("the landing did not end disarmed on the ground");
       return false;
     }

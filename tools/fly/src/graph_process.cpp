@@ -9,13 +9,28 @@
 #include <thread>
 
 #include "omni/launch/child_process.hpp"
+#include "omni/launch/graph_file.hpp"
 
 namespace omni::fly {
+
+void resolve_hal_roles(const std::string& graph_file, std::string& hal, std::string& physics) {
+  if (hal.empty()) {
+    hal = "hal-sim";
+    for (const auto& s : launch::load_graph_file(graph_file).services) {
+      if (s.name == "hal-px4") hal = s.name;
+    }
+  }
+  if (physics.empty()) physics = hal == "hal-px4" ? "px4-emulator" : hal;
+}
 
 GraphProcess::GraphProcess(const std::string& launcher, const std::vector<std::string>& args,
                            const std::string& log_path) {
   log_ = std::fopen(log_path.c_str(), "w");
   if (!log_) throw std::runtime_error("cannot write " + log_path);
+  if (launcher.empty()) {
+    attached_ = true;
+    return;
+  }
   launch::SpawnRequest req;
   req.path = launcher;
   req.argv.push_back(launcher);
@@ -32,6 +47,7 @@ GraphProcess::~GraphProcess() {
 }
 
 bool GraphProcess::pump() {
+  if (attached_) return true;
   char buf[8192];
   for (;;) {
     const ssize_t n = fd_ >= 0 ? ::read(fd_, buf, sizeof buf) : 0;

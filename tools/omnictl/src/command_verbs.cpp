@@ -111,10 +111,16 @@ const char* ack_result_name(std::uint8_t result) {
 
 bool AckCollector::on_ack(const msg::CommandAck& ack) {
   if (ack.command_id != id_) return false;
-  // A re-sent command may be answered twice; the first answer stands.
-  for (const auto& seen : acks_)
-    if (seen.responder.view() == ack.responder.view()) return true;
-  acks_.push_back(ack);
+  // A re-sent command may be answered twice; the first answer stands, except that a final
+  // answer replaces an IN_PROGRESS one (hal-px4 answers so while it waits for PX4).
+  bool replaced = false;
+  for (auto& seen : acks_) {
+    if (seen.responder.view() != ack.responder.view()) continue;
+    if (seen.result != msg::ACK_IN_PROGRESS || ack.result == msg::ACK_IN_PROGRESS) return true;
+    seen = ack;
+    replaced = true;
+  }
+  if (!replaced) acks_.push_back(ack);
   const bool refused = ack.result == msg::ACK_REJECTED || ack.result == msg::ACK_FAILED ||
                        (ack.result == msg::ACK_UNSUPPORTED && ack.responder.view() == primary_);
   anyone_refused_ = anyone_refused_ || refused;

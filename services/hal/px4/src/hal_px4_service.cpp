@@ -36,6 +36,8 @@ const char* method_name(Px4Clock::Method m) {
       return "arrival (no TimesyncStatus yet)";
     case Px4Clock::Method::kTimesync:
       return "PX4 TimesyncStatus";
+    case Px4Clock::Method::kLockstep:
+      return "lockstep (PX4 time is the graph clock)";
   }
   return "?";
 }
@@ -64,9 +66,20 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
                  [this](const px4::SensorCombined_& s) { on_sensor_combined(s); });
   node.subscribe(topics_.vehicle_status,
                  [this](const px4::VehicleStatus_& s) { on_vehicle_status(s); });
+  if (options_.lockstep) clock_.use_lockstep();
   node.subscribe(topics_.vehicle_command_ack, [this](const px4::VehicleCommandAck_& a) {
     OffboardLink::Outbox out;
-    const std::uint64_t now = runtime::monotonic_ns();
+    const std::uint64_t now = now_ns();
+    if (actuator_test_ &&
+        a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST) {
+      const bool ok =
+          a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
+      out.acks.push_back(
+          runtime::make_ack(*actuator_test_, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
+                            ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
+      actuator_test_.reset();
+      return flush(out, now);
+    }
     link_.on_ack(a, now, out);
     flush(out, now);
   });
@@ -89,12 +102,19 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   node.subscribe(bus::topics::actuator_command,
                  [this](const msg::ActuatorCommand& c) { on_actuator_command(c); });
   node.subscribe(bus::topics::command, [this](const msg::Command& c) { on_command(c); });
-  if (options_.forward_mocap) {
+  if (options_.forward_mocap || options_.lockstep) {
     node.subscribe(bus::topics::mocap_pose, [this](const msg::MocapPose& p) { on_mocap(p); });
   }
-  // Faster than the heartbeat so its period holds to a few ms.
-  node.executor().add_timer(std::chrono::milliseconds(5), [this] { on_tick(); });
-  publish_status(runtime::monotonic_ns());
+  // Faster than the heartbeat so its period holds to a few ms. In lockstep time is data time:
+  // each SensorCombined ticks instead.
+  if (!options_.lockstep) {
+    node.executor().add_timer(std::chrono::milliseconds(5), [this] { on_tick(); });
+  }
+  publish_status(now_ns());
+}
+
+std::uint64_t HalPx4Service::now_ns() const {
+  return options_.lockstep ? data_now_ns_ : runtime::monotonic_ns();
 }
 
 void HalPx4Service::flush(OffboardLink::Outbox& out, std::uint64_t now_ns) {
@@ -108,7 +128,7 @@ void HalPx4Service::flush(OffboardLink::Outbox& out, std::uint64_t now_ns) {
 }
 
 void HalPx4Service::on_tick() {
-  const std::uint64_t now = runtime::monotonic_ns();
+  const std::uint64_t now = now_ns();
   OffboardLink::Outbox out;
   if (link_.heartbeat_due(now)) {
     px4::OffboardControlMode_ hb{};
@@ -123,12 +143,17 @@ void HalPx4Service::on_tick() {
   link_.on_tick(now, out);
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
-  if (link_.setpoints_allowed() && !link_.flying_allowed() &&
+  if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&
       now >= last_setpoint_ns_ + options_.link.heartbeat_period_ns) {
     px4::ActuatorMotors_ motors{};
     px4::ActuatorServos_ servos{};
     mapping_.map_stopped(motors, servos);
     publish_setpoints(motors, servos, now);
+  }
+  if (actuator_test_ && now > actuator_test_sent_ns_ + options_.link.ack_timeout_ns) {
+    out.acks.push_back(
+        runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
+    actuator_test_.reset();
   }
   flush(out, now);
   if (now >= last_status_pub_ns_ + 100'000'000) publish_status(now);
@@ -158,11 +183,20 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   if (const auto bad = check_sensor_combined(s, last_sensor_us_)) return reject_input(*bad);
   last_sensor_us_ = s.timestamp;
   clock_.on_arrival(s.timestamp, now);
+  if (options_.lockstep) {
+    // The emulator moves on without our answer only after its step timeout: a step lost.
+    if (awaiting_answer_us_ != 0 && answered_once_) ++missed_steps_;
+    awaiting_answer_us_ = s.timestamp;
+    data_now_ns_ = clock_.to_graph_ns(s.timestamp);
+  }
   msg::Imu imu{};
   imu.hdr.stamp_ns = clock_.to_graph_ns(s.timestamp);
   imu.hdr.origin_ns = imu.hdr.stamp_ns;
   imu.hdr.seq = ++imu_seq_;
   imu.hdr.clock_id = options_.clock_id;
+  // Lockstep rule 2 (DESIGN.md §5): the imu names the last pose sent with it, which the
+  // emulator publishes before the SensorCombined of the same step.
+  imu.mocap_seq = options_.lockstep ? last_mocap_seq_ : 0;
   for (int i = 0; i < 3; ++i) {
     imu.gyro_frd_rad_s[i] = s.gyro_rad[i];
     imu.accel_frd_m_s2[i] = s.accelerometer_m_s2[i];
@@ -170,10 +204,11 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   recent_[recent_next_] = {imu.hdr.stamp_ns, s.timestamp};
   recent_next_ = (recent_next_ + 1) % recent_.size();
   imu_pub_.write(imu);
+  if (options_.lockstep) on_tick();
 }
 
 void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
-  const std::uint64_t now = runtime::monotonic_ns();
+  const std::uint64_t now = now_ns();
   plausibility_.on_vehicle_status(s);
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
   if (const auto bad = check_vehicle_status(s)) return reject_input(*bad);
@@ -197,7 +232,8 @@ std::uint64_t HalPx4Service::px4_sample_for(std::uint64_t origin_ns) const {
 }
 
 void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
-  const std::uint64_t now = runtime::monotonic_ns();
+  const std::uint64_t now = now_ns();
+  const std::uint64_t wall_now = runtime::monotonic_ns();
   health_.count_loop();
   const auto verdict = gate_.offer(cmd, options_.clock_id);
   if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
@@ -208,13 +244,32 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
     return;
   }
   link_.on_actuator_command(now);
+  if (options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed()) {
+    // Lockstep: every step is answered, with stopped motors while not flying.
+    px4::ActuatorMotors_ motors{};
+    px4::ActuatorServos_ servos{};
+    mapping_.map_stopped(motors, servos);
+    motors.timestamp_sample = px4_sample_for(cmd.hdr.origin_ns);
+    if (motors.timestamp_sample == awaiting_answer_us_) awaiting_answer_us_ = 0;
+    answered_once_ = true;
+    publish_setpoints(motors, servos, now);
+    return;
+  }
   if (!link_.flying_allowed()) return;
   px4::ActuatorMotors_ motors{};
   px4::ActuatorServos_ servos{};
   mapping_.map(gate_.in_force(), true, battery_scale_, motors, servos);
   motors.timestamp_sample = px4_sample_for(cmd.hdr.origin_ns);
+  if (options_.lockstep) {
+    if (motors.timestamp_sample == awaiting_answer_us_) awaiting_answer_us_ = 0;
+    answered_once_ = true;
+  }
   publish_setpoints(motors, servos, now);
-  if (now > cmd.hdr.origin_ns) health_.record_latency_ns(now - cmd.hdr.origin_ns);
+  // Real time: stamps are CLOCK_MONOTONIC, so this is the whole loop's latency. Lockstep stamps
+  // are sim time, which says nothing about latency.
+  if (!options_.lockstep && wall_now > cmd.hdr.origin_ns) {
+    health_.record_latency_ns(wall_now - cmd.hdr.origin_ns);
+  }
 
   // No ESC telemetry on this path: the feedback is what was sent, mapped back.
   msg::ActuatorFeedback fb{};
@@ -230,7 +285,8 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
 }
 
 void HalPx4Service::on_command(const msg::Command& cmd) {
-  const std::uint64_t now = runtime::monotonic_ns();
+  const std::uint64_t now = now_ns();
+  if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
   OffboardLink::Outbox out;
   std::string reason;
   const auto judge = [&](const msg::Command& c, const char*& r) {
@@ -243,7 +299,86 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   flush(out, now);
 }
 
+// omnictl actuator-test (props off): param[0] rotor index of the vehicle file, param[1] the
+// value (motor: thrust fraction 0..1; servo: tilt, rad), param[2] kind (0 motor, 1 servo),
+// param[3] duration, s. It becomes PX4's own actuator test, VEHICLE_CMD_ACTUATOR_TEST (310:
+// param1 value -1..1 or 0..1 for motors, param2 timeout s, param5 output function, Motor1 =
+// 101, Servo1 = 201; PX4 commander and src/lib/mixer_module/actuator_test.cpp), on the output
+// the vehicle file names, so motor order, servo direction and trim are checked through the same
+// mapping as flight. Refused while flying or about to: PX4 itself refuses it armed. False when
+// the command is not addressed to this HAL (another service answers it).
+bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now) {
+  if (!runtime::addressed_to(cmd, "hal-px4")) return true;
+  const auto answer = [&](std::uint8_t result, const std::string& why) {
+    ack_pub_.write(runtime::make_ack(cmd, "hal-px4", result, why));
+    return true;
+  };
+  const double index = cmd.param[0];
+  const double value = cmd.param[1];
+  const double kind = cmd.param[2];
+  const double duration = cmd.param[3];
+  if (!std::isfinite(index) || index < 0 || index >= static_cast<double>(mapping_.rotor_count()) ||
+      index != std::floor(index)) {
+    return answer(msg::ACK_REJECTED, "no rotor " + std::to_string(index) + " in the vehicle file");
+  }
+  if (kind != 0.0 && kind != 1.0)
+    return answer(msg::ACK_REJECTED, "kind must be 0 (motor) or 1 (servo)");
+  if (!std::isfinite(duration) || duration <= 0.0 || duration > 10.0) {
+    return answer(msg::ACK_REJECTED, "duration must be in (0, 10] s");
+  }
+  const std::size_t rotor = static_cast<std::size_t>(index);
+  if (link_.px4_armed() || link_.phase() == OffboardLink::Phase::kStarting ||
+      link_.phase() == OffboardLink::Phase::kActive) {
+    return answer(msg::ACK_REJECTED, "armed for flight: disarm first");
+  }
+  if (link_.phase() == OffboardLink::Phase::kConnecting ||
+      link_.phase() == OffboardLink::Phase::kRefused) {
+    return answer(msg::ACK_REJECTED,
+                  std::string("PX4 not ready (") + to_string(link_.phase()) + ")");
+  }
+  if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
+  float control = 0.f;
+  int function = 0;
+  if (kind == 0.0) {
+    if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
+      return answer(msg::ACK_REJECTED, "motor value must be a thrust fraction in 0..1");
+    }
+    control = static_cast<float>(value);
+    function = 101 + mapping_.motor_output(rotor);
+  } else {
+    const double half = mapping_.servo_half_range_rad(rotor);
+    if (!std::isfinite(value) || std::abs(value) > half + 1e-9) {
+      return answer(msg::ACK_REJECTED, "tilt beyond the servo range of the vehicle file");
+    }
+    control = mapping_.servo_control(rotor, value);
+    function = 201 + mapping_.servo_output(rotor);
+  }
+  px4::VehicleCommand_ vc{};
+  vc.timestamp = clock_.valid() ? clock_.to_px4_us(now) : 0;
+  vc.command = px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST;
+  vc.param1 = control;
+  vc.param2 = static_cast<float>(duration);
+  vc.param5 = function;
+  vc.target_system = options_.link.target_system;
+  vc.target_component = options_.link.target_component;
+  vc.source_system = options_.link.source_system;
+  vc.source_component = options_.link.source_component;
+  vc.from_external = true;
+  vehicle_command_pub_.write(vc);
+  actuator_test_ = cmd;
+  actuator_test_sent_ns_ = now;
+  spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
+               kind == 0.0 ? "motor" : "servo", rotor, function, control, duration);
+  ack_pub_.write(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
+  return true;
+}
+
 void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
+  if (options_.lockstep && pose.hdr.clock_id == options_.clock_id &&
+      pose.hdr.seq > last_mocap_seq_) {
+    last_mocap_seq_ = pose.hdr.seq;
+  }
+  if (!options_.forward_mocap) return;
   if (!clock_.valid() || !pose.tracking_valid) return;
   for (double v : pose.position_ned_m) {
     if (!std::isfinite(v)) return;
@@ -252,7 +387,7 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   for (double v : pose.attitude_wxyz) n2 += v * v;
   if (!std::isfinite(n2) || std::abs(std::sqrt(n2) - 1.0) > 1e-3) return;
   px4::VehicleOdometry_ o{};
-  const std::uint64_t now = runtime::monotonic_ns();
+  const std::uint64_t now = now_ns();
   o.timestamp = clock_.to_px4_us(now);
   o.timestamp_sample = clock_.to_px4_us(pose.hdr.stamp_ns);
   o.pose_frame = px4_msgs::msg::VehicleOdometry_Constants::POSE_FRAME_NED;
@@ -281,7 +416,8 @@ msg::HalStatus HalPx4Service::status(std::uint64_t now_ns) const {
             link_.phase() != OffboardLink::Phase::kRefused && link_.link_ok(now_ns);
   s.armed = link_.px4_armed();
   s.link_ok = link_.link_ok(now_ns);
-  s.lockstep = false;
+  s.lockstep = options_.lockstep;
+  s.missed_steps = missed_steps_;
   s.on_ground = !link_.px4_armed();
   s.failsafe = link_.hal_failsafe();
   if (s.failsafe == msg::FAILSAFE_NONE && link_.phase() == OffboardLink::Phase::kActive &&

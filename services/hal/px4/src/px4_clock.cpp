@@ -5,13 +5,14 @@ namespace omni::hal_px4 {
 void Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
                            std::int64_t realtime_minus_monotonic_ns) {
   // PX4 publishes zero offsets until its first round trip completes.
+  if (method_ == Method::kLockstep) return;
   if (ts.estimated_offset == 0 && ts.round_trip_time == 0) return;
   offset_ns_ = ts.estimated_offset * 1000 - realtime_minus_monotonic_ns;
   method_ = Method::kTimesync;
 }
 
 void Px4Clock::on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns) {
-  if (method_ == Method::kTimesync) return;
+  if (method_ == Method::kTimesync || method_ == Method::kLockstep) return;
   const std::int64_t observed =
       static_cast<std::int64_t>(arrival_graph_ns) - static_cast<std::int64_t>(px4_us * 1000);
   if (method_ == Method::kNone || observed < offset_ns_) offset_ns_ = observed;

@@ -32,6 +32,12 @@ struct FlyOptions {
   std::string launcher;                  // omni-launch to run the graph with
   std::vector<std::string> launch_args;  // passed to it as they are
   bool record_csv = true;
+  // The HAL service (health, arm ack) and the simulated vehicle's (lockstep, seed, scenario
+  // flags); empty: from the graph file (hal-sim for both, or hal-px4 + px4-emulator).
+  std::string hal;
+  std::string physics;
+  // Fly a graph that is already running on `domain` instead of launching `graph`.
+  bool attach = false;
 };
 
 struct FlyResult {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "omni/bus/node.hpp"
@@ -24,6 +25,10 @@ struct HalPx4Options {
   LinkConfig link;
   std::uint32_t clock_id = 1;
   bool forward_mocap = true;  // mocap_pose -> fmu/in/vehicle_visual_odometry
+  // Against the PX4 emulator in lockstep: PX4 time is the graph clock, every rule runs on the
+  // data time of the last SensorCombined, and every accepted actuator_command is answered with
+  // one ActuatorMotors/ActuatorServos pair (NaN while not flying) naming its SensorCombined.
+  bool lockstep = false;
 };
 
 // omni-hal-px4: the graph's HAL contract (in actuator_command, command; out
@@ -50,6 +55,9 @@ class HalPx4Service {
   void publish_status(std::uint64_t now_ns);
   void reject_input(const std::string& why);
   std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
+  // The time every rule runs on: data time in lockstep, CLOCK_MONOTONIC otherwise.
+  std::uint64_t now_ns() const;
+  bool on_actuator_test(const msg::Command& cmd, std::uint64_t now_ns);
 
   bus::Node& node_;
   runtime::HealthReporter& health_;
@@ -93,6 +101,15 @@ class HalPx4Service {
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
   std::uint64_t last_sensor_us_ = 0;
+  // Lockstep bookkeeping.
+  std::uint64_t data_now_ns_ = 0;
+  std::uint64_t last_mocap_seq_ = 0;
+  std::uint64_t awaiting_answer_us_ = 0;  // SensorCombined not answered yet, 0 = none
+  bool answered_once_ = false;
+  std::uint64_t missed_steps_ = 0;
+  // An actuator test forwarded to PX4, answered when PX4 acks it.
+  std::optional<msg::Command> actuator_test_;
+  std::uint64_t actuator_test_sent_ns_ = 0;
 };
 
 }  // namespace omni::hal_px4

@@ -22,9 +22,17 @@ namespace omni::hal_px4 {
 //     the link's minimum latency, well under a millisecond on Ethernet and a
 //     few on a serial link; hal_status keeps link_ok but the log says which
 //     method is in use.
+//  3. Lockstep (against the test emulator only): PX4's clock is the sim clock,
+//     so graph_ns = px4_us * 1000 and neither of the above is consulted; the
+//     wall clock has no say in a lockstep run.
 class Px4Clock {
  public:
-  enum class Method : std::uint8_t { kNone, kArrival, kTimesync };
+  enum class Method : std::uint8_t { kNone, kArrival, kTimesync, kLockstep };
+
+  void use_lockstep() {
+    method_ = Method::kLockstep;
+    offset_ns_ = 0;
+  }
 
   // realtime_minus_monotonic_ns: this host's CLOCK_REALTIME - CLOCK_MONOTONIC now.
   void on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
