@@ -24,3 +24,14 @@ target_link_libraries(omni-bench-sim-step PRIVATE omni_hal_sim benchmark::benchm
 # once, as the fastest possible pipeline would, and reports the realtime factor it reached.
 add_executable(omni-bench-sim-echo sim_echo.cpp)
 target_link_libraries(omni-bench-sim-echo PRIVATE omni_runtime CLI11::CLI11)
+
+# The whole graph through omni-launch, armed and hovering: end-to-end latency and CPU in real
+# time, the realtime factor in lockstep. It reads the HAL's own figures, no pipeline topic.
+add_executable(omni-bench-graph graph_bench.cpp)
+target_link_libraries(omni-bench-graph PRIVATE omni_runtime omni_launch CLI11::CLI11)
+target_compile_definitions(omni-bench-graph PRIVATE
+  OMNI_LAUNCH_BUILD_PATH="$<TARGET_FILE:omni-launch>"
+  OMNI_SIM_GRAPH="${PROJECT_SOURCE_DIR}/deploy/graphs/sim.yaml")
+# The graph it launches is the build tree's; build it too.
+add_dependencies(omni-bench-graph omni-launch omni-estimator omni-controller omni-allocator
+  omni-hal-sim)

@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""Prints the markdown tables of docs/PERFORMANCE.md from results.json."""
+"""Prints the markdown tables of docs/PERFORMANCE.md from results.json: the bus table by
+default, the whole-graph table with `report.py results.json graph`."""
 import json
 import sys
 
 import statistics
 
 results = [json.loads(l) for l in open(sys.argv[1]) if l.strip().startswith("{")]
+section = sys.argv[2] if len(sys.argv) > 2 else "bus"
 groups = {}
 for r in results:
-    if "one_way_us" in r:
+    # The graph section measures its own raw floors; each table uses those of its section.
+    if "one_way_us" in r and r.get("section", "bus") == section:
         groups.setdefault((r["name"], r["backend"]), []).append(r)
 
 
@@ -26,6 +29,71 @@ def median_run(runs):
 by = {k: median_run(v) for k, v in groups.items()}
 raw = {"fastdds": by.get(("fastdds_raw", "fastdds")), "cyclonedds": by.get(("ddsperf", "cyclonedds"))}
 raw_name = {"fastdds": "bare Fast DDS ping-pong", "cyclonedds": "ddsperf ping/pong"}
+
+
+
+def graph_table():
+    """The whole graph against four raw one-way hops (the floor of one loop), and its CPU and
+    lockstep speed; medians over the rounds."""
+    runs = {}
+    failed = {}
+    for r in results:
+        if r.get("name", "").startswith("graph_"):
+            if "error" in r:
+                failed.setdefault((r["name"], r["backend"]), []).append(r["error"])
+            else:
+                runs.setdefault((r["name"], r["backend"]), []).append(r)
+    med = statistics.median
+    # The HAL's figure is now - origin_ns. In real time origin_ns (the imu stamp) trails the
+    # imu's publication by a lag the graph bench probes (receipt - stamp at a reader, so lag
+    # plus one hop); lag = probe p50 - raw one-way p50 of the same run. The pipeline figure is
+    # the HAL's less that lag: imu published -> actuator_command received.
+    print("| backend | runs real time / lockstep | HAL figure p50 µs | stamp lag µs | pipeline p50 µs | p99 µs "
+          "| worst-second p99 µs | max µs | raw one-way p50 µs | pipeline p50 / (4 × raw) "
+          "| CPU, fraction of one core | lockstep realtime factor |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for backend in ("fastdds", "cyclonedds"):
+        rt = runs.get(("graph_realtime", backend), [])
+        ls = runs.get(("graph_lockstep", backend), [])
+        ref = by.get((raw_key[backend], backend))
+        if not rt and not ls:
+            continue
+        raw_p50 = ref["one_way_us"]["p50"] if ref else 0.0
+        cells = ["", "", "", "", "", ""]
+        ratio = ""
+        if rt:
+            lag = [r["stamp_lag_us"]["p50"] - raw_p50 for r in rt]
+            pipe = {k: med(r["latency_us"][k] - l for r, l in zip(rt, lag)) for k in ("p50", "p99", "max")}
+            worst = max(r["latency_us"]["p99_worst_second"] - l for r, l in zip(rt, lag))
+            cells = [f"{med(r['latency_us']['p50'] for r in rt):.0f}", f"{med(lag):.0f}",
+                     f"{pipe['p50']:.0f}", f"{pipe['p99']:.0f}", f"{worst:.0f}", f"{pipe['max']:.0f}"]
+            if raw_p50:
+                ratio = f"{pipe['p50'] / (4 * raw_p50):.2f}"
+        cpu = f"{med(r['cpu_fraction_of_core'] for r in rt):.1%}" if rt else ""
+        rtf = f"{med(r['realtime_factor'] for r in ls):.2f}×" if ls else ""
+        n = f"{len(rt)} / {len(ls)}"
+        raw_cell = f"{raw_p50:.1f}" if raw_p50 else ""
+        print(f"| {backend} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} |")
+    for backend in ("fastdds", "cyclonedds"):
+        rt = runs.get(("graph_realtime", backend), [])
+        if rt:
+            per = {k: med(r["cpu"][k] for r in rt) for k in rt[0]["cpu"]}
+            print(f"\nCPU per process, {backend}: " +
+                  ", ".join(f"{k} {v:.1%}" for k, v in sorted(per.items())) +
+                  f"; omni-launch {med(r['launcher_cpu'] for r in rt):.1%}")
+        ls = runs.get(("graph_lockstep", backend), [])
+        if ls:
+            print(f"Lockstep {backend}: realtime factors " +
+                  ", ".join(f"{r['realtime_factor']:.2f}" for r in ls) +
+                  f"; CPU {med(r['cpu_fraction_of_core'] for r in ls):.0%} of one core")
+    for (name, backend), why in failed.items():
+        print(f"\n{name} {backend}: {len(why)} failed round(s): {'; '.join(why)}")
+
+
+raw_key = {"fastdds": "fastdds_raw", "cyclonedds": "ddsperf"}
+if section == "graph":
+    graph_table()
+    sys.exit(0)
 
 print("| backend | path | runs | one-way p50 µs | one-way p99 µs | one-way max µs | received/sent | p50 vs raw |")
 print("|---|---|---:|---:|---:|---:|---:|---:|")

@@ -8,9 +8,14 @@ SECONDS_PER_RUN=${OMNI_BENCH_SECONDS:-5}
 # The machine is shared and noisy: every path runs REPEATS times, interleaved
 # with its reference, and the report takes the median of each figure.
 REPEATS=${OMNI_BENCH_REPEATS:-3}
+# The whole-graph benchmark measures whole 1 s periods of the HAL's health.
+GRAPH_SECONDS=${OMNI_BENCH_GRAPH_SECONDS:-10}
+# Which parts to run (all by default): bus physics sim graph.
+SECTIONS=${OMNI_BENCH_SECTIONS:-bus physics sim graph}
+want() { [[ " $SECTIONS " == *" $1 "* ]]; }
 OUT=$BUILD_DIR/bench/results.json
 B=$BUILD_DIR/bench
-DOMAIN=$(( (RANDOM % 50) + 30 ))
+DOMAIN=${OMNI_BENCH_DOMAIN:-$(( (RANDOM % 50) + 30 ))}
 : > "$OUT"
 
 pong_pid=
@@ -23,6 +28,32 @@ stop_pong() {
 }
 trap stop_pong EXIT
 
+# Each backend's raw one-way floor: the bare Fast DDS ping-pong and Cyclone's ddsperf, on the
+# same type size, host-only profile and rate. $1 tags the JSON lines with the section they
+# belong to, so each table compares against references of its own run.
+raw_floors() {
+  local tag=$1
+  echo "== raw Fast DDS ping-pong (same type, profile, QoS, rate)"
+  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN & pong_pid=$!
+  sleep 0.5
+  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tag_json "$tag" | tee -a "$OUT"
+  stop_pong
+
+  echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)"
+  export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
+  ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
+  sleep 0.5
+  # 88 bytes: the size of the bus benchmark's sample.
+  ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
+  stop_pong
+  unset CYCLONEDDS_URI
+  python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tag_json "$tag" | tee -a "$OUT"
+}
+tag_json() {
+  if [ -n "$1" ]; then sed "s/^{/{\"section\": \"$1\", /"; else cat; fi
+}
+
+if want bus; then
 for rep in $(seq "$REPEATS"); do
 echo "== round $rep of $REPEATS: bus round trip, 1 kHz, ${SECONDS_PER_RUN}s each (domain $DOMAIN)"
 for dds in fastdds cyclonedds; do
@@ -35,26 +66,14 @@ for dds in fastdds cyclonedds; do
   done
 done
 
-echo "== raw Fast DDS ping-pong (same type, profile, QoS, rate)"
-"$B/omni-bench-fastdds-raw" pong --domain $DOMAIN & pong_pid=$!
-sleep 0.5
-"$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tee -a "$OUT"
-stop_pong
-
-echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)"
-export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
-ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
-sleep 0.5
-# 88 bytes: the size of the bus benchmark's sample.
-ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
-stop_pong
-unset CYCLONEDDS_URI
-python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tee -a "$OUT"
+raw_floors ""
 done
 
 echo
 python3 bench/report.py "$OUT"
+fi
 
+if want physics; then
 echo
 echo "== physics step (lib/model SimulatorCore), Google Benchmark"
 "$B/omni-bench-physics" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
@@ -64,7 +83,9 @@ echo
 echo "== simulated HAL step in-process (sensors, gate, physics), Google Benchmark"
 "$B/omni-bench-sim-step" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
   --benchmark_out="$B/sim_step.json" --benchmark_out_format=json | tail -n +4
+fi
 
+if want sim; then
 echo
 echo "== lockstep omni-hal-sim through DDS, answered at once by omni-bench-sim-echo"
 for dds in fastdds cyclonedds; do
@@ -73,3 +94,23 @@ for dds in fastdds cyclonedds; do
   "$B/omni-bench-sim-echo" --dds $dds --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tee -a "$OUT"
   stop_pong
 done
+fi
+
+if want graph; then
+# The whole graph as omni-launch runs deploy/graphs/sim.yaml, armed and hovering, the HAL at
+# 1 kHz: latency (the HAL's own origin_ns figure) and CPU in real time, the realtime factor in
+# lockstep; each round beside the raw floors of the same run. omni-bench-graph reads only the
+# services' health and status topics, and nothing records CSV.
+for rep in $(seq "$REPEATS"); do
+  echo "== graph round $rep of $REPEATS (domain $DOMAIN), ${GRAPH_SECONDS}s windows; $(uptime)"
+  raw_floors graph
+  for mode in realtime lockstep; do
+    for dds in fastdds cyclonedds; do
+      "$B/omni-bench-graph" $mode --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
+        --log "$B/graph-$mode-$dds.log" | tee -a "$OUT" || true
+    done
+  done
+done
+echo
+python3 bench/report.py "$OUT" graph
+fi
