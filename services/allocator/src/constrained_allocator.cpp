@@ -95,6 +95,9 @@ ConstrainedAllocator::ConstrainedAllocator(const AllocationModel& model, Tilt ti
   const Eigen::MatrixXd b_dense = b_;
   pinv_ = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(b_dense).pseudoInverse();
   candidate_.setZero(unknowns_);
+  for (int axis = 0; axis < 6; ++axis) {
+    reachable_axes_(axis) = b_.row(axis).cwiseAbs().maxCoeff() > 1e-12 ? 1.0 : 0.0;
+  }
 }
 
 const char* ConstrainedAllocator::refuses_mode(std::uint8_t control_mode) const {
@@ -141,9 +144,12 @@ void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorS
   const double tolerance = 1e-9 * (1.0 + demand.cwiseAbs().maxCoeff());
   // The minimum-norm exact solution, when it is within the limits, is already the answer of
   // every stage below: the common unsaturated case then costs one matrix-vector product.
+  // Axes no input can move (the lateral force when the tilts are locked) are left to the
+  // pipeline's unallocated report: B+ v already does the best possible there, and every stage
+  // would leave them as they are.
   candidate_.noalias() = pinv_ * demand;
-  if ((b_ * candidate_ - demand).cwiseAbs().maxCoeff() <= tolerance &&
-      solver.violation(candidate_) <= 0.0) {
+  const model::WrenchVector miss_direct = (b_ * candidate_ - demand).cwiseProduct(reachable_axes_);
+  if (miss_direct.cwiseAbs().maxCoeff() <= tolerance && solver.violation(candidate_) <= 0.0) {
     solver.start(candidate_);
     finish(out);
     return;

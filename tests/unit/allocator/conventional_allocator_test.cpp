@@ -44,6 +44,39 @@ TEST(Conventional, MatchesTheQuadXMixerWithTiltsAtZero) {
   }
 }
 
+// A lateral force it cannot make must not push conventional onto the solver: B+ v of the
+// tilt-locked B is returned directly, and it is what the full lexicographic solve gives.
+TEST(Conventional, DirectPathWithLateralForceMatchesTheSolver) {
+  const model::VehicleSpec vehicle = testing::x500();
+  const AllocationModel m(vehicle);
+  ConstrainedAllocator alloc(m, ConstrainedAllocator::Tilt::kLocked);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (int n = 0; n < 300; ++n) {
+    model::WrenchVector v = hover(m);
+    v(kTauX) += 0.8 * d(rng);
+    v(kTauY) += 0.8 * d(rng);
+    v(kTauZ) += 0.05 * d(rng);
+    v(kFz) += 4.0 * d(rng);
+    v(kFx) = 5.0 * d(rng);
+    v(kFy) = 5.0 * d(rng);
+    RotorSetpoints r;
+    alloc.allocate(v, r);
+    EXPECT_EQ(alloc.solver().iterations(), 0) << "sample " << n << " took the solver";
+    // The solver's answer for the same wrench without the unreachable axes.
+    model::WrenchVector reachable = v;
+    reachable(kFx) = 0.0;
+    reachable(kFy) = 0.0;
+    RotorSetpoints expected;
+    ConstrainedAllocator(m, ConstrainedAllocator::Tilt::kLocked).allocate(reachable, expected);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(r.tilt_rad[i], 0.0);
+      EXPECT_NEAR(r.thrust_n[i], expected.thrust_n[i], 1e-9) << "rotor " << i;
+      EXPECT_NEAR(r.thrust_n[i], quad_x_mixer(vehicle, i, v), 1e-9) << "rotor " << i;
+    }
+  }
+}
+
 TEST(Conventional, KeepsTiltsAtZeroAndThrustInRangeWhenSaturated) {
   const AllocationModel m(testing::x500());
   ConstrainedAllocator alloc(m, ConstrainedAllocator::Tilt::kLocked);

@@ -13,7 +13,8 @@
 //               worst gives up T_max (1 - cos(kChordSpan / 2)) = 0.095 % of T_max mid-chord.
 //
 // Order (PX4's desaturation order, extended to thrust-x/y):
-//   0. the minimum-norm exact solution B+ v: if it is within the limits it is the answer;
+//   0. the minimum-norm exact solution B+ v: if it is within the limits it is the answer (for
+//      `conventional`, exact on the axes the rotors can move at all: thrust and torques);
 //   1'. else the whole wrench at once: when it is attainable this is the answer, in one stage;
 //   otherwise, from the best point so far, lexicographically
 //   1. roll and pitch torque, 2. vertical force, 3. yaw torque, 4. lateral force;
@@ -76,6 +77,8 @@ class ConstrainedAllocator final : public Allocator {
   PolytopeLeastSquares::RowsMatrix b_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxInputs, 6> pinv_;
   PolytopeLeastSquares::Vector candidate_;
+  // 1 for the wrench axes some unknown moves, 0 for those none does.
+  model::WrenchVector reachable_axes_ = model::WrenchVector::Zero();
   std::array<PolytopeLeastSquares::RowsMatrix, 4> priority_stages_;
   std::array<std::array<int, 2>, 4> priority_axes_{};
   std::array<int, 4> priority_axis_count_{};
