@@ -18,3 +18,22 @@ target_compile_definitions(test_hal_px4_emulator PRIVATE
   OMNI_BIN_HAL_PX4="$<TARGET_FILE:omni-hal-px4>"
   OMNI_BIN_PX4_EMULATOR="$<TARGET_FILE:omni-px4-emulator>")
 add_dependencies(test_hal_px4_emulator omni-hal-px4 omni-px4-emulator)
+
+# The whole graph through omni-hal-px4 and the emulator, flown by omni-fly.
+omni_unit_test(test_px4_emulated_flight SOURCES px4_flight_test.cpp
+  LIBS omni_test_support yaml-cpp LABEL integration TIMEOUT 900)
+target_compile_definitions(test_px4_emulated_flight PRIVATE
+  OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>"
+  OMNI_EMULATOR_DIR="$<TARGET_FILE_DIR:omni-px4-emulator>"
+  OMNI_PX4_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/px4-emulated.yaml")
+add_dependencies(test_px4_emulated_flight omni-fly omni-launch omni-estimator omni-controller
+  omni-allocator omni-hal-px4 omni-px4-emulator)
+
+# omnictl actuator-test: its request and refusals, then through omni-hal-px4 to the emulator.
+omni_unit_test(test_px4_actuator_test SOURCES actuator_test_cli_test.cpp
+  LIBS omni_ctl omni_test_support LABEL integration TIMEOUT 180)
+target_compile_definitions(test_px4_actuator_test PRIVATE
+  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>"
+  OMNI_BIN_HAL_PX4="$<TARGET_FILE:omni-hal-px4>"
+  OMNI_BIN_PX4_EMULATOR="$<TARGET_FILE:omni-px4-emulator>")
+add_dependencies(test_px4_actuator_test omnictl omni-hal-px4 omni-px4-emulator)

@@ -1,0 +1,76 @@
+#include "omni/ctl/actuator_test.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace omni::ctl {
+namespace {
+
+double number(const std::string& s, const char* what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != s.size() || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string(what) + " '" + s + "' is not a number");
+  }
+  return v;
+}
+
+}  // namespace
+
+CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& hal,
+                                  std::uint64_t command_id) {
+  if (!a.props_off) {
+    throw std::invalid_argument(
+        "actuator-test spins motors and moves servos: remove the propellers and pass --props-off");
+  }
+  if (a.args.size() != 3) throw std::invalid_argument("expected: motor|servo INDEX VALUE");
+  const std::string& kind = a.args[0];
+  if (kind != "motor" && kind != "servo") {
+    throw std::invalid_argument("kind '" + kind + "' is neither motor nor servo");
+  }
+  const double index = number(a.args[1], "INDEX");
+  if (index < 0 || index != std::floor(index) || index > 31) {
+    throw std::invalid_argument("INDEX must be a rotor index of the vehicle file (0, 1, ...)");
+  }
+  double value = number(a.args[2], "VALUE");
+  if (kind == "motor") {
+    if (value < 0.0 || value > 1.0) {
+      throw std::invalid_argument("a motor VALUE is a thrust fraction in 0..1");
+    }
+  } else {
+    if (std::abs(value) > 90.0) throw std::invalid_argument("a servo VALUE is a tilt in degrees");
+    value *= std::numbers::pi / 180.0;
+  }
+  if (!(a.duration_s > 0.0 && a.duration_s <= kActuatorTestMaxDurationS)) {
+    throw std::invalid_argument("--duration must be in (0, 10] s");
+  }
+  CommandRequest r;
+  r.primary = hal;
+  r.command.command_id = command_id;
+  r.command.sender.assign("omnictl");
+  r.command.target.assign(hal);
+  r.command.kind = msg::CMD_ACTUATOR_TEST;
+  r.command.param[0] = index;
+  r.command.param[1] = value;
+  r.command.param[2] = kind == "motor" ? 0.0 : 1.0;
+  r.command.param[3] = a.duration_s;
+  return r;
+}
+
+std::string hal_name(const msg::HalStatus& status) {
+  return status.hal_kind == msg::HAL_PX4 ? "hal-px4" : "hal-sim";
+}
+
+std::optional<std::string> actuator_test_refusal(const msg::HalStatus& status) {
+  if (status.armed) return hal_name(status) + " is armed for flight: land and disarm first";
+  if (!status.ready) return hal_name(status) + " is not ready";
+  return std::nullopt;
+}
+
+}  // namespace omni::ctl
