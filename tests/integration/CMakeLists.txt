@@ -33,3 +33,28 @@ omni_unit_test(test_integration_fly
 target_compile_definitions(test_integration_fly PRIVATE OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>")
 add_dependencies(test_integration_fly omni-fly omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)
+
+omni_unit_test(test_integration_hal_swap
+  SOURCES hal_swap_test.cpp
+  LIBS omni_test_support yaml-cpp
+  LABEL integration TIMEOUT 1200)
+target_compile_definitions(test_integration_hal_swap PRIVATE
+  OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
+  OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>"
+  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>"
+  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
+  OMNI_BIN_HAL_PX4="$<TARGET_FILE:omni-hal-px4>"
+  OMNI_BIN_PX4_EMULATOR="$<TARGET_FILE:omni-px4-emulator>"
+  OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
+add_dependencies(test_integration_hal_swap omni-fly omni-launch omnictl omni-estimator
+  omni-controller omni-allocator omni-hal-sim omni-hal-px4 omni-px4-emulator)
+
+omni_unit_test(test_integration_crash_recovery
+  SOURCES crash_recovery_test.cpp
+  LIBS omni_test_support
+  LABEL integration TIMEOUT 300)
+target_compile_definitions(test_integration_crash_recovery PRIVATE
+  OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
+  OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
+add_dependencies(test_integration_crash_recovery omni-launch omni-estimator omni-controller
+  omni-allocator omni-hal-sim)
