@@ -35,3 +35,7 @@ target_compile_definitions(omni-bench-graph PRIVATE
 # The graph it launches is the build tree's; build it too.
 add_dependencies(omni-bench-graph omni-launch omni-estimator omni-controller omni-allocator
   omni-hal-sim)
+
+# omni-hal-px4's added latency, beside a running omni-hal-px4 and omni-px4-emulator (run.sh).
+add_executable(omni-bench-hal-px4 hal_px4_latency.cpp)
+target_link_libraries(omni-bench-hal-px4 PRIVATE omni_hal_px4 omni_runtime CLI11::CLI11)

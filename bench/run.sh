@@ -114,3 +114,16 @@ done
 echo
 python3 bench/report.py "$OUT" graph
 fi
+
+# omni-hal-px4's added latency: actuator_command in -> ActuatorMotors out, against the PX4
+# emulator in real time (docs/PERFORMANCE.md, "PX4 link").
+if [[ -z "${OMNI_BENCH_SECTIONS:-}" || " ${OMNI_BENCH_SECTIONS} " == *" px4 "* ]]; then
+echo
+echo "== omni-hal-px4: actuator_command -> ActuatorMotors (domain $DOMAIN)"
+"$BUILD_DIR/tests/px4/omni-px4-emulator" --domain $DOMAIN --log-level warn & emu_pid=$!
+"$BUILD_DIR/services/hal/px4/omni-hal-px4" --domain $DOMAIN --log-level warn & pong_pid=$!
+"$B/omni-bench-hal-px4" --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tee -a "$OUT" || true
+stop_pong
+kill "$emu_pid" 2>/dev/null || true
+wait "$emu_pid" 2>/dev/null || true
+fi
