@@ -21,9 +21,7 @@ fly() {
 }
 
 status=0
-# Conventional mode sometimes stalls lockstep right after take-off (open bug): try it again.
-fly conventional conventional conventional || fly conventional conventional conventional \
-  || status=$?
+fly conventional conventional conventional || status=$?
 fly omni omni pseudo_inverse || status=$?
 echo
 "$FLY" --compare "$RUNS/latest-conventional" --compare "$RUNS/latest-omni" --out "$RUNS/compare" \

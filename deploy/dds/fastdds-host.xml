@@ -5,8 +5,10 @@
   then probes only maxInitialPeersRange participant ports per peer (4 by
   default); 120 covers every participant index a domain's port range allows,
   so the graph plus tools plus tests (64+ participants) all find each other.
-  Shared memory is off: the same wire as Cyclone's, and nothing left in
-  /dev/shm by a killed process.
+  Shared memory is off, both the SHM transport (here) and data sharing (which
+  Fast DDS turns on by itself per endpoint, and lib/bus turns off): the same
+  wire as Cyclone's, nothing left in /dev/shm by a killed process, and no
+  shared payload pool that a slow reader can exhaust.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
   });
   node.subscribe(bus::topics::hal_status, [&](const msg::HalStatus& h) {
     ctl.on_hal_status(h);
+    // Said at once: with the estimator gone there may be no state to carry it.
+    if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
     after_input();
   });
   node.subscribe(bus::topics::health, [&](const msg::Health& h) { ctl.on_health(h); });

@@ -51,7 +51,7 @@ add_dependencies(test_integration_hal_swap omni-fly omni-launch omnictl omni-est
 
 omni_unit_test(test_integration_crash_recovery
   SOURCES crash_recovery_test.cpp
-  LIBS omni_test_support
+  LIBS omni_test_support omni_runtime
   LABEL integration TIMEOUT 300)
 target_compile_definitions(test_integration_crash_recovery PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"

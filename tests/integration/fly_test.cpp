@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <set>
 
 #include "domain_lease.hpp"
 #include "process.hpp"
@@ -19,27 +20,7 @@ struct Flight {
   std::string dir;
 };
 
-Flight fly_once(const std::string& name, std::vector<std::string> args);
-
-// Known open bug (see the graph issue's note): a lockstep flight in conventional mode often
-// stalls right after take-off (the pipeline stops answering and the HAL disarms on the
-// ground). A flight that ends exactly that way is flown again, up to three times, and the
-// retries are recorded, so the bug stays visible without hiding any other failure.
 Flight fly(const std::string& name, std::vector<std::string> args) {
-  Flight f = fly_once(name, args);
-  for (int retry = 1;
-       retry <= 3 && f.report && !f.report["completed"].as<bool>() &&
-       f.report["failure"].as<std::string>().rfind("takeoff did not reach hold", 0) == 0;
-       ++retry) {
-    ::testing::Test::RecordProperty("stalled_after_takeoff_retries", retry);
-    std::fprintf(stderr, "flight %s stalled after take-off (known bug); flying it again\n",
-                 name.c_str());
-    f = fly_once(name + "-retry" + std::to_string(retry), args);
-  }
-  return f;
-}
-
-Flight fly_once(const std::string& name, std::vector<std::string> args) {
   Flight f;
   f.dir = ::testing::TempDir() + "/fly-" + name;
   std::filesystem::remove_all(f.dir);
@@ -88,10 +69,7 @@ TEST(FlySquare, OmniModeFliesItLevel) {
 }
 
 TEST(FlySquare, ConventionalModeTiltsToFlyIt) {
-  // The `conventional` allocator stalls the lockstep pipeline right after take-off (open bug,
-  // see the allocator issue's note), so the baseline flies the tilt-free wrench of
-  // conventional mode through pseudo_inverse, which gives it the same rotor thrusts.
-  const Flight f = fly("conventional", {"--mode", "conventional", "--allocator", "pseudo_inverse"});
+  const Flight f = fly("conventional", {"--mode", "conventional", "--allocator", "conventional"});
   ASSERT_TRUE(f.report) << explain(f);
   ASSERT_TRUE(f.report["completed"].as<bool>()) << explain(f);
   EXPECT_GE(
@@ -141,6 +119,28 @@ TEST(FlySquare, OnCycloneDdsAndOnAMixedGraph) {
                     "--launch-arg=--arg", "--launch-arg=allocator=--dds=cyclonedds"});
   ASSERT_TRUE(mixed.report) << explain(mixed);
   EXPECT_TRUE(mixed.report["completed"].as<bool>()) << explain(mixed);
+}
+
+// DESIGN.md §5 through every process: omni-fly pauses the lockstep HAL wherever it sends a
+// command, so two flights with the same seed are the same flight, whatever the machine's load.
+TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
+  const Flight a = fly("seed-a", {"--seed", "7"});
+  const Flight b = fly("seed-b", {"--seed", "7"});
+  ASSERT_TRUE(a.report) << explain(a);
+  ASSERT_TRUE(b.report) << explain(b);
+  ASSERT_TRUE(a.report["completed"].as<bool>()) << explain(a);
+  ASSERT_TRUE(b.report["completed"].as<bool>()) << explain(b);
+  const std::set<std::string> machine_dependent{"wall_time_s", "realtime_factor", "latency_us"};
+  std::size_t compared = 0;
+  for (const auto& kv : a.report) {
+    const auto key = kv.first.as<std::string>();
+    if (machine_dependent.count(key)) continue;
+    ASSERT_TRUE(b.report[key]) << key;
+    EXPECT_EQ(YAML::Dump(kv.second), YAML::Dump(b.report[key])) << key;
+    ++compared;
+  }
+  EXPECT_GE(compared, 15u);
+  EXPECT_GT(num(a, "tracking", "samples"), 5000);
 }
 
 }  // namespace

@@ -503,9 +503,14 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
     last_rejection_ = bad;
     return false;
   }
+  const bool hal_was_armed = hal_heard_ && hal_.armed;
   hal_ = hal;
   hal_heard_ = true;
   hal_heard_s_ = now_s_;
+  // The HAL owns the motors: once it has disarmed them (its fallback landing ended, a kill,
+  // PX4 or a pilot), flying on would only fight it, and the next arm must start from here.
+  if (hal_was_armed && !hal.armed && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED)
+    set_mode(msg::FLIGHT_DISARMED, "the HAL disarmed the motors");
   return true;
 }
 

@@ -37,6 +37,9 @@ struct BusSink : hal_sim::SimDriver::Sink {
         clock(node.publish(bus::topics::clock)) {}
 
   void publish(const hal_sim::SimHal::Outputs& out) override {
+    // Status before the step's sensors: a consumer then sees it before anything computed
+    // from them, in every run alike.
+    if (every_tenth_s && out.clock.sim_time_ns % 100'000'000 == 0) every_tenth_s();
     // Mocap first: lockstep consumers wait for the pose the imu names, and the earlier it is
     // on the wire the shorter that wait.
     for (std::uint32_t i = 0; i < out.mocap_count; ++i) mocap.write(out.mocap[i]);
@@ -46,7 +49,6 @@ struct BusSink : hal_sim::SimDriver::Sink {
     }
     truth.write(out.truth);
     clock.write(out.clock);
-    if (every_tenth_s && out.clock.sim_time_ns % 100'000'000 == 0) every_tenth_s();
   }
 };
 
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
   double step_timeout_ms = 200.0;
   std::uint32_t fallback_after = 5;
   double command_timeout_ms = 50.0;
+  double run_until_s = -1.0;
   auto* mode = svc.app().add_option_group("stepping", "How the simulation steps (DESIGN.md §5)");
   mode->add_flag("--lockstep", lockstep,
                  "Wait for each step's actuator_command (needs --qos-profile lockstep)");
@@ -83,6 +86,10 @@ int main(int argc, char** argv) {
                   "Real time: commands older than this start the fallback landing")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
+  svc.app()
+      .add_option("--run-until", run_until_s,
+                  "Lockstep: pause at this sim time, s, until a CMD_SIM_RUN_UNTIL moves it on")
+      ->check(CLI::Range(0.0, 1e6));
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
   if (lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
@@ -103,7 +110,7 @@ int main(int argc, char** argv) {
   options.seed = seed;
   options.clock_id = runtime::fresh_clock_id();
   options.lockstep = lockstep;
-  options.epoch_ns = lockstep ? 1'000'000'000ULL : runtime::monotonic_ns();
+  options.epoch_ns = lockstep ? runtime::kLockstepEpochNs : runtime::monotonic_ns();
   options.command_timeout_s = command_timeout_ms * 1e-3;
   options.fallback_after_missed = fallback_after;
   const auto hal_ptr =
@@ -144,10 +151,23 @@ int main(int argc, char** argv) {
     svc.health().count_loop();
     report_events();
   });
+  // CMD_SIM_RUN_UNTIL names the step by its stamp, which a scripted flight reads from our own
+  // messages, so it need not know the epoch.
+  const auto run_until_stamp = [&](double stamp_ns, std::string& reason) -> std::uint8_t {
+    if (stamp_ns >= 0.0 && stamp_ns < static_cast<double>(options.epoch_ns)) {
+      reason = "run-until stamp is before the simulation's start";
+      return msg::ACK_REJECTED;
+    }
+    const double t_s =
+        stamp_ns < 0.0 ? -1.0 : (stamp_ns - static_cast<double>(options.epoch_ns)) * 1e-9;
+    return driver.run_until(t_s, std::chrono::steady_clock::now(), reason);
+  };
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     std::string reason;
     const auto judge = [&](const msg::Command& c, const char*& r) {
-      const std::uint8_t result = hal.on_command(c, reason);
+      const std::uint8_t result = c.kind == msg::CMD_SIM_RUN_UNTIL
+                                      ? run_until_stamp(c.param[0], reason)
+                                      : hal.on_command(c, reason);
       r = reason.c_str();
       return result;
     };
@@ -159,15 +179,27 @@ int main(int argc, char** argv) {
     report_events();
   });
   node.executor().add_timer(std::chrono::milliseconds(100), [&] {
-    status_pub.write(hal.status());
-    svc.health().set_state(hal.fallback_engaged() ? msg::SERVICE_DEGRADED : msg::SERVICE_OK,
-                           fmt::format("{} t={:.1f}s {}", lockstep ? "lockstep" : "realtime",
-                                       hal.time_s(), hal.armed() ? "armed" : "disarmed"));
+    // In lockstep the status goes out on sim time only, so that when it arrives, relative to
+    // the pipeline's data, is the same in every run.
+    if (!lockstep) status_pub.write(hal.status());
+    svc.health().set_state(
+        hal.fallback_engaged() ? msg::SERVICE_DEGRADED : msg::SERVICE_OK,
+        fmt::format("{} t={:.1f}s {}{}", lockstep ? "lockstep" : "realtime", hal.time_s(),
+                    hal.armed() ? "armed" : "disarmed", driver.paused() ? " paused" : ""));
   });
   spdlog::info("{} on clock {}, seed {}, {} rotors, dt {} s", lockstep ? "lockstep" : "real time",
                hal.clock_id(), seed, vehicle->rotors.size(), hal.core().dt_s());
   status_pub.write(hal.status());
   svc.health().set_state(msg::SERVICE_OK, lockstep ? "lockstep" : "realtime");
+  if (run_until_s >= 0.0) {
+    std::string reason;
+    if (driver.run_until(run_until_s, std::chrono::steady_clock::now(), reason) !=
+        msg::ACK_ACCEPTED) {
+      spdlog::error("--run-until: {}", reason);
+      return runtime::ServiceMain::kBadConfig;
+    }
+  }
+  if (!lockstep) hal.rebase_epoch(runtime::monotonic_ns());
   driver.start(std::chrono::steady_clock::now());
   return svc.spin();
 }

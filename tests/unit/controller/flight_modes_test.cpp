@@ -203,5 +203,26 @@ TEST(FlightModes, StatusGoesOutOnEveryChangeAndAtTenHertz) {
   EXPECT_EQ(h.ctl.describe(), "ARMED_IDLE omni");
 }
 
+TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {
+  Harness h;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  h.hal.on_ground = false;
+  h.hal.armed = false;  // not yet: the HAL's ack may come after ours
+  h.ctl.on_hal_status(h.hal);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF) << "a HAL not yet armed is no disarm";
+  h.hal.armed = true;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF);
+  h.hal.armed = false;  // its fallback landing ended, say
+  h.hal.on_ground = true;
+  h.ctl.on_hal_status(h.hal);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  EXPECT_TRUE(h.ctl.status_dirty());
+  EXPECT_FALSE(h.step().wrench.armed);
+  EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << "a new arm works: " << h.why();
+}
+
 }  // namespace
 }  // namespace omni::controller::test

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "omni/model/vehicle.hpp"
@@ -103,6 +104,45 @@ TEST(SimDriver, RealTimeFollowsTheWallClockAndCapsTheCatchUp) {
   EXPECT_GT(r.driver->overruns(), 900u);
   r.driver->on_tick(r.t0 + 1005ms);
   EXPECT_EQ(r.driver->steps(), 65u);
+}
+
+TEST(SimDriver, ARunUntilLimitPausesLockstepWithoutMissingSteps) {
+  Rig r(true);
+  std::string reason;
+  ASSERT_EQ(r.driver->run_until(0.005, r.t0, reason), msg::ACK_ACCEPTED) << reason;
+  for (int k = 0; k < 10; ++k) {
+    r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  }
+  EXPECT_EQ(r.driver->steps(), 5u);
+  EXPECT_TRUE(r.driver->paused());
+  EXPECT_FALSE(r.driver->awaiting());
+  r.driver->on_tick(r.t0 + 5s);  // a long pause is not a missed step
+  EXPECT_EQ(r.driver->steps(), 5u);
+  EXPECT_EQ(r.hal->status().missed_steps, 0u);
+
+  ASSERT_EQ(r.driver->run_until(0.007, r.t0 + 5s, reason), msg::ACK_ACCEPTED);
+  EXPECT_FALSE(r.driver->paused());
+  EXPECT_TRUE(r.driver->awaiting());  // step 5's imu was already answered; step 6 is out
+  EXPECT_EQ(r.driver->steps(), 6u);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0 + 5s);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0 + 5s);
+  EXPECT_EQ(r.driver->steps(), 7u);
+  EXPECT_TRUE(r.driver->paused());
+
+  ASSERT_EQ(r.driver->run_until(-1.0, r.t0 + 5s, reason), msg::ACK_ACCEPTED);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0 + 5s);
+  EXPECT_EQ(r.driver->steps(), 9u);
+}
+
+TEST(SimDriver, RunUntilIsRefusedInRealTimeAndForNonsense) {
+  Rig rt(false);
+  std::string reason;
+  EXPECT_EQ(rt.driver->run_until(1.0, rt.t0, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("lockstep"), std::string::npos);
+  Rig ls(true);
+  EXPECT_EQ(ls.driver->run_until(std::nan(""), ls.t0, reason), msg::ACK_REJECTED);
+  EXPECT_EQ(ls.driver->run_until(1e9, ls.t0, reason), msg::ACK_REJECTED);
+  EXPECT_FALSE(ls.driver->paused());
 }
 
 }  // namespace

@@ -101,6 +101,8 @@ class Session {
     n.backend = o.dds == "cyclonedds" ? bus::Backend::kCycloneDds : bus::Backend::kFastDds;
     n.domain = o.domain;
     n.profile = o.realtime ? bus::QosProfile::kRealtime : bus::QosProfile::kLockstep;
+    // Two seconds of every 1 kHz stream: the recording keeps up through a slow disk.
+    if (o.record_csv) n.min_reader_depth = 2048;
     return n;
   }
 

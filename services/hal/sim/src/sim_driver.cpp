@@ -26,9 +26,41 @@ void SimDriver::step_once() {
   sink_.publish(hal_.sense());
 }
 
+bool SimDriver::at_limit() const {
+  return limited_ && static_cast<std::uint64_t>(hal_.core().step_count()) >= limit_step_;
+}
+
+std::uint8_t SimDriver::run_until(double t_s, WallClock::time_point now, std::string& reason) {
+  if (!options_.lockstep) {
+    reason = "only a lockstep HAL can pause; this one follows the wall clock";
+    return msg::ACK_REJECTED;
+  }
+  if (!std::isfinite(t_s) || t_s > 1e6) {
+    reason = "run-until time must be finite and at most 1e6 s";
+    return msg::ACK_REJECTED;
+  }
+  if (t_s < 0.0) {
+    limited_ = false;
+    reason = "running without a limit";
+  } else {
+    limited_ = true;
+    limit_step_ = static_cast<std::uint64_t>(std::llround(t_s / hal_.core().dt_s()));
+    reason = "pausing at step " + std::to_string(limit_step_);
+  }
+  if (paused_ && !at_limit()) {
+    paused_ = false;
+    run_until_awaiting(now);
+  }
+  return msg::ACK_ACCEPTED;
+}
+
 void SimDriver::run_until_awaiting(WallClock::time_point now) {
   // Bounded, so a physics rate far above the imu rate cannot hold the thread forever.
   for (int i = 0; i < 100000; ++i) {
+    if (at_limit()) {
+      paused_ = true;
+      return;
+    }
     if (hal_.fallback_engaged()) {
       // Nobody answers a fallback landing: fly it on the wall clock from here.
       free_running_ = true;
@@ -81,6 +113,7 @@ void SimDriver::on_tick(WallClock::time_point now) {
     pace(now);
     return;
   }
+  if (paused_) return;
   if (free_running_) {
     pace(now);
     if (!hal_.fallback_engaged()) {

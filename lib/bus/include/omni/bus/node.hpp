@@ -79,7 +79,7 @@ class Node {
         [cb = std::forward<F>(callback)](const void* sample) mutable {
           cb(*static_cast<const T*>(sample));
         };
-    return create_reader(topic.name, topic.qos(options_.profile), support<T>(),
+    return create_reader(topic.name, reader_qos(topic.qos(options_.profile)), support<T>(),
                          std::make_shared<T>(), std::move(erased));
   }
 
@@ -99,6 +99,12 @@ class Node {
         };
     return create_reader(topic.name.c_str(), topic.reader, support<T>(), std::make_shared<T>(),
                          std::move(erased));
+  }
+
+  Qos reader_qos(Qos q) const {
+    if (q.reliability == Reliability::kReliable && options_.min_reader_depth > q.depth_for_reader())
+      q.reader_depth = options_.min_reader_depth;
+    return q;
   }
 
   void spin() { executor_.spin(); }

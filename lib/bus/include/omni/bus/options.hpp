@@ -26,6 +26,9 @@ struct NodeOptions {
   // kInline saves a thread hop per message (see executor.hpp); kSpinThread
   // keeps every callback on the spinning thread.
   bool inline_dispatch = true;
+  // Reliable readers keep at least this many samples (0: the topic's depth). A recorder sets
+  // it so that a stall of its own (a slow disk) loses nothing of a lockstep run.
+  std::uint32_t min_reader_depth = 0;
 };
 
 // OMNI_DDS, OMNI_DOMAIN and OMNI_QOS_PROFILE over the defaults. Throws

@@ -105,7 +105,14 @@ class Writer final : public WriterBackend {
   bool write(const void* plain) override {
     std::lock_guard lock(mutex_);  // a Publisher may be shared across threads by a user
     ops_.to_wire(plain, wire_);
-    return dds_write(writer_, wire_) == DDS_RETCODE_OK;
+    const dds_return_t rc = dds_write(writer_, wire_);
+    if (rc == DDS_RETCODE_OK) return true;
+    // Powers of two: the first refusal is seen at once, a flood stays readable.
+    ++refused_;
+    if ((refused_ & (refused_ - 1)) == 0) {
+      spdlog::warn("{}: write refused ({} so far): {}", topic_, refused_, dds_strretcode(rc));
+    }
+    return false;
   }
 
   int matched_readers() const override {
@@ -129,6 +136,7 @@ class Writer final : public WriterBackend {
     w->core_->events->liveliness_changed(w->topic_, "this writer lost liveliness");
   }
 
+  std::uint64_t refused_ = 0;
   std::string topic_;
   const cyclone::TypeOps& ops_;
   std::shared_ptr<Core> core_;

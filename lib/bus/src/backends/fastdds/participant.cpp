@@ -13,6 +13,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <map>
@@ -65,8 +66,19 @@ void apply_common(const Qos& qos, std::uint32_t depth, EntityQos& q) {
   q.durability().kind = qos.durability == Durability::kTransientLocal
                             ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
                             : dds::VOLATILE_DURABILITY_QOS;
+  // Fast DDS turns data sharing on by itself for bounded types on one host. Its writer then
+  // draws each sample from a shared pool the size of the history, which a reliable reader that
+  // is slow or only half discovered holds on to: the writer refuses samples (seen as lockstep
+  // stalls after take-off), and a killed process leaves its segment in /dev/shm. Everything
+  // goes over loopback UDP instead, as on Cyclone.
+  q.data_sharing().off();
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = static_cast<int32_t>(depth);
+  // Fast DDS refuses a depth above its default 400 samples per instance.
+  auto& limits = q.resource_limits();
+  limits.max_samples_per_instance = std::max(limits.max_samples_per_instance, q.history().depth);
+  limits.max_samples =
+      std::max(limits.max_samples, limits.max_instances * limits.max_samples_per_instance);
   q.deadline().period = to_duration(qos.deadline);
   q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
   q.liveliness().lease_duration = to_duration(qos.liveliness_lease);
@@ -110,7 +122,14 @@ class Writer final : public WriterBackend, public dds::DataWriterListener {
   bool write(const void* plain) override {
     std::lock_guard lock(mutex_);  // a Publisher may be shared across threads by a user
     ops_.to_wire(plain, wire_);
-    return writer_->write(wire_);
+    const ReturnCode_t rc = writer_->write(wire_, dds::HANDLE_NIL);
+    if (rc == ReturnCode_t::RETCODE_OK) return true;
+    // Powers of two: the first refusal is seen at once, a flood stays readable.
+    ++refused_;
+    if ((refused_ & (refused_ - 1)) == 0) {
+      spdlog::warn("{}: write refused ({} so far, Fast DDS code {})", topic_, refused_, rc());
+    }
+    return false;
   }
 
   int matched_readers() const override {
@@ -132,6 +151,7 @@ class Writer final : public WriterBackend, public dds::DataWriterListener {
   }
 
  private:
+  std::uint64_t refused_ = 0;
   std::string topic_;
   const fastdds::TypeOps& ops_;
   dds::TypeSupport type_;

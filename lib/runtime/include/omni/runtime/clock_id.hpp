@@ -15,6 +15,10 @@ inline std::uint32_t fresh_clock_id() {
   return id;
 }
 
+// Where a lockstep simulation's stamps start: sim time t is stamp kLockstepEpochNs + t. Not
+// 0, which headers use for "no stamp"; fixed, so a scripted flight can name a sim time by stamp.
+inline constexpr std::uint64_t kLockstepEpochNs = 1'000'000'000ULL;
+
 }  // namespace omni::runtime
 
 #endif

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string>
 
 #include "omni/hal_sim/sim_hal.hpp"
 #include "omni/hal_sim/step_pairing.hpp"
@@ -18,6 +19,9 @@ namespace omni::hal_sim {
 //               re-sends the first step instead (the graph is still discovering itself), so a
 //               seeded run starts the same however long discovery takes. While the fallback lander
 //               flies, nobody is answering, so it steps on the wall clock instead.
+//               A run-until limit (lockstep only) pauses it at a given sim time: a scripted
+//               flight sends its commands while nothing moves, so they take effect at the same
+//               step in every run with the same seed, however loaded the machine is.
 //   real time - steps follow the wall clock; each tick takes the steps that are due, at most
 //               max_catch_up_steps, and counts the rest as overruns (sim time then lags).
 // Everything runs on the caller's thread: the service calls it from its executor's callbacks,
@@ -47,6 +51,12 @@ class SimDriver {
   // Call often (every millisecond or so): paces real time, notices lockstep timeouts.
   void on_tick(WallClock::time_point now);
 
+  // Lockstep: integrate no further than sim time `t_s` (the step nearest it); a negative
+  // time lifts the limit. Resumes at once when the new limit is ahead. Returns a
+  // CommandAck result, with the reason in `reason`.
+  std::uint8_t run_until(double t_s, WallClock::time_point now, std::string& reason);
+  bool paused() const { return paused_; }
+
   bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }
   std::uint64_t overruns() const { return overruns_; }
   std::uint64_t steps() const { return steps_; }
@@ -59,6 +69,7 @@ class SimDriver {
   // Lockstep: steps on until a step's imu has to be answered.
   void run_until_awaiting(WallClock::time_point now);
   void pace(WallClock::time_point now);
+  bool at_limit() const;
 
   SimHal& hal_;
   Sink& sink_;
@@ -68,6 +79,9 @@ class SimDriver {
   double wall_zero_sim_s_ = 0.0;
   bool free_running_ = false;
   bool answered_once_ = false;
+  bool limited_ = false;
+  bool paused_ = false;
+  std::uint64_t limit_step_ = 0;
   std::uint64_t repeats_ = 0;
   std::uint64_t overruns_ = 0;
   std::uint64_t steps_ = 0;

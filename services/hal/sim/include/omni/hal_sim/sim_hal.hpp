@@ -78,6 +78,12 @@ class SimHal {
   const msg::HalStatus& status();
 
   std::uint64_t now_ns() const;
+  // Real time: stamps are CLOCK_MONOTONIC, so the epoch is taken when stepping starts, not when
+  // the process began building itself; otherwise every stamp trails its publication by the
+  // start-up time and the pipeline's measured latency with it. Call before anything is out.
+  void rebase_epoch(std::uint64_t wall_ns) {
+    options_.epoch_ns = wall_ns - (now_ns() - options_.epoch_ns);
+  }
   double time_s() const { return core_.time_s(); }
   std::uint32_t clock_id() const { return options_.clock_id; }
   bool armed() const { return armed_; }
