@@ -39,8 +39,11 @@ bool parse_qos_profile(std::string_view text, QosProfile& out);
 namespace qos {
 // Sensor and pipeline streams in real time: only the newest value matters.
 inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1, 0, {}, {}};
-// Lockstep streams: reliable with room for the few samples in flight.
-inline constexpr Qos kLockstepStream{Reliability::kReliable, Durability::kVolatile, 64, 0, {}, {}};
+// Lockstep streams: reliable, and the writer keeps a second of 1 kHz samples. The pipeline has
+// only one step in flight, but a recorder outside the loop (omni-fly) may stall for longer
+// than a few steps; a shallower writer history would drop what it has not yet acknowledged.
+inline constexpr Qos kLockstepStream{
+    Reliability::kReliable, Durability::kVolatile, 1024, 0, {}, {}};
 // Operator commands and their acks.
 inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
 // State a late joiner needs at once (health, hal_status).
