@@ -50,8 +50,13 @@ TEST(Px4EmulatedFlight, TheOmniSquareFliesThroughHalPx4) {
   EXPECT_LE(report["tracking"]["pos_rms_m"].as<double>(), 0.07);
   // ground_truth at the emulator's 250 Hz step over a mission of several seconds.
   EXPECT_GT(report["tracking"]["samples"].as<double>(), 1000);
-  // hal-px4 counts a SensorCombined it could not answer before the next one as missed.
-  EXPECT_LE(report["missed_steps"].as<double>(), 5);
+  // hal-px4 counts a SensorCombined it could not answer before the next one as missed, so the
+  // count follows the machine's load: a few when alone, 345 of ~7000 in a CI run beside
+  // another flight (issue 8's note). Bounded at a tenth of the steps: a broken pairing
+  // misses nearly all of them.
+  const double missed = report["missed_steps"].as<double>();
+  RecordProperty("missed_steps", std::to_string(missed));
+  EXPECT_LE(missed, 0.1 * report["tracking"]["samples"].as<double>());
   RecordProperty("pos_rms_m", report["tracking"]["pos_rms_m"].as<std::string>());
   RecordProperty("wall_time_s", report["wall_time_s"].as<std::string>());
 }
