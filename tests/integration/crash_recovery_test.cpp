@@ -13,6 +13,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
+#include "wait.hpp"
 
 namespace omni::test {
 namespace {
@@ -54,12 +55,7 @@ class Observer {
 
   template <class Pred>
   bool until(Pred done, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      node_.spin_once(2ms);
-    }
-    return true;
+    return spin_until(done, timeout, node_);
   }
 
   bool healthy(const std::string& service) const {
