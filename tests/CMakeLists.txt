@@ -4,8 +4,12 @@ target_link_libraries(omni_test_support PUBLIC omni_bus)
 
 # Each TEST is its own ctest entry and process, so a test's domain lease and
 # any process-wide state (signal flags, DDS factories) stay its own.
+#
+# SERIAL: the test flies a graph on the wall clock (real-time watchdogs, trip times, soft
+# landings), so ctest runs it alone; beside another graph on a 2-core CI machine its timing
+# would measure the neighbour. Lockstep flights need no such care.
 function(omni_unit_test name)
-  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -14,9 +18,13 @@ function(omni_unit_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
-    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
 endfunction()
 
 add_subdirectory(unit)

@@ -16,7 +16,7 @@ add_dependencies(test_integration_graph
 omni_unit_test(test_integration_hal_sim
   SOURCES hal_sim_test.cpp
   LIBS omni_test_support omni_model
-  LABEL integration TIMEOUT 180)
+  LABEL integration TIMEOUT 180 SERIAL)
 target_compile_definitions(test_integration_hal_sim PRIVATE
   OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
   OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
@@ -52,7 +52,7 @@ add_dependencies(test_integration_hal_swap omni-fly omni-launch omnictl omni-est
 omni_unit_test(test_integration_crash_recovery
   SOURCES crash_recovery_test.cpp
   LIBS omni_test_support omni_runtime
-  LABEL integration TIMEOUT 300)
+  LABEL integration TIMEOUT 300 SERIAL)
 target_compile_definitions(test_integration_crash_recovery PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
   OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")

@@ -64,6 +64,15 @@ class HalSwap : public ::testing::Test {
                                   "lockstep", "status", "--expect", "4", "--timeout", "90"},
                                  120s);
     ASSERT_EQ(status.exit_code, 0) << status.output << launcher_->output();
+    // omnictl hears the health topic before omni-launch has finished its bring-up; a HAL
+    // stopped in between "ended before it was healthy" and the launcher stops the whole graph.
+    const auto up_by = std::chrono::steady_clock::now() + 30s;
+    while (launcher_->output().find("graph 'sim' up") == std::string::npos &&
+           std::chrono::steady_clock::now() < up_by) {
+      std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_NE(launcher_->output().find("graph 'sim' up"), std::string::npos)
+        << launcher_->output();
     before_ = children_of(launcher_->pid());
     for (const char* s : {"omni-estimator", "omni-controller", "omni-allocator", "omni-hal-sim"}) {
       ASSERT_TRUE(before_.count(s)) << s << " not a child of omni-launch\n" << launcher_->output();
@@ -105,23 +114,9 @@ class HalSwap : public ::testing::Test {
     return *new_hal_.back();
   }
 
-  // omni-fly on the running graph; the report, or an empty node. A flight that stalls right
-  // after take-off (the graph issue's known open lockstep bug, see fly_test.cpp) is flown again
-  // on the same graph, up to twice, and the retries are recorded.
+  // omni-fly on the running graph; the report, or an empty node.
   YAML::Node fly_attached(const std::string& hal, RunResult& run_out) {
-    YAML::Node report = fly_once(hal, run_out, 0);
-    for (int retry = 1;
-         retry <= 2 && report && !report["completed"].as<bool>() &&
-         report["failure"].as<std::string>().rfind("takeoff did not reach hold", 0) == 0;
-         ++retry) {
-      RecordProperty("stalled_after_takeoff_retries", retry);
-      report = fly_once(hal, run_out, retry);
-    }
-    return report;
-  }
-
-  YAML::Node fly_once(const std::string& hal, RunResult& run_out, int attempt) {
-    dir_ = ::testing::TempDir() + "/hal-swap-" + hal + "-" + std::to_string(attempt);
+    dir_ = ::testing::TempDir() + "/hal-swap-" + hal;
     std::filesystem::remove_all(dir_);
     run_out = run({OMNI_BIN_FLY, "--attach", "--hal", hal, "--domain", domain_, "--out", dir_,
                    "--no-plots", "--timeout-s", "400"},
@@ -173,7 +168,8 @@ void expect_flown(const YAML::Node& report, const RunResult& r, const std::strin
 
 TEST_F(HalSwap, SimToSimKeepsThePipelineAndFlies) {
   stop_hal_sim();
-  start_hal({OMNI_BIN_HAL_SIM, "--lockstep", "--seed", "3"});
+  // The step timeout omni-fly gives the HALs it launches (FlyOptions::step_timeout_ms).
+  start_hal({OMNI_BIN_HAL_SIM, "--lockstep", "--seed", "3", "--step-timeout-ms", "2000"});
   RunResult r;
   const YAML::Node report = fly_attached("hal-sim", r);
   expect_flown(report, r, explain(r));

@@ -13,7 +13,7 @@ add_executable(omni-px4-emulator px4_emulator.cpp)
 target_link_libraries(omni-px4-emulator PRIVATE omni_hal_px4 omni_runtime)
 
 omni_unit_test(test_hal_px4_emulator SOURCES hal_px4_emulator_test.cpp
-  LIBS omni_hal_px4 omni_test_support LABEL integration TIMEOUT 180)
+  LIBS omni_hal_px4 omni_test_support LABEL integration TIMEOUT 180 SERIAL)
 target_compile_definitions(test_hal_px4_emulator PRIVATE
   OMNI_BIN_HAL_PX4="$<TARGET_FILE:omni-hal-px4>"
   OMNI_BIN_PX4_EMULATOR="$<TARGET_FILE:omni-px4-emulator>")

@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_flag("--realtime", o.realtime, "HAL on the wall clock instead of lockstep");
+  app.add_option("--step-timeout-ms", o.step_timeout_ms,
+                 "Lockstep: how long hal-sim waits for a step's command before the step is missed")
+      ->check(CLI::Range(10.0, 60000.0))
+      ->capture_default_str();
   app.add_option("--out", o.out, "Directory for the recording, report.json and plots")->required();
   app.add_option("--takeoff-m", o.takeoff_m, "Take-off height")
       ->check(CLI::Range(0.3, 20.0))

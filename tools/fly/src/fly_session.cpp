@@ -344,6 +344,7 @@ std::vector<std::string> launch_args(const FlyOptions& o) {
   if (o.hal != o.physics) arg(o.hal.c_str(), stepping);
   arg(o.physics.c_str(), "--seed=" + std::to_string(o.seed));
   if (!o.scenario.empty()) arg(o.physics.c_str(), "--scenario=" + o.scenario);
+  if (!o.realtime) arg(o.physics.c_str(), fmt::format("--step-timeout-ms={}", o.step_timeout_ms));
   if (can_step(o)) arg(o.physics.c_str(), fmt::format("--run-until={}", kFirstPauseS));
   if (!o.vehicle.empty()) {
     arg(o.physics.c_str(), "--vehicle=" + o.vehicle);
