@@ -60,9 +60,8 @@ TEST(FlySquare, OmniModeFliesItLevel) {
   EXPECT_FALSE(f.report["crashed"].as<bool>());
   EXPECT_LE(num(f, "attitude", "max_abs_roll_deg"), 1.0) << explain(f);
   EXPECT_LE(num(f, "attitude", "max_abs_pitch_deg"), 1.0);
-  // Issue 7 asks for 0.03 m; the graph flies 0.05 m today (controller lag on the 1 m/s legs),
-  // so this bound guards what exists while the gap stays open in the issue.
-  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.07);
+  // Issue 7's bound, with the default sensor noise.
+  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.03) << explain(f);
   EXPECT_GT(num(f, "tracking", "samples"), 5000);
   EXPECT_EQ(num(f, "missed_steps"), 0);
   EXPECT_TRUE(std::filesystem::exists(f.dir + "/ground_truth.csv"));
@@ -84,7 +83,7 @@ TEST(FlySquare, TheConstrainedAllocatorFliesItLevelToo) {
   ASSERT_TRUE(f.report["completed"].as<bool>()) << explain(f);
   EXPECT_LE(num(f, "attitude", "max_abs_roll_deg"), 1.0);
   EXPECT_LE(num(f, "attitude", "max_abs_pitch_deg"), 1.0);
-  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.07);
+  EXPECT_LE(num(f, "tracking", "pos_rms_m"), 0.03);
 }
 
 // Live swaps in flight: acknowledged, no step missed, and no bump beyond the flight's own error.

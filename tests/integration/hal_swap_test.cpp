@@ -160,10 +160,10 @@ void expect_flown(const YAML::Node& report, const RunResult& r, const std::strin
   ASSERT_TRUE(report["completed"].as<bool>()) << why;
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_FALSE(report["crashed"].as<bool>());
-  // Issue 7's omni bounds as the flight tests hold them today (fly_test.cpp).
+  // Issue 7's omni bounds (fly_test.cpp).
   EXPECT_LE(report["attitude"]["max_abs_roll_deg"].as<double>(), 1.0) << why;
   EXPECT_LE(report["attitude"]["max_abs_pitch_deg"].as<double>(), 1.0) << why;
-  EXPECT_LE(report["tracking"]["pos_rms_m"].as<double>(), 0.07) << why;
+  EXPECT_LE(report["tracking"]["pos_rms_m"].as<double>(), 0.03) << why;
 }
 
 TEST_F(HalSwap, SimToSimKeepsThePipelineAndFlies) {

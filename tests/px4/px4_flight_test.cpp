@@ -46,8 +46,8 @@ TEST(Px4EmulatedFlight, TheOmniSquareFliesThroughHalPx4) {
   EXPECT_TRUE(report["lockstep"].as<bool>());
   EXPECT_LE(report["attitude"]["max_abs_roll_deg"].as<double>(), 1.0) << why;
   EXPECT_LE(report["attitude"]["max_abs_pitch_deg"].as<double>(), 1.0);
-  // 0.07 m as the sim flights hold today (issue 7 asks for 0.03 m, open there too).
-  EXPECT_LE(report["tracking"]["pos_rms_m"].as<double>(), 0.07);
+  // The graph issue's bound, as the sim flights hold it.
+  EXPECT_LE(report["tracking"]["pos_rms_m"].as<double>(), 0.03) << why;
   // ground_truth at the emulator's 250 Hz step over a mission of several seconds.
   EXPECT_GT(report["tracking"]["samples"].as<double>(), 1000);
   // hal-px4 counts a SensorCombined it could not answer before the next one as missed, so the

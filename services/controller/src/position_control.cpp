@@ -48,7 +48,11 @@ Eigen::Vector3d PositionControl::update(const ControllerConfig& c, const Referen
   const Eigen::Vector3d e_v = vel_sp - est.velocity_ned_m_s;
   const Eigen::Vector3d ff =
       ref.acceleration_valid ? ref.acceleration_ned_m_s2 : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d raw = kp.cwiseProduct(e_v) + integral_ - kd.cwiseProduct(vel_dot_) + ff;
+  // D acts on the velocity error's rate, whose reference part is the feedforward acceleration.
+  // PX4's -kd * vel_dot damps the demanded acceleration too: on a 2 m/s^2 ramp it took 0.35 of
+  // it back, the vehicle fell behind, and the integrator that caught up overshot each corner.
+  const Eigen::Vector3d raw =
+      kp.cwiseProduct(e_v) + integral_ + kd.cwiseProduct(ff - vel_dot_) + ff;
 
   Eigen::Vector3d acc = raw;
   acc.z() = std::clamp(acc.z(), -c.accel_z_up_max_m_s2, c.accel_z_down_max_m_s2);

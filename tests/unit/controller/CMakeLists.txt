@@ -7,6 +7,7 @@ omni_unit_test(test_controller
     flight_modes_test.cpp
     lockstep_gate_test.cpp
     mission_flight_test.cpp
+    position_control_test.cpp
     trajectory_mission_test.cpp
   LIBS omni_controller)
 target_compile_definitions(test_controller PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

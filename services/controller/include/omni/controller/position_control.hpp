@@ -4,8 +4,12 @@
 // PX4's multicopter position cascade (PositionControl): position P to a
 // velocity setpoint with the trajectory's velocity fed forward, then a
 // velocity PID to an acceleration setpoint with the trajectory's
-// acceleration fed forward. D acts on the measured velocity's filtered
-// derivative, not on the error, so reference steps do not kick.
+// acceleration fed forward. D acts on the rate of the velocity error, taken
+// as the trajectory's acceleration minus the measured velocity's filtered
+// derivative: the reference part is the smooth feedforward, never a
+// differentiated setpoint, so setpoint steps do not kick. (PX4 damps the
+// measured derivative alone, which takes kd of the feedforward back on every
+// ramp; on the square that was 5 cm of lag and overshoot at each corner.)
 //
 // Anti-windup by back-calculation: each axis integrates the velocity error
 // plus (achievable - requested acceleration) / P, where "achievable" is the
