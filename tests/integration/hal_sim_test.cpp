@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -250,6 +251,57 @@ TEST(HalSimRealtime, NanCommandsAreRejectedCountedAndNeverFly) {
   }
   EXPECT_TRUE(g.processes()[0]->running());
   EXPECT_NE(g.logs().find("not finite"), std::string::npos) << g.logs();
+}
+
+// Bring-up through the simulated HAL (issue 8: "through either HAL"): omnictl's props-off test
+// spins one motor and turns one servo, by the vehicle file's numbering; the vehicle stays put.
+TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
+  Graph g;
+  g.start(kHalSim, "fastdds", {"--realtime"});
+  bus::Node node("actuator-test-watcher", Pipeline::options(bus::QosProfile::kRealtime));
+  std::array<double, 4> max_thrust{};
+  std::array<double, 4> max_tilt{};
+  double max_offset_m = 0.0;
+  bool heard = false;
+  node.subscribe(bus::topics::actuator_feedback, [&](const msg::ActuatorFeedback& f) {
+    heard = true;
+    for (std::size_t i = 0; i < 4; ++i) {
+      max_thrust[i] = std::max(max_thrust[i], f.thrust_n[i]);
+      max_tilt[i] = std::max(max_tilt[i], std::abs(f.tilt_rad[i]));
+    }
+  });
+  node.subscribe(bus::topics::ground_truth, [&](const msg::GroundTruth& t) {
+    max_offset_m = std::max(max_offset_m, std::hypot(t.position_ned_m[0], t.position_ned_m[1],
+                                                     t.position_ned_m[2]));
+  });
+  ASSERT_TRUE(spin_until([&] { return heard; }, 20s, node)) << g.logs();
+  const auto omnictl = [&](std::vector<std::string> a) {
+    std::vector<std::string> argv{kOmnictl, "--domain", std::to_string(test_domain()),
+                                  "actuator-test", "--props-off"};
+    argv.insert(argv.end(), a.begin(), a.end());
+    Process p(std::move(argv));
+    spin_until([&] { return !p.running(); }, 20s, node);
+    const auto rc = p.wait(5s);
+    return std::make_pair(rc.value_or(-1), p.output());
+  };
+  const auto motor = omnictl({"motor", "2", "0.5", "--duration", "1", "--timeout", "5"});
+  ASSERT_EQ(motor.first, 0) << motor.second << g.logs();
+  EXPECT_NE(motor.second.find("hal-sim: ACCEPTED"), std::string::npos) << motor.second;
+  spin_until([] { return false; }, 1200ms, node);
+  const double half = 0.5 * x500().rotors[2].thrust_max_n;
+  EXPECT_NEAR(max_thrust[2], half, 0.1 * half) << "rotor 2 (the file's third) ran";
+  for (std::size_t i : {0u, 1u, 3u}) EXPECT_EQ(max_thrust[i], 0.0) << "rotor " << i;
+
+  const auto servo = omnictl({"servo", "1", "15", "--duration", "0.5", "--timeout", "5"});
+  ASSERT_EQ(servo.first, 0) << servo.second << g.logs();
+  spin_until([] { return false; }, 700ms, node);
+  EXPECT_NEAR(max_tilt[1], 15.0 * M_PI / 180.0, 1e-3);
+  for (std::size_t i : {0u, 2u, 3u}) EXPECT_EQ(max_tilt[i], 0.0) << "servo " << i;
+  EXPECT_EQ(max_offset_m, 0.0) << "props off: nothing pushed the vehicle";
+
+  const auto beyond = omnictl({"servo", "1", "60", "--timeout", "5"});
+  EXPECT_EQ(beyond.first, 1) << beyond.second;
+  EXPECT_NE(beyond.second.find("servo range"), std::string::npos) << beyond.second;
 }
 
 TEST(HalSimFlags, BadSettingsStopItWithTheReason) {

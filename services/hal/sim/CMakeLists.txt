@@ -1,5 +1,6 @@
 add_library(omni_hal_sim STATIC
   src/actuator_command_gate.cpp
+  src/actuator_test.cpp
   src/disturbance_field.cpp
   src/fallback_lander.cpp
   src/scenario.cpp

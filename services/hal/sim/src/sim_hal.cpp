@@ -54,6 +54,7 @@ SimHal::SimHal(const model::VehicleSpec& vehicle, const SimHalOptions& options)
       watchdog_(
           std::chrono::nanoseconds(static_cast<std::int64_t>(options.command_timeout_s * 1e9))),
       lander_(vehicle),
+      actuator_test_(vehicle_),
       applied_(core_.make_command()) {
   const model::RigidBodyState init = initial_state(options.scenario.initial);
   if (init.position_ned_m.z() < 0.0) {
@@ -171,7 +172,13 @@ void SimHal::advance() {
     }
     applied_.armed = true;
     idle_on_ground_s_ = 0.0;
+  } else if (!armed_ && actuator_test_.active() && !actuator_test_.expire(core_.time_s())) {
+    actuator_test_.command(applied_);
   } else {
+    if (!actuator_test_.active() && !core_.props_fitted()) {
+      core_.set_props_fitted(true);
+      last_event_ = "actuator test done";
+    }
     applied_.thrust_n.setZero();
     applied_.tilt_rad.setZero();
     applied_.armed = false;
@@ -207,6 +214,10 @@ std::uint8_t SimHal::on_command(const msg::Command& cmd, std::string& reason) {
   const bool on_ground = core_.ground().on_ground;
   switch (cmd.kind) {
     case msg::CMD_ARM:
+      if (actuator_test_.active()) {
+        reason = "an actuator test is running (props off)";
+        return msg::ACK_REJECTED;
+      }
       if (lander_.engaged()) {
         reason = "the fallback landing is in progress";
         return msg::ACK_REJECTED;
@@ -241,7 +252,24 @@ std::uint8_t SimHal::on_command(const msg::Command& cmd, std::string& reason) {
       disarm("disarm command");
       reason = "disarmed";
       return msg::ACK_ACCEPTED;
+    case msg::CMD_ACTUATOR_TEST: {
+      if (armed_) {
+        reason = "armed for flight: disarm first";
+        return msg::ACK_REJECTED;
+      }
+      if (!on_ground) {
+        reason = "not on the ground";
+        return msg::ACK_REJECTED;
+      }
+      const std::uint8_t result = actuator_test_.start(cmd, core_.time_s(), reason);
+      if (result == msg::ACK_ACCEPTED) {
+        core_.set_props_fitted(false);
+        last_event_ = "actuator test: " + reason;
+      }
+      return result;
+    }
     case msg::CMD_KILL:
+      actuator_test_.stop();
       disarm("kill command");
       reason = "motors killed";
       return msg::ACK_ACCEPTED;

@@ -54,6 +54,11 @@ class SimulatorCore {
 
   void step(const ActuatorCommand& command, const Disturbance& disturbance = {});
 
+  // Props off (a bring-up actuator test): motors and servos move as commanded, but the rotors
+  // push nothing, so the rotor wrench is zero.
+  void set_props_fitted(bool fitted) { props_fitted_ = fitted; }
+  bool props_fitted() const { return props_fitted_; }
+
   // A disarmed command sized for this vehicle, to fill in and reuse every step.
   ActuatorCommand make_command() const { return ActuatorCommand(rotor_count()); }
 
@@ -87,6 +92,7 @@ class SimulatorCore {
   Wrench rotor_wrench_frd_;
   Eigen::Vector3d acceleration_ned_m_s2_ = Eigen::Vector3d::Zero();
   std::int64_t step_count_ = 0;
+  bool props_fitted_ = true;
 };
 
 }  // namespace omni::model

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "omni/hal_sim/actuator_command_gate.hpp"
+#include "omni/hal_sim/actuator_test.hpp"
 #include "omni/hal_sim/disturbance_field.hpp"
 #include "omni/hal_sim/fallback_lander.hpp"
 #include "omni/hal_sim/scenario.hpp"
@@ -70,7 +71,8 @@ class SimHal {
   void advance();
 
   ActuatorCommandGate::Verdict on_actuator_command(const msg::ActuatorCommand& cmd);
-  // Applies an arm/disarm/kill and returns the ack result; `reason` says why.
+  // Applies an arm/disarm/kill or a props-off actuator test (refused armed, airborne or during
+  // the fallback) and returns the ack result; `reason` says why.
   std::uint8_t on_command(const msg::Command& cmd, std::string& reason);
   // Lockstep: the command for the awaited step did not come.
   void on_missed_step();
@@ -88,6 +90,7 @@ class SimHal {
   std::uint32_t clock_id() const { return options_.clock_id; }
   bool armed() const { return armed_; }
   bool fallback_engaged() const { return lander_.engaged(); }
+  bool actuator_test_running() const { return actuator_test_.active(); }
   std::uint64_t rejected_commands() const { return gate_.rejected(); }
   const ActuatorCommandGate& gate() const { return gate_; }
   const model::SimulatorCore& core() const { return core_; }
@@ -109,6 +112,7 @@ class SimHal {
   ActuatorCommandGate gate_;
   CommandWatchdog watchdog_;
   FallbackLander lander_;
+  ActuatorTest actuator_test_;
   model::ActuatorCommand applied_;
   Outputs out_;
   msg::HalStatus status_{};

@@ -1,0 +1,71 @@
+#include "omni/hal_sim/actuator_test.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace omni::hal_sim {
+
+namespace {
+constexpr double kMaxDurationS = 10.0;  // as omnictl and PX4 cap it
+}
+
+std::uint8_t ActuatorTest::start(const msg::Command& cmd, double now_s, std::string& reason) {
+  const double index = cmd.param[0];
+  const double value = cmd.param[1];
+  const double kind = cmd.param[2];
+  const double duration = cmd.param[3];
+  const auto refuse = [&](std::string why) {
+    reason = std::move(why);
+    return msg::ACK_REJECTED;
+  };
+  if (!std::isfinite(index) || index < 0 || index != std::floor(index) ||
+      index >= static_cast<double>(vehicle_.rotors.size())) {
+    return refuse(fmt::format("no rotor {} in the vehicle file", index));
+  }
+  if (kind != 0.0 && kind != 1.0) return refuse("kind must be 0 (motor) or 1 (servo)");
+  if (!std::isfinite(duration) || duration <= 0.0 || duration > kMaxDurationS) {
+    return refuse("duration must be in (0, 10] s");
+  }
+  if (active_) return refuse("an actuator test is still running");
+  const model::RotorSpec& r = vehicle_.rotors[static_cast<std::size_t>(index)];
+  if (kind == 0.0 && !(std::isfinite(value) && value >= 0.0 && value <= 1.0)) {
+    return refuse("motor value must be a thrust fraction in 0..1");
+  }
+  if (kind == 1.0 &&
+      !(std::isfinite(value) && value >= r.tilt_min_rad - 1e-9 && value <= r.tilt_max_rad + 1e-9)) {
+    return refuse("tilt beyond the servo range of the vehicle file");
+  }
+  active_ = true;
+  servo_ = kind == 1.0;
+  rotor_ = static_cast<int>(index);
+  value_ = value;
+  end_s_ = now_s + duration;
+  reason = servo_ ? fmt::format("servo {} at {:.1f} deg for {:g} s, props off", rotor_,
+                                value * 180.0 / M_PI, duration)
+                  : fmt::format("motor {} at {:.2f} of thrust_max for {:g} s, props off", rotor_,
+                                value, duration);
+  return msg::ACK_ACCEPTED;
+}
+
+bool ActuatorTest::expire(double now_s) {
+  if (!active_ || now_s + 1e-12 < end_s_) return false;
+  active_ = false;
+  return true;
+}
+
+void ActuatorTest::command(model::ActuatorCommand& out) const {
+  // NaN is a stopped motor in the actuator model even when the command is armed, so only the
+  // tested motor runs; armed only for a motor test, as a servo test must not spin anything.
+  out.thrust_n.setConstant(std::numeric_limits<double>::quiet_NaN());
+  out.tilt_rad.setZero();
+  out.armed = !servo_;
+  const auto i = static_cast<std::size_t>(rotor_);
+  if (servo_) {
+    out.tilt_rad[rotor_] = value_;
+  } else {
+    out.thrust_n[rotor_] = value_ * vehicle_.rotors[i].thrust_max_n;
+  }
+}
+
+}  // namespace omni::hal_sim
