@@ -90,6 +90,11 @@ void Executor::start_timers() {
   timers_started_ = true;
 }
 
+void Executor::anchor_timers(Clock::time_point t0) {
+  for (Timer& t : timers_) t.next = t0 + t.period;
+  timers_started_ = true;
+}
+
 void Executor::precise_timers() {
   // Linux lets a normal thread's timed wait end up to 50 us late (timer slack) to batch
   // wake-ups. A 1 kHz loop stepped from a timer (hal-sim in real time) pays that on every

@@ -199,7 +199,15 @@ int main(int argc, char** argv) {
       return runtime::ServiceMain::kBadConfig;
     }
   }
-  if (!lockstep) hal.rebase_epoch(runtime::monotonic_ns());
-  driver.start(std::chrono::steady_clock::now());
+  // One instant for the stamps' epoch, the driver's wall zero and the step timer's grid: the
+  // tick for step k then comes k ms after it, and a stamp trails its publication only by that
+  // tick's lateness, not by the start-up work between here and the first spin.
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!lockstep) {
+    hal.rebase_epoch(static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(t0.time_since_epoch()).count()));
+  }
+  node.executor().anchor_timers(t0);
+  driver.start(t0);
   return svc.spin();
 }

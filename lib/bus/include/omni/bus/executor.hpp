@@ -46,6 +46,10 @@ class Executor {
   // bunched up. The thread spinning timers gets the minimum timer slack, so
   // they fire within microseconds of their deadline.
   void add_timer(std::chrono::nanoseconds period, std::function<void()> callback);
+  // Counts the timers added so far from `t0` instead of from the first spin: a loop stepped
+  // by a timer whose clock starts at t0 (hal-sim's wall zero) then ticks on its own grid, and
+  // whatever runs between t0 and the first spin does not become a constant lag of every step.
+  void anchor_timers(Clock::time_point t0);
 
   // Spins until stop() or a SIGINT/SIGTERM (see signals.hpp).
   void spin();
