@@ -195,6 +195,28 @@ TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
   EXPECT_LE(slow, 4);
 }
 
+// hal-sim starts its wall clock, then builds more before spinning: its step timer must tick on
+// that clock's grid, not one period after the first spin.
+TEST(Executor, AnchoredTimersTickOnTheAnchorsGridNotFromTheFirstSpin) {
+  Executor ex;
+  std::chrono::steady_clock::time_point fired{};
+  ex.add_timer(100ms, [&] {
+    if (fired == std::chrono::steady_clock::time_point{}) fired = std::chrono::steady_clock::now();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  ex.anchor_timers(t0);
+  std::this_thread::sleep_for(60ms);  // the set-up between the anchor and the first spin
+  const auto spin_start = std::chrono::steady_clock::now();
+  while (fired == std::chrono::steady_clock::time_point{} &&
+         std::chrono::steady_clock::now() - spin_start < 1s) {
+    ex.spin_once(200ms);
+  }
+  ASSERT_NE(fired, std::chrono::steady_clock::time_point{});
+  EXPECT_GE(fired - t0, 100ms) << "never early";
+  // Counted from the first spin it would fire 160 ms after the anchor.
+  EXPECT_LT(fired - t0, 150ms);
+}
+
 TEST(Executor, StopFromAnotherThreadEndsSpin) {
   Executor ex;
   std::thread t([&] {
