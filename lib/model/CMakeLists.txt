@@ -12,6 +12,7 @@ add_library(omni_model STATIC
   src/rotor_parser.cpp
   src/rotor_wrench_map.cpp
   src/simulator_core.cpp
+  src/thrust_attitude.cpp
   src/vehicle_file_error.cpp
   src/vehicle_parser.cpp
   src/vehicle_spec.cpp

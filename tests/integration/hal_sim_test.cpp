@@ -271,8 +271,8 @@ TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
     }
   });
   node.subscribe(bus::topics::ground_truth, [&](const msg::GroundTruth& t) {
-    max_offset_m = std::max(max_offset_m, std::hypot(t.position_ned_m[0], t.position_ned_m[1],
-                                                     t.position_ned_m[2]));
+    max_offset_m = std::max(
+        max_offset_m, std::hypot(t.position_ned_m[0], t.position_ned_m[1], t.position_ned_m[2]));
   });
   ASSERT_TRUE(spin_until([&] { return heard; }, 20s, node)) << g.logs();
   const auto omnictl = [&](std::vector<std::string> a) {

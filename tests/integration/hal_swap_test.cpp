@@ -71,8 +71,7 @@ class HalSwap : public ::testing::Test {
            std::chrono::steady_clock::now() < up_by) {
       std::this_thread::sleep_for(20ms);
     }
-    ASSERT_NE(launcher_->output().find("graph 'sim' up"), std::string::npos)
-        << launcher_->output();
+    ASSERT_NE(launcher_->output().find("graph 'sim' up"), std::string::npos) << launcher_->output();
     before_ = children_of(launcher_->pid());
     for (const char* s : {"omni-estimator", "omni-controller", "omni-allocator", "omni-hal-sim"}) {
       ASSERT_TRUE(before_.count(s)) << s << " not a child of omni-launch\n" << launcher_->output();

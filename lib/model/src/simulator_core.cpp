@@ -50,8 +50,8 @@ void SimulatorCore::step(const ActuatorCommand& command, const Disturbance& dist
   const double dt = options_.dt_s;
   actuators_.step(command, dt);
   const ActuatorState& rotors = actuators_.state();
-  rotor_wrench_frd_ = props_fitted_ ? wrench_map_.wrench(rotors.effective_thrust_n, rotors.tilt_rad)
-                                    : Wrench{};
+  rotor_wrench_frd_ =
+      props_fitted_ ? wrench_map_.wrench(rotors.effective_thrust_n, rotors.tilt_rad) : Wrench{};
 
   if (ground_.holds(dynamics_.com_acceleration_ned_m_s2(state_, rotor_wrench_frd_, disturbance))) {
     ground_.hold(state_, dt);

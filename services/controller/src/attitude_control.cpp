@@ -9,32 +9,9 @@ Eigen::Quaterniond level_attitude(double yaw_rad) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
 }
 
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
 double tilt_of(const Eigen::Quaterniond& q) {
   const Eigen::Vector3d z = q * Eigen::Vector3d::UnitZ();
   return std::acos(std::clamp(z.z(), -1.0, 1.0));
-}
-
-Eigen::Quaterniond bodyz_to_attitude(const Eigen::Vector3d& thrust_ned, double yaw_rad) {
-  Eigen::Vector3d body_z = -thrust_ned;
-  if (body_z.squaredNorm() < 1e-12) body_z = Eigen::Vector3d::UnitZ();
-  body_z.normalize();
-  // PX4: body x from the yaw direction projected off body z.
-  const Eigen::Vector3d y_c(-std::sin(yaw_rad), std::cos(yaw_rad), 0.0);
-  Eigen::Vector3d body_x = y_c.cross(body_z);
-  if (body_z.z() < 0.0) body_x = -body_x;  // thrust pointing down: keep the nose
-  if (body_x.squaredNorm() < 1e-12) body_x = Eigen::Vector3d::UnitX();
-  body_x.normalize();
-  const Eigen::Vector3d body_y = body_z.cross(body_x);
-  Eigen::Matrix3d r;
-  r.col(0) = body_x;
-  r.col(1) = body_y;
-  r.col(2) = body_z;
-  return Eigen::Quaterniond(r).normalized();
 }
 
 Eigen::Vector3d attitude_rate_setpoint(const ControllerConfig& c, const Eigen::Quaterniond& q,

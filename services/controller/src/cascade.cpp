@@ -54,7 +54,7 @@ const CascadeOutput& Cascade::update(const ControllerConfig& c, std::uint8_t con
   out_.force_ned_n = f;
 
   if (!omni) {
-    out_.attitude_sp = bodyz_to_attitude(f, ref.yaw_rad);
+    out_.attitude_sp = attitude_from_thrust(f, ref.yaw_rad);
     const double collective =
         std::clamp(f.norm(), limits_.collective_min_n, limits_.collective_max_n);
     out_.wrench.force_frd_n = Eigen::Vector3d(0.0, 0.0, -collective);
@@ -69,7 +69,7 @@ const CascadeOutput& Cascade::update(const ControllerConfig& c, std::uint8_t con
         if (h > lateral) {
           Eigen::Vector3d excess = f;
           excess.head<2>() *= (h - lateral) / h;
-          out_.attitude_sp = bodyz_to_attitude(excess, ref.yaw_rad);
+          out_.attitude_sp = attitude_from_thrust(excess, ref.yaw_rad);
         } else {
           out_.attitude_sp = level_attitude(ref.yaw_rad);
         }

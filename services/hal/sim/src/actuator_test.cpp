@@ -1,7 +1,7 @@
 #include "omni/hal_sim/actuator_test.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <limits>
 
 namespace omni::hal_sim {

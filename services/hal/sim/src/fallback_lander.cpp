@@ -6,31 +6,9 @@
 #include "omni/model/effectiveness_matrix.hpp"
 #include "omni/model/physical_constants.hpp"
 #include "omni/model/rotor_force_split.hpp"
+#include "omni/model/thrust_attitude.hpp"
 
 namespace omni::hal_sim {
-
-namespace {
-
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
-// PX4's bodyzToAttitude: body z opposite the thrust, x as close to the yaw as it can be.
-Eigen::Quaterniond attitude_from_body_z(const Eigen::Vector3d& body_z, double yaw_rad) {
-  const Eigen::Vector3d y_c(-std::sin(yaw_rad), std::cos(yaw_rad), 0.0);
-  Eigen::Vector3d body_x = y_c.cross(body_z);
-  if (body_x.norm() < 1e-6) body_x = Eigen::Vector3d::UnitX();
-  body_x.normalize();
-  const Eigen::Vector3d body_y = body_z.cross(body_x);
-  Eigen::Matrix3d r;
-  r.col(0) = body_x;
-  r.col(1) = body_y;
-  r.col(2) = body_z;
-  return Eigen::Quaterniond(r).normalized();
-}
-
-}  // namespace
 
 FallbackLander::FallbackLander(const model::VehicleSpec& vehicle, const FallbackLanderOptions& o)
     : vehicle_(vehicle),
@@ -52,7 +30,7 @@ FallbackLander::FallbackLander(const model::VehicleSpec& vehicle, const Fallback
 
 void FallbackLander::engage(const model::RigidBodyState& truth) {
   hold_position_ned_m_ = truth.position_ned_m;
-  hold_yaw_rad_ = yaw_of(truth.attitude);
+  hold_yaw_rad_ = model::yaw_of(truth.attitude);
   on_ground_s_ = 0.0;
   engaged_ = true;
   landed_ = false;
@@ -89,8 +67,7 @@ void FallbackLander::command(const model::RigidBodyState& truth, bool on_ground,
   if (accel.head<2>().norm() > max_xy) accel.head<2>() *= max_xy / accel.head<2>().norm();
   const Eigen::Vector3d force_ned = vehicle_.mass_kg * (accel - Eigen::Vector3d(0, 0, g));
 
-  const Eigen::Vector3d body_z_des = -force_ned.normalized();
-  const Eigen::Quaterniond q_des = attitude_from_body_z(body_z_des, hold_yaw_rad_);
+  const Eigen::Quaterniond q_des = model::attitude_from_thrust(force_ned, hold_yaw_rad_);
   Eigen::Quaterniond q_err = truth.attitude.conjugate() * q_des;
   if (q_err.w() < 0) q_err.coeffs() *= -1.0;
   const Eigen::Vector3d rate_des = 2.0 * o.attitude_gain_1_s * q_err.vec();

@@ -8,20 +8,21 @@
 // setpoint, rad/s, limited per axis, with the yaw-rate feed-forward added
 // about the world z axis.
 //
-// bodyz_to_attitude is PX4's: the attitude whose body z points along
-// -thrust_ned with the given yaw. Conventional mode uses it; omni mode does
-// not (the paper's override), except for the min-tilt strategy's excess.
+// model::attitude_from_thrust is PX4's bodyzToAttitude. Conventional mode
+// uses it; omni mode does not (the paper's override), except for the min-tilt
+// strategy's excess.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "omni/controller/controller_config.hpp"
+#include "omni/model/thrust_attitude.hpp"
 
 namespace omni::controller {
 
-Eigen::Quaterniond bodyz_to_attitude(const Eigen::Vector3d& thrust_ned, double yaw_rad);
+using model::attitude_from_thrust;
+using model::yaw_of;
 Eigen::Quaterniond level_attitude(double yaw_rad);
-double yaw_of(const Eigen::Quaterniond& q);
 // Tilt of body z from the world's down axis, rad.
 double tilt_of(const Eigen::Quaterniond& q);
 

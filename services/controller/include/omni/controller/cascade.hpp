@@ -6,7 +6,7 @@
 //   position P -> velocity PID -> a_sp -> F_ned = m (a_sp - g)
 //   omni:          attitude setpoint from the reference's strategy (level by
 //                  default); body force = R^T F_ned, all three axes.
-//   conventional:  attitude = bodyz_to_attitude(F_ned, yaw) (PX4); body
+//   conventional:  attitude = attitude_from_thrust(F_ned, yaw) (PX4); body
 //                  force = (0, 0, -|F|), no lateral force.
 //   attitude P -> rate PID -> torque (N m, via the torque authority).
 //
