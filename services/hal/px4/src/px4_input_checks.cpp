@@ -2,17 +2,12 @@
 
 #include <cmath>
 
+#include "float_triad.hpp"
+
 namespace omni::hal_px4 {
 
 namespace {
 namespace Status = px4_msgs::msg::VehicleStatus_Constants;
-
-bool finite3(const std::array<float, 3>& v) {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
-double norm3(const std::array<float, 3>& v) {
-  return std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
-}
 }  // namespace
 
 std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
