@@ -5,6 +5,7 @@ add_library(omni_allocator STATIC
   src/allocator_registry.cpp
   src/constrained_allocator.cpp
   src/lateral_envelope.cpp
+  src/null_space_basis.cpp
   src/polytope_least_squares.cpp
   src/pseudo_inverse_allocator.cpp
   src/wrench_check.cpp

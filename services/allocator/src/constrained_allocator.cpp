@@ -88,8 +88,6 @@ ConstrainedAllocator::ConstrainedAllocator(const AllocationModel& model, Tilt ti
       priority_stages_[s].row(k) = b_.row(priority_axes_[s][static_cast<std::size_t>(k)]);
     }
   }
-  identity_.setIdentity(unknowns_, unknowns_);
-  zero_.setZero(unknowns_);
   warm_start_ = interior_;
   u_.setZero(model.input_count());
   const Eigen::MatrixXd b_dense = b_;
@@ -168,7 +166,7 @@ void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorS
       solver.minimise(priority_stages_[s], target);
     }
   }
-  solver.minimise(identity_, zero_);
+  solver.minimise_norm();
   finish(out);
 }
 

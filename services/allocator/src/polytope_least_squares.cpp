@@ -11,21 +11,43 @@ namespace {
 constexpr int kMaxIterations = 250;
 // Rank decisions on unit-scale rows (B's entries are metres or 1, constraint normals are unit).
 constexpr double kRankThreshold = 1e-10;
+// A blocking row whose part outside the working span is below this share of its norm is taken
+// as implied by the working set (parked, not factorised). Exactly dependent sets are common
+// (symmetric airframes) and the vehicle files give positions to 9 digits, which leaves such
+// sets independent by about 1e-10: factorising one of those makes R near-singular and the
+// multipliers noise (1e9), and the stage then stops short of its optimum.
+constexpr double kBlockingIndependence = 1e-9;
 }  // namespace
 
 PolytopeLeastSquares::PolytopeLeastSquares(const ConstraintMatrix& a, const ConstraintVector& b)
-    : a_(a), b_(b), qr_(a.cols(), kMaxWorking), cod_(kMaxRows, a.cols()) {
+    : a_(a), b_(b), cod_(kMaxRows, a.cols()) {
   if (a.rows() != b.rows() || a.cols() < 1 || a.cols() > kMaxVars) {
     throw std::invalid_argument("PolytopeLeastSquares: A and b do not match");
+  }
+  for (int j = 0; j < a.rows(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    int found = 0;
+    for (int c = 0; c < a.cols(); ++c) {
+      if (a(j, c) == 0.0) continue;
+      if (found == 2) throw std::invalid_argument("PolytopeLeastSquares: a row has three entries");
+      (found == 0 ? i0_[k] : i1_[k]) = c;
+      (found == 0 ? a0_[k] : a1_[k]) = a(j, c);
+      ++found;
+    }
+    if (found < 2) {
+      i1_[k] = i0_[k];
+      a1_[k] = 0.0;
+    }
+    a_norm_[k] = std::hypot(a0_[k], a1_[k]);
   }
   const auto n = a.cols();
   x_.setZero(n);
   held_.resize(kMaxRows, n);
-  ct_.resize(n, kMaxWorking);
-  q_.resize(n, n);
-  qr_.setThreshold(kRankThreshold);
+  step_.setZero(n);
+  gradient_.setZero(n);
   mz_.resize(kMaxRows, n);
   cod_.setThreshold(kRankThreshold);
+  basis_.reset(static_cast<int>(n));
 }
 
 double PolytopeLeastSquares::violation(const Vector& x) const {
@@ -39,135 +61,197 @@ void PolytopeLeastSquares::start(const Vector& x0) {
   // Keep the constraints still active at x0: from the last cycle's answer they are usually the
   // working set this cycle ends with, which saves most iterations. A subset of an independent
   // set stays independent once the held rows are gone.
-  int kept = 0;
-  for (int k = 0; k < working_count_; ++k) {
-    const int j = working_[static_cast<std::size_t>(k)];
-    if (slack(j) <= 1e-9 * (1.0 + std::abs(b_(j)))) {
-      working_[static_cast<std::size_t>(kept++)] = j;
-    } else {
-      in_working_[static_cast<std::size_t>(j)] = false;
+  std::array<int, NullSpaceBasis::kMax> kept;
+  int count = 0;
+  for (int k = 0; k < basis_.rank(); ++k) {
+    const int j = basis_.tag(k);
+    if (j >= 0 && sparse_slack(j) <= 1e-9 * (1.0 + std::abs(b_(j)))) {
+      kept[static_cast<std::size_t>(count++)] = j;
     }
   }
-  working_count_ = kept;
+  in_working_.fill(0);
+  parked_count_ = 0;
+  basis_.reset(var_count());
+  for (int k = 0; k < count; ++k) add_working(kept[static_cast<std::size_t>(k)]);
 }
 
-void PolytopeLeastSquares::build_working_basis() {
-  const auto n = a_.cols();
-  const int cols = held_count_ + working_count_;
-  ct_.resize(n, cols);
-  for (int k = 0; k < held_count_; ++k) ct_.col(k) = held_.row(k).transpose();
-  for (int k = 0; k < working_count_; ++k) {
-    ct_.col(held_count_ + k) = a_.row(working_[static_cast<std::size_t>(k)]).transpose();
-  }
-  if (cols > 0) {
-    qr_.compute(ct_);
-    q_ = qr_.householderQ();
-  } else {
-    q_.setIdentity(n, n);
-  }
+bool PolytopeLeastSquares::add_working(int j) {
+  const auto k = static_cast<std::size_t>(j);
+  // Marked either way: a row the basis finds dependent is implied by the working set, so it
+  // cannot block a step in its null space while that set stays (parked until a drop).
+  in_working_[k] = 1;
+  if (basis_.append_sparse(i0_[k], a0_[k], i1_[k], a1_[k], j, kBlockingIndependence)) return true;
+  parked_[static_cast<std::size_t>(parked_count_++)] = j;
+  return false;
+}
+
+void PolytopeLeastSquares::unpark() {
+  // Implied only while the working set stays as it was: back to the ratio test.
+  for (int k = 0; k < parked_count_; ++k)
+    in_working_[static_cast<std::size_t>(parked_[static_cast<std::size_t>(k)])] = 0;
+  parked_count_ = 0;
 }
 
 bool PolytopeLeastSquares::minimise(const RowsMatrix& m, const RowsVector& target) {
-  const auto n = a_.cols();
-  if (m.cols() != n || m.rows() != target.rows() || held_count_ + m.rows() > kMaxRows) {
+  if (m.cols() != var_count() || m.rows() != target.rows() || held_count_ + m.rows() > kMaxRows) {
     throw std::invalid_argument("PolytopeLeastSquares::minimise: bad stage shape");
   }
+  const bool converged = run(&m, &target);
+  hold(m);
+  return converged;
+}
+
+bool PolytopeLeastSquares::minimise_norm() {
+  return run(nullptr, nullptr);
+}
+
+void PolytopeLeastSquares::rows_step(const RowsMatrix& m, const RowsVector& target) {
+  const int n = var_count();
+  const int r = basis_.rank();
+  const int free = n - r;
+  step_.setZero();
+  if (free == 0) return;
+  const auto rows = m.rows();
+  mz_.resize(rows, free);
+  double largest = 0.0;
+  for (int c = 0; c < free; ++c) {
+    const double* z = basis_.q(r + c);
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      double s = 0.0;
+      for (int l = 0; l < n; ++l) s += m(i, l) * z[l];
+      mz_(i, c) = s;
+      largest = std::max(largest, std::abs(s));
+    }
+  }
+  // The stage's rows are all implied by the active ones: nothing left to move.
+  if (largest <= kRankThreshold * (1.0 + m.cwiseAbs().maxCoeff())) return;
+  cod_.compute(mz_);
+  const RowsVector residual = target - m * x_;
+  const Vector coeffs = cod_.solve(residual);
+  for (int c = 0; c < free; ++c) {
+    const double* z = basis_.q(r + c);
+    const double w = coeffs(c);
+    for (int l = 0; l < n; ++l) step_(l) += w * z[l];
+  }
+}
+
+void PolytopeLeastSquares::norm_step() {
+  const int n = var_count();
+  step_.setZero();
+  for (int c = basis_.rank(); c < n; ++c) {
+    const double* z = basis_.q(c);
+    double w = 0.0;
+    for (int l = 0; l < n; ++l) w += z[l] * x_(l);
+    for (int l = 0; l < n; ++l) step_(l) -= w * z[l];
+  }
+}
+
+void PolytopeLeastSquares::rows_gradient(const RowsMatrix& m, const RowsVector& target) {
+  const RowsVector error = m * x_ - target;
+  gradient_.noalias() = m.transpose() * error;
+}
+
+bool PolytopeLeastSquares::run(const RowsMatrix* m, const RowsVector* target) {
+  const int rows = constraint_count();
   const double x_scale = 1.0 + x_.cwiseAbs().maxCoeff();
-  bool converged = false;
+  std::array<double, NullSpaceBasis::kMax> lambda;
   for (int iter = 0; iter < kMaxIterations; ++iter) {
     ++iterations_;
-    build_working_basis();
-    const int cols = held_count_ + working_count_;
-    const int rank = cols > 0 ? static_cast<int>(qr_.rank()) : 0;
-    const int free = static_cast<int>(n) - rank;
-
-    Vector step = Vector::Zero(n);
-    if (free > 0) {
-      const auto z = q_.rightCols(free);
-      mz_.noalias() = m * z;
-      cod_.compute(mz_);
-      RowsVector residual = target - m * x_;
-      Vector coeffs = cod_.solve(residual);
-      step.noalias() = z * coeffs;
+    if (m != nullptr) {
+      rows_step(*m, *target);
+    } else {
+      norm_step();
     }
 
-    if (step.cwiseAbs().maxCoeff() > 1e-13 * x_scale) {
+    const double step_size = step_.cwiseAbs().maxCoeff();
+    if (step_size > 1e-13 * x_scale) {
       double alpha = 1.0;
       int blocking = -1;
-      const double step_size = step.cwiseAbs().maxCoeff();
-      for (int j = 0; j < a_.rows(); ++j) {
-        if (in_working_[static_cast<std::size_t>(j)]) continue;
-        const double ap = a_.row(j).dot(step);
-        if (ap <= 1e-12 * step_size) continue;
-        const double room = std::max(0.0, b_(j) - a_.row(j).dot(x_));
+      for (int j = 0; j < rows; ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        if (in_working_[k]) continue;
+        const double ap = a0_[k] * step_(i0_[k]) + a1_[k] * step_(i1_[k]);
+        if (ap <= 1e-12 * step_size * a_norm_[k]) continue;
+        const double room = std::max(0.0, sparse_slack(j));
         if (room < alpha * ap) {
           alpha = room / ap;
           blocking = j;
         }
       }
-      x_.noalias() += alpha * step;
-      if (blocking >= 0 && working_count_ < kMaxVars) {
-        working_[static_cast<std::size_t>(working_count_++)] = blocking;
-        in_working_[static_cast<std::size_t>(blocking)] = true;
-      }
+      x_.noalias() += alpha * step_;
+      if (blocking >= 0) add_working(blocking);
       continue;
     }
 
     // Stationary on the working set: keep it if no multiplier says a constraint is holding
     // the objective back.
-    const double residual = (m * x_ - target).cwiseAbs().maxCoeff();
-    if (working_count_ == 0 || residual <= 1e-12 * (1.0 + target.cwiseAbs().maxCoeff())) {
-      converged = true;
-      break;
+    if (m != nullptr) {
+      const double residual = (*m * x_ - *target).cwiseAbs().maxCoeff();
+      if (residual <= 1e-12 * (1.0 + target->cwiseAbs().maxCoeff())) return true;
+      rows_gradient(*m, *target);
+    } else {
+      gradient_ = x_;
     }
-    const Vector gradient = m.transpose() * (m * x_ - target);
-    const Multipliers lambda = qr_.solve(-gradient);
-    const double tolerance = 1e-9 * (gradient.cwiseAbs().maxCoeff() + 1e-12);
+    int working = 0;
+    for (int k = 0; k < basis_.rank(); ++k) working += basis_.tag(k) >= 0;
+    if (working == 0) return true;
+    const Vector descent = -gradient_;
+    basis_.coefficients(descent.data(), lambda.data());
+    const double tolerance = 1e-9 * (gradient_.cwiseAbs().maxCoeff() + 1e-12);
     int drop = -1;
     double most_negative = -tolerance;
-    for (int k = 0; k < working_count_; ++k) {
-      const double mu = lambda(held_count_ + k);
+    for (int k = 0; k < basis_.rank(); ++k) {
+      if (basis_.tag(k) < 0) continue;
+      const double mu = lambda[static_cast<std::size_t>(k)];
       if (mu < most_negative) {
         most_negative = mu;
         drop = k;
       }
     }
-    if (drop < 0) {
-      converged = true;
-      break;
-    }
-    in_working_[static_cast<std::size_t>(working_[static_cast<std::size_t>(drop)])] = false;
-    working_[static_cast<std::size_t>(drop)] = working_[static_cast<std::size_t>(--working_count_)];
+    if (drop < 0) return true;
+    in_working_[static_cast<std::size_t>(basis_.tag(drop))] = 0;
+    basis_.remove(drop);
+    unpark();
   }
-  hold(m);
-  return converged;
-}
-
-int PolytopeLeastSquares::basis_rank() {
-  build_working_basis();
-  return held_count_ + working_count_ > 0 ? static_cast<int>(qr_.rank()) : 0;
+  return false;
 }
 
 void PolytopeLeastSquares::hold(const RowsMatrix& m) {
   // Keep the held rows and the working set linearly independent, so the multipliers are
-  // unique: a held row already implied by the others adds nothing, and a working constraint
-  // implied by the held rows cannot be blocking anything any more.
-  const int saved_working = working_count_;
-  working_count_ = 0;
-  for (int r = 0; r < m.rows(); ++r) {
+  // unique. A held row already implied by the held ones adds nothing; one implied only with
+  // the help of working constraints replaces one of those, which is then implied by the held
+  // rows and the rest and so cannot block anything while they stay.
+  std::array<double, NullSpaceBasis::kMax> lambda;
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
     held_.row(held_count_) = m.row(r);
-    const int before = held_count_ > 0 ? basis_rank() : 0;
-    ++held_count_;
-    if (basis_rank() == before) --held_count_;
-  }
-  const std::array<int, kMaxVars> candidates = working_;
-  for (int k = 0; k < saved_working; ++k) {
-    const int j = candidates[static_cast<std::size_t>(k)];
-    const int before = basis_rank();
-    working_[static_cast<std::size_t>(working_count_++)] = j;
-    if (basis_rank() == before) {
-      --working_count_;
-      in_working_[static_cast<std::size_t>(j)] = false;
+    const double* row = held_.row(held_count_).data();
+    const int tag = -1 - held_count_;
+    if (basis_.append(row, tag, kRankThreshold)) {
+      ++held_count_;
+      continue;
+    }
+    basis_.coefficients(row, lambda.data());
+    int replace = -1;
+    double largest = 1e-9 * m.row(r).norm();
+    for (int k = 0; k < basis_.rank(); ++k) {
+      const int j = basis_.tag(k);
+      if (j < 0) continue;
+      const double share =
+          std::abs(lambda[static_cast<std::size_t>(k)]) * a_norm_[static_cast<std::size_t>(j)];
+      if (share > largest) {
+        largest = share;
+        replace = k;
+      }
+    }
+    if (replace < 0) continue;
+    const int j = basis_.tag(replace);
+    basis_.remove(replace);
+    unpark();
+    if (basis_.append(row, tag, kRankThreshold)) {
+      in_working_[static_cast<std::size_t>(j)] = 0;
+      ++held_count_;
+    } else {
+      add_working(j);
     }
   }
 }

@@ -10,3 +10,7 @@ omni_unit_test(test_allocator_service SOURCES allocator_service_test.cpp
 target_compile_definitions(test_allocator_service PRIVATE
   OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>")
 add_dependencies(test_allocator_service omni-allocator)
+
+# The fast active-set solver against the first, slow one kept as an oracle.
+omni_unit_test(test_allocator_solver_oracle
+  SOURCES constrained_solver_oracle_test.cpp reference_least_squares.cpp LIBS omni_allocator)

@@ -82,8 +82,6 @@ class ConstrainedAllocator final : public Allocator {
   std::array<PolytopeLeastSquares::RowsMatrix, 4> priority_stages_;
   std::array<std::array<int, 2>, 4> priority_axes_{};
   std::array<int, 4> priority_axis_count_{};
-  PolytopeLeastSquares::RowsMatrix identity_;
-  PolytopeLeastSquares::RowsVector zero_;
   PolytopeLeastSquares::Vector interior_;
   PolytopeLeastSquares::Vector warm_start_;
   bool has_warm_start_ = false;

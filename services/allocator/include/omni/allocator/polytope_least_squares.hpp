@@ -19,18 +19,26 @@
 // active set finishes in a handful of exact steps and reaches the optimum to rounding (the
 // tests ask for 1e-6), and it warm-starts from the last cycle's answer. A blocking constraint
 // always has a p with a.p > 0 while the working rows have C p = 0, so it is independent of
-// them; held rows may be dependent, which the rank-revealing QR absorbs.
+// them; held rows may be dependent, and hold() keeps only the independent ones.
+//
+// Cost: the normals of the held rows and the working set stay factorised (null_space_basis.hpp),
+// updated by one reflection when a constraint joins and one Givens sweep when it leaves, so an
+// iteration is O(n^2) instead of a fresh pivoting QR; each limit row touches one rotor's two
+// unknowns, so the ratio test and the updates read two entries per row, not n.
 //
 // Limits: the multipliers of a degenerate vertex come from a basic least-squares solution, so
-// the method can in principle cycle there; the iteration cap bounds the cost. Storage is fixed
-// at the capacities below; nothing is allocated per call.
+// the method can in principle cycle there; the iteration cap bounds the cost. Every limit row
+// may have at most two non-zeros (the constructor checks). Storage is fixed at the capacities
+// below; nothing is allocated per call.
 
 #include <array>
+#include <cstdint>
 
 #include <Eigen/Core>
 #include <Eigen/QR>
 
 #include "omni/allocator/allocation_model.hpp"
+#include "omni/allocator/null_space_basis.hpp"
 
 namespace omni::allocator {
 
@@ -40,7 +48,6 @@ class PolytopeLeastSquares {
   static constexpr int kMaxConstraints = 320;
   // Objective rows, and held rows in total: a full wrench held, then one row per unknown.
   static constexpr int kMaxRows = kMaxVars + 6;
-  static constexpr int kMaxWorking = kMaxVars + kMaxRows;
 
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
   using ConstraintMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor,
@@ -50,7 +57,7 @@ class PolytopeLeastSquares {
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxRows, kMaxVars>;
   using RowsVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
 
-  // A x <= b; A has as many columns as there are unknowns.
+  // A x <= b; A has as many columns as there are unknowns and at most two non-zeros a row.
   PolytopeLeastSquares(const ConstraintMatrix& a, const ConstraintVector& b);
 
   int var_count() const { return static_cast<int>(a_.cols()); }
@@ -66,36 +73,52 @@ class PolytopeLeastSquares {
   void start(const Vector& x0);
   // One stage; returns false if it stopped at the iteration cap (x is still feasible).
   bool minimise(const RowsMatrix& m, const RowsVector& target);
+  // The same as minimise(identity, zero), the minimum-norm point of what is held, without the
+  // identity's n rows; as a last stage it holds nothing.
+  bool minimise_norm();
   const Vector& x() const { return x_; }
   int iterations() const { return iterations_; }
   // Slack b_j - A_j x of constraint j at the current x.
   double slack(int j) const { return b_(j) - a_.row(j).dot(x_); }
 
  private:
-  using Basis = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxWorking>;
-  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVars, kMaxVars>;
-  using Multipliers = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxWorking, 1>;
+  using Wide = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxVars>;
 
-  void build_working_basis();
-  int basis_rank();
+  // The active-set iterations of one stage: the objective is m's rows, or ||x|| when m is null.
+  bool run(const RowsMatrix* m, const RowsVector* target);
+  // The least-squares step in the null space, into step_.
+  void rows_step(const RowsMatrix& m, const RowsVector& target);
+  void norm_step();
+  // Gradient of the objective at x, into gradient_.
+  void rows_gradient(const RowsMatrix& m, const RowsVector& target);
   void hold(const RowsMatrix& m);
+  bool add_working(int j);
+  void unpark();
+  double sparse_slack(int j) const {
+    const auto k = static_cast<std::size_t>(j);
+    return b_(j) - a0_[k] * x_(i0_[k]) - a1_[k] * x_(i1_[k]);
+  }
 
   ConstraintMatrix a_;
   ConstraintVector b_;
+  // A by rows as (column, value) pairs; a row with one non-zero repeats its column with 0.
+  std::array<int, kMaxConstraints> i0_{}, i1_{};
+  std::array<double, kMaxConstraints> a0_{}, a1_{}, a_norm_{};
+  std::array<std::uint8_t, kMaxConstraints> in_working_{};
+  // Rows marked working that the basis found dependent on it.
+  std::array<int, kMaxConstraints> parked_{};
+  int parked_count_ = 0;
   Vector x_;
   RowsMatrix held_;
   int held_count_ = 0;
-  std::array<int, kMaxVars> working_{};
-  int working_count_ = 0;
-  std::array<bool, kMaxConstraints> in_working_{};
+  NullSpaceBasis basis_;
   int iterations_ = 0;
 
   // Scratch, sized once.
-  Basis ct_;
-  Eigen::ColPivHouseholderQR<Basis> qr_;
-  Square q_;
-  RowsMatrix mz_;
-  Eigen::CompleteOrthogonalDecomposition<RowsMatrix> cod_;
+  Vector step_;
+  Vector gradient_;
+  Wide mz_;
+  Eigen::CompleteOrthogonalDecomposition<Wide> cod_;
 };
 
 }  // namespace omni::allocator
