@@ -88,7 +88,6 @@ ConstrainedAllocator::ConstrainedAllocator(const AllocationModel& model, Tilt ti
       priority_stages_[s].row(k) = b_.row(priority_axes_[s][static_cast<std::size_t>(k)]);
     }
   }
-  warm_start_ = interior_;
   u_.setZero(model.input_count());
   const Eigen::MatrixXd b_dense = b_;
   pinv_ = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(b_dense).pseudoInverse();
@@ -130,14 +129,8 @@ void ConstrainedAllocator::inputs_from_unknowns(const PolytopeLeastSquares::Vect
 void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorSetpoints& out) {
   // The pipeline never passes a non-finite wrench; should one arrive anyway, idle is the answer.
   model::WrenchVector demand = demand_in;
-  if (!demand.allFinite()) {
-    demand.setZero();
-    has_warm_start_ = false;
-  }
+  if (!demand.allFinite()) demand.setZero();
   PolytopeLeastSquares& solver = *solver_;
-  const bool warm =
-      has_warm_start_ && warm_start_.allFinite() && solver.violation(warm_start_) <= 1e-9;
-  solver.start(warm ? warm_start_ : interior_);
 
   const double tolerance = 1e-9 * (1.0 + demand.cwiseAbs().maxCoeff());
   // The minimum-norm exact solution, when it is within the limits, is already the answer of
@@ -152,19 +145,18 @@ void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorS
     finish(out);
     return;
   }
-  PolytopeLeastSquares::RowsVector target = demand;
-  const bool converged = solver.minimise(b_, target);
-  const double miss = (b_ * solver.x() - target).cwiseAbs().maxCoeff();
-  const bool attained = converged && miss <= tolerance;
-  if (!attained) {
-    solver.start(solver.x());
-    for (std::size_t s = 0; s < priority_stages_.size(); ++s) {
-      target.resize(priority_axis_count_[s]);
-      for (int k = 0; k < priority_axis_count_[s]; ++k) {
-        target(k) = demand(priority_axes_[s][static_cast<std::size_t>(k)]);
-      }
-      solver.minimise(priority_stages_[s], target);
+  // Always from the same interior point, never from the last answer: on uncorrelated wrenches
+  // the last answer sits at some far vertex and the stages need 3-4 times the iterations from
+  // there (X500, saturating: 83 mean, 160 at p99.9, against 25 and 39), and the worst case is
+  // what bounds the control cycle.
+  solver.start(interior_);
+  PolytopeLeastSquares::RowsVector target;
+  for (std::size_t s = 0; s < priority_stages_.size(); ++s) {
+    target.resize(priority_axis_count_[s]);
+    for (int k = 0; k < priority_axis_count_[s]; ++k) {
+      target(k) = demand(priority_axes_[s][static_cast<std::size_t>(k)]);
     }
+    solver.minimise(priority_stages_[s], target);
   }
   solver.minimise_norm();
   finish(out);
@@ -172,13 +164,7 @@ void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorS
 
 void ConstrainedAllocator::finish(RotorSetpoints& out) {
   PolytopeLeastSquares& solver = *solver_;
-  if (!solver.x().allFinite()) {
-    solver.start(interior_);
-    has_warm_start_ = false;
-  } else {
-    warm_start_ = solver.x();
-    has_warm_start_ = true;
-  }
+  if (!solver.x().allFinite()) solver.start(interior_);
   inputs_from_unknowns(solver.x(), u_);
   model_.rotors_from_inputs(u_, out);
   out.clear_saturation();

@@ -15,12 +15,13 @@
 // Order (PX4's desaturation order, extended to thrust-x/y):
 //   0. the minimum-norm exact solution B+ v: if it is within the limits it is the answer (for
 //      `conventional`, exact on the axes the rotors can move at all: thrust and torques);
-//   1'. else the whole wrench at once: when it is attainable this is the answer, in one stage;
-//   otherwise, from the best point so far, lexicographically
+//   else, from a fixed interior point, lexicographically
 //   1. roll and pitch torque, 2. vertical force, 3. yaw torque, 4. lateral force;
-//   then, with everything above held, the minimum-norm u. Among exact solutions that is the
-//   pseudo-inverse's own answer whenever the pseudo-inverse is within the limits, so swapping
-//   between the two in the unsaturated region does not move the rotors.
+//   then, with everything above held, the minimum-norm u. An attainable wrench needs no stage
+//   of its own: each stage then meets its axes exactly, so the stages end on the same set
+//   {B u = v} within the limits, and the minimum norm on it is the same unique answer. Among exact
+//   solutions that is the pseudo-inverse's own answer whenever the pseudo-inverse is within the
+//   limits, so swapping between the two in the unsaturated region does not move the rotors.
 //
 // The tilt-locked variant (`conventional`) has only the ver_i as unknowns, with
 // T_min <= ver_i <= T_max: a quad mixer from the same geometry, desaturated in the same order.
@@ -47,7 +48,8 @@ class ConstrainedAllocator final : public Allocator {
   std::string_view name() const override { return name_; }
   const char* refuses_mode(std::uint8_t control_mode) const override;
   void allocate(const model::WrenchVector& demand, RotorSetpoints& out) override;
-  void reset() override { has_warm_start_ = false; }
+  // Nothing carries over from one wrench to the next (allocate() says why).
+  void reset() override {}
 
   // The polytope the allocator works in, over its own unknowns (u, or the ver_i when locked).
   const PolytopeLeastSquares& solver() const { return *solver_; }
@@ -65,7 +67,7 @@ class ConstrainedAllocator final : public Allocator {
     Limit limit;
   };
 
-  // Flags and rotor values from the solver's point, which becomes the next warm start.
+  // Flags and rotor values from the solver's point.
   void finish(RotorSetpoints& out);
 
   const AllocationModel& model_;
@@ -83,8 +85,6 @@ class ConstrainedAllocator final : public Allocator {
   std::array<std::array<int, 2>, 4> priority_axes_{};
   std::array<int, 4> priority_axis_count_{};
   PolytopeLeastSquares::Vector interior_;
-  PolytopeLeastSquares::Vector warm_start_;
-  bool has_warm_start_ = false;
   InputVector u_;
 };
 

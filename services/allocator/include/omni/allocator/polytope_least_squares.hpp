@@ -17,7 +17,7 @@
 //
 // Why this method: the problems are tiny (2N <= 16 unknowns, a few dozen constraints), an
 // active set finishes in a handful of exact steps and reaches the optimum to rounding (the
-// tests ask for 1e-6), and it warm-starts from the last cycle's answer. A blocking constraint
+// tests ask for 1e-6), and it can start from any feasible point. A blocking constraint
 // always has a p with a.p > 0 while the working rows have C p = 0, so it is independent of
 // them; held rows may be dependent, and hold() keeps only the independent ones.
 //
