@@ -7,9 +7,6 @@
 // each accepted actuator_command it records CLOCK_MONOTONIC now − origin_ns and publishes
 // p50/p99/max of each second in `health`. The sim time comes from `hal_status` (10 Hz), the
 // CPU from /proc/<pid>/stat of the pids the services put in `health`.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -27,7 +24,7 @@
 
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
-#include "omni/launch/child_process.hpp"
+#include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace {
@@ -37,73 +34,6 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 const std::array<const char*, 4> kServices = {"estimator", "controller", "allocator", "hal-sim"};
-
-// omni-launch and, through it, the graph; stopped in order on destruction, so an early return
-// or an exception leaves no process behind.
-class Graph {
- public:
-  Graph(const std::string& launcher, const std::vector<std::string>& args,
-        const std::string& log_path)
-      : log_(std::fopen(log_path.c_str(), "w")) {
-    if (!log_) throw std::runtime_error("cannot write " + log_path);
-    launch::SpawnRequest req;
-    req.path = launcher;
-    req.argv.push_back(launcher);
-    req.argv.insert(req.argv.end(), args.begin(), args.end());
-    req.env = launch::current_environment();
-    const launch::SpawnedChild child = launch::spawn_child(req);
-    pid_ = child.pid;
-    fd_ = child.output_fd;
-  }
-  ~Graph() {
-    stop();
-    std::fclose(log_);
-  }
-  Graph(const Graph&) = delete;
-  Graph& operator=(const Graph&) = delete;
-
-  pid_t pid() const { return pid_; }
-
-  // Drains the graph's log (a full pipe would block the services' logging); false once the
-  // launcher has exited.
-  bool pump() {
-    char buf[8192];
-    for (;;) {
-      const ssize_t n = fd_ >= 0 ? ::read(fd_, buf, sizeof buf) : 0;
-      if (n <= 0) break;
-      std::fwrite(buf, 1, static_cast<std::size_t>(n), log_);
-    }
-    if (pid_ < 0) return false;
-    int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      return false;
-    }
-    return true;
-  }
-
-  void stop() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      const auto deadline = Clock::now() + 30s;
-      while (pump() && Clock::now() < deadline) std::this_thread::sleep_for(20ms);
-      if (pid_ > 0) {
-        ::kill(-pid_, SIGKILL);
-        ::waitpid(pid_, nullptr, 0);
-        pid_ = -1;
-      }
-    }
-    pump();
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-    std::fflush(log_);
-  }
-
- private:
-  std::FILE* log_;
-  pid_t pid_ = -1;
-  int fd_ = -1;
-};
 
 // utime + stime of a process, in seconds; nullopt once it is gone.
 std::optional<double> cpu_seconds(pid_t pid) {
@@ -175,7 +105,7 @@ class Bench {
                                   "--arg",
                                   lockstep ? "hal-sim=--lockstep" : "hal-sim=--realtime"};
     args.insert(args.end(), o_.launch_args.begin(), o_.launch_args.end());
-    Graph graph(o_.launcher, args, o_.log);
+    launch::LauncherChild graph(o_.launcher, args, o_.log);
     graph_ = &graph;
     if (!wait([&] { return graph_up(); }, 120s)) return fail("the graph did not come up");
     // The estimator needs its first poses before the controller lets it arm.
@@ -403,7 +333,7 @@ class Bench {
   const Options& o_;
   bus::Node node_;
   bus::Publisher<msg::Command> command_pub_;
-  Graph* graph_ = nullptr;
+  launch::LauncherChild* graph_ = nullptr;
   std::map<std::string, std::uint8_t> state_;
   std::map<std::string, pid_t> pids_;
   std::map<std::uint64_t, std::vector<msg::CommandAck>> acks_;

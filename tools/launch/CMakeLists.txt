@@ -26,6 +26,7 @@ target_compile_definitions(omni_launch_spec PRIVATE OMNI_LAUNCH_BUILD_BIN_DIRS="
 add_library(omni_launch STATIC
   src/child_process.cpp
   src/health_watch.cpp
+  src/launcher_child.cpp
   src/supervisor.cpp)
 target_link_libraries(omni_launch PUBLIC omni_launch_spec omni_bus PRIVATE spdlog::spdlog)
 

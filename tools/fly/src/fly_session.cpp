@@ -12,10 +12,11 @@
 #include <memory>
 #include <optional>
 
-#include "graph_process.hpp"
+#include "hal_roles.hpp"
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
+#include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
@@ -109,7 +110,7 @@ class Session {
   // Spins (and pumps the graph's log) until `done` or the wall-clock limit; false on timeout
   // or when the graph has exited.
   bool wait(const std::function<bool()>& done, std::chrono::milliseconds limit,
-            GraphProcess* graph) {
+            launch::LauncherChild* graph) {
     const auto deadline = Clock::now() + limit;
     while (!done()) {
       if (Clock::now() > deadline || Clock::now() > overall_deadline_) return false;
@@ -129,7 +130,7 @@ class Session {
 
   // Moves the simulation on to `stamp` (the HAL's time base) and waits there until that step
   // has been answered and the rest of its data has arrived.
-  bool run_to(std::uint64_t stamp, GraphProcess* graph) {
+  bool run_to(std::uint64_t stamp, launch::LauncherChild* graph) {
     const std::uint64_t keep = last_command_id_;
     const auto ack =
         command(msg::CMD_SIM_RUN_UNTIL, o_.physics, o_.physics, graph, static_cast<double>(stamp));
@@ -145,14 +146,14 @@ class Session {
     settle(graph);
     return true;
   }
-  bool run_for(std::chrono::nanoseconds d, GraphProcess* graph) {
+  bool run_for(std::chrono::nanoseconds d, launch::LauncherChild* graph) {
     return run_to(sim_ns_ + static_cast<std::uint64_t>(d.count()), graph);
   }
 
   // Until `done`. Stepping, the simulation moves on `chunk` at a time and `done` is judged at
   // the pauses only, so the decision falls on the same step in every run.
   bool until(const std::function<bool()>& done, std::chrono::nanoseconds chunk,
-             std::chrono::milliseconds limit, GraphProcess* graph) {
+             std::chrono::milliseconds limit, launch::LauncherChild* graph) {
     if (!stepping_) return wait(done, limit, graph);
     const auto deadline = Clock::now() + limit;
     settle(graph);
@@ -162,7 +163,7 @@ class Session {
     return true;
   }
   // A pause between retries: sim time when stepping, wall time otherwise.
-  void pass(std::chrono::milliseconds d, GraphProcess* graph) {
+  void pass(std::chrono::milliseconds d, launch::LauncherChild* graph) {
     if (stepping_) {
       run_for(d, graph);
     } else {
@@ -175,7 +176,7 @@ class Session {
   // not latched, so one sent before a reader has matched is lost. The primary's ack, or
   // nullopt when it never came.
   std::optional<msg::CommandAck> command(std::uint8_t kind, const std::string& target,
-                                         const std::string& primary, GraphProcess* graph,
+                                         const std::string& primary, launch::LauncherChild* graph,
                                          double p0 = 0.0, const std::string& text = {},
                                          const std::vector<std::string>& also = {}) {
     for (int attempt = 0; attempt < 10; ++attempt) {
@@ -267,7 +268,7 @@ class Session {
 
   // Long enough for the last step's other topics (sent before its actuator command, by other
   // writers) to land, and for a lost datagram to be repaired (10 ms heartbeat).
-  void settle(GraphProcess* graph) {
+  void settle(launch::LauncherChild* graph) {
     wait([] { return false; }, 15ms, graph);
   }
 
@@ -369,7 +370,8 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   std::filesystem::create_directories(o.out);
   Session s(o);
   s.set_overall_deadline(wall0 + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3)));
-  GraphProcess graph(o.attach ? std::string() : o.launcher, launch_args(o), o.out + "/launch.log");
+  launch::LauncherChild graph(o.attach ? std::string() : o.launcher, launch_args(o),
+                              o.out + "/launch.log");
   std::uint64_t sim0 = 0;
 
   const auto fail = [&](std::string why) {

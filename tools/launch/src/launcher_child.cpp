@@ -1,4 +1,4 @@
-#include "graph_process.hpp"
+#include "omni/launch/launcher_child.hpp"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -9,44 +9,33 @@
 #include <thread>
 
 #include "omni/launch/child_process.hpp"
-#include "omni/launch/graph_file.hpp"
 
-namespace omni::fly {
+namespace omni::launch {
 
-void resolve_hal_roles(const std::string& graph_file, std::string& hal, std::string& physics) {
-  if (hal.empty()) {
-    hal = "hal-sim";
-    for (const auto& s : launch::load_graph_file(graph_file).services) {
-      if (s.name == "hal-px4") hal = s.name;
-    }
-  }
-  if (physics.empty()) physics = hal == "hal-px4" ? "px4-emulator" : hal;
-}
-
-GraphProcess::GraphProcess(const std::string& launcher, const std::vector<std::string>& args,
-                           const std::string& log_path) {
+LauncherChild::LauncherChild(const std::string& launcher, const std::vector<std::string>& args,
+                             const std::string& log_path) {
   log_ = std::fopen(log_path.c_str(), "w");
   if (!log_) throw std::runtime_error("cannot write " + log_path);
   if (launcher.empty()) {
     attached_ = true;
     return;
   }
-  launch::SpawnRequest req;
+  SpawnRequest req;
   req.path = launcher;
   req.argv.push_back(launcher);
   req.argv.insert(req.argv.end(), args.begin(), args.end());
-  req.env = launch::current_environment();
-  const launch::SpawnedChild child = launch::spawn_child(req);
+  req.env = current_environment();
+  const SpawnedChild child = spawn_child(req);
   pid_ = child.pid;
   fd_ = child.output_fd;
 }
 
-GraphProcess::~GraphProcess() {
+LauncherChild::~LauncherChild() {
   stop();
   if (log_) std::fclose(log_);
 }
 
-bool GraphProcess::pump() {
+bool LauncherChild::pump() {
   if (attached_) return true;
   char buf[8192];
   for (;;) {
@@ -64,7 +53,7 @@ bool GraphProcess::pump() {
   return true;
 }
 
-void GraphProcess::stop() {
+void LauncherChild::stop() {
   if (pid_ > 0) {
     ::kill(pid_, SIGTERM);
     // The launcher stops the services in reverse order; give it their stop timeouts.
@@ -86,4 +75,4 @@ void GraphProcess::stop() {
   if (log_) std::fflush(log_);
 }
 
-}  // namespace omni::fly
+}  // namespace omni::launch
