@@ -31,7 +31,7 @@ bool NullSpaceBasis::append_sparse(int i0, double a0, int i1, double a1, int tag
     const double* col = q(j);
     w[static_cast<std::size_t>(j)] = a0 * col[i0] + a1 * col[i1];
   }
-  return append_projected(w, std::hypot(a0, a1), tag, tolerance);
+  return append_projected(w, std::sqrt(a0 * a0 + a1 * a1), tag, tolerance);
 }
 
 bool NullSpaceBasis::append_projected(std::array<double, kMax>& w, double norm, int tag,
@@ -74,7 +74,8 @@ void NullSpaceBasis::remove(int k) {
   for (int i = k; i < r_; ++i) {
     const double a = re(i, i);
     const double b = re(i + 1, i);
-    const double h = std::hypot(a, b);
+    // Entries are unit-scale (normals and B rows), so no over- or underflow guard is needed.
+    const double h = std::sqrt(a * a + b * b);
     if (h == 0.0) continue;
     const double c = a / h;
     const double s = b / h;

@@ -105,32 +105,93 @@ bool PolytopeLeastSquares::minimise_norm() {
   return run(nullptr, nullptr);
 }
 
+namespace {
+double dot(const double* a, const double* b, int n) {
+  double s = 0.0;
+  for (int i = 0; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+
+// Minimum-norm c of min ||W c - rho|| for W of one or two rows (every priority stage), by
+// Gram-Schmidt on the rows, the longer first, with the COD's relative rank test: a pivoting
+// QR of a 2 x f matrix costs more than the rest of an iteration.
+void small_min_norm(std::array<std::array<double, kMaxInputs>, 2>& w, int rows, int f,
+                    std::array<double, 2> rho, double* c) {
+  std::array<double, 2> norm2 = {dot(w[0].data(), w[0].data(), f), 0.0};
+  if (rows == 2) norm2[1] = dot(w[1].data(), w[1].data(), f);
+  if (rows == 2 && norm2[1] > norm2[0]) {
+    std::swap(w[0], w[1]);
+    std::swap(norm2[0], norm2[1]);
+    std::swap(rho[0], rho[1]);
+  }
+  const double l00 = std::sqrt(norm2[0]);
+  double* q0 = w[0].data();
+  for (int i = 0; i < f; ++i) q0[i] /= l00;
+  if (rows == 1) {
+    for (int i = 0; i < f; ++i) c[i] = q0[i] * rho[0] / l00;
+    return;
+  }
+  // Second row: its part along q0, and the rest (twice, for orthogonality to rounding).
+  double* q1 = w[1].data();
+  double l10 = 0.0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double along = dot(q1, q0, f);
+    l10 += along;
+    for (int i = 0; i < f; ++i) q1[i] -= along * q0[i];
+  }
+  const double l11 = std::sqrt(dot(q1, q1, f));
+  if (l11 <= kRankThreshold * l00) {
+    // Rank one, W = [l00; l10] q0^T: the least-squares multiple of q0.
+    const double y = (l00 * rho[0] + l10 * rho[1]) / (l00 * l00 + l10 * l10);
+    for (int i = 0; i < f; ++i) c[i] = y * q0[i];
+    return;
+  }
+  const double y0 = rho[0] / l00;
+  const double y1 = (rho[1] - l10 * y0) / l11;
+  for (int i = 0; i < f; ++i) c[i] = y0 * q0[i] + y1 * q1[i] / l11;
+}
+}  // namespace
+
 void PolytopeLeastSquares::rows_step(const RowsMatrix& m, const RowsVector& target) {
   const int n = var_count();
   const int r = basis_.rank();
   const int free = n - r;
   step_.setZero();
   if (free == 0) return;
-  const auto rows = m.rows();
-  mz_.resize(rows, free);
+  const auto rows = static_cast<int>(m.rows());
+  std::array<std::array<double, kMaxVars>, 2> small;
+  if (rows > 2) mz_.resize(rows, free);
   double largest = 0.0;
   for (int c = 0; c < free; ++c) {
     const double* z = basis_.q(r + c);
-    for (Eigen::Index i = 0; i < rows; ++i) {
-      double s = 0.0;
-      for (int l = 0; l < n; ++l) s += m(i, l) * z[l];
-      mz_(i, c) = s;
+    for (int i = 0; i < rows; ++i) {
+      const double s = dot(m.row(i).data(), z, n);
+      if (rows > 2) {
+        mz_(i, c) = s;
+      } else {
+        small[static_cast<std::size_t>(i)][static_cast<std::size_t>(c)] = s;
+      }
       largest = std::max(largest, std::abs(s));
     }
   }
   // The stage's rows are all implied by the active ones: nothing left to move.
   if (largest <= kRankThreshold * (1.0 + m.cwiseAbs().maxCoeff())) return;
-  cod_.compute(mz_);
-  const RowsVector residual = target - m * x_;
-  const Vector coeffs = cod_.solve(residual);
+  std::array<double, kMaxVars> coeffs;
+  if (rows <= 2) {
+    std::array<double, 2> residual{};
+    for (int i = 0; i < rows; ++i) {
+      residual[static_cast<std::size_t>(i)] = target(i) - dot(m.row(i).data(), x_.data(), n);
+    }
+    small_min_norm(small, rows, free, residual, coeffs.data());
+  } else {
+    cod_.compute(mz_);
+    const RowsVector residual = target - m * x_;
+    const Vector solved = cod_.solve(residual);
+    for (int c = 0; c < free; ++c) coeffs[static_cast<std::size_t>(c)] = solved(c);
+  }
   for (int c = 0; c < free; ++c) {
     const double* z = basis_.q(r + c);
-    const double w = coeffs(c);
+    const double w = coeffs[static_cast<std::size_t>(c)];
     for (int l = 0; l < n; ++l) step_(l) += w * z[l];
   }
 }

@@ -79,7 +79,7 @@ class PolytopeLeastSquares {
   const Vector& x() const { return x_; }
   int iterations() const { return iterations_; }
   // Slack b_j - A_j x of constraint j at the current x.
-  double slack(int j) const { return b_(j) - a_.row(j).dot(x_); }
+  double slack(int j) const { return sparse_slack(j); }
 
  private:
   using Wide = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxVars>;
