@@ -6,6 +6,11 @@
 //   attainable   B u for random u inside the constrained allocator's constraint model
 //   saturating   random wrenches up to several times the vehicle's authority
 // Each call is timed on its own with steady_clock (about 20-30 ns of the figure is the clock).
+// The workload is then run twice more and each wrench keeps its fastest time ("best_of_3"):
+// on a shared machine a preemption lands in one pass, not in all three, so those percentiles
+// show the allocator's own worst case and the plain ones what a loaded machine adds to it.
+// No allocator keeps state between calls that changes its work (the constrained ones always
+// start from the same point), so the three passes do the same computation.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +18,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "omni/allocator/allocation_model.hpp"
@@ -68,28 +74,42 @@ std::vector<model::WrenchVector> saturating(int n, std::mt19937& rng) {
   return out;
 }
 
-struct Timing {
+struct Percentiles {
   double p50, p99, p999, max;
 };
 
-Timing time_allocator(allocator::Allocator& a, const std::vector<model::WrenchVector>& ws) {
-  std::vector<double> ns;
-  ns.reserve(ws.size());
-  allocator::RotorSetpoints r;
-  for (int warm = 0; warm < 100; ++warm)
-    a.allocate(ws[static_cast<std::size_t>(warm) % ws.size()], r);
-  for (const auto& w : ws) {
-    const auto t0 = std::chrono::steady_clock::now();
-    a.allocate(w, r);
-    const auto t1 = std::chrono::steady_clock::now();
-    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
-  }
+Percentiles percentiles(std::vector<double> ns) {
   std::sort(ns.begin(), ns.end());
   const auto at = [&](double q) {
     return ns[std::min(ns.size() - 1,
                        static_cast<std::size_t>(q * static_cast<double>(ns.size())))];
   };
   return {at(0.5), at(0.99), at(0.999), ns.back()};
+}
+
+struct Timing {
+  Percentiles first;      // the first pass, each call once
+  Percentiles best_of_3;  // each wrench's fastest of three passes
+};
+
+Timing time_allocator(allocator::Allocator& a, const std::vector<model::WrenchVector>& ws) {
+  std::vector<double> first;
+  std::vector<double> best(ws.size(), 1e300);
+  first.reserve(ws.size());
+  allocator::RotorSetpoints r;
+  for (int warm = 0; warm < 100; ++warm)
+    a.allocate(ws[static_cast<std::size_t>(warm) % ws.size()], r);
+  for (int pass = 0; pass < 3; ++pass) {
+    for (std::size_t k = 0; k < ws.size(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      a.allocate(ws[k], r);
+      const auto t1 = std::chrono::steady_clock::now();
+      const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count();
+      if (pass == 0) first.push_back(ns);
+      best[k] = std::min(best[k], ns);
+    }
+  }
+  return {percentiles(std::move(first)), percentiles(std::move(best))};
 }
 
 double coverage(allocator::Allocator& a, const AllocationModel& m,
@@ -128,8 +148,12 @@ int main(int argc, char** argv) {
     first = false;
     for (const auto& [load, ws] : loads) {
       const Timing t = time_allocator(*a, ws);
-      std::printf("\"%s_ns\": {\"p50\": %.0f, \"p99\": %.0f, \"p99.9\": %.0f, \"max\": %.0f}, ",
-                  load, t.p50, t.p99, t.p999, t.max);
+      const Percentiles& f = t.first;
+      const Percentiles& b = t.best_of_3;
+      std::printf(
+          "\"%s_ns\": {\"p50\": %.0f, \"p99\": %.0f, \"p99.9\": %.0f, \"max\": %.0f, "
+          "\"best_of_3\": {\"p50\": %.0f, \"p99.9\": %.0f, \"max\": %.0f}}, ",
+          load, f.p50, f.p99, f.p999, f.max, b.p50, b.p999, b.max);
     }
     std::printf("\"attainable_coverage_1pct\": %.4f}", coverage(*a, m, loads[1].second));
   }
