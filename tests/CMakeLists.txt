@@ -7,9 +7,12 @@ target_link_libraries(omni_test_support PUBLIC omni_bus)
 #
 # SERIAL: the test flies a graph on the wall clock (real-time watchdogs, trip times, soft
 # landings), so ctest runs it alone; beside another graph on a 2-core CI machine its timing
-# would measure the neighbour. Lockstep flights need no such care.
+# would measure the neighbour.
+# GRAPH: the test runs a whole lockstep graph (five or more processes, each a DDS
+# participant). One such graph at a time: two of them on 2 cores, plus the build's
+# leftovers, stalled a step for seconds in CI. Unit tests still run beside it.
 function(omni_unit_test name)
-  cmake_parse_arguments(ARG "SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL;GRAPH" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -22,9 +25,13 @@ function(omni_unit_test name)
   if(ARG_SERIAL)
     set(serial TRUE)
   endif()
+  set(lock "")
+  if(ARG_GRAPH)
+    set(lock RESOURCE_LOCK graph)
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 30
-    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial} ${lock})
 endfunction()
 
 add_subdirectory(unit)

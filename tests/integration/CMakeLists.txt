@@ -29,7 +29,7 @@ add_dependencies(test_integration_hal_sim omni-hal-sim)
 omni_unit_test(test_integration_fly
   SOURCES fly_test.cpp
   LIBS omni_test_support yaml-cpp
-  LABEL integration TIMEOUT 900)
+  LABEL integration TIMEOUT 900 GRAPH)
 target_compile_definitions(test_integration_fly PRIVATE OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>")
 add_dependencies(test_integration_fly omni-fly omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)
@@ -37,7 +37,7 @@ add_dependencies(test_integration_fly omni-fly omni-launch omni-estimator omni-c
 omni_unit_test(test_integration_hal_swap
   SOURCES hal_swap_test.cpp
   LIBS omni_test_support yaml-cpp
-  LABEL integration TIMEOUT 1200)
+  LABEL integration TIMEOUT 1200 GRAPH)
 target_compile_definitions(test_integration_hal_swap PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
   OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>"

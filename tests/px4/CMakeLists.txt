@@ -21,7 +21,7 @@ add_dependencies(test_hal_px4_emulator omni-hal-px4 omni-px4-emulator)
 
 # The whole graph through omni-hal-px4 and the emulator, flown by omni-fly.
 omni_unit_test(test_px4_emulated_flight SOURCES px4_flight_test.cpp
-  LIBS omni_test_support yaml-cpp LABEL integration TIMEOUT 900)
+  LIBS omni_test_support yaml-cpp LABEL integration TIMEOUT 900 GRAPH)
 target_compile_definitions(test_px4_emulated_flight PRIVATE
   OMNI_BIN_FLY="$<TARGET_FILE:omni-fly>"
   OMNI_EMULATOR_DIR="$<TARGET_FILE_DIR:omni-px4-emulator>"
