@@ -5,23 +5,6 @@
 #include <stdexcept>
 
 namespace omni::ctl {
-namespace {
-
-double number(const std::string& s, const char* what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " '" + s + "' is not a number");
-  }
-  return v;
-}
-
-}  // namespace
 
 CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& hal,
                                   std::uint64_t command_id) {
@@ -34,11 +17,11 @@ CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& 
   if (kind != "motor" && kind != "servo") {
     throw std::invalid_argument("kind '" + kind + "' is neither motor nor servo");
   }
-  const double index = number(a.args[1], "INDEX");
+  const double index = parse_number(a.args[1], "INDEX");
   if (index < 0 || index != std::floor(index) || index > 31) {
     throw std::invalid_argument("INDEX must be a rotor index of the vehicle file (0, 1, ...)");
   }
-  double value = number(a.args[2], "VALUE");
+  double value = parse_number(a.args[2], "VALUE");
   if (kind == "motor") {
     if (value < 0.0 || value > 1.0) {
       throw std::invalid_argument("a motor VALUE is a thrust fraction in 0..1");

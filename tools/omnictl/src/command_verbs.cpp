@@ -11,19 +11,6 @@ namespace omni::ctl {
 
 namespace {
 
-double number(const std::string& text, const char* what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(std::string(what) + ": not a finite number: '" + text + "'");
-  return v;
-}
-
 void expect_args(const std::string& verb, const std::vector<std::string>& args, std::size_t lo,
                  std::size_t hi, const char* usage) {
   if (args.size() < lo || args.size() > hi)
@@ -37,6 +24,19 @@ void set_text(msg::Command& c, const std::string& text, const char* what) {
 }
 
 }  // namespace
+
+double parse_number(const std::string& text, const char* what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(std::string(what) + ": not a finite number: '" + text + "'");
+  return v;
+}
 
 CommandRequest make_request(const std::string& verb, const std::vector<std::string>& args,
                             std::uint64_t command_id) {
@@ -54,7 +54,7 @@ CommandRequest make_request(const std::string& verb, const std::vector<std::stri
     expect_args(verb, args, 0, 1, "[HEIGHT_M]");
     c.kind = msg::CMD_TAKEOFF;
     if (!args.empty()) {
-      c.param[0] = number(args[0], "height");
+      c.param[0] = parse_number(args[0], "height");
       if (c.param[0] <= 0.0) throw std::invalid_argument("height: must be positive");
     }
   } else if (verb == "land" || verb == "hold") {
@@ -79,7 +79,7 @@ CommandRequest make_request(const std::string& verb, const std::vector<std::stri
     expect_args(verb, args, 2, 2, "NAME VALUE");
     c.kind = msg::CMD_SET_PARAM;
     set_text(c, args[0], "parameter name");
-    c.param[0] = number(args[1], "value");
+    c.param[0] = parse_number(args[1], "value");
   } else if (verb == "allocator") {
     expect_args(verb, args, 1, 1, "NAME");
     c.kind = msg::CMD_SET_ALLOCATOR;

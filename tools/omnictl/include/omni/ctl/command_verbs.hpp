@@ -37,6 +37,10 @@ CommandRequest make_request(const std::string& verb, const std::vector<std::stri
 
 const char* ack_result_name(std::uint8_t result);
 
+// A verb's numeric argument: the whole text a finite number, or std::invalid_argument naming
+// `what` ("height: not a finite number: 'x'").
+double parse_number(const std::string& text, const char* what);
+
 // The acks of one command, as they come.
 class AckCollector {
  public:
