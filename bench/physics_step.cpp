@@ -54,8 +54,12 @@ void hovering(benchmark::State& state, const std::string& which) {
   state.counters["airborne"] = static_cast<double>(airborne) / static_cast<double>(k);
 }
 
-void BM_SimulatorStepX500(benchmark::State& s) { hovering(s, "x500"); }
-void BM_SimulatorStepHexa(benchmark::State& s) { hovering(s, "hexa"); }
+void BM_SimulatorStepX500(benchmark::State& s) {
+  hovering(s, "x500");
+}
+void BM_SimulatorStepHexa(benchmark::State& s) {
+  hovering(s, "hexa");
+}
 
 void BM_RotorWrenchMapX500(benchmark::State& state) {
   const VehicleSpec& v = vehicle("x500");

@@ -15,10 +15,9 @@
 namespace omni::model {
 namespace {
 
-using testing::hexa;
 using testing::at;
+using testing::hexa;
 using testing::x500;
-
 
 double tilt_from_level_rad(const Eigen::Quaterniond& attitude) {
   const Eigen::Vector3d down_body_in_world = attitude * Eigen::Vector3d::UnitZ();

@@ -13,11 +13,10 @@
 namespace omni::model {
 namespace {
 
+using testing::at;
 using testing::constant;
 using testing::hexa;
-using testing::at;
 using testing::x500;
-
 
 ActuatorCommand hover_command(const SimulatorCore& sim) {
   ActuatorCommand command = sim.make_command();

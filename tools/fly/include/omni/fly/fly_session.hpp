@@ -21,9 +21,10 @@ struct FlyOptions {
   std::string dds = "fastdds";
   int domain = 0;
   bool realtime = false;  // the HAL on the wall clock instead of lockstep
-  // Lockstep: how long the physics (hal-sim or the PX4 emulator) waits for a step's command before it counts the step missed.
-  // Longer than the HAL's own 200 ms: a flight is a measurement, and on a loaded machine
-  // (CI on 2 cores beside other graphs) one stalled process must not change the flight.
+  // Lockstep: how long the physics (hal-sim or the PX4 emulator) waits for a step's command before
+  // it counts the step missed. Longer than the HAL's own 200 ms: a flight is a measurement, and on
+  // a loaded machine (CI on 2 cores beside other graphs) one stalled process must not change the
+  // flight.
   double step_timeout_ms = 2000.0;
   std::string out;
   double takeoff_m = 1.5;
