@@ -13,4 +13,5 @@ add_dependencies(test_allocator_service omni-allocator)
 
 # The fast active-set solver against the first, slow one kept as an oracle.
 omni_unit_test(test_allocator_solver_oracle
-  SOURCES constrained_solver_oracle_test.cpp reference_least_squares.cpp LIBS omni_allocator)
+  SOURCES constrained_solver_oracle_test.cpp reference_least_squares.cpp LIBS omni_allocator
+  TIMEOUT 300)

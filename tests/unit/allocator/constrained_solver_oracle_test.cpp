@@ -113,14 +113,23 @@ model::WrenchVector mixed(std::mt19937& rng, double mass_kg) {
   return v;
 }
 
+// The unoptimised, sanitised build (make test-asan, Debug) runs Eigen and the reference solver
+// two orders of magnitude slower: a tenth of the wrenches there still sends the sanitisers
+// through every path of both solvers, within the test's timeout. The release run checks all.
+#ifdef NDEBUG
+constexpr int kShare = 1;
+#else
+constexpr int kShare = 10;
+#endif
+
 void expect_agreement(const model::VehicleSpec& vehicle) {
   const double mass = vehicle.mass_kg;
-  const Agreement sat =
-      compare(vehicle, 1500, [](std::mt19937& rng) { return saturating(rng, 15.0, 5.0, 80.0); });
-  const Agreement yaw =
-      compare(vehicle, 500, [](std::mt19937& rng) { return saturating(rng, 2.0, 8.0, 30.0); });
+  const Agreement sat = compare(vehicle, 1500 / kShare,
+                                [](std::mt19937& rng) { return saturating(rng, 15.0, 5.0, 80.0); });
+  const Agreement yaw = compare(vehicle, 500 / kShare,
+                                [](std::mt19937& rng) { return saturating(rng, 2.0, 8.0, 30.0); });
   const Agreement mid =
-      compare(vehicle, 1500, [mass](std::mt19937& rng) { return mixed(rng, mass); });
+      compare(vehicle, 1500 / kShare, [mass](std::mt19937& rng) { return mixed(rng, mass); });
   ::testing::Test::RecordProperty(
       "worst_x_difference", std::to_string(std::max({sat.worst_x, yaw.worst_x, mid.worst_x})));
 }
