@@ -17,6 +17,7 @@
 
 #include "domain_lease.hpp"
 #include "process.hpp"
+#include "wait.hpp"
 
 namespace omni::test {
 namespace {
@@ -66,12 +67,9 @@ class HalSwap : public ::testing::Test {
     ASSERT_EQ(status.exit_code, 0) << status.output << launcher_->output();
     // omnictl hears the health topic before omni-launch has finished its bring-up; a HAL
     // stopped in between "ended before it was healthy" and the launcher stops the whole graph.
-    const auto up_by = std::chrono::steady_clock::now() + 30s;
-    while (launcher_->output().find("graph 'sim' up") == std::string::npos &&
-           std::chrono::steady_clock::now() < up_by) {
-      std::this_thread::sleep_for(20ms);
-    }
-    ASSERT_NE(launcher_->output().find("graph 'sim' up"), std::string::npos) << launcher_->output();
+    ASSERT_TRUE(wait_until(
+        [&] { return launcher_->output().find("graph 'sim' up") != std::string::npos; }, 30s))
+        << launcher_->output();
     before_ = children_of(launcher_->pid());
     for (const char* s : {"omni-estimator", "omni-controller", "omni-allocator", "omni-hal-sim"}) {
       ASSERT_TRUE(before_.count(s)) << s << " not a child of omni-launch\n" << launcher_->output();

@@ -7,54 +7,33 @@
 // trust. Both must reach the same lexicographic optimum, whose last stage (minimum norm) is
 // strictly convex, so their final points must agree whatever path each took.
 //
-// Lexicographic least squares over a polytope, by a primal active-set method.
-//
-//   start(x0)               x0 must satisfy A x0 <= b
-//   minimise(M1, m1)        x = argmin ||M1 x - m1||  over {A x <= b}
-//   minimise(M2, m2)        x = argmin ||M2 x - m2||  over {A x <= b, M1 x = M1 x*} ...
-//
-// Each stage holds what the stages before it reached, which gives strict priorities: a lower
-// stage can never trade away a higher one. Method (Nocedal & Wright §16.5, for a possibly
-// semi-definite objective): from a feasible point, take the minimum-norm least-squares step in
-// the null space of the held rows and the working set, shorten it at the first blocking
-// constraint and add that one, or, when the step is zero, drop the working constraint with the
-// most negative multiplier. Every iterate is feasible, so stopping at the iteration cap still
-// leaves a point inside the limits, only not the optimum.
-//
-// Why this method: the problems are tiny (2N <= 16 unknowns, a few dozen constraints), an
-// active set finishes in a handful of exact steps and reaches the optimum to rounding (the
-// tests ask for 1e-6), and it warm-starts from the last cycle's answer. A blocking constraint
-// always has a p with a.p > 0 while the working rows have C p = 0, so it is independent of
-// them; held rows may be dependent, which the rank-revealing QR absorbs.
-//
-// Limits: the multipliers of a degenerate vertex come from a basic least-squares solution, so
-// the method can in principle cycle there; the iteration cap bounds the cost. Storage is fixed
-// at the capacities below; nothing is allocated per call.
+// Same interface, stages and constraint model as PolytopeLeastSquares (see its header for the
+// method), and its capacities and types, so the tests hand one solver's problem to the other.
+// Unlike it, this one keeps the working set from the last solve when start() is called, and
+// absorbs dependent held rows in its rank-revealing QR.
 
 #include <array>
 
 #include <Eigen/Core>
 #include <Eigen/QR>
 
-#include "omni/allocator/allocation_model.hpp"
+#include "omni/allocator/polytope_least_squares.hpp"
 
 namespace omni::allocator {
 
 class ReferenceLeastSquares {
  public:
-  static constexpr int kMaxVars = kMaxInputs;
-  static constexpr int kMaxConstraints = 320;
-  // Objective rows, and held rows in total: a full wrench held, then one row per unknown.
-  static constexpr int kMaxRows = kMaxVars + 6;
+  using Fast = PolytopeLeastSquares;
+  static constexpr int kMaxVars = Fast::kMaxVars;
+  static constexpr int kMaxConstraints = Fast::kMaxConstraints;
+  static constexpr int kMaxRows = Fast::kMaxRows;
   static constexpr int kMaxWorking = kMaxVars + kMaxRows;
 
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVars, 1>;
-  using ConstraintMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor,
-                                         kMaxConstraints, kMaxVars>;
-  using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraints, 1>;
-  using RowsMatrix =
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxRows, kMaxVars>;
-  using RowsVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+  using Vector = Fast::Vector;
+  using ConstraintMatrix = Fast::ConstraintMatrix;
+  using ConstraintVector = Fast::ConstraintVector;
+  using RowsMatrix = Fast::RowsMatrix;
+  using RowsVector = Fast::RowsVector;
 
   // A x <= b; A has as many columns as there are unknowns.
   ReferenceLeastSquares(const ConstraintMatrix& a, const ConstraintVector& b);
