@@ -176,7 +176,8 @@ TEST_F(HalSwap, SimToSimKeepsThePipelineAndFlies) {
 TEST_F(HalSwap, SimToPx4KeepsThePipelineAndFliesThroughTheEmulator) {
   stop_hal_sim();
   start_hal({OMNI_BIN_HAL_PX4, "--lockstep"});
-  start_hal({OMNI_BIN_PX4_EMULATOR, "--lockstep", "--imu-rate-hz", "250"});
+  start_hal(
+      {OMNI_BIN_PX4_EMULATOR, "--lockstep", "--imu-rate-hz", "250", "--step-timeout-ms", "2000"});
   RunResult r;
   const YAML::Node report = fly_attached("hal-px4", r);
   expect_flown(report, r, explain(r));
