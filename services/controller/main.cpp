@@ -69,12 +69,14 @@ int main(int argc, char** argv) {
       svc.health().set_state(msg::SERVICE_OK, shown);
     }
   };
+  msg::WrenchSetpoint last_wrench{};
   const auto drain = [&] {
     const msg::AllocatorStatus* paired = nullptr;
     while (const msg::VehicleState* s = gate.next(paired)) {
       const std::uint64_t t0 = runtime::monotonic_ns();
       const auto& out = ctl.on_state(*s, paired);
       wrench_pub.write(out.wrench);
+      last_wrench = out.wrench;
       gate.sent(out.wrench.hdr.origin_ns);
       if (out.has_reference) reference_pub.write(out.reference);
       if (out.status_due) status_pub.write(out.status);
@@ -85,7 +87,18 @@ int main(int argc, char** argv) {
     }
   };
   node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
-    if (!gate.push(s)) bad_input_log.warn("lockstep queue full: oldest state dropped");
+    switch (gate.push(s)) {
+      case controller::LockstepGate::Arrival::kRepeatRun:
+        wrench_pub.write(last_wrench);
+        return;
+      case controller::LockstepGate::Arrival::kRepeatQueued:
+        return;
+      case controller::LockstepGate::Arrival::kDroppedOldest:
+        bad_input_log.warn("lockstep queue full: oldest state dropped");
+        break;
+      case controller::LockstepGate::Arrival::kQueued:
+        break;
+    }
     drain();
   });
   node.subscribe(bus::topics::allocator_status, [&](const msg::AllocatorStatus& a) {

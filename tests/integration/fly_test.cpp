@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -46,6 +47,22 @@ std::string explain(const Flight& f) {
   }
   if (log.size() > 20000) log = log.substr(log.size() - 20000);
   return f.run.output + "\n--- launch.log (tail)\n" + log;
+}
+
+// The launch log's lines that say why a service refused something or a step was missed.
+std::string refusals(const Flight& f) {
+  std::string out;
+  if (std::FILE* in = std::fopen((f.dir + "/launch.log").c_str(), "r")) {
+    char line[2048];
+    while (std::fgets(line, sizeof line, in)) {
+      const std::string l(line);
+      if (l.find("reject") != std::string::npos || l.find("missed") != std::string::npos ||
+          l.find("said it") != std::string::npos)
+        out += l;
+    }
+    std::fclose(in);
+  }
+  return out.size() > 8000 ? out.substr(0, 8000) : out;
 }
 
 double num(const Flight& f, const char* a, const char* b = nullptr) {
@@ -135,7 +152,9 @@ TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
     const auto key = kv.first.as<std::string>();
     if (machine_dependent.count(key)) continue;
     ASSERT_TRUE(b.report[key]) << key;
-    EXPECT_EQ(YAML::Dump(kv.second), YAML::Dump(b.report[key])) << key;
+    EXPECT_EQ(YAML::Dump(kv.second), YAML::Dump(b.report[key])) << key << "\n--- a\n"
+                                                                << refusals(a) << "--- b\n"
+                                                                << refusals(b);
     ++compared;
   }
   EXPECT_GE(compared, 15u);

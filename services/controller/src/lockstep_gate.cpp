@@ -1,17 +1,23 @@
 #include "omni/controller/lockstep_gate.hpp"
 
+#include "omni/msg/stamp_rules.hpp"
+
 namespace omni::controller {
 
-bool LockstepGate::push(const msg::VehicleState& state) {
-  bool kept = true;
+LockstepGate::Arrival LockstepGate::push(const msg::VehicleState& state) {
+  if (have_pushed_ && msg::same_sample(state.hdr, last_pushed_))
+    return count_ > 0 ? Arrival::kRepeatQueued : Arrival::kRepeatRun;
+  have_pushed_ = true;
+  last_pushed_ = state.hdr;
+  Arrival arrival = Arrival::kQueued;
   if (count_ == kCapacity) {
     head_ = (head_ + 1) % kCapacity;
     --count_;
-    kept = false;
+    arrival = Arrival::kDroppedOldest;
   }
   queue_[(head_ + count_) % kCapacity] = state;
   ++count_;
-  return kept;
+  return arrival;
 }
 
 void LockstepGate::on_allocator_status(const msg::AllocatorStatus& status) {

@@ -174,8 +174,15 @@ int main(int argc, char** argv) {
     if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
     report_events();
   });
+  std::uint64_t repeats_said = 0;
   node.executor().add_timer(std::chrono::milliseconds(1), [&] {
     driver.on_tick(std::chrono::steady_clock::now());
+    if (driver.repeats() != repeats_said) {
+      repeats_said = driver.repeats();
+      if (repeats_said == 1 || repeats_said % 20 == 0)
+        spdlog::info("the graph has not answered the first step yet: said it {} times more",
+                     repeats_said);
+    }
     report_events();
   });
   node.executor().add_timer(std::chrono::milliseconds(100), [&] {

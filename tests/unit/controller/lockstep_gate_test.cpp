@@ -76,6 +76,25 @@ TEST(LockstepGate, ANewClockHasNoPredecessor) {
   EXPECT_NE(g.next(paired), nullptr);
 }
 
+// The HAL's first step said again: a state still waiting is not queued twice, and one that
+// has run asks for its wrench again rather than counting as a stamp that did not advance.
+TEST(LockstepGate, ARepeatedStateIsNotQueuedTwice) {
+  using Arrival = LockstepGate::Arrival;
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  EXPECT_EQ(g.push(state(1)), Arrival::kQueued);
+  g.sent(g.next(paired)->hdr.origin_ns);
+  EXPECT_EQ(g.push(state(1)), Arrival::kRepeatRun);
+  EXPECT_EQ(g.queued(), 0u);
+  EXPECT_EQ(g.push(state(2)), Arrival::kQueued);
+  EXPECT_EQ(g.push(state(2)), Arrival::kRepeatQueued);
+  EXPECT_EQ(g.queued(), 1u);
+  msg::VehicleState next_seq = state(2);
+  ++next_seq.hdr.seq;  // same stamp, another sample: for the controller to judge
+  EXPECT_EQ(g.push(next_seq), Arrival::kQueued);
+  EXPECT_EQ(g.queued(), 2u);
+}
+
 TEST(LockstepGate, RealTimeNeverWaitsAndUsesTheLatest) {
   LockstepGate g(false);
   const msg::AllocatorStatus* paired = nullptr;

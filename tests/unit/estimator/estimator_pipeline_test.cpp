@@ -221,6 +221,38 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
   EXPECT_EQ(rt_sink.states.size(), 1u);
 }
 
+// A lockstep HAL says its first step again until the graph answers it: whatever of it got
+// through the first time is answered again, byte for byte, and nothing counts as rejected.
+TEST(EstimatorPipelineLockstep, ARepeatedSampleIsAnsweredAgainNotRejected) {
+  EstimatorPipeline est({}, /*lockstep=*/true);
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 40, imu_seq, pose_seq);
+  const std::size_t answered = sink.states.size();
+  ASSERT_EQ(answered, 40u);
+  const msg::MocapPose pose = pose_at(40 * kMs, ++pose_seq);
+  const msg::Imu imu = imu_at(40 * kMs, ++imu_seq, pose_seq);
+  est.on_imu(imu, sink);
+  est.on_imu(imu, sink);  // said again while it still waits for its pose
+  EXPECT_EQ(sink.states.size(), answered) << "held: answered once its pose comes";
+  est.on_mocap(pose, sink);
+  ASSERT_EQ(sink.states.size(), answered + 1);
+  est.on_mocap(pose, sink);
+  est.on_imu(imu, sink);
+  ASSERT_EQ(sink.states.size(), answered + 2);
+  EXPECT_EQ(
+      std::memcmp(&sink.states[answered], &sink.states[answered + 1], sizeof(msg::VehicleState)),
+      0);
+  EXPECT_EQ(est.counters().repeats, 3u);
+  EXPECT_EQ(est.rejected_total(), 0u);
+  EXPECT_TRUE(sink.rejections.empty()) << sink.rejections.front();
+  // The same stamp under a new seq is not a repeat: a writer that did not advance its clock.
+  msg::Imu stuck = imu;
+  ++stuck.hdr.seq;
+  est.on_imu(stuck, sink);
+  EXPECT_EQ(est.counters().imu_rejected, 1u);
+}
+
 TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
   // The same stream twice: once in publish order, once with every pose arriving late (after
   // the imu that names it, and after the next pose's imu too). Lockstep pairing must make

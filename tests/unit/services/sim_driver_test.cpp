@@ -32,12 +32,14 @@ struct Rig {
   std::unique_ptr<SimDriver> driver;
   WallClock::time_point t0 = WallClock::now();
 
-  Rig(bool lockstep, double imu_rate_hz = 1000.0) {
+  Rig(bool lockstep, double imu_rate_hz = 1000.0,
+      std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200)) {
     hal_options.lockstep = lockstep;
     hal_options.scenario.imu.rate_hz = imu_rate_hz;
     hal = std::make_unique<SimHal>(vehicle, hal_options);
     SimDriver::Options o;
     o.lockstep = lockstep;
+    o.step_timeout = step_timeout;
     driver = std::make_unique<SimDriver>(*hal, sink, o);
     driver->start(t0);
   }
@@ -74,6 +76,21 @@ TEST(SimDriver, BeforeAnyAnswerATimeoutResendsTheFirstStep) {
   ASSERT_EQ(r.sink.imu_stamps.size(), 3u);
   EXPECT_EQ(r.sink.imu_stamps[2], r.sink.imu_stamps[0]);
   EXPECT_EQ(r.hal->status().missed_steps, 0u);
+}
+
+// omni-fly's 2 s step timeout must not cost a start 2 s per repeat; after the first answer a
+// step waits the whole timeout.
+TEST(SimDriver, TheFirstStepIsSaidAgainSoonerThanALongStepTimeout) {
+  Rig r(true, 1000.0, 2s);
+  r.driver->on_tick(r.t0 + 260ms);
+  EXPECT_EQ(r.driver->repeats(), 1u);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0 + 300ms);
+  EXPECT_EQ(r.driver->steps(), 1u);
+  r.driver->on_tick(r.t0 + 1000ms);
+  EXPECT_EQ(r.hal->status().missed_steps, 0u);
+  r.driver->on_tick(r.t0 + 2310ms);
+  EXPECT_EQ(r.hal->status().missed_steps, 1u);
+  EXPECT_EQ(r.driver->repeats(), 1u);
 }
 
 TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {

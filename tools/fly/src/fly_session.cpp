@@ -242,6 +242,11 @@ class Session {
     for (const auto& [name, h] : health_) n += h.rejected_inputs;
     return n;
   }
+  std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service() const {
+    std::vector<std::pair<std::string, std::uint64_t>> out;
+    for (const auto& [name, h] : health_) out.emplace_back(name, h.rejected_inputs);
+    return out;
+  }
   void watch_mission(std::uint64_t command_id) { mission_command_id_ = command_id; }
   std::uint64_t last_command_id() const { return last_command_id_; }
 
@@ -521,6 +526,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   r.completed = fly_script();
   r.missed_steps = s.hal().missed_steps;
   r.rejected_inputs = s.rejected_inputs();
+  r.rejected_by_service = s.rejected_by_service();
   graph.stop();
   if (!s.flush_all()) {
     r.completed = false;
@@ -559,6 +565,12 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
     windows += fmt::format("{}{:.6f}", i ? ", " : "", m.window_pos_max_m[i]);
   }
   windows += "]";
+  std::string by_service = "{";
+  for (std::size_t i = 0; i < r.rejected_by_service.size(); ++i) {
+    by_service += fmt::format("{}{}: {}", i ? ", " : "", str(r.rejected_by_service[i].first),
+                              r.rejected_by_service[i].second);
+  }
+  by_service += "}";
   return fmt::format(
       "{{\n"
       "  \"vehicle\": {}, \"mission\": {}, \"mode\": {}, \"allocator\": {}, \"dds\": {},\n"
@@ -570,7 +582,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       "  \"attitude\": {{\"max_abs_roll_deg\": {:.4f}, \"max_abs_pitch_deg\": {:.4f}, "
       "\"rms_tilt_deg\": {:.4f}, \"yaw_rms_deg\": {:.4f}}},\n"
       "  \"latency_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
-      "  \"missed_steps\": {}, \"rejected_inputs\": {}, \"saturated_fraction\": {:.6f},\n"
+      "  \"missed_steps\": {}, \"rejected_inputs\": {}, \"rejected_by_service\": {},\n"
+      "  \"saturated_fraction\": {:.6f},\n"
       "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {},\n"
       "  \"window_pos_max_m\": {}\n"
       "}}\n",
@@ -580,8 +593,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
       m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,
       m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50, m.latency_us.p99, m.latency_us.max,
-      r.missed_steps, r.rejected_inputs, m.saturated_fraction, m.max_touchdown_speed_m_s, swaps,
-      windows);
+      r.missed_steps, r.rejected_inputs, by_service, m.saturated_fraction,
+      m.max_touchdown_speed_m_s, swaps, windows);
 }
 
 }  // namespace omni::fly

@@ -1,5 +1,6 @@
 #include "omni/hal_sim/sim_driver.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace omni::hal_sim {
@@ -14,10 +15,14 @@ void SimDriver::start(WallClock::time_point now) {
   sink_.publish(out);
   if (!options_.lockstep) return;
   if (out.imu_due) {
-    pairing_.await(out.imu.hdr.stamp_ns, now);
+    await_first_answer(out.imu.hdr.stamp_ns, now);
   } else {
     run_until_awaiting(now);
   }
+}
+
+void SimDriver::await_first_answer(std::uint64_t imu_stamp_ns, WallClock::time_point now) {
+  pairing_.await(imu_stamp_ns, now, std::min(options_.first_step_repeat, options_.step_timeout));
 }
 
 void SimDriver::step_once() {
@@ -71,7 +76,11 @@ void SimDriver::run_until_awaiting(WallClock::time_point now) {
     step_once();
     const SimHal::Outputs& out = hal_.sense_outputs();
     if (out.imu_due && !hal_.fallback_engaged()) {
-      pairing_.await(out.imu.hdr.stamp_ns, now);
+      if (answered_once_) {
+        pairing_.await(out.imu.hdr.stamp_ns, now);
+      } else {
+        await_first_answer(out.imu.hdr.stamp_ns, now);
+      }
       return;
     }
   }
@@ -130,7 +139,7 @@ void SimDriver::on_tick(WallClock::time_point now) {
       // depend on how long discovery took.
       const SimHal::Outputs& out = hal_.sense_outputs();
       sink_.publish(out);
-      pairing_.await(out.imu.hdr.stamp_ns, now);
+      await_first_answer(out.imu.hdr.stamp_ns, now);
       ++repeats_;
       return;
     }

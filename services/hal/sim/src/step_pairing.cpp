@@ -6,8 +6,13 @@ StepPairing::StepPairing(std::chrono::nanoseconds timeout, std::uint32_t fallbac
     : timeout_(timeout), fallback_after_(fallback_after) {}
 
 void StepPairing::await(std::uint64_t imu_stamp_ns, WallClock::time_point now) {
+  await(imu_stamp_ns, now, timeout_);
+}
+
+void StepPairing::await(std::uint64_t imu_stamp_ns, WallClock::time_point now,
+                        std::chrono::nanoseconds timeout) {
   awaited_ns_ = imu_stamp_ns;
-  deadline_ = now + timeout_;
+  deadline_ = now + timeout;
   state_ = State::kWaiting;
 }
 

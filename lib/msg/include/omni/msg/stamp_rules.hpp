@@ -15,6 +15,14 @@ inline StampHeader answering(const StampHeader& input, std::uint64_t seq) {
   return StampHeader{input.stamp_ns, input.origin_ns, seq, input.clock_id};
 }
 
+// The same sample said again by its writer: a lockstep HAL repeats its first step until the
+// graph has come up to answer it. A repeat is answered again, never rejected as a stamp that
+// did not advance.
+inline bool same_sample(const StampHeader& a, const StampHeader& b) {
+  return a.stamp_ns == b.stamp_ns && a.origin_ns == b.origin_ns && a.seq == b.seq &&
+         a.clock_id == b.clock_id;
+}
+
 }  // namespace omni::msg
 
 #endif  // OMNI_MSG_STAMP_RULES_HPP

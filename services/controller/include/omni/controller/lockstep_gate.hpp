@@ -25,9 +25,13 @@ class LockstepGate {
 
   explicit LockstepGate(bool lockstep) : lockstep_(lockstep) {}
 
-  // Queues a state; returns false if it was the oldest one that had to be
-  // dropped (cannot happen while the caller drains after every push).
-  bool push(const msg::VehicleState& state);
+  enum class Arrival : std::uint8_t {
+    kQueued,
+    kDroppedOldest,  // the queue was full (cannot happen while the caller drains after each push)
+    kRepeatQueued,   // the newest state said again while it waits: ignored
+    kRepeatRun,      // the newest state said again after it ran: send its wrench again
+  };
+  Arrival push(const msg::VehicleState& state);
   void on_allocator_status(const msg::AllocatorStatus& status);
 
   // The next state ready to run, with the status it pairs with (nullptr when
@@ -52,6 +56,8 @@ class LockstepGate {
   std::uint32_t clock_id_ = 0;
   std::uint32_t reset_count_ = 0;
   bool popped_ = false;
+  bool have_pushed_ = false;
+  msg::StampHeader last_pushed_{};
   std::uint64_t forced_ = 0;
 };
 

@@ -51,6 +51,7 @@ struct PipelineCounters {
   std::uint64_t clock_changes = 0;
   std::uint64_t held = 0;            // imu held in lockstep for its mocap_pose
   std::uint64_t hold_overflows = 0;  // imu released without its mocap_pose
+  std::uint64_t repeats = 0;         // a sample said again by its writer: answered again
 };
 
 class EstimatorPipeline {
@@ -81,6 +82,13 @@ class EstimatorPipeline {
   PipelineCounters counters_;
   bool have_clock_ = false;
   std::uint32_t clock_id_ = 0;
+  // The newest imu and pose heard, and the answer to the newest imu run, for repeats.
+  bool have_imu_in_ = false;
+  msg::StampHeader last_imu_in_{};
+  bool have_pose_in_ = false;
+  msg::StampHeader last_pose_in_{};
+  bool have_answer_ = false;
+  msg::VehicleState last_answer_{};
   bool have_imu_stamp_ = false;
   std::uint64_t last_imu_stamp_ns_ = 0;
   std::uint64_t newest_mocap_seq_ = 0;

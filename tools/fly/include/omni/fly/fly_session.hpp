@@ -53,6 +53,8 @@ struct FlyResult {
   double wall_time_s = 0.0;
   std::uint64_t missed_steps = 0;
   std::uint64_t rejected_inputs = 0;
+  // The same by service, in name order: which stage refused what, from its health.
+  std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service;
   std::vector<std::string> swap_results;  // one line per swap: "t name: result reason"
   double mission_start_s = 0.0;           // sim time
   double mission_end_s = 0.0;

@@ -38,6 +38,10 @@ class SimDriver {
   struct Options {
     bool lockstep = false;
     std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200);
+    // Until the first answer, the first step is said again this often (at most step_timeout):
+    // a graph still discovering itself loses what was said before it matched, and each repeat
+    // is answered as a repeat, so saying it often costs nothing but shortens the start.
+    std::chrono::nanoseconds first_step_repeat = std::chrono::milliseconds(250);
     std::uint32_t max_catch_up_steps = 50;
   };
 
@@ -69,6 +73,7 @@ class SimDriver {
   // Lockstep: steps on until a step's imu has to be answered.
   void run_until_awaiting(WallClock::time_point now);
   void pace(WallClock::time_point now);
+  void await_first_answer(std::uint64_t imu_stamp_ns, WallClock::time_point now);
   bool at_limit() const;
 
   SimHal& hal_;

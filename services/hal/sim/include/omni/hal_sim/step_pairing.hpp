@@ -18,6 +18,9 @@ class StepPairing {
   StepPairing(std::chrono::nanoseconds timeout, std::uint32_t fallback_after);
 
   void await(std::uint64_t imu_stamp_ns, WallClock::time_point now);
+  // The same with another timeout for this one step.
+  void await(std::uint64_t imu_stamp_ns, WallClock::time_point now,
+             std::chrono::nanoseconds timeout);
   // True when the command answers the step being awaited.
   bool answer(std::uint64_t origin_ns);
 
