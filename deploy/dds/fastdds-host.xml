@@ -20,6 +20,13 @@
           <address>127.0.0.1</address>
         </interfaceWhiteList>
         <maxInitialPeersRange>120</maxInitialPeersRange>
+        <!-- 4 MiB socket buffers, where net.core.rmem_max / wmem_max allow (the kernel caps a
+             larger request silently). A 208 KiB default holds ~20 ms of a lockstep graph's
+             datagrams; a recorder that fell behind that much overflowed it, its NACKs and
+             the repairs then overflowed the writers' sockets too, and the whole graph
+             crawled at one step per second (docs/PERFORMANCE.md, "socket buffers"). -->
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <sendBufferSize>4194304</sendBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

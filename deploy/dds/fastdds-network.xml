@@ -12,6 +12,9 @@
       <transport_descriptor>
         <transport_id>omni_udp</transport_id>
         <type>UDPv4</type>
+        <!-- As in fastdds-host.xml; raise net.core.rmem_max for them to take effect. -->
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <sendBufferSize>4194304</sendBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="omni_network" is_default_profile="true">

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,6 +30,10 @@ Process::Process(std::vector<std::string> argv, Env env) : log_path_(make_log_pa
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
     ::setpgid(0, 0);
+    // A test killed by ctest's timeout runs no destructor: without this its graph would go on
+    // flying, and loading the machine, for the rest of the run.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() == 1) ::_exit(127);
     const int fd = ::open(log_path_.c_str(), O_WRONLY | O_TRUNC);
     ::dup2(fd, STDOUT_FILENO);
     ::dup2(fd, STDERR_FILENO);
