@@ -111,6 +111,15 @@ for env in "$HERE"/env/*.env; do
   fi
 done
 
+# The socket buffer maxima the DDS profiles need, applied at once when installed for real.
+SYSCTL_CONF="$DESTDIR$SYSCONFDIR/sysctl.d/60-omnirotor.conf"
+before=$changed
+put "$HERE/sysctl/60-omnirotor.conf" "$SYSCTL_CONF" 0644
+if [ "$changed" -gt "$before" ] && [ "$SYSTEMCTL" -eq 1 ] && [ "$(id -u)" -eq 0 ] &&
+  command -v sysctl > /dev/null; then
+  sysctl -q -p "$SYSCTL_CONF" && say "applied $SYSCTL_CONF"
+fi
+
 if [ "$SYSTEMCTL" -eq 1 ] && [ "$(id -u)" -eq 0 ]; then
   if ! getent passwd omni > /dev/null; then
     useradd --system --user-group --no-create-home --home-dir /var/lib/omnirotor \

@@ -210,6 +210,9 @@ TEST(InstallCompanion, IsIdempotentAndKeepsALocallyEditedEnvironmentFile) {
   EXPECT_TRUE(fs::exists(units / "omni@.service"));
   EXPECT_TRUE(fs::exists(units / "omni.target"));
   EXPECT_TRUE(fs::exists(units / "omni@hal-px4.service.d" / "order.conf"));
+  std::ifstream sysctl_conf(d.path() / "etc" / "sysctl.d" / "60-omnirotor.conf");
+  const std::string sysctl_text((std::istreambuf_iterator<char>(sysctl_conf)), {});
+  EXPECT_NE(sysctl_text.find("net.core.rmem_max = 4194304"), std::string::npos) << sysctl_text;
   // The units carry this install's paths.
   std::ifstream unit(units / "omni@.service");
   const std::string text((std::istreambuf_iterator<char>(unit)), {});
