@@ -237,11 +237,6 @@ class Session {
   bool has_controller_status() const { return has_controller_; }
   std::uint64_t sim_ns() const { return sim_ns_; }
   FlightRecord& record() { return rec_; }
-  std::uint64_t rejected_inputs() const {
-    std::uint64_t n = 0;
-    for (const auto& [name, h] : health_) n += h.rejected_inputs;
-    return n;
-  }
   std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service() const {
     std::vector<std::pair<std::string, std::uint64_t>> out;
     for (const auto& [name, h] : health_) out.emplace_back(name, h.rejected_inputs);
@@ -525,8 +520,8 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
 
   r.completed = fly_script();
   r.missed_steps = s.hal().missed_steps;
-  r.rejected_inputs = s.rejected_inputs();
   r.rejected_by_service = s.rejected_by_service();
+  for (const auto& [name, n] : r.rejected_by_service) r.rejected_inputs += n;
   graph.stop();
   if (!s.flush_all()) {
     r.completed = false;
