@@ -1,6 +1,6 @@
 add_library(omni_test_support STATIC support/domain_lease.cpp support/process.cpp)
 target_include_directories(omni_test_support PUBLIC support)
-target_link_libraries(omni_test_support PUBLIC omni_bus)
+target_link_libraries(omni_test_support PUBLIC omni_bus PRIVATE omni_launch)
 
 # Each TEST is its own ctest entry and process, so a test's domain lease and
 # any process-wide state (signal flags, DDS factories) stay its own.

@@ -24,3 +24,8 @@ target_compile_definitions(test_launch_companion PRIVATE
   OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
   OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>")
 add_dependencies(test_launch_companion omni-estimator omni-controller omni-allocator omni-hal-sim)
+
+# Starting a child: what it inherits.
+omni_unit_test(test_launch_child
+  SOURCES child_process_test.cpp
+  LIBS omni_launch)

@@ -1,5 +1,7 @@
 #include "process.hpp"
 
+#include "omni/launch/child_process.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -40,6 +42,7 @@ Process::Process(std::vector<std::string> argv, Env env) : log_path_(make_log_pa
     const int devnull = ::open("/dev/null", O_RDONLY);
     ::dup2(devnull, STDIN_FILENO);
     for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+    launch::close_inherited_fds();
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);

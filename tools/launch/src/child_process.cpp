@@ -24,6 +24,16 @@ std::map<std::string, std::string> current_environment() {
   return env;
 }
 
+void close_inherited_fds() {
+  if (::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC) == 0) return;
+  // Kernels before 5.11 have no close_range.
+  const long open_max = ::sysconf(_SC_OPEN_MAX);
+  for (int fd = 3; fd < (open_max > 0 ? open_max : 1024); ++fd) {
+    const int flags = ::fcntl(fd, F_GETFD);
+    if (flags >= 0) ::fcntl(fd, F_SETFD, flags | FD_CLOEXEC);
+  }
+}
+
 ExitStatus exit_status_from_wait(int wait_status) {
   ExitStatus s;
   if (WIFEXITED(wait_status)) s.code = WEXITSTATUS(wait_status);
@@ -72,6 +82,10 @@ SpawnedChild spawn_child(const SpawnRequest& request) {
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
     ::dup2(out[1], STDOUT_FILENO);
     ::dup2(out[1], STDERR_FILENO);
+    // Whatever this process has open, its DDS sockets included, stays with it: a service
+    // holding its launcher's receive socket kept that port bound and its buffer filled after
+    // the launcher had gone. Close-on-exec rather than close, so err[1] lasts until the exec.
+    close_inherited_fds();
     ::execve(request.path.c_str(), argv.data(), envp.data());
     const int e = errno;
     [[maybe_unused]] auto n = ::write(err[1], &e, sizeof e);

@@ -31,6 +31,10 @@ struct SpawnedChild {
 // that will outlive the children: the parent-death signal follows it.
 SpawnedChild spawn_child(const SpawnRequest& request);
 
+// Marks every descriptor above stderr close-on-exec, so an exec'd child starts with stdin,
+// stdout and stderr only. Async-signal-safe: for use between fork and exec.
+void close_inherited_fds();
+
 // The environment of this process, as a map.
 std::map<std::string, std::string> current_environment();
 
