@@ -129,8 +129,21 @@ class Session {
   bool stepping() const { return stepping_; }
 
   // Moves the simulation on to `stamp` (the HAL's time base) and waits there until that step
-  // has been answered and the rest of its data has arrived.
+  // has been answered and the rest of its data has arrived. The HAL waits for the pipeline,
+  // not for this recorder, so a longer run goes in chunks: the recording is never further
+  // behind than a lockstep writer keeps (qos::kLockstepStream).
   bool run_to(std::uint64_t stamp, launch::LauncherChild* graph) {
+    static constexpr std::uint64_t kChunkNs = 100'000'000;
+    while (sim_ns_ + kChunkNs < stamp) {
+      if (!run_chunk_to(sim_ns_ + kChunkNs, graph)) return false;
+    }
+    return run_chunk_to(stamp, graph);
+  }
+  bool run_for(std::chrono::nanoseconds d, launch::LauncherChild* graph) {
+    return run_to(sim_ns_ + static_cast<std::uint64_t>(d.count()), graph);
+  }
+
+  bool run_chunk_to(std::uint64_t stamp, launch::LauncherChild* graph) {
     const std::uint64_t keep = last_command_id_;
     const auto ack =
         command(msg::CMD_SIM_RUN_UNTIL, o_.physics, o_.physics, graph, static_cast<double>(stamp));
@@ -145,9 +158,6 @@ class Session {
     wait([&] { return last_actuator_ns_ >= stamp; }, 1s, graph);
     settle(graph);
     return true;
-  }
-  bool run_for(std::chrono::nanoseconds d, launch::LauncherChild* graph) {
-    return run_to(sim_ns_ + static_cast<std::uint64_t>(d.count()), graph);
   }
 
   // Until `done`. Stepping, the simulation moves on `chunk` at a time and `done` is judged at

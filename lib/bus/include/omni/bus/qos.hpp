@@ -39,11 +39,15 @@ bool parse_qos_profile(std::string_view text, QosProfile& out);
 namespace qos {
 // Sensor and pipeline streams in real time: only the newest value matters.
 inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1, 0, {}, {}};
-// Lockstep streams: reliable, and the writer keeps a second of 1 kHz samples. The pipeline has
-// only one step in flight, but a recorder outside the loop (omni-fly) may stall for longer
-// than a few steps; a shallower writer history would drop what it has not yet acknowledged.
-inline constexpr Qos kLockstepStream{
-    Reliability::kReliable, Durability::kVolatile, 1024, 0, {}, {}};
+// Lockstep streams: reliable, and the writer keeps the last 256 samples. The pipeline has only
+// one step in flight; a recorder outside the loop (omni-fly) is at most one of its run-until
+// chunks (100 steps) behind, so 256 keeps all it has not acknowledged. Deeper costs a late
+// joiner: Fast DDS 2.9 positions a volatile reader that matches mid-stream with a GAP over the
+// writer's whole history, which the reader walks one sequence number at a time (two syscalls
+// each), and repeats while the two are out of step. At 1024 that walk kept omni-fly --attach's
+// receive thread busy for tens of seconds and the flight missed its HAL's acks
+// (docs/ARCHITECTURE.md, "Late joiners").
+inline constexpr Qos kLockstepStream{Reliability::kReliable, Durability::kVolatile, 256, 0, {}, {}};
 // Operator commands and their acks.
 inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
 // State a late joiner needs at once (health, hal_status).
