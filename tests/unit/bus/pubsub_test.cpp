@@ -99,6 +99,40 @@ TEST_P(PubSub, ALateJoinerSeesLatchedHealthAtOnce) {
   EXPECT_EQ(sub.received(), 1u);
 }
 
+// A lockstep writer offers its history to late joiners; a pipeline stage must not be handed
+// old samples, a recorder (late_joiner_history) takes them (docs/ARCHITECTURE.md, "Late
+// joiners").
+TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
+  Node a("a", options(QosProfile::kLockstep));
+  auto pub = a.publish(topics::imu);
+  for (std::uint64_t i = 1; i <= 10; ++i) {
+    msg::Imu m;
+    m.hdr.seq = i;
+    ASSERT_TRUE(pub.write(m));
+  }
+  Node stage("stage", options(QosProfile::kLockstep));
+  NodeOptions ro = options(QosProfile::kLockstep);
+  ro.late_joiner_history = true;
+  Node recorder("recorder", ro);
+  std::vector<std::uint64_t> stage_got;
+  std::vector<std::uint64_t> recorder_got;
+  auto s1 =
+      stage.subscribe(topics::imu, [&](const msg::Imu& m) { stage_got.push_back(m.hdr.seq); });
+  auto s2 = recorder.subscribe(topics::imu,
+                               [&](const msg::Imu& m) { recorder_got.push_back(m.hdr.seq); });
+  ASSERT_TRUE(test::spin_until([&] { return s1.matched() == 1 && s2.matched() == 1; }, 10s, stage));
+  ASSERT_TRUE(test::spin_until([&] { return !recorder_got.empty() && recorder_got.back() == 10; },
+                               10s, recorder));
+  // Long enough for the history to have reached the stage too, had it been sent.
+  test::spin_until([] { return false; }, 500ms, stage);
+  EXPECT_TRUE(stage_got.empty()) << stage_got.size() << " old samples reached a pipeline stage";
+  msg::Imu next;
+  next.hdr.seq = 11;
+  ASSERT_TRUE(pub.write(next));
+  ASSERT_TRUE(test::spin_until([&] { return !stage_got.empty(); }, 10s, stage));
+  EXPECT_EQ(stage_got, (std::vector<std::uint64_t>{11}));
+}
+
 TEST_P(PubSub, AForeignIncompatibleQosIsCountedOnBothSides) {
   // Inside the project both ends take QoS from one declaration; a foreign
   // participant can still disagree. Emulate one with a second declaration.

@@ -29,6 +29,9 @@ struct NodeOptions {
   // Reliable readers keep at least this many samples (0: the topic's depth). A recorder sets
   // it so that a stall of its own (a slow disk) loses nothing of a lockstep run.
   std::uint32_t min_reader_depth = 0;
+  // Readers take what a writer keeps for late joiners (Qos::reader_durability): a recorder that
+  // joins a running graph is sent the lockstep writers' history rather than positioned past it.
+  bool late_joiner_history = false;
 };
 
 // OMNI_DDS, OMNI_DOMAIN and OMNI_QOS_PROFILE over the defaults. Throws

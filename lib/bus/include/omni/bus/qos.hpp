@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace omni::bus {
@@ -22,6 +23,9 @@ struct Qos {
   std::uint32_t reader_depth = 0;
   std::chrono::nanoseconds deadline{0};
   std::chrono::nanoseconds liveliness_lease{0};
+  // What an ordinary reader asks for when it differs from the writer's offer; a node with
+  // NodeOptions::late_joiner_history takes the writer's. Empty = the writer's.
+  std::optional<Durability> reader_durability{};
 
   constexpr std::uint32_t depth_for_reader() const { return reader_depth ? reader_depth : depth; }
 
@@ -41,13 +45,15 @@ namespace qos {
 inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1, 0, {}, {}};
 // Lockstep streams: reliable, and the writer keeps the last 256 samples. The pipeline has only
 // one step in flight; a recorder outside the loop (omni-fly) is at most one of its run-until
-// chunks (100 steps) behind, so 256 keeps all it has not acknowledged. Deeper costs a late
-// joiner: Fast DDS 2.9 positions a volatile reader that matches mid-stream with a GAP over the
-// writer's whole history, which the reader walks one sequence number at a time (two syscalls
-// each), and repeats while the two are out of step. At 1024 that walk kept omni-fly --attach's
-// receive thread busy for tens of seconds and the flight missed its HAL's acks
-// (docs/ARCHITECTURE.md, "Late joiners").
-inline constexpr Qos kLockstepStream{Reliability::kReliable, Durability::kVolatile, 256, 0, {}, {}};
+// chunks (100 steps) behind, so 256 keeps all it has not acknowledged. The writer offers its
+// history to late joiners (transient-local), and only a recorder takes it; the pipeline's
+// readers stay volatile. Fast DDS 2.9 positions a volatile reader that matches mid-stream with
+// a GAP over the writer's history, which the reader walks one sequence number at a time (two
+// syscalls each), and the two can fall out of step so that the GAP comes at every heartbeat:
+// omni-fly --attach's receive thread then spent minutes in that walk and missed its HAL's acks
+// (docs/ARCHITECTURE.md, "Late joiners"). A transient-local reader is sent the samples instead.
+inline constexpr Qos kLockstepStream{
+    Reliability::kReliable, Durability::kTransientLocal, 256, 0, {}, {}, Durability::kVolatile};
 // Operator commands and their acks.
 inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
 // State a late joiner needs at once (health, hal_status).
