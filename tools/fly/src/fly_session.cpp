@@ -104,7 +104,8 @@ class Session {
     n.profile = o.realtime ? bus::QosProfile::kRealtime : bus::QosProfile::kLockstep;
     // Two seconds of every 1 kHz stream: the recording keeps up through a slow disk.
     if (o.record_csv) n.min_reader_depth = 2048;
-    // Attached to a running graph, it is a late joiner to every lockstep writer.
+    // It may match a lockstep writer that has already written (always so with --attach): be
+    // sent that writer's history rather than positioned past it (qos::kLockstepStream).
     n.late_joiner_history = true;
     return n;
   }

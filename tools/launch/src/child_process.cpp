@@ -82,9 +82,9 @@ SpawnedChild spawn_child(const SpawnRequest& request) {
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
     ::dup2(out[1], STDOUT_FILENO);
     ::dup2(out[1], STDERR_FILENO);
-    // Whatever this process has open, its DDS sockets included, stays with it: a service
-    // holding its launcher's receive socket kept that port bound and its buffer filled after
-    // the launcher had gone. Close-on-exec rather than close, so err[1] lasts until the exec.
+    // Whatever this process has open, its DDS sockets included, stays with it: every service
+    // held its launcher's sockets, which kept their ports bound for as long as any service
+    // lived. Close-on-exec rather than close, so err[1] lasts until the exec.
     close_inherited_fds();
     ::execve(request.path.c_str(), argv.data(), envp.data());
     const int e = errno;
