@@ -5,14 +5,11 @@
 //   near_hover   hover plus small random torques and forces: the unsaturated flight case
 //   attainable   B u for random u inside the constrained allocator's constraint model
 //   saturating   random wrenches up to several times the vehicle's authority
-// Each call is timed on its own with steady_clock (about 20-30 ns of the figure is the clock).
-// The workload is then run twice more and each wrench keeps its fastest time ("best_of_3"):
-// on a shared machine a preemption lands in one pass, not in all three, so those percentiles
-// show the allocator's own worst case and the plain ones what a loaded machine adds to it.
+// Each call is timed on its own, first pass and best of 3 (call_timing.hpp). "machine" is the
+// same run's reference for the tails: how often this machine interrupts a thread, and what
+// percentiles a computation of fixed length gets here (machine_reference.hpp).
 // No allocator keeps state between calls that changes its work (the constrained ones always
 // start from the same point), so the three passes do the same computation.
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "call_timing.hpp"
+#include "machine_reference.hpp"
 #include "omni/allocator/allocation_model.hpp"
 #include "omni/allocator/allocator_registry.hpp"
 #include "omni/allocator/constrained_allocator.hpp"
@@ -30,6 +29,11 @@
 namespace {
 using namespace omni;
 using allocator::AllocationModel;
+
+// The machine reference (machine_reference.hpp): a clock-only loop's gaps above this count as
+// interruptions, and these lengths of fixed work bracket the allocators' calls.
+constexpr double kGapThresholdNs = 2000.0;
+const std::vector<double> kFixedWorkNs = {250, 500, 1000, 2000, 4000, 8000, 16000};
 
 std::vector<model::WrenchVector> near_hover(const AllocationModel& m, int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> d(-1.0, 1.0);
@@ -74,42 +78,18 @@ std::vector<model::WrenchVector> saturating(int n, std::mt19937& rng) {
   return out;
 }
 
-struct Percentiles {
-  double p50, p99, p999, max;
-};
-
-Percentiles percentiles(std::vector<double> ns) {
-  std::sort(ns.begin(), ns.end());
-  const auto at = [&](double q) {
-    return ns[std::min(ns.size() - 1,
-                       static_cast<std::size_t>(q * static_cast<double>(ns.size())))];
-  };
-  return {at(0.5), at(0.99), at(0.999), ns.back()};
+bench::Timing time_allocator(allocator::Allocator& a, const std::vector<model::WrenchVector>& ws) {
+  allocator::RotorSetpoints r;
+  return bench::time_calls(ws.size(), [&](std::size_t k) { a.allocate(ws[k], r); });
 }
 
-struct Timing {
-  Percentiles first;      // the first pass, each call once
-  Percentiles best_of_3;  // each wrench's fastest of three passes
-};
-
-Timing time_allocator(allocator::Allocator& a, const std::vector<model::WrenchVector>& ws) {
-  std::vector<double> first;
-  std::vector<double> best(ws.size(), 1e300);
-  first.reserve(ws.size());
-  allocator::RotorSetpoints r;
-  for (int warm = 0; warm < 100; ++warm)
-    a.allocate(ws[static_cast<std::size_t>(warm) % ws.size()], r);
-  for (int pass = 0; pass < 3; ++pass) {
-    for (std::size_t k = 0; k < ws.size(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      a.allocate(ws[k], r);
-      const auto t1 = std::chrono::steady_clock::now();
-      const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count();
-      if (pass == 0) first.push_back(ns);
-      best[k] = std::min(best[k], ns);
-    }
-  }
-  return {percentiles(std::move(first)), percentiles(std::move(best))};
+void print_percentiles(const bench::Timing& t) {
+  const bench::Percentiles& f = t.first;
+  const bench::Percentiles& b = t.best_of_3;
+  std::printf(
+      "{\"p50\": %.0f, \"p99\": %.0f, \"p99.9\": %.0f, \"max\": %.0f, "
+      "\"best_of_3\": {\"p50\": %.0f, \"p99.9\": %.0f, \"max\": %.0f}}",
+      f.p50, f.p99, f.p999, f.max, b.p50, b.p999, b.max);
 }
 
 double coverage(allocator::Allocator& a, const AllocationModel& m,
@@ -139,6 +119,7 @@ int main(int argc, char** argv) {
       {"attainable", attainable(m, chord_loss, samples, rng)},
       {"saturating", saturating(samples, rng)}};
 
+  const bench::Interruptions gaps = bench::scan_interruptions(1.0, kGapThresholdNs);
   std::printf("{\"vehicle\": \"%s\", \"samples\": %d, \"allocators\": {", vehicle.name.c_str(),
               samples);
   bool first = true;
@@ -147,16 +128,23 @@ int main(int argc, char** argv) {
     std::printf("%s\n  \"%.*s\": {", first ? "" : ",", static_cast<int>(name.size()), name.data());
     first = false;
     for (const auto& [load, ws] : loads) {
-      const Timing t = time_allocator(*a, ws);
-      const Percentiles& f = t.first;
-      const Percentiles& b = t.best_of_3;
-      std::printf(
-          "\"%s_ns\": {\"p50\": %.0f, \"p99\": %.0f, \"p99.9\": %.0f, \"max\": %.0f, "
-          "\"best_of_3\": {\"p50\": %.0f, \"p99.9\": %.0f, \"max\": %.0f}}, ",
-          load, f.p50, f.p99, f.p999, f.max, b.p50, b.p999, b.max);
+      std::printf("\"%s_ns\": ", load);
+      print_percentiles(time_allocator(*a, ws));
+      std::printf(", ");
     }
     std::printf("\"attainable_coverage_1pct\": %.4f}", coverage(*a, m, loads[1].second));
   }
-  std::printf("\n}}\n");
+  std::printf(
+      "\n},\n\"machine\": {\"interruptions\": {\"threshold_ns\": %.0f, \"seconds\": %.2f, "
+      "\"per_second\": %.0f, \"p50_ns\": %.0f, \"p99_ns\": %.0f, \"stolen\": %.4f}, "
+      "\"fixed_work_ns\": {",
+      kGapThresholdNs, gaps.seconds, gaps.per_second, gaps.p50_ns, gaps.p99_ns, gaps.stolen);
+  first = true;
+  for (const bench::FixedWork& w : bench::time_fixed_work(kFixedWorkNs, samples)) {
+    std::printf("%s\n  \"%.0f\": ", first ? "" : ",", w.length_ns);
+    first = false;
+    print_percentiles(w.timing);
+  }
+  std::printf("\n}}}\n");
   return 0;
 }
