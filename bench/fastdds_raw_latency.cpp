@@ -1,6 +1,10 @@
 // The raw Fast DDS reference for the bus benchmark: the same type, profile,
 // QoS and rate, but no lib/bus. The pong echoes from inside the listener and
 // the ping times echoes there too, so nothing waits for another thread.
+//
+// --closed-loop sends each ping as the previous echo arrives, as ddsperf's ping does without a
+// rate: that is the floor of a lockstep hop, where nobody waits for a timer. --reliable gives
+// both sides the lockstep streams' reliability, with Fast DDS's own acknowledgement traffic.
 #include <time.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -45,7 +49,27 @@ struct Listener : fdds::DataReaderListener {
   std::mutex mutex;
   std::vector<std::uint64_t> rtt;  // ping: time what arrives
   std::atomic<bool> measuring{false};
+  // Closed loop: each echo sends the next ping, until `running` falls.
+  fdds::DataWriter* next_ping = nullptr;
+  std::atomic<bool> running{false};
+  std::atomic<std::uint64_t> sent{0};
+  std::atomic<std::uint64_t> echoes{0};
   Wire sample;
+  Wire ping;
+
+  std::mutex ping_mutex;
+  bool answers_last_ping(const Wire& echo) {
+    std::lock_guard lock(ping_mutex);
+    return echo.hdr().seq() == ping.hdr().seq();
+  }  // the loop's echoes and its stall restart both send
+
+  void send_ping() {
+    std::lock_guard lock(ping_mutex);
+    ping.hdr().seq(ping.hdr().seq() + 1);
+    ping.hdr().stamp_ns(now_ns());
+    next_ping->write(&ping);
+    if (measuring) ++sent;
+  }
 
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
@@ -53,17 +77,22 @@ struct Listener : fdds::DataReaderListener {
       if (!info.valid_data) continue;
       if (echo != nullptr) {
         echo->write(&sample);
-      } else if (measuring) {
-        std::lock_guard lock(mutex);
-        rtt.push_back(now_ns() - sample.hdr().stamp_ns());
+      } else {
+        if (measuring) {
+          std::lock_guard lock(mutex);
+          rtt.push_back(now_ns() - sample.hdr().stamp_ns());
+        }
+        ++echoes;
+        if (running && answers_last_ping(sample)) send_ping();
       }
     }
   }
 };
 
 template <class Q>
-void stream_qos(Q& q) {
-  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+void stream_qos(Q& q, bool reliable) {
+  q.reliability().kind =
+      reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 1;
@@ -82,6 +111,10 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "Pings per second")->check(CLI::PositiveNumber);
   app.add_option("--seconds", seconds, "Measured duration")->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "Unmeasured lead-in, s")->check(CLI::NonNegativeNumber);
+  bool closed_loop = false, reliable = false;
+  app.add_flag("--closed-loop", closed_loop,
+               "Send each ping when the last echo arrives (no rate), like ddsperf ping");
+  app.add_flag("--reliable", reliable, "Reliable instead of best-effort, on both sides");
   CLI11_PARSE(app, argc, argv);
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -99,10 +132,10 @@ int main(int argc, char** argv) {
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-  stream_qos(wq);
+  stream_qos(wq, reliable);
   wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-  stream_qos(rq);
+  stream_qos(rq, reliable);
   Listener listener;
   const bool is_pong = mode == "pong";
   auto* writer = pub->create_datawriter(is_pong ? pong_topic : ping_topic, wq);
@@ -127,28 +160,45 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    Wire m;
+    const auto since_start = [](double s) {
+      return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(s));
+    };
+    listener.next_ping = writer;
     std::uint64_t sent = 0;
-    const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(1.0 / rate));
-    auto next = std::chrono::steady_clock::now();
-    const auto warm_end = next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                     std::chrono::duration<double>(warmup));
-    const auto end = warm_end + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(seconds));
-    while (next < end) {
-      std::this_thread::sleep_until(next);
-      listener.measuring = std::chrono::steady_clock::now() >= warm_end;
-      m.hdr().seq(m.hdr().seq() + 1);
-      m.hdr().stamp_ns(now_ns());
-      writer->write(&m);
-      if (listener.measuring) ++sent;
-      next += period;
+    const auto start = std::chrono::steady_clock::now();
+    const auto warm_end = start + since_start(warmup);
+    const auto end = warm_end + since_start(seconds);
+    if (closed_loop) {
+      // A lost best-effort ping would stop the loop: after 10 ms without an echo, send anew.
+      std::uint64_t seen = 0;
+      listener.running = true;
+      listener.send_ping();
+      while (std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        listener.measuring = std::chrono::steady_clock::now() >= warm_end;
+        const std::uint64_t now_seen = listener.echoes;
+        if (now_seen == seen) listener.send_ping();
+        seen = now_seen;
+      }
+      listener.running = false;
+      sent = listener.sent;
+      rate = static_cast<double>(sent) / seconds;
+    } else {
+      const auto period = since_start(1.0 / rate);
+      auto next = start;
+      while (next < end) {
+        std::this_thread::sleep_until(next);
+        listener.measuring = std::chrono::steady_clock::now() >= warm_end;
+        listener.send_ping();
+        next += period;
+      }
+      sent = listener.sent;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::lock_guard lock(listener.mutex);
-    std::cout << omni::bench::latency_json("fastdds_raw", "fastdds", listener.rtt, sent, rate,
-                                           sizeof(Wire))
+    std::cout << omni::bench::latency_json(closed_loop ? "fastdds_raw_closed_loop" : "fastdds_raw",
+                                           "fastdds", listener.rtt, sent, rate, sizeof(Wire))
               << std::endl;
   }
   participant->delete_contained_entities();

@@ -50,8 +50,8 @@ def graph_table():
     # the HAL's less that lag: imu published -> actuator_command received.
     print("| backend | runs real time / lockstep | HAL figure p50 µs | stamp lag µs | pipeline p50 µs | p99 µs "
           "| worst-second p99 µs | max µs | raw one-way p50 µs | pipeline p50 / (4 × raw) "
-          "| CPU, fraction of one core | lockstep realtime factor |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| CPU, fraction of one core | lockstep realtime factor | lockstep ceiling |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for backend in ("fastdds", "cyclonedds"):
         rt = runs.get(("graph_realtime", backend), [])
         ls = runs.get(("graph_lockstep", backend), [])
@@ -71,9 +71,14 @@ def graph_table():
                 ratio = f"{pipe['p50'] / (4 * raw_p50):.2f}"
         cpu = f"{med(r['cpu_fraction_of_core'] for r in rt):.1%}" if rt else ""
         rtf = f"{med(r['realtime_factor'] for r in ls):.2f}×" if ls else ""
+        # A lockstep step is four hops in a row, so with the backend's own closed-loop reliable
+        # hop (nothing else in the step costing anything) 1 kHz steps run at most this fast.
+        hop = by.get((closed_loop_key[backend], backend))
+        ceiling = f"{1e6 / (4 * hop['one_way_us']['p50']) / 1000:.1f}×" if hop else ""
         n = f"{len(rt)} / {len(ls)}"
         raw_cell = f"{raw_p50:.1f}" if raw_p50 else ""
-        print(f"| {backend} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} |")
+        print(f"| {backend} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} "
+              f"| {ceiling} |")
     for backend in ("fastdds", "cyclonedds"):
         rt = runs.get(("graph_realtime", backend), [])
         if rt:
@@ -91,6 +96,7 @@ def graph_table():
 
 
 raw_key = {"fastdds": "fastdds_raw", "cyclonedds": "ddsperf"}
+closed_loop_key = {"fastdds": "fastdds_raw_closed_loop", "cyclonedds": "ddsperf_closed_loop"}
 if section == "graph":
     graph_table()
     sys.exit(0)

@@ -38,6 +38,14 @@ raw_floors() {
   sleep 0.5
   "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tag_json "$tag" | tee -a "$OUT"
   stop_pong
+  # The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as
+  # the last echo arrives (nobody waits for a timer in lockstep).
+  echo "== raw Fast DDS ping-pong, reliable, closed loop"
+  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
+  sleep 0.5
+  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
+    --closed-loop | tag_json "$tag" | tee -a "$OUT"
+  stop_pong
 
   echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)"
   export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
@@ -46,8 +54,15 @@ raw_floors() {
   # 88 bytes: the size of the bus benchmark's sample.
   ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
   stop_pong
+  # Without a rate ddsperf pings as each pong arrives: reliable (its default), closed loop.
+  ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
+  sleep 0.5
+  ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping size 88 > "$B/ddsperf-closed-loop.txt" 2>&1 || true
+  stop_pong
   unset CYCLONEDDS_URI
   python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tag_json "$tag" | tee -a "$OUT"
+  python3 bench/ddsperf_summary.py "$B/ddsperf-closed-loop.txt" ddsperf_closed_loop |
+    tag_json "$tag" | tee -a "$OUT"
 }
 tag_json() {
   if [ -n "$1" ]; then sed "s/^{/{\"section\": \"$1\", /"; else cat; fi
