@@ -44,14 +44,16 @@ def graph_table():
             else:
                 runs.setdefault((r["name"], r["backend"]), []).append(r)
     med = statistics.median
-    # The HAL's figure is now - origin_ns. In real time origin_ns (the imu stamp) trails the
-    # imu's publication by a lag the graph bench probes (receipt - stamp at a reader, so lag
-    # plus one hop); lag = probe p50 - raw one-way p50 of the same run. The pipeline figure is
-    # the HAL's less that lag: imu published -> actuator_command received.
-    print("| backend | runs real time / lockstep | HAL figure p50 µs | stamp lag µs | pipeline p50 µs | p99 µs "
+    # The HAL times each accepted actuator_command from the publication of the imu it answers
+    # (services/hal/sim imu_publications.hpp), so its figure is the pipeline: imu published ->
+    # actuator_command received. The stamp lag (how far an imu's stamp trails its publication:
+    # the graph bench's probe p50, receipt - stamp at a reader, less the raw one-way p50) is
+    # shown beside it and no longer taken off. Before that change the HAL timed from the stamp
+    # and this table took the lag's median off; results.json files from then read too low here.
+    print("| backend | runs real time / lockstep | stamp lag µs | pipeline p50 µs | p99 µs "
           "| worst-second p99 µs | max µs | raw one-way p50 µs | pipeline p50 / (4 × raw) "
           "| CPU, fraction of one core | lockstep realtime factor | lockstep ceiling |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for backend in ("fastdds", "cyclonedds"):
         rt = runs.get(("graph_realtime", backend), [])
         ls = runs.get(("graph_lockstep", backend), [])
@@ -59,14 +61,13 @@ def graph_table():
         if not rt and not ls:
             continue
         raw_p50 = ref["one_way_us"]["p50"] if ref else 0.0
-        cells = ["", "", "", "", "", ""]
+        cells = ["", "", "", "", ""]
         ratio = ""
         if rt:
             lag = [r["stamp_lag_us"]["p50"] - raw_p50 for r in rt]
-            pipe = {k: med(r["latency_us"][k] - l for r, l in zip(rt, lag)) for k in ("p50", "p99", "max")}
-            worst = max(r["latency_us"]["p99_worst_second"] - l for r, l in zip(rt, lag))
-            cells = [f"{med(r['latency_us']['p50'] for r in rt):.0f}", f"{med(lag):.0f}",
-                     f"{pipe['p50']:.0f}", f"{pipe['p99']:.0f}", f"{worst:.0f}", f"{pipe['max']:.0f}"]
+            pipe = {k: med(r["latency_us"][k] for r in rt) for k in ("p50", "p99", "max")}
+            worst = max(r["latency_us"]["p99_worst_second"] for r in rt)
+            cells = [f"{med(lag):.0f}", f"{pipe['p50']:.0f}", f"{pipe['p99']:.0f}", f"{worst:.0f}", f"{pipe['max']:.0f}"]
             if raw_p50:
                 ratio = f"{pipe['p50'] / (4 * raw_p50):.2f}"
         cpu = f"{med(r['cpu_fraction_of_core'] for r in rt):.1%}" if rt else ""

@@ -3,6 +3,7 @@ add_library(omni_hal_sim STATIC
   src/actuator_test.cpp
   src/disturbance_field.cpp
   src/fallback_lander.cpp
+  src/imu_publications.cpp
   src/scenario.cpp
   src/sim_driver.cpp
   src/sim_hal.cpp

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "omni/bus/topics.hpp"
+#include "omni/hal_sim/imu_publications.hpp"
 #include "omni/hal_sim/scenario.hpp"
 #include "omni/hal_sim/sim_driver.hpp"
 #include "omni/hal_sim/sim_hal.hpp"
@@ -28,6 +29,7 @@ struct BusSink : hal_sim::SimDriver::Sink {
   // hal_status every 100 ms of sim time as well as of wall time: a lockstep run many times
   // faster than real time must not look stale to consumers judging by data time.
   std::function<void()> every_tenth_s;
+  hal_sim::ImuPublications imu_sent;
 
   explicit BusSink(bus::Node& node)
       : imu(node.publish(bus::topics::imu)),
@@ -44,6 +46,7 @@ struct BusSink : hal_sim::SimDriver::Sink {
     // on the wire the shorter that wait.
     for (std::uint32_t i = 0; i < out.mocap_count; ++i) mocap.write(out.mocap[i]);
     if (out.imu_due) {
+      imu_sent.record(out.imu.hdr.stamp_ns, runtime::monotonic_ns());
       imu.write(out.imu);
       feedback.write(out.feedback);
     }
@@ -144,9 +147,12 @@ int main(int argc, char** argv) {
       reject_log.warn("actuator_command rejected ({}): {}", hal_sim::to_string(verdict),
                       hal.gate().last_reason());
     } else if (!lockstep) {
-      // Real time stamps are CLOCK_MONOTONIC, so this is the whole loop's latency.
+      // From the imu's publication, not its stamp (imu_publications.hpp); a command answering
+      // an imu too old to be kept is timed from the stamp, which is then the lesser error.
       const std::uint64_t now = runtime::monotonic_ns();
-      if (now > cmd.hdr.origin_ns) svc.health().record_latency_ns(now - cmd.hdr.origin_ns);
+      const std::uint64_t from =
+          sink.imu_sent.published_at(cmd.hdr.origin_ns).value_or(cmd.hdr.origin_ns);
+      if (now > from) svc.health().record_latency_ns(now - from);
     }
     svc.health().count_loop();
     report_events();
