@@ -57,11 +57,12 @@ struct Listener : fdds::DataReaderListener {
   Wire sample;
   Wire ping;
 
-  std::mutex ping_mutex;
+  std::mutex ping_mutex;  // the loop's echoes and its stall restart both send
+
   bool answers_last_ping(const Wire& echo) {
     std::lock_guard lock(ping_mutex);
     return echo.hdr().seq() == ping.hdr().seq();
-  }  // the loop's echoes and its stall restart both send
+  }
 
   void send_ping() {
     std::lock_guard lock(ping_mutex);
@@ -160,15 +161,15 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    const auto since_start = [](double s) {
+    const auto as_duration = [](double s) {
       return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(s));
     };
     listener.next_ping = writer;
     std::uint64_t sent = 0;
     const auto start = std::chrono::steady_clock::now();
-    const auto warm_end = start + since_start(warmup);
-    const auto end = warm_end + since_start(seconds);
+    const auto warm_end = start + as_duration(warmup);
+    const auto end = warm_end + as_duration(seconds);
     if (closed_loop) {
       // A lost best-effort ping would stop the loop: after 10 ms without an echo, send anew.
       std::uint64_t seen = 0;
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
       sent = listener.sent;
       rate = static_cast<double>(sent) / seconds;
     } else {
-      const auto period = since_start(1.0 / rate);
+      const auto period = as_duration(1.0 / rate);
       auto next = start;
       while (next < end) {
         std::this_thread::sleep_until(next);
