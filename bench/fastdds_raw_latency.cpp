@@ -166,7 +166,6 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(s));
     };
     listener.next_ping = writer;
-    std::uint64_t sent = 0;
     const auto start = std::chrono::steady_clock::now();
     const auto warm_end = start + as_duration(warmup);
     const auto end = warm_end + as_duration(seconds);
@@ -183,8 +182,7 @@ int main(int argc, char** argv) {
         seen = now_seen;
       }
       listener.running = false;
-      sent = listener.sent;
-      rate = static_cast<double>(sent) / seconds;
+      rate = static_cast<double>(listener.sent) / seconds;
     } else {
       const auto period = as_duration(1.0 / rate);
       auto next = start;
@@ -194,12 +192,12 @@ int main(int argc, char** argv) {
         listener.send_ping();
         next += period;
       }
-      sent = listener.sent;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::lock_guard lock(listener.mutex);
     std::cout << omni::bench::latency_json(closed_loop ? "fastdds_raw_closed_loop" : "fastdds_raw",
-                                           "fastdds", listener.rtt, sent, rate, sizeof(Wire))
+                                           "fastdds", listener.rtt, listener.sent, rate,
+                                           sizeof(Wire))
               << std::endl;
   }
   participant->delete_contained_entities();
