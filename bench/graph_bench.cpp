@@ -71,6 +71,7 @@ struct Options {
   std::string graph;
   std::string log = "graph-bench.log";
   std::vector<std::string> launch_args;
+  std::string cpus;  // empty: the services run wherever the scheduler puts them
 };
 
 class Bench {
@@ -104,6 +105,7 @@ class Bench {
                                   lockstep ? "lockstep" : "realtime",
                                   "--arg",
                                   lockstep ? "hal-sim=--lockstep" : "hal-sim=--realtime"};
+    if (!o_.cpus.empty()) args.insert(args.end(), {"--cpus", o_.cpus});
     args.insert(args.end(), o_.launch_args.begin(), o_.launch_args.end());
     launch::LauncherChild graph(o_.launcher, args, o_.log);
     graph_ = &graph;
@@ -159,8 +161,8 @@ class Bench {
     for (const auto& [name, f] : cpu) {
       cpu_json += (cpu_json.empty() ? "" : ", ") + ("\"" + name + "\": ") + fmt(f, 4);
     }
-    std::string out = "{\"name\": \"graph_" + o_.mode + "\", \"backend\": \"" + o_.dds +
-                      "\", \"rate_hz\": 1000, \"window_s\": " + fmt(wall_s, 2) +
+    std::string out = "{\"name\": \"graph_" + o_.mode + "\", \"backend\": \"" + o_.dds + "\"" +
+                      cpus_json() + ", \"rate_hz\": 1000, \"window_s\": " + fmt(wall_s, 2) +
                       ", \"cpu_fraction_of_core\": " + fmt(total, 4) + ", \"cpu\": {" + cpu_json +
                       "}, \"launcher_cpu\": " + fmt(launcher, 4) +
                       ", \"missed_steps\": " + std::to_string(hal_.missed_steps - missed0);
@@ -253,10 +255,14 @@ class Bench {
     return buf;
   }
 
+  std::string cpus_json() const {
+    return o_.cpus.empty() ? std::string() : ", \"cpus\": \"" + o_.cpus + "\"";
+  }
+
   int fail(const std::string& why) {
     std::fprintf(stderr, "omni-bench-graph: %s (log: %s)\n", why.c_str(), o_.log.c_str());
-    std::printf("{\"name\": \"graph_%s\", \"backend\": \"%s\", \"error\": \"%s\"}\n",
-                o_.mode.c_str(), o_.dds.c_str(), why.c_str());
+    std::printf("{\"name\": \"graph_%s\", \"backend\": \"%s\"%s, \"error\": \"%s\"}\n",
+                o_.mode.c_str(), o_.dds.c_str(), cpus_json().c_str(), why.c_str());
     std::fflush(stdout);
     return 1;
   }
@@ -375,6 +381,8 @@ int main(int argc, char** argv) {
   app.add_option("--graph", o.graph, "Graph file")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--log", o.log, "Where the graph's log goes")->capture_default_str();
   app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
+  app.add_option("--cpus", o.cpus,
+                 "Pin every service to these CPUs (omni-launch --cpus), e.g. 1; the JSON says so");
   CLI11_PARSE(app, argc, argv);
   try {
     Bench bench(o);

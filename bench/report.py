@@ -8,10 +8,12 @@ import statistics
 
 results = [json.loads(l) for l in open(sys.argv[1]) if l.strip().startswith("{")]
 section = sys.argv[2] if len(sys.argv) > 2 else "bus"
-groups = {}
+# The graph section measures its own raw floors (and pinned ones, "graph_pinned"); each table
+# uses those of its section.
+sections = {}
 for r in results:
-    # The graph section measures its own raw floors; each table uses those of its section.
-    if "one_way_us" in r and r.get("section", "bus") == section:
+    if "one_way_us" in r:
+        groups = sections.setdefault(r.get("section", "bus"), {})
         groups.setdefault((r["name"], r["backend"]), []).append(r)
 
 
@@ -26,7 +28,8 @@ def median_run(runs):
     return out
 
 
-by = {k: median_run(v) for k, v in groups.items()}
+floors = {name: {k: median_run(v) for k, v in g.items()} for name, g in sections.items()}
+by = floors.get(section, {})
 raw = {"fastdds": by.get(("fastdds_raw", "fastdds")), "cyclonedds": by.get(("ddsperf", "cyclonedds"))}
 raw_name = {"fastdds": "bare Fast DDS ping-pong", "cyclonedds": "ddsperf ping/pong"}
 
@@ -39,10 +42,13 @@ def graph_table():
     failed = {}
     for r in results:
         if r.get("name", "").startswith("graph_"):
+            # A run with every service pinned (omni-bench-graph --cpus) is a row of its own.
+            key = (r["name"], r["backend"], r.get("cpus", ""))
             if "error" in r:
-                failed.setdefault((r["name"], r["backend"]), []).append(r["error"])
+                failed.setdefault(key, []).append(r["error"])
             else:
-                runs.setdefault((r["name"], r["backend"]), []).append(r)
+                runs.setdefault(key, []).append(r)
+    pinned_cpus = sorted({k[2] for k in list(runs) + list(failed) if k[2]})
     med = statistics.median
     # The HAL times each accepted actuator_command from the publication of the imu it answers
     # (services/hal/sim imu_publications.hpp), so its figure is the pipeline: imu published ->
@@ -54,10 +60,13 @@ def graph_table():
           "| worst-second p99 µs | max µs | raw one-way p50 µs | pipeline p50 / (4 × raw) "
           "| CPU, fraction of one core | lockstep realtime factor | lockstep ceiling |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for backend in ("fastdds", "cyclonedds"):
-        rt = runs.get(("graph_realtime", backend), [])
-        ls = runs.get(("graph_lockstep", backend), [])
-        ref = by.get((raw_key[backend], backend))
+    rows = [(b, "") for b in ("fastdds", "cyclonedds")]
+    rows += [(b, c) for c in pinned_cpus for b in ("fastdds", "cyclonedds")]
+    for backend, cpus in rows:
+        rt = runs.get(("graph_realtime", backend, cpus), [])
+        ls = runs.get(("graph_lockstep", backend, cpus), [])
+        # Pinned runs are held against raw floors pinned the same way, in the same rounds.
+        ref = floors.get("graph_pinned" if cpus else "graph", {}).get((raw_key[backend], backend))
         if not rt and not ls:
             continue
         raw_p50 = ref["one_way_us"]["p50"] if ref else 0.0
@@ -74,26 +83,29 @@ def graph_table():
         rtf = f"{med(r['realtime_factor'] for r in ls):.2f}×" if ls else ""
         # A lockstep step is four hops in a row, so with the backend's own closed-loop reliable
         # hop (nothing else in the step costing anything) 1 kHz steps run at most this fast.
-        hop = by.get((closed_loop_key[backend], backend))
+        hop = by.get((closed_loop_key[backend], backend)) if ls else None
         ceiling = f"{1e6 / (4 * hop['one_way_us']['p50']) / 1000:.1f}×" if hop else ""
         n = f"{len(rt)} / {len(ls)}"
         raw_cell = f"{raw_p50:.1f}" if raw_p50 else ""
-        print(f"| {backend} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} "
+        label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
+        print(f"| {label} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} "
               f"| {ceiling} |")
-    for backend in ("fastdds", "cyclonedds"):
-        rt = runs.get(("graph_realtime", backend), [])
+    for backend, cpus in rows:
+        rt = runs.get(("graph_realtime", backend, cpus), [])
         if rt:
             per = {k: med(r["cpu"][k] for r in rt) for k in rt[0]["cpu"]}
-            print(f"\nCPU per process, {backend}: " +
+            label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
+            print(f"\nCPU per process, {label}: " +
                   ", ".join(f"{k} {v:.1%}" for k, v in sorted(per.items())) +
                   f"; omni-launch {med(r['launcher_cpu'] for r in rt):.1%}")
-        ls = runs.get(("graph_lockstep", backend), [])
+        ls = runs.get(("graph_lockstep", backend, cpus), [])
         if ls:
             print(f"Lockstep {backend}: realtime factors " +
                   ", ".join(f"{r['realtime_factor']:.2f}" for r in ls) +
                   f"; CPU {med(r['cpu_fraction_of_core'] for r in ls):.0%} of one core")
-    for (name, backend), why in failed.items():
-        print(f"\n{name} {backend}: {len(why)} failed round(s): {'; '.join(why)}")
+    for (name, backend, cpus), why in failed.items():
+        label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
+        print(f"\n{name} {label}: {len(why)} failed round(s): {'; '.join(why)}")
 
 
 raw_key = {"fastdds": "fastdds_raw", "cyclonedds": "ddsperf"}

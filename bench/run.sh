@@ -10,6 +10,9 @@ SECONDS_PER_RUN=${OMNI_BENCH_SECONDS:-5}
 REPEATS=${OMNI_BENCH_REPEATS:-3}
 # The whole-graph benchmark measures whole 1 s periods of the HAL's health.
 GRAPH_SECONDS=${OMNI_BENCH_GRAPH_SECONDS:-10}
+# The real-time graph runs once more with every service on this CPU (omni-launch --cpus),
+# beside raw floors pinned the same way: by default the last one.
+PIN_CPU=${OMNI_BENCH_PIN_CPU:-$(( $(nproc) - 1 ))}
 # Which parts to run (all by default): bus physics sim graph.
 SECTIONS=${OMNI_BENCH_SECTIONS:-bus physics sim graph}
 want() { [[ " $SECTIONS " == *" $1 "* ]]; }
@@ -30,39 +33,50 @@ trap stop_pong EXIT
 
 # Each backend's raw one-way floor: the bare Fast DDS ping-pong and Cyclone's ddsperf, on the
 # same type size, host-only profile and rate. $1 tags the JSON lines with the section they
-# belong to, so each table compares against references of its own run.
+# belong to, so each table compares against references of its own run. With $2, a CPU list,
+# both ends of the paced ping-pongs run pinned there (taskset), as the pinned graph runs, and
+# the closed loops (the lockstep reference) are left out.
 raw_floors() {
-  local tag=$1
-  echo "== raw Fast DDS ping-pong (same type, profile, QoS, rate)"
-  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN & pong_pid=$!
+  local tag=$1 cpus=${2:-}
+  local pin=()
+  if [ -n "$cpus" ]; then pin=(taskset -c "$cpus"); fi
+  echo "== raw Fast DDS ping-pong (same type, profile, QoS, rate)${cpus:+, pinned to CPU $cpus}"
+  "${pin[@]}" "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN & pong_pid=$!
   sleep 0.5
-  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" | tag_json "$tag" | tee -a "$OUT"
+  "${pin[@]}" "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" |
+    tag_json "$tag" | tee -a "$OUT"
   stop_pong
-  # The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as
-  # the last echo arrives (nobody waits for a timer in lockstep).
-  echo "== raw Fast DDS ping-pong, reliable, closed loop"
-  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
-  sleep 0.5
-  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
-    --closed-loop | tag_json "$tag" | tee -a "$OUT"
-  stop_pong
+  if [ -z "$cpus" ]; then
+    # The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as
+    # the last echo arrives (nobody waits for a timer in lockstep).
+    echo "== raw Fast DDS ping-pong, reliable, closed loop"
+    "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
+    sleep 0.5
+    "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
+      --closed-loop | tag_json "$tag" | tee -a "$OUT"
+    stop_pong
+  fi
 
-  echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)"
+  echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)${cpus:+, pinned to CPU $cpus}"
   export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
-  ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
+  "${pin[@]}" ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
   sleep 0.5
   # 88 bytes: the size of the bus benchmark's sample.
-  ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
+  "${pin[@]}" ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
   stop_pong
-  # Without a rate ddsperf pings as each pong arrives: reliable (its default), closed loop.
-  ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
-  sleep 0.5
-  ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping size 88 > "$B/ddsperf-closed-loop.txt" 2>&1 || true
-  stop_pong
+  if [ -z "$cpus" ]; then
+    # Without a rate ddsperf pings as each pong arrives: reliable (its default), closed loop.
+    ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
+    sleep 0.5
+    ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping size 88 > "$B/ddsperf-closed-loop.txt" 2>&1 || true
+    stop_pong
+  fi
   unset CYCLONEDDS_URI
   python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tag_json "$tag" | tee -a "$OUT"
-  python3 bench/ddsperf_summary.py "$B/ddsperf-closed-loop.txt" ddsperf_closed_loop |
-    tag_json "$tag" | tee -a "$OUT"
+  if [ -z "$cpus" ]; then
+    python3 bench/ddsperf_summary.py "$B/ddsperf-closed-loop.txt" ddsperf_closed_loop |
+      tag_json "$tag" | tee -a "$OUT"
+  fi
 }
 tag_json() {
   if [ -n "$1" ]; then sed "s/^{/{\"section\": \"$1\", /"; else cat; fi
@@ -124,6 +138,12 @@ for rep in $(seq "$REPEATS"); do
       "$B/omni-bench-graph" $mode --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
         --log "$B/graph-$mode-$dds.log" | tee -a "$OUT" || true
     done
+  done
+  # The real-time pipeline on one CPU: no hop wakes an idle CPU (docs/PERFORMANCE.md).
+  raw_floors graph_pinned "$PIN_CPU"
+  for dds in fastdds cyclonedds; do
+    "$B/omni-bench-graph" realtime --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
+      --cpus "$PIN_CPU" --log "$B/graph-realtime-$dds-pinned.log" | tee -a "$OUT" || true
   done
 done
 echo

@@ -17,6 +17,9 @@ usage: install-companion.sh [options]
   --no-binaries     only the units and environment files
   --no-systemctl    do not create the user, reload systemd or enable anything
   --enable          systemctl enable omni.target (brings the graph up at boot)
+  --pipeline-cpus LIST
+                    pin estimator, controller, allocator and the HALs to these CPUs
+                    (CPUAffinity= drop-ins, e.g. 3 or 2-3); "none" removes the drop-ins
 USAGE
 }
 
@@ -29,6 +32,7 @@ DESTDIR=${DESTDIR:-}
 BINARIES=1
 SYSTEMCTL=1
 ENABLE=0
+PIPELINE_CPUS=""
 
 need_value() { [ $# -ge 2 ] && [ -n "$2" ] || { echo "install-companion: $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
@@ -41,6 +45,7 @@ while [ $# -gt 0 ]; do
     --no-binaries) BINARIES=0; shift ;;
     --no-systemctl) SYSTEMCTL=0; shift ;;
     --enable) ENABLE=1; shift ;;
+    --pipeline-cpus) need_value "$@"; PIPELINE_CPUS=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "install-companion: unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
@@ -48,6 +53,11 @@ done
 for d in "$PREFIX" "$SYSCONFDIR"; do
   case "$d" in /*) ;; *) echo "install-companion: $d: must be an absolute path" >&2; exit 2 ;; esac
 done
+if [ -n "$PIPELINE_CPUS" ] && [ "$PIPELINE_CPUS" != none ] &&
+  ! [[ "$PIPELINE_CPUS" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]]; then
+  echo "install-companion: --pipeline-cpus: expected a CPU list like 3, 0,2 or 2-3, got '$PIPELINE_CPUS'" >&2
+  exit 2
+fi
 UNITDIR=${UNITDIR:-$SYSCONFDIR/systemd/system}
 [ -n "$DESTDIR" ] && SYSTEMCTL=0
 
@@ -96,6 +106,27 @@ for dropin in "$HERE"/systemd/*.d/*.conf; do
   render "$dropin" > "$TMP/unit"
   put "$TMP/unit" "$DESTDIR$UNITDIR/$(basename "$(dirname "$dropin")")/$(basename "$dropin")" 0644
 done
+
+# The real-time pipeline on one CPU wakes no idle CPU at each hop (docs/companion.md). Only
+# when asked: which CPU is free of the agent's serial interrupts is the vehicle's to say.
+PIPELINE_SERVICES="estimator controller allocator hal-px4 hal-sim"
+if [ "$PIPELINE_CPUS" = none ]; then
+  for svc in $PIPELINE_SERVICES; do
+    dropin="$DESTDIR$UNITDIR/omni@$svc.service.d/50-cpus.conf"
+    if [ -f "$dropin" ]; then
+      rm -f "$dropin"
+      rmdir --ignore-fail-on-non-empty "$(dirname "$dropin")"
+      say "removed $dropin"
+      changed=$((changed + 1))
+    fi
+  done
+elif [ -n "$PIPELINE_CPUS" ]; then
+  printf '# Written by install-companion.sh --pipeline-cpus.\n[Service]\nCPUAffinity=%s\n' \
+    "$PIPELINE_CPUS" > "$TMP/cpus.conf"
+  for svc in $PIPELINE_SERVICES; do
+    put "$TMP/cpus.conf" "$DESTDIR$UNITDIR/omni@$svc.service.d/50-cpus.conf" 0644
+  done
+fi
 
 # Environment files are the vehicle's configuration: never overwritten.
 ENVDIR="$DESTDIR$SYSCONFDIR/omnirotor"

@@ -5,6 +5,9 @@
 #   omni-launch /usr/local/share/omnirotor/graphs/companion.yaml
 #
 # OMNI_PX4_SERIAL and OMNI_PX4_BAUD choose the link to the flight controller.
+# To keep the real-time pipeline on one CPU ("Keeping the pipeline on one CPU"
+# in docs/companion.md), give the four omnirotor services `cpus: "3"` (a CPU
+# free of the serial port's interrupts); `--cpus 3` would pin the agent too.
 graph: companion
 dds: fastdds
 domain: 0

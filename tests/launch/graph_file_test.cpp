@@ -27,6 +27,7 @@ defaults:
   restart: always
   backoff: {initial_s: 0.1, max_s: 2}
   health_timeout_s: 9
+  cpus: 1
 services:
   - name: estimator
     binary: omni-estimator
@@ -38,6 +39,7 @@ services:
     restart: never
     dds: fastdds
     stop_timeout_s: 1.5
+    cpus: "0,2-3"
   - name: agent
     binary: MicroXRCEAgent
     health: false
@@ -60,6 +62,7 @@ TEST(GraphFile, AGoodFileGivesEveryFieldWithDefaultsApplied) {
   EXPECT_DOUBLE_EQ(est.backoff.max_s, 2.0);
   EXPECT_DOUBLE_EQ(est.health_timeout_s, 9.0);
   EXPECT_TRUE(est.health);
+  EXPECT_EQ(est.cpus, std::vector<int>{1});  // from defaults
   const ServiceSpec& hal = g.services[1];
   EXPECT_EQ(hal.restart, RestartPolicy::kNever);  // its own wins
   EXPECT_EQ(hal.args, (std::vector<std::string>{"--lockstep", "--seed=3"}));
@@ -68,6 +71,7 @@ TEST(GraphFile, AGoodFileGivesEveryFieldWithDefaultsApplied) {
   EXPECT_EQ(hal.dds, "fastdds");
   EXPECT_DOUBLE_EQ(hal.stop_timeout_s, 1.5);
   EXPECT_DOUBLE_EQ(hal.health_timeout_s, 9.0);
+  EXPECT_EQ(hal.cpus, (std::vector<int>{0, 2, 3}));
   const ServiceSpec& agent = g.services[2];
   EXPECT_FALSE(agent.health);
   EXPECT_DOUBLE_EQ(agent.ready_after_s, 2.0);
@@ -126,6 +130,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "services[0].args[0]: variable NOPE is not set"},
         BadCase{"graph: g\nservices: [{name: a, binary: b, env: {1X: y}}]\n",
                 "services[0].env.1X: not a valid environment variable name"},
+        BadCase{"graph: g\nservices: [{name: a, binary: b, cpus: 3-1}]\n",
+                "services[0].cpus: range '3-1' runs backwards"},
+        BadCase{"graph: g\ndefaults: {cpus: all}\nservices: [{name: a, binary: b}]\n",
+                "defaults.cpus: expected a CPU list like 1, 0,2 or 2-3, got 'all'"},
         BadCase{"graph: [unclosed\n", "not valid YAML"}));
 
 TEST(GraphFile, AMissingFileIsNamed) {

@@ -3,6 +3,9 @@
 // prefixed, the bus settings passed to every process, and a reverse-order
 // stop on SIGTERM or SIGINT that leaves no process behind.
 #include <gtest/gtest.h>
+#include <sched.h>
+
+#include <filesystem>
 
 #include "launch_fixture.hpp"
 
@@ -89,6 +92,42 @@ TEST(LaunchSim, DdsFlagReachesEveryProcessAndSigintStopsTheGraph) {
   const auto rc = launch.process().wait(60s);
   ASSERT_TRUE(rc.has_value()) << launch.output();
   EXPECT_EQ(*rc, 0) << launch.output();
+  for (const auto& [name, pid] : pids) EXPECT_FALSE(pid_alive(pid)) << name << " survived";
+}
+
+std::string cpus_allowed(const std::filesystem::path& status_file) {
+  std::ifstream in(status_file);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("Cpus_allowed_list:", 0) == 0)
+      return line.substr(line.find_first_not_of(" \t", 18));
+  }
+  return "?";
+}
+
+// Pinned before exec, so every thread a DDS library starts later is pinned too.
+TEST(LaunchSim, CpusFlagPinsEveryServiceAndAllItsThreads) {
+  cpu_set_t mine;
+  ASSERT_EQ(::sched_getaffinity(0, sizeof mine, &mine), 0);
+  int last = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &mine)) last = c;
+  }
+  ASSERT_GE(last, 0);
+  const std::string cpu = std::to_string(last);
+  Launch launch(kSimGraph, {"--cpus", cpu});
+  ASSERT_TRUE(launch.wait_ready(4, 90s)) << launch.output();
+  const auto pids = launch.pids();
+  for (const auto& [name, pid] : pids) {
+    const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+    int threads = 0;
+    for (const auto& task : std::filesystem::directory_iterator(tasks)) {
+      EXPECT_EQ(cpus_allowed(task.path() / "status"), cpu) << name << " thread " << task.path();
+      ++threads;
+    }
+    EXPECT_GT(threads, 1) << name << ": a DDS participant runs threads of its own";
+  }
+  launch.process().signal(SIGTERM);
+  ASSERT_TRUE(launch.process().wait(60s).has_value()) << launch.output();
   for (const auto& [name, pid] : pids) EXPECT_FALSE(pid_alive(pid)) << name << " survived";
 }
 

@@ -54,6 +54,17 @@ TEST(Overrides, ExtraArgsGoToTheirService) {
   EXPECT_TRUE(g.services[0].args.empty());
 }
 
+TEST(Overrides, CpusPinEveryServiceReplacingTheirOwn) {
+  GraphSpec g = parse_graph(
+      "graph: g\nservices:\n  - {name: a, binary: x, cpus: 0}\n  - {name: b, binary: y}\n",
+      "g.yaml", env_of({}));
+  Overrides o;
+  o.cpus = "1,3";
+  apply_overrides(g, o, env_of({}));
+  EXPECT_EQ(g.services[0].cpus, (std::vector<int>{1, 3}));
+  EXPECT_EQ(g.services[1].cpus, (std::vector<int>{1, 3}));
+}
+
 TEST(Overrides, BadValuesNameTheFlagOrVariable) {
   auto message = [](Overrides o, std::map<std::string, std::string> env) {
     GraphSpec g = mixed();
@@ -73,6 +84,9 @@ TEST(Overrides, BadValuesNameTheFlagOrVariable) {
   EXPECT_NE(message({}, {{"OMNI_DOMAIN", "4x"}}).find("OMNI_DOMAIN"), std::string::npos);
   EXPECT_NE(message({}, {{"OMNI_DOMAIN", "999"}}).find("OMNI_DOMAIN"), std::string::npos);
   EXPECT_NE(message({}, {{"OMNI_DDS", "zmq"}}).find("OMNI_DDS"), std::string::npos);
+  Overrides cpus;
+  cpus.cpus = "1-";
+  EXPECT_NE(message(cpus, {}).find("--cpus: expected a CPU list"), std::string::npos);
 }
 
 }  // namespace

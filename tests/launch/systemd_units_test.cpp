@@ -71,6 +71,7 @@ const std::map<std::string, std::set<std::string>> kKnownKeys{
       "LimitMEMLOCK",
       "LimitNOFILE",
       "CPUWeight",
+      "CPUAffinity",
       "Nice",
       "MemoryMax",
       "TasksMax",
@@ -243,6 +244,40 @@ TEST(InstallCompanion, RefusesAnUnknownOption) {
   const RunResult r = install(d, {"--prefx", "/x"});
   EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
   EXPECT_NE(r.output.find("unknown option --prefx"), std::string::npos) << r.output;
+}
+
+// A vehicle that keeps the real-time pipeline on one CPU says so once, at install; the
+// agent and everything else stay where the scheduler puts them.
+TEST(InstallCompanion, PinsThePipelineWithDropInsAndRemovesThemOnNone) {
+  TempDir d;
+  const RunResult first = install(d, {"--pipeline-cpus", "2-3"});
+  ASSERT_EQ(first.exit_code.value_or(-1), 0) << first.output;
+  const fs::path units = d.path() / "etc" / "systemd" / "system";
+  for (const char* svc : {"estimator", "controller", "allocator", "hal-px4", "hal-sim"}) {
+    const fs::path dropin = units / (std::string("omni@") + svc + ".service.d") / "50-cpus.conf";
+    ASSERT_TRUE(fs::exists(dropin)) << dropin;
+    const Unit u = parse_unit(dropin);
+    EXPECT_EQ(value(u, "Service", "CPUAffinity"), "2-3") << dropin;
+    for (const auto& [key, v] : u.at("Service")) {
+      EXPECT_TRUE(kKnownKeys.at("Service").contains(key)) << dropin << ": " << key;
+    }
+  }
+  EXPECT_FALSE(fs::exists(units / "omni-xrce-agent.service.d"));
+  EXPECT_NE(install(d, {"--pipeline-cpus", "2-3"}).output.find("0 change(s)"), std::string::npos);
+  // Leaving the option out keeps what the vehicle chose.
+  EXPECT_NE(install(d).output.find("0 change(s)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(units / "omni@estimator.service.d" / "50-cpus.conf"));
+
+  const RunResult off = install(d, {"--pipeline-cpus", "none"});
+  ASSERT_EQ(off.exit_code.value_or(-1), 0) << off.output;
+  EXPECT_FALSE(fs::exists(units / "omni@estimator.service.d"));
+  EXPECT_FALSE(fs::exists(units / "omni@hal-px4.service.d" / "50-cpus.conf"));
+  EXPECT_TRUE(fs::exists(units / "omni@hal-px4.service.d" / "order.conf"));
+
+  const RunResult bad = install(d, {"--pipeline-cpus", "3-"});
+  EXPECT_EQ(bad.exit_code.value_or(-1), 2) << bad.output;
+  EXPECT_NE(bad.output.find("--pipeline-cpus: expected a CPU list"), std::string::npos)
+      << bad.output;
 }
 
 bool have_systemd_analyze() {

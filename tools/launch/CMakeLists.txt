@@ -1,6 +1,7 @@
 # omni-launch: the graph file, its start order and restart policy (testable
 # without processes or DDS), and the supervisor that runs them.
 add_library(omni_launch_spec STATIC
+  src/cpu_list.cpp
   src/graph_file.cpp
   src/start_order.cpp
   src/restart_tracker.cpp

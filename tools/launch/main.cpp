@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "omni/launch/binary_search.hpp"
+#include "omni/launch/cpu_list.hpp"
 #include "omni/launch/graph_file.hpp"
 #include "omni/launch/overrides.hpp"
 #include "omni/launch/start_order.hpp"
@@ -26,6 +27,7 @@ void print_plan(const omni::launch::GraphSpec& g, const std::vector<std::string>
     for (const auto& a : s.args) plan << ' ' << a;
     plan << "  [restart " << to_string(s.restart);
     if (!s.dds.empty()) plan << ", dds " << s.dds;
+    if (!s.cpus.empty()) plan << ", cpus " << format_cpu_list(s.cpus);
     if (!s.after.empty()) {
       plan << ", after";
       for (const auto& d : s.after) plan << ' ' << d;
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
   app.add_option("--arg", o.extra_args,
                  "SERVICE=ARG: append ARG to SERVICE's arguments "
                  "(repeatable)");
+  app.add_option("--cpus", o.cpus,
+                 "CPU list for every service, e.g. 1 or 2-3, replacing the file's `cpus` "
+                 "(the real-time pipeline on one CPU: docs/companion.md)");
   app.add_option("--ready-file", options.ready_file,
                  "Write 'NAME PID' lines here once the graph is up (and after each restart)");
   app.add_flag("--check", check, "Check the graph file and the binaries, print the plan, exit");
@@ -86,6 +91,7 @@ int main(int argc, char** argv) {
   try {
     graph = load_graph_file(graph_file);
     apply_overrides(graph, o, process_env());
+    check_cpus(graph, allowed_cpus());
     if (check) {
       print_plan(graph, options.bin_dirs);
       return 0;

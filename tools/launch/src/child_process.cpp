@@ -1,6 +1,7 @@
 #include "omni/launch/child_process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -54,6 +55,10 @@ SpawnedChild spawn_child(const SpawnRequest& request) {
   for (auto& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);
 
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  for (const int c : request.cpus) CPU_SET(c, &cpus);
+
   int out[2];
   int err[2];
   if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
@@ -86,25 +91,33 @@ SpawnedChild spawn_child(const SpawnRequest& request) {
     // held its launcher's sockets, which kept their ports bound for as long as any service
     // lived. Close-on-exec rather than close, so err[1] lasts until the exec.
     close_inherited_fds();
-    ::execve(request.path.c_str(), argv.data(), envp.data());
-    const int e = errno;
-    [[maybe_unused]] auto n = ::write(err[1], &e, sizeof e);
+    // Which step failed, then errno.
+    int failure[2] = {0, 0};
+    if (!request.cpus.empty() && ::sched_setaffinity(0, sizeof cpus, &cpus) != 0) {
+      failure[0] = 1;
+    } else {
+      ::execve(request.path.c_str(), argv.data(), envp.data());
+    }
+    failure[1] = errno;
+    [[maybe_unused]] auto n = ::write(err[1], failure, sizeof failure);
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // from the parent too, so the group exists before it is signalled
   ::close(out[1]);
   ::close(err[1]);
-  int child_errno = 0;
+  int failure[2] = {0, 0};
   ssize_t n;
   do {
-    n = ::read(err[0], &child_errno, sizeof child_errno);
+    n = ::read(err[0], failure, sizeof failure);
   } while (n < 0 && errno == EINTR);
   ::close(err[0]);
-  if (n == static_cast<ssize_t>(sizeof child_errno)) {
+  if (n == static_cast<ssize_t>(sizeof failure)) {
     ::close(out[0]);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    throw std::runtime_error(request.path + ": exec failed: " + std::strerror(child_errno));
+    throw std::runtime_error(
+        request.path + (failure[0] == 1 ? ": cannot pin it to its cpus: " : ": exec failed: ") +
+        std::strerror(failure[1]));
   }
   ::fcntl(out[0], F_SETFL, ::fcntl(out[0], F_GETFL) | O_NONBLOCK);
   return SpawnedChild{pid, out[0]};

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "omni/launch/cpu_list.hpp"
 #include "omni/launch/start_order.hpp"
 
 namespace omni::launch {
@@ -232,6 +233,13 @@ void parse_service_tunables(Fields& f, ServiceSpec& s) {
   f.number("health_timeout_s", s.health_timeout_s, 0.1, 3600.0);
   f.number("stop_timeout_s", s.stop_timeout_s, 0.1, 600.0);
   f.number("ready_after_s", s.ready_after_s, 0.0, 3600.0);
+  if (const auto cpus = f.string("cpus")) {
+    try {
+      s.cpus = parse_cpu_list(*cpus);
+    } catch (const std::invalid_argument& e) {
+      throw f.error("cpus", e.what());
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "omni/launch/cpu_list.hpp"
+
 namespace omni::launch {
 
 namespace {
@@ -54,6 +56,16 @@ void apply_overrides(GraphSpec& graph, const Overrides& o, const EnvLookup& env)
   }
 
   if (!o.log_level.empty()) graph.log_level = o.log_level;
+
+  if (!o.cpus.empty()) {
+    std::vector<int> cpus;
+    try {
+      cpus = parse_cpu_list(o.cpus);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--cpus: ") + e.what());
+    }
+    for (auto& s : graph.services) s.cpus = cpus;
+  }
 
   for (const auto& a : o.extra_args) {
     const auto eq = a.find('=');

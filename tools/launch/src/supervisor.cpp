@@ -125,6 +125,7 @@ void Supervisor::start(Service& s) {
   req.argv.push_back(s.path);
   req.argv.insert(req.argv.end(), s.spec->args.begin(), s.spec->args.end());
   req.env = environment_for(s);
+  req.cpus = s.spec->cpus;
   s.prefixer = std::make_unique<LinePrefixer>(s.spec->name);
   s.started = Clock::now();
   s.warned_slow = false;

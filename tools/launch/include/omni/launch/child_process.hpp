@@ -15,6 +15,7 @@ struct SpawnRequest {
   std::string path;                        // absolute path of the executable
   std::vector<std::string> argv;           // argv[0] included
   std::map<std::string, std::string> env;  // the complete environment
+  std::vector<int> cpus;                   // its CPU affinity; empty: the parent's
 };
 
 struct SpawnedChild {
@@ -26,8 +27,9 @@ struct SpawnedChild {
 // only the launcher, which then stops the graph in order), with stdout and
 // stderr on one pipe and stdin on /dev/null. The child gets SIGTERM should
 // the launcher die, so a killed launcher leaves no orphans. Throws
-// std::runtime_error when the exec itself fails (reported by the child over a
-// close-on-exec pipe, so the error is synchronous). Call from the thread
+// std::runtime_error when the exec itself fails or the CPU affinity cannot be
+// set (reported by the child over a close-on-exec pipe, so the error is
+// synchronous). Call from the thread
 // that will outlive the children: the parent-death signal follows it.
 SpawnedChild spawn_child(const SpawnRequest& request);
 

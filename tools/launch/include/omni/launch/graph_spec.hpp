@@ -36,6 +36,9 @@ struct ServiceSpec {
   double health_timeout_s = 20.0;
   double stop_timeout_s = 5.0;
   std::string dds;  // per-service backend, for mixed graphs; empty: the graph's
+  // The CPUs the process may run on, ascending; empty: the launcher's own. The real-time
+  // pipeline on one CPU wakes no idle CPU per hop (docs/PERFORMANCE.md, "pinned").
+  std::vector<int> cpus;
 };
 
 struct GraphSpec {

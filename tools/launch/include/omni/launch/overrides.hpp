@@ -18,6 +18,7 @@ struct Overrides {
   std::string qos_profile;
   std::string log_level;
   std::vector<std::string> extra_args;  // "SERVICE=ARG", appended to its args
+  std::string cpus;                     // a CPU list for every service, replacing their own
 };
 
 // Throws std::invalid_argument naming the flag or variable at fault.
