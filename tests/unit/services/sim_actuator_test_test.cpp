@@ -94,6 +94,42 @@ TEST(SimActuatorTest, RefusedArmedAndForRequestsOutsideTheVehicleFile) {
   EXPECT_NE(b.reason.find("armed"), std::string::npos) << b.reason;
 }
 
+// The request checks both HALs share (hal-px4 calls the same function): each refusal names
+// what is wrong, and a good request comes back as asked.
+TEST(ActuatorTestRequestChecks, EachBadFieldIsNamedAndAGoodRequestKeepsItsValues) {
+  const auto refused = [](const msg::Command& c) {
+    std::string reason;
+    const auto r = read_actuator_test(c, 4, reason);
+    EXPECT_FALSE(r.has_value());
+    return reason;
+  };
+  EXPECT_EQ(refused(actuator_test(4, 0.5, 0, 1.0)), "no rotor 4 in the vehicle file");
+  EXPECT_EQ(refused(actuator_test(1.5, 0.5, 0, 1.0)), "no rotor 1.5 in the vehicle file");
+  EXPECT_EQ(refused(actuator_test(-1, 0.5, 0, 1.0)), "no rotor -1 in the vehicle file");
+  EXPECT_EQ(refused(actuator_test(NAN, 0.5, 0, 1.0)), "no rotor nan in the vehicle file");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 2, 1.0)), "kind must be 0 (motor) or 1 (servo)");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, 0.0)), "duration must be in (0, 10] s");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, INFINITY)), "duration must be in (0, 10] s");
+  EXPECT_EQ(refused(actuator_test(0, 1.01, 0, 1.0)),
+            "motor value must be a thrust fraction in 0..1");
+  EXPECT_EQ(refused(actuator_test(0, -0.1, 0, 1.0)),
+            "motor value must be a thrust fraction in 0..1");
+  EXPECT_EQ(refused(actuator_test(0, NAN, 1, 1.0)),
+            "tilt beyond the servo range of the vehicle file");
+
+  std::string reason;
+  const auto servo = read_actuator_test(actuator_test(3, -0.4, 1, 10.0), 4, reason);
+  ASSERT_TRUE(servo.has_value()) << reason;
+  EXPECT_EQ(servo->rotor, 3u);
+  EXPECT_TRUE(servo->servo);
+  EXPECT_DOUBLE_EQ(servo->value, -0.4);
+  EXPECT_DOUBLE_EQ(servo->duration_s, 10.0);
+  const auto motor = read_actuator_test(actuator_test(0, 1.0, 0, 0.5), 4, reason);
+  ASSERT_TRUE(motor.has_value()) << reason;
+  EXPECT_FALSE(motor->servo);
+  EXPECT_DOUBLE_EQ(motor->value, 1.0);
+}
+
 TEST(SimActuatorTest, KillEndsATestAtOnce) {
   Bench b;
   ASSERT_EQ(b.send(actuator_test(0, 0.4, 0, 5.0)), msg::ACK_ACCEPTED);

@@ -12,6 +12,7 @@
 #include "omni/msg/stamp_rules.hpp"
 
 #include "omni/hal_px4/px4_input_checks.hpp"
+#include "omni/hal_sim/actuator_test.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
@@ -313,20 +314,10 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     ack_pub_.write(runtime::make_ack(cmd, "hal-px4", result, why));
     return true;
   };
-  const double index = cmd.param[0];
-  const double value = cmd.param[1];
-  const double kind = cmd.param[2];
-  const double duration = cmd.param[3];
-  if (!std::isfinite(index) || index < 0 || index >= static_cast<double>(mapping_.rotor_count()) ||
-      index != std::floor(index)) {
-    return answer(msg::ACK_REJECTED, "no rotor " + std::to_string(index) + " in the vehicle file");
-  }
-  if (kind != 0.0 && kind != 1.0)
-    return answer(msg::ACK_REJECTED, "kind must be 0 (motor) or 1 (servo)");
-  if (!std::isfinite(duration) || duration <= 0.0 || duration > 10.0) {
-    return answer(msg::ACK_REJECTED, "duration must be in (0, 10] s");
-  }
-  const std::size_t rotor = static_cast<std::size_t>(index);
+  std::string bad;
+  const auto request = hal_sim::read_actuator_test(cmd, mapping_.rotor_count(), bad);
+  if (!request) return answer(msg::ACK_REJECTED, bad);
+  const std::size_t rotor = request->rotor;
   if (link_.px4_armed() || link_.phase() == OffboardLink::Phase::kStarting ||
       link_.phase() == OffboardLink::Phase::kActive) {
     return answer(msg::ACK_REJECTED, "armed for flight: disarm first");
@@ -339,25 +330,21 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
   if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
   float control = 0.f;
   int function = 0;
-  if (kind == 0.0) {
-    if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
-      return answer(msg::ACK_REJECTED, "motor value must be a thrust fraction in 0..1");
-    }
-    control = static_cast<float>(value);
+  if (!request->servo) {
+    control = static_cast<float>(request->value);
     function = 101 + mapping_.motor_output(rotor);
   } else {
-    const double half = mapping_.servo_half_range_rad(rotor);
-    if (!std::isfinite(value) || std::abs(value) > half + 1e-9) {
+    if (std::abs(request->value) > mapping_.servo_half_range_rad(rotor) + 1e-9) {
       return answer(msg::ACK_REJECTED, "tilt beyond the servo range of the vehicle file");
     }
-    control = mapping_.servo_control(rotor, value);
+    control = mapping_.servo_control(rotor, request->value);
     function = 201 + mapping_.servo_output(rotor);
   }
   px4::VehicleCommand_ vc{};
   vc.timestamp = clock_.valid() ? clock_.to_px4_us(now) : 0;
   vc.command = px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST;
   vc.param1 = control;
-  vc.param2 = static_cast<float>(duration);
+  vc.param2 = static_cast<float>(request->duration_s);
   vc.param5 = function;
   vc.target_system = options_.link.target_system;
   vc.target_component = options_.link.target_component;
@@ -368,7 +355,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
   actuator_test_ = cmd;
   actuator_test_sent_ns_ = now;
   spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
-               kind == 0.0 ? "motor" : "servo", rotor, function, control, duration);
+               request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
   ack_pub_.write(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
   return true;
 }

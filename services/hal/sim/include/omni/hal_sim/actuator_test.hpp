@@ -1,7 +1,9 @@
 #ifndef OMNI_HAL_SIM_ACTUATOR_TEST_HPP
 #define OMNI_HAL_SIM_ACTUATOR_TEST_HPP
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "omni/model/actuator_model.hpp"
@@ -19,6 +21,21 @@ namespace omni::hal_sim {
 // props are off, so the rotors push nothing and the vehicle stays where it is while the
 // feedback shows the motor spinning or the servo turning. This is the props-off bring-up in
 // simulation: the same command, checks and refusals as on the Pixhawk.
+// What an actuator test asks for, in the terms of either HAL.
+struct ActuatorTestRequest {
+  std::size_t rotor = 0;
+  bool servo = false;
+  double value = 0.0;  // motor: thrust fraction; servo: tilt, rad
+  double duration_s = 0.0;
+};
+
+// The checks both HALs make of the request itself: a rotor of the vehicle file, a known kind,
+// a duration in (0, 10] s, a motor value in 0..1 and a finite tilt. Returns nullopt with
+// `reason` otherwise. Whether the tilt is in range is the HAL's: the simulated servo turns
+// between the vehicle file's tilt limits, the Pixhawk's output over its mapped range.
+std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
+                                                      std::size_t rotor_count, std::string& reason);
+
 class ActuatorTest {
  public:
   explicit ActuatorTest(const model::VehicleSpec& vehicle) : vehicle_(vehicle) {}
