@@ -8,8 +8,8 @@ import statistics
 
 results = [json.loads(l) for l in open(sys.argv[1]) if l.strip().startswith("{")]
 section = sys.argv[2] if len(sys.argv) > 2 else "bus"
-# The graph section measures its own raw floors (and pinned ones, "graph_pinned"); each table
-# uses those of its section.
+# The graph section measures its own raw floors (and pinned ones, "graph_pinned_<cpus>"); each
+# table uses those of its section.
 sections = {}
 for r in results:
     if "one_way_us" in r:
@@ -65,8 +65,10 @@ def graph_table():
     for backend, cpus in rows:
         rt = runs.get(("graph_realtime", backend, cpus), [])
         ls = runs.get(("graph_lockstep", backend, cpus), [])
-        # Pinned runs are held against raw floors pinned the same way, in the same rounds.
-        ref = floors.get("graph_pinned" if cpus else "graph", {}).get((raw_key[backend], backend))
+        # Pinned runs are held against raw floors pinned the same way, in the same rounds
+        # (section graph_pinned_<cpus>; plain graph_pinned in files from before the CPU was named).
+        pinned = floors.get(f"graph_pinned_{cpus}", floors.get("graph_pinned", {}))
+        ref = (pinned if cpus else floors.get("graph", {})).get((raw_key[backend], backend))
         if not rt and not ls:
             continue
         raw_p50 = ref["one_way_us"]["p50"] if ref else 0.0

@@ -11,8 +11,9 @@ REPEATS=${OMNI_BENCH_REPEATS:-3}
 # The whole-graph benchmark measures whole 1 s periods of the HAL's health.
 GRAPH_SECONDS=${OMNI_BENCH_GRAPH_SECONDS:-10}
 # The real-time graph runs once more with every service on this CPU (omni-launch --cpus),
-# beside raw floors pinned the same way: by default the last one.
-PIN_CPU=${OMNI_BENCH_PIN_CPU:-$(( $(nproc) - 1 ))}
+# beside raw floors pinned the same way: by default the last one this shell may use; "none"
+# leaves the pinned runs out.
+PIN_CPU=${OMNI_BENCH_PIN_CPU:-$(awk '/^Cpus_allowed_list:/ { n = split($2, a, "[,-]"); print a[n] }' /proc/self/status)}
 # Which parts to run (all by default): bus physics sim graph.
 SECTIONS=${OMNI_BENCH_SECTIONS:-bus physics sim graph}
 want() { [[ " $SECTIONS " == *" $1 "* ]]; }
@@ -140,11 +141,13 @@ for rep in $(seq "$REPEATS"); do
     done
   done
   # The real-time pipeline on one CPU: no hop wakes an idle CPU (docs/PERFORMANCE.md).
-  raw_floors graph_pinned "$PIN_CPU"
-  for dds in fastdds cyclonedds; do
-    "$B/omni-bench-graph" realtime --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
-      --cpus "$PIN_CPU" --log "$B/graph-realtime-$dds-pinned.log" | tee -a "$OUT" || true
-  done
+  if [ "$PIN_CPU" != none ]; then
+    raw_floors "graph_pinned_$PIN_CPU" "$PIN_CPU"
+    for dds in fastdds cyclonedds; do
+      "$B/omni-bench-graph" realtime --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
+        --cpus "$PIN_CPU" --log "$B/graph-realtime-$dds-pinned.log" | tee -a "$OUT" || true
+    done
+  fi
 done
 echo
 python3 bench/report.py "$OUT" graph

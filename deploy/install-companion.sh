@@ -53,10 +53,33 @@ done
 for d in "$PREFIX" "$SYSCONFDIR"; do
   case "$d" in /*) ;; *) echo "install-companion: $d: must be an absolute path" >&2; exit 2 ;; esac
 done
-if [ -n "$PIPELINE_CPUS" ] && [ "$PIPELINE_CPUS" != none ] &&
-  ! [[ "$PIPELINE_CPUS" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]]; then
-  echo "install-companion: --pipeline-cpus: expected a CPU list like 3, 0,2 or 2-3, got '$PIPELINE_CPUS'" >&2
-  exit 2
+# The CPUs of a list like 0,2-3, one per line; nothing for a list that is not one.
+cpu_list_cpus() {
+  [[ "$1" =~ ^[0-9]+(-[0-9]+)?(,[0-9]+(-[0-9]+)?)*$ ]] || return 0
+  local item first last
+  for item in ${1//,/ }; do
+    first=${item%-*} last=${item#*-}
+    if ((10#$first > 10#$last)); then return 0; fi
+    seq $((10#$first)) $((10#$last))
+  done
+}
+if [ -n "$PIPELINE_CPUS" ] && [ "$PIPELINE_CPUS" != none ]; then
+  wanted=$(cpu_list_cpus "$PIPELINE_CPUS")
+  if [ -z "$wanted" ]; then
+    echo "install-companion: --pipeline-cpus: expected a CPU list like 3, 0,2 or 2-3, got '$PIPELINE_CPUS'" >&2
+    exit 2
+  fi
+  # systemd cannot start a unit pinned to a CPU that is not there (a restart loop at every
+  # boot), so on the vehicle itself refuse one; a staged install is for another machine.
+  if [ -z "$DESTDIR" ] && [ -r /sys/devices/system/cpu/online ]; then
+    online=$(cpu_list_cpus "$(cat /sys/devices/system/cpu/online)")
+    for cpu in $wanted; do
+      if ! grep -qx "$cpu" <<< "$online"; then
+        echo "install-companion: --pipeline-cpus: CPU $cpu is not online here ($(cat /sys/devices/system/cpu/online))" >&2
+        exit 2
+      fi
+    done
+  fi
 fi
 UNITDIR=${UNITDIR:-$SYSCONFDIR/systemd/system}
 [ -n "$DESTDIR" ] && SYSTEMCTL=0

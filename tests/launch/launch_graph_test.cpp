@@ -6,6 +6,7 @@
 #include <sched.h>
 
 #include <filesystem>
+#include <optional>
 
 #include "launch_fixture.hpp"
 
@@ -95,13 +96,14 @@ TEST(LaunchSim, DdsFlagReachesEveryProcessAndSigintStopsTheGraph) {
   for (const auto& [name, pid] : pids) EXPECT_FALSE(pid_alive(pid)) << name << " survived";
 }
 
-std::string cpus_allowed(const std::filesystem::path& status_file) {
+// nullopt once the thread is gone: a DDS library may end a thread while this reads.
+std::optional<std::string> cpus_allowed(const std::filesystem::path& status_file) {
   std::ifstream in(status_file);
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("Cpus_allowed_list:", 0) == 0)
       return line.substr(line.find_first_not_of(" \t", 18));
   }
-  return "?";
+  return std::nullopt;
 }
 
 // Pinned before exec, so every thread a DDS library starts later is pinned too.
@@ -118,12 +120,16 @@ TEST(LaunchSim, CpusFlagPinsEveryServiceAndAllItsThreads) {
   ASSERT_TRUE(launch.wait_ready(4, 90s)) << launch.output();
   const auto pids = launch.pids();
   for (const auto& [name, pid] : pids) {
-    const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+    std::error_code ec;
     int threads = 0;
-    for (const auto& task : std::filesystem::directory_iterator(tasks)) {
-      EXPECT_EQ(cpus_allowed(task.path() / "status"), cpu) << name << " thread " << task.path();
+    for (const auto& task :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+      const auto allowed = cpus_allowed(task.path() / "status");
+      if (!allowed) continue;
+      EXPECT_EQ(*allowed, cpu) << name << " thread " << task.path();
       ++threads;
     }
+    ASSERT_FALSE(ec) << name << ": " << ec.message();
     EXPECT_GT(threads, 1) << name << ": a DDS participant runs threads of its own";
   }
   launch.process().signal(SIGTERM);

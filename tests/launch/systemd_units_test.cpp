@@ -224,7 +224,7 @@ TEST(InstallCompanion, IsIdempotentAndKeepsALocallyEditedEnvironmentFile) {
 
   const RunResult again = install(d);
   ASSERT_EQ(again.exit_code.value_or(-1), 0) << again.output;
-  EXPECT_NE(again.output.find("0 change(s)"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find(": 0 change(s)"), std::string::npos) << again.output;
 
   const fs::path env = d.path() / "etc" / "omnirotor" / "allocator.env";
   std::ofstream(env, std::ios::app) << "OMNI_LOG_LEVEL=debug\n";
@@ -236,7 +236,7 @@ TEST(InstallCompanion, IsIdempotentAndKeepsALocallyEditedEnvironmentFile) {
   const std::string kept_text((std::istreambuf_iterator<char>(kept)), {});
   EXPECT_NE(kept_text.find("OMNI_LOG_LEVEL=debug"), std::string::npos);
   EXPECT_TRUE(fs::exists(env.string() + ".dist"));
-  EXPECT_NE(install(d).output.find("0 change(s)"), std::string::npos);
+  EXPECT_NE(install(d).output.find(": 0 change(s)"), std::string::npos);
 }
 
 TEST(InstallCompanion, RefusesAnUnknownOption) {
@@ -250,22 +250,23 @@ TEST(InstallCompanion, RefusesAnUnknownOption) {
 // agent and everything else stay where the scheduler puts them.
 TEST(InstallCompanion, PinsThePipelineWithDropInsAndRemovesThemOnNone) {
   TempDir d;
-  const RunResult first = install(d, {"--pipeline-cpus", "2-3"});
+  // CPU 0 is online on any Linux machine; the installer refuses a CPU this machine lacks.
+  const RunResult first = install(d, {"--pipeline-cpus", "0"});
   ASSERT_EQ(first.exit_code.value_or(-1), 0) << first.output;
   const fs::path units = d.path() / "etc" / "systemd" / "system";
   for (const char* svc : {"estimator", "controller", "allocator", "hal-px4", "hal-sim"}) {
     const fs::path dropin = units / (std::string("omni@") + svc + ".service.d") / "50-cpus.conf";
     ASSERT_TRUE(fs::exists(dropin)) << dropin;
     const Unit u = parse_unit(dropin);
-    EXPECT_EQ(value(u, "Service", "CPUAffinity"), "2-3") << dropin;
+    EXPECT_EQ(value(u, "Service", "CPUAffinity"), "0") << dropin;
     for (const auto& [key, v] : u.at("Service")) {
       EXPECT_TRUE(kKnownKeys.at("Service").contains(key)) << dropin << ": " << key;
     }
   }
   EXPECT_FALSE(fs::exists(units / "omni-xrce-agent.service.d"));
-  EXPECT_NE(install(d, {"--pipeline-cpus", "2-3"}).output.find("0 change(s)"), std::string::npos);
+  EXPECT_NE(install(d, {"--pipeline-cpus", "0"}).output.find(": 0 change(s)"), std::string::npos);
   // Leaving the option out keeps what the vehicle chose.
-  EXPECT_NE(install(d).output.find("0 change(s)"), std::string::npos);
+  EXPECT_NE(install(d).output.find(": 0 change(s)"), std::string::npos);
   EXPECT_TRUE(fs::exists(units / "omni@estimator.service.d" / "50-cpus.conf"));
 
   const RunResult off = install(d, {"--pipeline-cpus", "none"});
@@ -274,10 +275,16 @@ TEST(InstallCompanion, PinsThePipelineWithDropInsAndRemovesThemOnNone) {
   EXPECT_FALSE(fs::exists(units / "omni@hal-px4.service.d" / "50-cpus.conf"));
   EXPECT_TRUE(fs::exists(units / "omni@hal-px4.service.d" / "order.conf"));
 
-  const RunResult bad = install(d, {"--pipeline-cpus", "3-"});
-  EXPECT_EQ(bad.exit_code.value_or(-1), 2) << bad.output;
-  EXPECT_NE(bad.output.find("--pipeline-cpus: expected a CPU list"), std::string::npos)
-      << bad.output;
+  for (const char* bad : {"3-", "3-1", "1,,2"}) {
+    const RunResult r = install(d, {"--pipeline-cpus", bad});
+    EXPECT_EQ(r.exit_code.value_or(-1), 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("--pipeline-cpus: expected a CPU list"), std::string::npos) << r.output;
+  }
+  const RunResult absent = install(d, {"--pipeline-cpus", "0,1000"});
+  EXPECT_EQ(absent.exit_code.value_or(-1), 2) << absent.output;
+  EXPECT_NE(absent.output.find("--pipeline-cpus: CPU 1000 is not online here"), std::string::npos)
+      << absent.output;
+  EXPECT_FALSE(fs::exists(units / "omni@estimator.service.d"));
 }
 
 bool have_systemd_analyze() {

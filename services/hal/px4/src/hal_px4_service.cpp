@@ -314,10 +314,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     ack_pub_.write(runtime::make_ack(cmd, "hal-px4", result, why));
     return true;
   };
-  std::string bad;
-  const auto request = hal_sim::read_actuator_test(cmd, mapping_.rotor_count(), bad);
-  if (!request) return answer(msg::ACK_REJECTED, bad);
-  const std::size_t rotor = request->rotor;
+  // The vehicle's state first: "disarm first" matters more than what is wrong with the request.
   if (link_.px4_armed() || link_.phase() == OffboardLink::Phase::kStarting ||
       link_.phase() == OffboardLink::Phase::kActive) {
     return answer(msg::ACK_REJECTED, "armed for flight: disarm first");
@@ -328,6 +325,10 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
                   std::string("PX4 not ready (") + to_string(link_.phase()) + ")");
   }
   if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
+  std::string bad;
+  const auto request = hal_sim::read_actuator_test(cmd, mapping_.rotor_count(), bad);
+  if (!request) return answer(msg::ACK_REJECTED, bad);
+  const std::size_t rotor = request->rotor;
   float control = 0.f;
   int function = 0;
   if (!request->servo) {

@@ -12,15 +12,6 @@
 
 namespace omni::hal_sim {
 
-// omnictl actuator-test on the simulated vehicle (CMD_ACTUATOR_TEST, the same request hal-px4
-// turns into PX4's VEHICLE_CMD_ACTUATOR_TEST): param[0] rotor index of the vehicle file,
-// param[1] value (motor: thrust fraction 0..1 of thrust_max_n; servo: tilt, rad), param[2]
-// kind (0 motor, 1 servo), param[3] duration, s, in (0, 10].
-//
-// One actuator moves, the others stay stopped and neutral, for the duration in sim time; the
-// props are off, so the rotors push nothing and the vehicle stays where it is while the
-// feedback shows the motor spinning or the servo turning. This is the props-off bring-up in
-// simulation: the same command, checks and refusals as on the Pixhawk.
 // What an actuator test asks for, in the terms of either HAL.
 struct ActuatorTestRequest {
   std::size_t rotor = 0;
@@ -36,6 +27,15 @@ struct ActuatorTestRequest {
 std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
                                                       std::size_t rotor_count, std::string& reason);
 
+// omnictl actuator-test on the simulated vehicle (CMD_ACTUATOR_TEST, the same request hal-px4
+// turns into PX4's VEHICLE_CMD_ACTUATOR_TEST): param[0] rotor index of the vehicle file,
+// param[1] value (motor: thrust fraction 0..1 of thrust_max_n; servo: tilt, rad), param[2]
+// kind (0 motor, 1 servo), param[3] duration, s, in (0, 10].
+//
+// One actuator moves, the others stay stopped and neutral, for the duration in sim time; the
+// props are off, so the rotors push nothing and the vehicle stays where it is while the
+// feedback shows the motor spinning or the servo turning. This is the props-off bring-up in
+// simulation: the same command, checks and refusals as on the Pixhawk.
 class ActuatorTest {
  public:
   explicit ActuatorTest(const model::VehicleSpec& vehicle) : vehicle_(vehicle) {}
