@@ -35,6 +35,10 @@ raw_name = {"fastdds": "bare Fast DDS ping-pong", "cyclonedds": "ddsperf ping/po
 
 
 
+def row_label(backend, cpus):
+    return f"{backend}, pinned to CPU {cpus}" if cpus else backend
+
+
 def graph_table():
     """The whole graph against four raw one-way hops (the floor of one loop), and its CPU and
     lockstep speed; medians over the rounds."""
@@ -89,15 +93,13 @@ def graph_table():
         ceiling = f"{1e6 / (4 * hop['one_way_us']['p50']) / 1000:.1f}×" if hop else ""
         n = f"{len(rt)} / {len(ls)}"
         raw_cell = f"{raw_p50:.1f}" if raw_p50 else ""
-        label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
-        print(f"| {label} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} "
+        print(f"| {row_label(backend, cpus)} | {n} | {' | '.join(cells)} | {raw_cell} | {ratio} | {cpu} | {rtf} "
               f"| {ceiling} |")
     for backend, cpus in rows:
         rt = runs.get(("graph_realtime", backend, cpus), [])
         if rt:
             per = {k: med(r["cpu"][k] for r in rt) for k in rt[0]["cpu"]}
-            label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
-            print(f"\nCPU per process, {label}: " +
+            print(f"\nCPU per process, {row_label(backend, cpus)}: " +
                   ", ".join(f"{k} {v:.1%}" for k, v in sorted(per.items())) +
                   f"; omni-launch {med(r['launcher_cpu'] for r in rt):.1%}")
         ls = runs.get(("graph_lockstep", backend, cpus), [])
@@ -106,8 +108,7 @@ def graph_table():
                   ", ".join(f"{r['realtime_factor']:.2f}" for r in ls) +
                   f"; CPU {med(r['cpu_fraction_of_core'] for r in ls):.0%} of one core")
     for (name, backend, cpus), why in failed.items():
-        label = f"{backend}, pinned to CPU {cpus}" if cpus else backend
-        print(f"\n{name} {label}: {len(why)} failed round(s): {'; '.join(why)}")
+        print(f"\n{name} {row_label(backend, cpus)}: {len(why)} failed round(s): {'; '.join(why)}")
 
 
 raw_key = {"fastdds": "fastdds_raw", "cyclonedds": "ddsperf"}

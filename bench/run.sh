@@ -35,9 +35,8 @@ trap stop_pong EXIT
 # Each backend's raw one-way floor: the bare Fast DDS ping-pong and Cyclone's ddsperf, on the
 # same type size, host-only profile and rate. $1 tags the JSON lines with the section they
 # belong to, so each table compares against references of its own run. With $2, a CPU list,
-# both ends of the paced ping-pongs run pinned there (taskset), as the pinned graph runs, and
-# the closed loops (the lockstep reference) are left out.
-raw_floors() {
+# both ends of each ping-pong run pinned there (taskset), as the pinned graph runs.
+paced_floors() {
   local tag=$1 cpus=${2:-}
   local pin=()
   if [ -n "$cpus" ]; then pin=(taskset -c "$cpus"); fi
@@ -47,16 +46,6 @@ raw_floors() {
   "${pin[@]}" "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" |
     tag_json "$tag" | tee -a "$OUT"
   stop_pong
-  if [ -z "$cpus" ]; then
-    # The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as
-    # the last echo arrives (nobody waits for a timer in lockstep).
-    echo "== raw Fast DDS ping-pong, reliable, closed loop"
-    "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
-    sleep 0.5
-    "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
-      --closed-loop | tag_json "$tag" | tee -a "$OUT"
-    stop_pong
-  fi
 
   echo "== ddsperf ping/pong (Cyclone's own tool, same host-only profile)${cpus:+, pinned to CPU $cpus}"
   export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
@@ -65,19 +54,30 @@ raw_floors() {
   # 88 bytes: the size of the bus benchmark's sample.
   "${pin[@]}" ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping 1000Hz size 88 > "$B/ddsperf.txt" 2>&1 || true
   stop_pong
-  if [ -z "$cpus" ]; then
-    # Without a rate ddsperf pings as each pong arrives: reliable (its default), closed loop.
-    ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
-    sleep 0.5
-    ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping size 88 > "$B/ddsperf-closed-loop.txt" 2>&1 || true
-    stop_pong
-  fi
   unset CYCLONEDDS_URI
   python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tag_json "$tag" | tee -a "$OUT"
-  if [ -z "$cpus" ]; then
-    python3 bench/ddsperf_summary.py "$B/ddsperf-closed-loop.txt" ddsperf_closed_loop |
-      tag_json "$tag" | tee -a "$OUT"
-  fi
+}
+# The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as the
+# last echo arrives (nobody waits for a timer in lockstep). $1 as above.
+closed_loop_floors() {
+  local tag=$1
+  echo "== raw Fast DDS ping-pong, reliable, closed loop"
+  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
+  sleep 0.5
+  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
+    --closed-loop | tag_json "$tag" | tee -a "$OUT"
+  stop_pong
+
+  echo "== ddsperf ping/pong, closed loop"
+  export CYCLONEDDS_URI="file://$(pwd)/deploy/dds/cyclonedds-host.xml"
+  # Without a rate ddsperf pings as each pong arrives: reliable (its default), closed loop.
+  ddsperf -D $((SECONDS_PER_RUN + 3)) -i $DOMAIN pong > /dev/null 2>&1 & pong_pid=$!
+  sleep 0.5
+  ddsperf -D $((SECONDS_PER_RUN + 1)) -i $DOMAIN ping size 88 > "$B/ddsperf-closed-loop.txt" 2>&1 || true
+  stop_pong
+  unset CYCLONEDDS_URI
+  python3 bench/ddsperf_summary.py "$B/ddsperf-closed-loop.txt" ddsperf_closed_loop |
+    tag_json "$tag" | tee -a "$OUT"
 }
 tag_json() {
   if [ -n "$1" ]; then sed "s/^{/{\"section\": \"$1\", /"; else cat; fi
@@ -96,7 +96,8 @@ for dds in fastdds cyclonedds; do
   done
 done
 
-raw_floors ""
+paced_floors ""
+closed_loop_floors ""
 done
 
 echo
@@ -133,7 +134,8 @@ if want graph; then
 # services' health and status topics, and nothing records CSV.
 for rep in $(seq "$REPEATS"); do
   echo "== graph round $rep of $REPEATS (domain $DOMAIN), ${GRAPH_SECONDS}s windows; $(uptime)"
-  raw_floors graph
+  paced_floors graph
+  closed_loop_floors graph
   for mode in realtime lockstep; do
     for dds in fastdds cyclonedds; do
       "$B/omni-bench-graph" $mode --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
@@ -142,7 +144,7 @@ for rep in $(seq "$REPEATS"); do
   done
   # The real-time pipeline on one CPU: no hop wakes an idle CPU (docs/PERFORMANCE.md).
   if [ "$PIN_CPU" != none ]; then
-    raw_floors "graph_pinned_$PIN_CPU" "$PIN_CPU"
+    paced_floors "graph_pinned_$PIN_CPU" "$PIN_CPU"
     for dds in fastdds cyclonedds; do
       "$B/omni-bench-graph" realtime --dds $dds --domain $DOMAIN --seconds "$GRAPH_SECONDS" \
         --cpus "$PIN_CPU" --log "$B/graph-realtime-$dds-pinned.log" | tee -a "$OUT" || true

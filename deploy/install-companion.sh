@@ -72,10 +72,11 @@ if [ -n "$PIPELINE_CPUS" ] && [ "$PIPELINE_CPUS" != none ]; then
   # systemd cannot start a unit pinned to a CPU that is not there (a restart loop at every
   # boot), so on the vehicle itself refuse one; a staged install is for another machine.
   if [ -z "$DESTDIR" ] && [ -r /sys/devices/system/cpu/online ]; then
-    online=$(cpu_list_cpus "$(cat /sys/devices/system/cpu/online)")
+    online_list=$(cat /sys/devices/system/cpu/online)
+    online=$(cpu_list_cpus "$online_list")
     for cpu in $wanted; do
       if ! grep -qx "$cpu" <<< "$online"; then
-        echo "install-companion: --pipeline-cpus: CPU $cpu is not online here ($(cat /sys/devices/system/cpu/online))" >&2
+        echo "install-companion: --pipeline-cpus: CPU $cpu is not online here ($online_list)" >&2
         exit 2
       fi
     done

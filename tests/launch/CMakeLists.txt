@@ -6,7 +6,7 @@ omni_unit_test(test_launch_spec
 # omni-launch with the real services on real DDS.
 omni_unit_test(test_launch_graph
   SOURCES launch_graph_test.cpp launch_restart_test.cpp launch_errors_test.cpp
-  LIBS omni_test_support
+  LIBS omni_test_support omni_launch_spec
   LABEL integration TIMEOUT 180)
 target_compile_definitions(test_launch_graph PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"

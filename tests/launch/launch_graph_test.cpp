@@ -3,12 +3,12 @@
 // prefixed, the bus settings passed to every process, and a reverse-order
 // stop on SIGTERM or SIGINT that leaves no process behind.
 #include <gtest/gtest.h>
-#include <sched.h>
 
 #include <filesystem>
 #include <optional>
 
 #include "launch_fixture.hpp"
+#include "omni/launch/cpu_list.hpp"
 
 namespace omni::test {
 namespace {
@@ -108,14 +108,9 @@ std::optional<std::string> cpus_allowed(const std::filesystem::path& status_file
 
 // Pinned before exec, so every thread a DDS library starts later is pinned too.
 TEST(LaunchSim, CpusFlagPinsEveryServiceAndAllItsThreads) {
-  cpu_set_t mine;
-  ASSERT_EQ(::sched_getaffinity(0, sizeof mine, &mine), 0);
-  int last = -1;
-  for (int c = 0; c < CPU_SETSIZE; ++c) {
-    if (CPU_ISSET(c, &mine)) last = c;
-  }
-  ASSERT_GE(last, 0);
-  const std::string cpu = std::to_string(last);
+  const std::vector<int> mine = launch::allowed_cpus();
+  ASSERT_FALSE(mine.empty());
+  const std::string cpu = std::to_string(mine.back());
   Launch launch(kSimGraph, {"--cpus", cpu});
   ASSERT_TRUE(launch.wait_ready(4, 90s)) << launch.output();
   const auto pids = launch.pids();

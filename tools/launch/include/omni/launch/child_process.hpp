@@ -29,8 +29,8 @@ struct SpawnedChild {
 // the launcher die, so a killed launcher leaves no orphans. Throws
 // std::runtime_error when the exec itself fails or the CPU affinity cannot be
 // set (reported by the child over a close-on-exec pipe, so the error is
-// synchronous). Call from the thread
-// that will outlive the children: the parent-death signal follows it.
+// synchronous). Call from the thread that will outlive the children: the
+// parent-death signal follows it.
 SpawnedChild spawn_child(const SpawnRequest& request);
 
 // Marks every descriptor above stderr close-on-exec, so an exec'd child starts with stdin,
