@@ -38,7 +38,7 @@ class Observer {
                     [this](const msg::ControllerStatus& s) { controller_ = s; });
     node_.subscribe(bus::topics::command_ack,
                     [this](const msg::CommandAck& a) { acks_[a.command_id].push_back(a); });
-    node_.subscribe(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
+    truth_sub_ = node_.subscribe(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
       if (!watch_truth_ || t.on_ground) return;
       fastest_descent_ = std::max(fastest_descent_, t.velocity_ned_m_s[2]);
       // Tilt of the body z axis from the vertical, from the quaternion's x and y parts.
@@ -67,6 +67,8 @@ class Observer {
       if (!healthy(s)) return false;
     return true;
   }
+  // The landing is judged on ground_truth, a stream that keeps nothing for a late reader.
+  bool watching_truth() const { return truth_sub_.matched() > 0; }
 
   // Sends until every one of `from` has accepted it; commands are not latched.
   bool command(std::uint8_t kind, const std::string& target, std::vector<std::string> from,
@@ -111,6 +113,7 @@ class Observer {
  private:
   bus::Node node_;
   bus::Publisher<msg::Command> command_;
+  bus::Subscription truth_sub_;
   std::map<std::uint64_t, std::vector<msg::CommandAck>> acks_;
   std::uint64_t id_ = 0;
 };
@@ -122,13 +125,16 @@ TEST_P(CrashRecovery, AKilledServiceLandsTheVehicleSoftlyAndComesBackToFlyAgain)
   const int domain = test_domain();
   Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
   Observer o(domain);
-  ASSERT_TRUE(o.until([&] { return o.all_healthy(); }, 60s)) << launcher.output();
+  ASSERT_TRUE(o.until([&] { return o.all_healthy() && o.watching_truth(); }, 60s))
+      << launcher.output();
   ASSERT_TRUE(o.take_off()) << launcher.output();
   // A moment of steady hover, so the landing starts from the state the issue describes.
   o.until([] { return false; }, 1s);
   std::map<std::string, int> pids;
   for (const char* s : kServices) pids[s] = o.health_[s].pid;
 
+  ASSERT_EQ(o.fallback_stamp_ns_, 0u) << "the HAL fell back before anything was killed\n"
+                                      << launcher.output();
   o.watch_truth_ = true;
   const std::uint64_t killed_ns = runtime::monotonic_ns();
   ASSERT_EQ(::kill(pids[victim], SIGKILL), 0);

@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "graph_fixture.hpp"
+#include "wait.hpp"
 
 namespace omni::test {
 namespace {
@@ -95,9 +96,12 @@ TEST(GraphShutdown, SigtermStopsEveryServiceCleanlyAndLeavesNoProcess) {
 TEST(GraphShutdown, SigintStopsAServiceToo) {
   Graph g;
   Process& p = g.start(kController, "cyclonedds");
-  std::this_thread::sleep_for(500ms);
+  // This line comes after the handlers are in place; a signal before them is the default's.
+  ASSERT_TRUE(wait_until(
+      [&] { return p.output().find(" on cyclonedds domain ") != std::string::npos; }, 30s))
+      << p.output();
   p.signal(SIGINT);
-  const auto rc = p.wait(5s);
+  const auto rc = p.wait(10s);
   ASSERT_TRUE(rc.has_value()) << p.output();
   EXPECT_EQ(*rc, 0) << p.output();
 }

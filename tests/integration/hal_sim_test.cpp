@@ -35,7 +35,7 @@ class Pipeline {
         command_pub_(node_.publish(bus::topics::command)),
         hover_(x500().hover_thrust_n()) {
     node_.subscribe(bus::topics::imu, [this](const msg::Imu& imu) { on_imu(imu); });
-    node_.subscribe(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
+    truth_sub_ = node_.subscribe(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
       std::lock_guard lock(mutex_);
       truth_.push_back(t);
     });
@@ -54,6 +54,9 @@ class Pipeline {
     bus::NodeOptions o;
     o.domain = test_domain();
     o.profile = profile;
+    // A lockstep truth writer that matches this reader late still sends what it kept, so the
+    // first steps are not lost to discovery (real-time streams keep nothing either way).
+    o.late_joiner_history = true;
     return o;
   }
 
@@ -118,6 +121,7 @@ class Pipeline {
     return truth_.empty() ? 0.0 : -truth_.back().velocity_ned_m_s[2];
   }
   std::uint64_t answered() const { return answered_; }
+  bool truth_matched() const { return truth_sub_.matched() > 0; }
 
  private:
   void on_imu(const msg::Imu& imu) {
@@ -141,6 +145,7 @@ class Pipeline {
   bus::Node node_;
   bus::Publisher<msg::ActuatorCommand> cmd_pub_;
   bus::Publisher<msg::Command> command_pub_;
+  bus::Subscription truth_sub_;
   double hover_;
   std::mutex mutex_;
   std::vector<msg::GroundTruth> truth_;
@@ -160,6 +165,7 @@ std::vector<msg::GroundTruth> lockstep_flight(std::uint64_t seed, const std::str
   Pipeline p(bus::QosProfile::kLockstep);
   EXPECT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready && s.lockstep; }, 20s))
       << g.logs();
+  EXPECT_TRUE(p.spin_until([&] { return p.truth_matched(); }, 20s)) << g.logs();
   EXPECT_TRUE(p.arm()) << g.logs();
   p.answering = true;
   EXPECT_TRUE(p.spin_until([&] { return p.answered() >= 1500; }, 60s)) << g.logs();
@@ -243,8 +249,8 @@ TEST(HalSimRealtime, NanCommandsAreRejectedCountedAndNeverFly) {
   ASSERT_TRUE(
       p.wait_status([](const msg::HalStatus& s) { return s.rejected_commands >= 100; }, 20s))
       << g.logs();
+  ASSERT_TRUE(p.spin_until([&] { return !p.truth().empty(); }, 20s)) << g.logs();
   const auto t = p.truth();
-  ASSERT_FALSE(t.empty());
   for (const auto& s : t) {
     ASSERT_TRUE(std::isfinite(s.position_ned_m[2]));
     ASSERT_TRUE(s.on_ground);
@@ -287,14 +293,15 @@ TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
   const auto motor = omnictl({"motor", "2", "0.5", "--duration", "1", "--timeout", "5"});
   ASSERT_EQ(motor.first, 0) << motor.second << g.logs();
   EXPECT_NE(motor.second.find("hal-sim: ACCEPTED"), std::string::npos) << motor.second;
-  spin_until([] { return false; }, 1200ms, node);
+  // The feedback stream may lag the ack on a loaded machine: wait for what it should show.
   const double half = 0.5 * x500().rotors[2].thrust_max_n;
+  spin_until([&] { return std::abs(max_thrust[2] - half) < 0.1 * half; }, 10s, node);
   EXPECT_NEAR(max_thrust[2], half, 0.1 * half) << "rotor 2 (the file's third) ran";
   for (std::size_t i : {0u, 1u, 3u}) EXPECT_EQ(max_thrust[i], 0.0) << "rotor " << i;
 
   const auto servo = omnictl({"servo", "1", "15", "--duration", "0.5", "--timeout", "5"});
   ASSERT_EQ(servo.first, 0) << servo.second << g.logs();
-  spin_until([] { return false; }, 700ms, node);
+  spin_until([&] { return std::abs(max_tilt[1] - 15.0 * M_PI / 180.0) < 1e-3; }, 10s, node);
   EXPECT_NEAR(max_tilt[1], 15.0 * M_PI / 180.0, 1e-3);
   for (std::size_t i : {0u, 2u, 3u}) EXPECT_EQ(max_tilt[i], 0.0) << "servo " << i;
   EXPECT_EQ(max_offset_m, 0.0) << "props off: nothing pushed the vehicle";

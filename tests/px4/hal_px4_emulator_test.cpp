@@ -127,6 +127,37 @@ struct Rig {
     return c.command_id;
   }
 
+  // Commands are volatile: one written before the HAL's reader matched is lost, so it is
+  // said again, under a new id, until the HAL answers it at all. Returns the final answer.
+  std::optional<msg::CommandAck> command(std::uint8_t kind, std::chrono::milliseconds timeout) {
+    const auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      const auto id = send(kind);
+      const bool heard = spin_until(
+          [&] {
+            return std::any_of(acks.begin(), acks.end(),
+                               [&](const msg::CommandAck& a) { return a.command_id == id; });
+          },
+          1s);
+      if (heard) return final_ack(id, timeout);
+    }
+    return std::nullopt;
+  }
+
+  // PX4 counts only the heartbeat it has heard, and the HAL times it from its first write: an
+  // arm PX4 refused because the heartbeat reached it late is tried again, as a user would.
+  std::optional<msg::CommandAck> arm(std::chrono::milliseconds timeout = 20s) {
+    std::optional<msg::CommandAck> ack;
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      ack = command(msg::CMD_ARM, timeout);
+      if (!ack || ack->result == msg::ACK_ACCEPTED) return ack;
+      std::fprintf(stderr, "arm refused (%s); trying again\n",
+                   std::string(ack->reason.view()).c_str());
+      spin_until([] { return false; }, 500ms);
+    }
+    return ack;
+  }
+
   std::optional<msg::CommandAck> final_ack(std::uint64_t id, std::chrono::milliseconds timeout) {
     std::optional<msg::CommandAck> got;
     spin_until(
@@ -163,15 +194,22 @@ struct Rig {
     }
   }
 
+  // Every endpoint the test judges by has matched: a tap that matched late would miss
+  // what it is there to see.
+  bool all_matched() const {
+    return command_pub.matched() > 0 && actuator_pub.matched() > 0 &&
+           std::all_of(subs.begin(), subs.end(),
+                       [](const bus::Subscription& s) { return s.matched() > 0; });
+  }
+
   void arm_when_ready() {
-    ASSERT_TRUE(spin_until([&] { return status && status->ready && imu; }, 40s))
+    ASSERT_TRUE(spin_until([&] { return status && status->ready && imu && all_matched(); }, 40s))
         << "hal-px4 never became ready\n"
         << logs();
     // PX4 wants more than 1 s of heartbeat; the HAL has sent it since start-up.
     spin_until([] { return false; }, 1300ms);
     streaming = true;
-    const auto id = send(msg::CMD_ARM);
-    const auto ack = final_ack(id, 20s);
+    const auto ack = arm();
     ASSERT_TRUE(ack) << logs();
     ASSERT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view() << "\n" << logs();
     ASSERT_TRUE(spin_until([&] { return status && status->armed; }, 10s)) << logs();
@@ -186,12 +224,23 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
   rig.stream(600ms, kThrust);
   int finite = 0;
   float last = 0.f;
-  for (const auto& m : rig.motors) {
-    if (m.finite) {
-      ++finite;
-      last = m.control0;
+  const auto count_finite = [&] {
+    finite = 0;
+    for (const auto& m : rig.motors) {
+      if (m.finite) {
+        ++finite;
+        last = m.control0;
+      }
     }
-  }
+  };
+  // A loaded machine may need longer for PX4's round trip to show in the imu.
+  rig.streaming_thrust_n = kThrust;
+  rig.spin_until(
+      [&] {
+        count_finite();
+        return finite > 10 && rig.min_accel_z < -4.0 * kThrust / 2.045 + 0.5;
+      },
+      5s);
   ASSERT_GT(finite, 10) << rig.logs();
   // 6.5 N of the X500's 13 N, times the emulator's battery scale 1.05.
   EXPECT_NEAR(last, kThrust / 13.0 * 1.05, 1e-3);
@@ -278,8 +327,7 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
     }
   }
   // Re-entry is explicit: arming again puts PX4 back in offboard.
-  const auto id = rig.send(msg::CMD_ARM);
-  const auto ack = rig.final_ack(id, 20s);
+  const auto ack = rig.arm();
   ASSERT_TRUE(ack);
   EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
 }
@@ -297,7 +345,8 @@ TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
   std::vector<px4::VehicleCommandAck_> acks;
   auto sub = node.subscribe(topics.vehicle_command_ack,
                             [&](const px4::VehicleCommandAck_& a) { acks.push_back(a); });
-  ASSERT_TRUE(spin_until([&] { return vc.matched() > 0 && sub.matched() > 0; }, 30s, node))
+  ASSERT_TRUE(spin_until([&] { return vc.matched() > 0 && hb.matched() > 0 && sub.matched() > 0; },
+                         30s, node))
       << emulator.output();
   const auto beat = [&](std::chrono::milliseconds d) {
     const auto end = Clock::now() + d;
@@ -348,8 +397,7 @@ TEST(HalPx4Emulator, RefusesAPx4WhoseLayoutIsNot116) {
   ASSERT_TRUE(rig.spin_until([&] { return rig.status.has_value(); }, 30s)) << rig.logs();
   rig.spin_until([] { return false; }, 2s);
   EXPECT_FALSE(rig.status->ready);
-  const auto id = rig.send(msg::CMD_ARM);
-  const auto ack = rig.final_ack(id, 10s);
+  const auto ack = rig.command(msg::CMD_ARM, 10s);
   ASSERT_TRUE(ack) << rig.logs();
   EXPECT_EQ(ack->result, msg::ACK_REJECTED);
   EXPECT_NE(ack->reason.view().find("1.16"), std::string_view::npos) << ack->reason.view();

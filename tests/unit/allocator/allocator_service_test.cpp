@@ -73,7 +73,10 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
   ASSERT_TRUE(spin_until(
       [&] {
         send_wrench();
-        return answered_with("pseudo_inverse");
+        // Each topic matches on its own: wait for every one this test relies on, so the
+        // first command is not taken as proof that no status is published.
+        return answered_with("pseudo_inverse") && !statuses.empty() && command_pub.matched() > 0 &&
+               s3.matched() > 0;
       },
       30s, node))
       << service.output();
@@ -83,7 +86,6 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
     EXPECT_EQ(c.hdr.clock_id, 3u);
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(c.thrust_n[i], 2.045 * 9.80665 / 4, 1e-9);
   }
-  EXPECT_FALSE(statuses.empty());
 
   const auto swap = [&](const char* name, std::uint64_t id) -> std::optional<msg::CommandAck> {
     msg::Command cmd;
@@ -92,16 +94,21 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
     cmd.target.assign("allocator");
     cmd.kind = msg::CMD_SET_ALLOCATOR;
     cmd.text.assign(name);
-    command_pub.write(cmd);
+    // Commands are volatile: one written before the service's command reader matched is
+    // lost, so say it again until it is answered. A repeat of an accepted swap is refused
+    // while that swap is pending, so an acceptance, when there is one, is the answer.
     std::optional<msg::CommandAck> ack;
-    spin_until(
-        [&] {
-          for (const auto& a : acks) {
-            if (a.command_id == id) ack = a;
-          }
-          return ack.has_value();
-        },
-        20s, node);
+    for (int attempt = 0; attempt < 40 && !ack; ++attempt) {
+      command_pub.write(cmd);
+      spin_until(
+          [&] {
+            for (const auto& a : acks) {
+              if (a.command_id == id && (!ack || a.result == msg::ACK_ACCEPTED)) ack = a;
+            }
+            return ack.has_value();
+          },
+          500ms, node);
+    }
     return ack;
   };
   const auto unknown = swap("nonesuch", 1);

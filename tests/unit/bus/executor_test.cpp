@@ -200,21 +200,22 @@ TEST(Executor, TimersFireAtTheirPeriodAndInterleaveWithSources) {
 TEST(Executor, AnchoredTimersTickOnTheAnchorsGridNotFromTheFirstSpin) {
   Executor ex;
   std::chrono::steady_clock::time_point fired{};
-  ex.add_timer(100ms, [&] {
+  ex.add_timer(200ms, [&] {
     if (fired == std::chrono::steady_clock::time_point{}) fired = std::chrono::steady_clock::now();
   });
   const auto t0 = std::chrono::steady_clock::now();
   ex.anchor_timers(t0);
-  std::this_thread::sleep_for(60ms);  // the set-up between the anchor and the first spin
+  std::this_thread::sleep_for(120ms);  // the set-up between the anchor and the first spin
   const auto spin_start = std::chrono::steady_clock::now();
   while (fired == std::chrono::steady_clock::time_point{} &&
-         std::chrono::steady_clock::now() - spin_start < 1s) {
-    ex.spin_once(200ms);
+         std::chrono::steady_clock::now() - spin_start < 2s) {
+    ex.spin_once(300ms);
   }
   ASSERT_NE(fired, std::chrono::steady_clock::time_point{});
-  EXPECT_GE(fired - t0, 100ms) << "never early";
-  // Counted from the first spin it would fire 160 ms after the anchor.
-  EXPECT_LT(fired - t0, 150ms);
+  EXPECT_GE(fired - t0, 200ms) << "never early";
+  // Counted from the first spin it would fire 320 ms after the anchor; the 100 ms between is
+  // room for a loaded machine.
+  EXPECT_LT(fired - t0, 300ms);
 }
 
 TEST(Executor, StopFromAnotherThreadEndsSpin) {

@@ -120,7 +120,9 @@ TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
       stage.subscribe(topics::imu, [&](const msg::Imu& m) { stage_got.push_back(m.hdr.seq); });
   auto s2 = recorder.subscribe(topics::imu,
                                [&](const msg::Imu& m) { recorder_got.push_back(m.hdr.seq); });
-  ASSERT_TRUE(test::spin_until([&] { return s1.matched() == 1 && s2.matched() == 1; }, 10s, stage));
+  // Both sides of each match: a sample written before the writer saw the stage is not sent it.
+  ASSERT_TRUE(test::spin_until(
+      [&] { return s1.matched() == 1 && s2.matched() == 1 && pub.matched() == 2; }, 10s, stage));
   ASSERT_TRUE(test::spin_until([&] { return !recorder_got.empty() && recorder_got.back() == 10; },
                                10s, recorder));
   // Long enough for the history to have reached the stage too, had it been sent.

@@ -33,6 +33,9 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
   bus::NodeOptions opts;
   opts.domain = test_domain();
   opts.profile = bus::QosProfile::kLockstep;
+  // The estimator's writers may match our readers after our side has seen the match: take
+  // what they keep for late joiners, so the first state is not lost to discovery.
+  opts.late_joiner_history = true;
   ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
   bus::Node node("estimator-test", opts);
   auto imu_pub = node.publish(bus::topics::imu);
@@ -43,7 +46,7 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
       bus::topics::vehicle_state, [&](const msg::VehicleState& s) { states.push_back(s); });
   const bus::Subscription status_sub = node.subscribe(
       bus::topics::estimator_status, [&](const msg::EstimatorStatus& s) { statuses.push_back(s); });
-  // Both directions matched, so nothing written from here on is lost to discovery.
+  // Our writers matched, so nothing written from here on is lost to discovery.
   ASSERT_TRUE(spin_until(
       [&] {
         return imu_pub.matched() > 0 && pose_pub.matched() > 0 && state_sub.matched() > 0 &&
@@ -51,9 +54,6 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
       },
       20s, node))
       << est.output();
-  // A reader's match is seen on both sides at slightly different times: give the other side
-  // (the estimator's writer matching our reader) a moment before the first sample.
-  spin_until([] { return false; }, 1500ms, node);
 
   constexpr std::uint64_t kSteps = 300;
   std::uint64_t pose_seq = 0;
@@ -127,7 +127,8 @@ TEST_P(EstimatorProcess, ARos2PoseStampedWriterReachesTheEstimatorInNed) {
       20s, node))
       << est.output();
   // Real time: imu at ~1 kHz stamped on CLOCK_MONOTONIC, poses at ~125 Hz on CLOCK_REALTIME.
-  const auto until = std::chrono::steady_clock::now() + 3s;
+  // The loop ends as soon as the estimate is good; the long limit is for a loaded machine.
+  const auto until = std::chrono::steady_clock::now() + 20s;
   std::uint64_t k = 0;
   while (std::chrono::steady_clock::now() < until &&
          !(states > 200 && last.status == msg::ESTIMATE_OK)) {

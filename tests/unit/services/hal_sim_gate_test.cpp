@@ -147,5 +147,20 @@ TEST(CommandWatchdog, TripsWhenTheNewestCommandIsOlderThanTheLimitInDataTime) {
   EXPECT_FALSE(w.stale(1'070'000'000));
 }
 
+TEST(CommandWatchdog, AnExcusedStretchMovesTheLimitAndALateOldAnswerKeepsIt) {
+  CommandWatchdog w(50ms);
+  w.excuse(40'000'000);
+  EXPECT_FALSE(w.stale(2'000'000'000)) << "nothing heard yet: no excuse to take";
+  w.on_command(1'000'000'000);
+  w.excuse(40'000'000);
+  EXPECT_FALSE(w.stale(1'090'000'000));
+  EXPECT_TRUE(w.stale(1'090'000'001));
+  w.on_command(1'010'000'000);  // answers a sample from before the stall
+  EXPECT_FALSE(w.stale(1'090'000'000));
+  w.reset();
+  w.on_command(1'100'000'000);
+  EXPECT_TRUE(w.stale(1'150'000'001)) << "a reset drops the excuse";
+}
+
 }  // namespace
 }  // namespace omni::hal_sim

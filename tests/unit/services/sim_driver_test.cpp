@@ -33,13 +33,15 @@ struct Rig {
   WallClock::time_point t0 = WallClock::now();
 
   Rig(bool lockstep, double imu_rate_hz = 1000.0,
-      std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200)) {
+      std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200),
+      std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(5)) {
     hal_options.lockstep = lockstep;
     hal_options.scenario.imu.rate_hz = imu_rate_hz;
     hal = std::make_unique<SimHal>(vehicle, hal_options);
     SimDriver::Options o;
     o.lockstep = lockstep;
     o.step_timeout = step_timeout;
+    o.stall_excused_from = stall_excused_from;
     driver = std::make_unique<SimDriver>(*hal, sink, o);
     driver->start(t0);
   }
@@ -121,6 +123,76 @@ TEST(SimDriver, RealTimeFollowsTheWallClockAndCapsTheCatchUp) {
   EXPECT_GT(r.driver->overruns(), 900u);
   r.driver->on_tick(r.t0 + 1005ms);
   EXPECT_EQ(r.driver->steps(), 65u);
+}
+
+// Armed on the ground in real time, the HAL disarms when the pipeline goes quiet for 50 ms.
+// Here the HAL's own thread stalls for 45 ms first and the pipeline then takes 8 ms to
+// answer the samples the HAL catches up on: the stall is the HAL's, not the pipeline's.
+struct ArmedRig : Rig {
+  explicit ArmedRig(std::chrono::nanoseconds stall_excused_from)
+      : Rig(false, 1000.0, 200ms, stall_excused_from) {
+    msg::Command arm;
+    arm.kind = msg::CMD_ARM;
+    std::string reason;
+    EXPECT_EQ(hal->on_command(arm, reason), msg::ACK_ACCEPTED) << reason;
+  }
+  void tick(int ms) { driver->on_tick(t0 + std::chrono::milliseconds(ms)); }
+  void answer_newest(int ms) {
+    driver->on_actuator_command(answer_to(sink.imu_stamps.back()),
+                                t0 + std::chrono::milliseconds(ms));
+  }
+  // Every tick answered on time, from `from` to `to` ms.
+  void fly(int from, int to) {
+    for (int ms = from; ms <= to; ++ms) {
+      tick(ms);
+      answer_newest(ms);
+    }
+  }
+  void stall_then_answer_late() {
+    fly(1, 20);
+    tick(65);  // 45 ms late: 45 steps at once, none of them answerable before now
+    for (int ms = 66; ms <= 72; ++ms) tick(ms);
+    answer_newest(73);
+  }
+};
+
+TEST(SimDriver, AStallOfTheHalItselfIsNotHeldAgainstThePipeline) {
+  ArmedRig r(5ms);
+  r.stall_then_answer_late();
+  EXPECT_TRUE(r.hal->armed()) << r.hal->last_event();
+  r.fly(73, 200);
+  EXPECT_TRUE(r.hal->armed()) << r.hal->last_event();
+
+  // The excuse does not outlive the stall: silence from here disarms at the limit.
+  const std::uint64_t last_answered = r.sink.imu_stamps.back();
+  int ms = 201;
+  for (; ms < 400 && r.hal->armed(); ++ms) r.tick(ms);
+  ASSERT_FALSE(r.hal->armed());
+  EXPECT_NE(r.hal->last_event().find("stopped while on the ground"), std::string::npos)
+      << r.hal->last_event();
+  const double quiet_ms = static_cast<double>(r.hal->now_ns() - last_answered) * 1e-6;
+  EXPECT_GT(quiet_ms, 50.0);
+  EXPECT_LE(quiet_ms, 53.0);
+}
+
+TEST(SimDriver, WithoutTheExcuseTheSameStallWouldHaveDisarmed) {
+  // The control case: the same run, judging the stall against the pipeline.
+  ArmedRig r(std::chrono::hours(1));
+  r.stall_then_answer_late();
+  EXPECT_FALSE(r.hal->armed());
+}
+
+TEST(SimDriver, TimerJitterStaysOnThePipelinesAccount) {
+  // Ticks 2 ms apart (each a step late) are not a stall: a dead pipeline still disarms the
+  // HAL 50 ms after its last answer, not later.
+  ArmedRig r(5ms);
+  r.fly(1, 20);
+  const std::uint64_t last_answered = r.sink.imu_stamps.back();
+  int ms = 22;
+  for (; ms < 200 && r.hal->armed(); ms += 2) r.tick(ms);
+  ASSERT_FALSE(r.hal->armed());
+  const double quiet_ms = static_cast<double>(r.hal->now_ns() - last_answered) * 1e-6;
+  EXPECT_LE(quiet_ms, 53.0);
 }
 
 TEST(SimDriver, ARunUntilLimitPausesLockstepWithoutMissingSteps) {

@@ -102,6 +102,12 @@ void SimDriver::pace(WallClock::time_point now) {
   const double wall_s = std::chrono::duration<double>(now - wall_zero_).count();
   const double due_s = wall_zero_sim_s_ + wall_s;
   const double dt = hal_.core().dt_s();
+  const double due_steps = std::floor((due_s - hal_.time_s()) / dt + 1e-9);
+  if (due_steps * dt >= std::chrono::duration<double>(options_.stall_excused_from).count()) {
+    // The first due step is the one this tick is for; the rest is the stall.
+    const double caught_up = std::min(due_steps, double(options_.max_catch_up_steps)) - 1.0;
+    hal_.excuse_stall(static_cast<std::uint64_t>(std::llround(caught_up * dt * 1e9)));
+  }
   std::uint32_t taken = 0;
   while (hal_.time_s() + dt <= due_s + 1e-12) {
     if (taken == options_.max_catch_up_steps) {

@@ -24,6 +24,9 @@ namespace omni::hal_sim {
 //               step in every run with the same seed, however loaded the machine is.
 //   real time - steps follow the wall clock; each tick takes the steps that are due, at most
 //               max_catch_up_steps, and counts the rest as overruns (sim time then lags).
+//               A tick late by stall_excused_from or more means the HAL's own thread stood
+//               still: the steps it catches up on are excused from the command watchdog, which
+//               would otherwise land a vehicle whose pipeline had been sent nothing to answer.
 // Everything runs on the caller's thread: the service calls it from its executor's callbacks,
 // tests call it directly. Publishing goes through the Sink.
 class SimDriver {
@@ -43,6 +46,9 @@ class SimDriver {
     // is answered as a repeat, so saying it often costs nothing but shortens the start.
     std::chrono::nanoseconds first_step_repeat = std::chrono::milliseconds(250);
     std::uint32_t max_catch_up_steps = 50;
+    // Shorter lateness is timer jitter and stays on the pipeline's account, so a steady
+    // jitter cannot stretch the watchdog's limit.
+    std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(5);
   };
 
   SimDriver(SimHal& hal, Sink& sink, const Options& options);

@@ -76,6 +76,9 @@ class SimHal {
   std::uint8_t on_command(const msg::Command& cmd, std::string& reason);
   // Lockstep: the command for the awaited step did not come.
   void on_missed_step();
+  // Real time: the HAL's thread stood still for `ns` and is catching up; the command
+  // watchdog does not hold that stretch against the pipeline (CommandWatchdog::excuse).
+  void excuse_stall(std::uint64_t ns) { watchdog_.excuse(ns); }
 
   const msg::HalStatus& status();
 

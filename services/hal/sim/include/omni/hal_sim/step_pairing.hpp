@@ -1,6 +1,7 @@
 #ifndef OMNI_HAL_SIM_STEP_PAIRING_HPP
 #define OMNI_HAL_SIM_STEP_PAIRING_HPP
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 
@@ -52,19 +53,27 @@ class CommandWatchdog {
  public:
   explicit CommandWatchdog(std::chrono::nanoseconds limit) : limit_ns_(limit.count()) {}
   void on_command(std::uint64_t origin_ns) {
-    last_origin_ns_ = origin_ns;
+    // max: an answer to a sample from before an excused stall must not take the excuse back.
+    reference_ns_ = seen_ ? std::max(reference_ns_, origin_ns) : origin_ns;
     seen_ = true;
   }
-  // True once the newest command is older than the limit at `now_ns`.
+  // The HAL itself stood still for `ns` of data time (its thread was not run, and it is now
+  // catching up on the wall clock). Nothing was sent to the pipeline in that stretch, so it
+  // could not have answered: the stretch does not count against it.
+  void excuse(std::uint64_t ns) {
+    if (seen_) reference_ns_ += ns;
+  }
+  // True once the newest command, less any excused stretch, is older than the limit at
+  // `now_ns`.
   bool stale(std::uint64_t now_ns) const {
-    return seen_ && now_ns > last_origin_ns_ &&
-           now_ns - last_origin_ns_ > static_cast<std::uint64_t>(limit_ns_);
+    return seen_ && now_ns > reference_ns_ &&
+           now_ns - reference_ns_ > static_cast<std::uint64_t>(limit_ns_);
   }
   void reset() { seen_ = false; }
 
  private:
   std::int64_t limit_ns_;
-  std::uint64_t last_origin_ns_ = 0;
+  std::uint64_t reference_ns_ = 0;
   bool seen_ = false;
 };
 
