@@ -34,7 +34,7 @@ struct Rig {
 
   Rig(bool lockstep, double imu_rate_hz = 1000.0,
       std::chrono::nanoseconds step_timeout = std::chrono::milliseconds(200),
-      std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(5)) {
+      std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(20)) {
     hal_options.lockstep = lockstep;
     hal_options.scenario.imu.rate_hz = imu_rate_hz;
     hal = std::make_unique<SimHal>(vehicle, hal_options);
@@ -157,7 +157,7 @@ struct ArmedRig : Rig {
 };
 
 TEST(SimDriver, AStallOfTheHalItselfIsNotHeldAgainstThePipeline) {
-  ArmedRig r(5ms);
+  ArmedRig r(20ms);
   r.stall_then_answer_late();
   EXPECT_TRUE(r.hal->armed()) << r.hal->last_event();
   r.fly(73, 200);
@@ -185,7 +185,7 @@ TEST(SimDriver, WithoutTheExcuseTheSameStallWouldHaveDisarmed) {
 TEST(SimDriver, TimerJitterStaysOnThePipelinesAccount) {
   // Ticks 2 ms apart (each a step late) are not a stall: a dead pipeline still disarms the
   // HAL 50 ms after its last answer, not later.
-  ArmedRig r(5ms);
+  ArmedRig r(20ms);
   r.fly(1, 20);
   const std::uint64_t last_answered = r.sink.imu_stamps.back();
   int ms = 22;

@@ -46,9 +46,10 @@ class SimDriver {
     // is answered as a repeat, so saying it often costs nothing but shortens the start.
     std::chrono::nanoseconds first_step_repeat = std::chrono::milliseconds(250);
     std::uint32_t max_catch_up_steps = 50;
-    // Shorter lateness is timer jitter and stays on the pipeline's account, so a steady
-    // jitter cannot stretch the watchdog's limit.
-    std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(5);
+    // Shorter lateness stays on the pipeline's account: jitter cannot stretch the watchdog's
+    // limit, and a trip is late only by a stall at least this long. Below it, the pipeline
+    // still has 30 of its 50 ms to answer what the HAL catches up on.
+    std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(20);
   };
 
   SimDriver(SimHal& hal, Sink& sink, const Options& options);
