@@ -70,30 +70,27 @@ class Observer {
   // The landing is judged on ground_truth, a stream that keeps nothing for a late reader.
   bool watching_truth() const { return truth_sub_.matched() > 0; }
 
-  // Sends until every one of `from` has accepted it; commands are not latched.
+  // Sends, under a new id each time, until every one of `from` has accepted it.
   bool command(std::uint8_t kind, const std::string& target, std::vector<std::string> from,
                double p0 = 0.0) {
-    for (int attempt = 0; attempt < 40; ++attempt) {
-      msg::Command c{};
-      c.command_id = ++id_;
-      c.sender.assign("crash-test");
-      c.target.assign(target);
-      c.kind = kind;
-      c.param[0] = p0;
-      command_.write(c);
-      std::size_t accepted = 0;
-      until(
-          [&] {
-            accepted = 0;
-            for (const auto& a : acks_[c.command_id])
-              for (const auto& f : from)
-                accepted += a.responder.view() == f && a.result == msg::ACK_ACCEPTED ? 1 : 0;
-            return accepted == from.size();
-          },
-          500ms);
-      if (accepted == from.size()) return true;
-    }
-    return false;
+    return say_until_answered(
+        [&] {
+          msg::Command c{};
+          c.command_id = ++id_;
+          c.sender.assign("crash-test");
+          c.target.assign(target);
+          c.kind = kind;
+          c.param[0] = p0;
+          command_.write(c);
+        },
+        [&] {
+          std::size_t accepted = 0;
+          for (const auto& a : acks_[id_])
+            for (const auto& f : from)
+              accepted += a.responder.view() == f && a.result == msg::ACK_ACCEPTED ? 1 : 0;
+          return accepted == from.size();
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return until(pred, each); }, 500ms, 20s);
   }
 
   bool take_off() {

@@ -77,23 +77,18 @@ class Pipeline {
     c.kind = kind;
     command_pub_.write(c);
   }
-  // Commands are not latched: one sent before discovery completes is lost, as with any
-  // operator tool, so this asks again until the HAL answers.
   bool arm() {
-    for (int attempt = 0; attempt < 20; ++attempt) {
-      spin_until([&] { return command_pub_.matched() > 0; }, 5s);
-      send(msg::CMD_ARM);
-      if (spin_until(
-              [&] {
-                std::lock_guard lock(mutex_);
-                return !acks_.empty() && acks_.back().command_id == command_id_ &&
-                       acks_.back().result == msg::ACK_ACCEPTED;
-              },
-              1s)) {
-        return true;
-      }
-    }
-    return false;
+    return say_until_answered(
+        [&] {
+          spin_until([&] { return command_pub_.matched() > 0; }, 5s);
+          send(msg::CMD_ARM);
+        },
+        [&] {
+          std::lock_guard lock(mutex_);
+          return !acks_.empty() && acks_.back().command_id == command_id_ &&
+                 acks_.back().result == msg::ACK_ACCEPTED;
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each); }, 1s, 20s);
   }
   bool wait_status(const std::function<bool(const msg::HalStatus&)>& pred,
                    std::chrono::milliseconds timeout) {

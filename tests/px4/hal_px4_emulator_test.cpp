@@ -127,21 +127,19 @@ struct Rig {
     return c.command_id;
   }
 
-  // Commands are volatile: one written before the HAL's reader matched is lost, so it is
-  // said again, under a new id, until the HAL answers it at all. Returns the final answer.
+  // Said again, under a new id, until the HAL answers it at all; returns the final answer.
   std::optional<msg::CommandAck> command(std::uint8_t kind, std::chrono::milliseconds timeout) {
-    const auto end = Clock::now() + timeout;
-    while (Clock::now() < end) {
-      const auto id = send(kind);
-      const bool heard = spin_until(
-          [&] {
-            return std::any_of(acks.begin(), acks.end(),
-                               [&](const msg::CommandAck& a) { return a.command_id == id; });
-          },
-          1s);
-      if (heard) return final_ack(id, timeout);
-    }
-    return std::nullopt;
+    std::uint64_t id = 0;
+    const bool heard = say_until_answered(
+        [&] { id = send(kind); },
+        [&] {
+          return std::any_of(acks.begin(), acks.end(),
+                             [&](const msg::CommandAck& a) { return a.command_id == id; });
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each); }, 1s,
+        timeout);
+    if (!heard) return std::nullopt;
+    return final_ack(id, timeout);
   }
 
   // PX4 counts only the heartbeat it has heard, and the HAL times it from its first write: an

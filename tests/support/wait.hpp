@@ -29,6 +29,21 @@ bool wait_until(Pred done, std::chrono::milliseconds timeout) {
   return true;
 }
 
+// Commands and their acks are volatile (qos::kCommand): a command written before the
+// service's reader matched is lost for good, as with any operator tool. So `say` it again
+// every `each` until `answered()` holds, for at most `timeout`; `wait(pred, each)` spins
+// whatever delivers the answer and returns pred().
+template <class Say, class Answered, class Wait>
+bool say_until_answered(Say say, Answered answered, Wait wait, std::chrono::milliseconds each,
+                        std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  do {
+    say();
+    if (wait(answered, each)) return true;
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
 }  // namespace omni::test
 
 #endif

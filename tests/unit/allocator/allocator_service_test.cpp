@@ -94,21 +94,19 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
     cmd.target.assign("allocator");
     cmd.kind = msg::CMD_SET_ALLOCATOR;
     cmd.text.assign(name);
-    // Commands are volatile: one written before the service's command reader matched is
-    // lost, so say it again until it is answered. A repeat of an accepted swap is refused
-    // while that swap is pending, so an acceptance, when there is one, is the answer.
+    // A repeat of an accepted swap is refused while that swap is pending, so an acceptance,
+    // when there is one, is the answer.
     std::optional<msg::CommandAck> ack;
-    for (int attempt = 0; attempt < 40 && !ack; ++attempt) {
-      command_pub.write(cmd);
-      spin_until(
-          [&] {
-            for (const auto& a : acks) {
-              if (a.command_id == id && (!ack || a.result == msg::ACK_ACCEPTED)) ack = a;
-            }
-            return ack.has_value();
-          },
-          500ms, node);
-    }
+    say_until_answered(
+        [&] { command_pub.write(cmd); },
+        [&] {
+          for (const auto& a : acks) {
+            if (a.command_id == id && (!ack || a.result == msg::ACK_ACCEPTED)) ack = a;
+          }
+          return ack.has_value();
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each, node); },
+        500ms, 20s);
     return ack;
   };
   const auto unknown = swap("nonesuch", 1);
