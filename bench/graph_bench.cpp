@@ -25,6 +25,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/launch/launcher_child.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace {
@@ -313,12 +314,8 @@ class Bench {
                                          const std::string& primary, double p0,
                                          const std::vector<std::string>& also = {}) {
     for (int attempt = 0; attempt < 10; ++attempt) {
-      msg::Command c;
-      c.command_id = ++command_id_;
-      c.sender.assign("omni-bench-graph");
-      c.target.assign(target);
-      c.kind = kind;
-      c.param[0] = p0;
+      const msg::Command c =
+          runtime::make_command(++command_id_, "omni-bench-graph", target, kind, p0);
       command_pub_.write(c);
       std::optional<msg::CommandAck> got;
       const auto answered = [&] {

@@ -11,6 +11,7 @@
 #include "domain_lease.hpp"
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
 #include "wait.hpp"
@@ -74,15 +75,7 @@ class Observer {
   bool command(std::uint8_t kind, const std::string& target, std::vector<std::string> from,
                double p0 = 0.0) {
     return say_until_answered(
-        [&] {
-          msg::Command c{};
-          c.command_id = ++id_;
-          c.sender.assign("crash-test");
-          c.target.assign(target);
-          c.kind = kind;
-          c.param[0] = p0;
-          command_.write(c);
-        },
+        [&] { command_.write(runtime::make_command(++id_, "crash-test", target, kind, p0)); },
         [&] {
           std::size_t accepted = 0;
           for (const auto& a : acks_[id_])

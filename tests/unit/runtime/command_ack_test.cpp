@@ -15,11 +15,23 @@ std::uint8_t only_arm(const msg::Command& cmd, const char*& reason) {
 }
 
 msg::Command command(std::uint8_t kind, const char* target) {
-  msg::Command c;
-  c.command_id = 77;
-  c.kind = kind;
-  c.target.assign(target);
-  return c;
+  return make_command(77, "test", target, kind);
+}
+
+TEST(MakeCommand, CarriesEveryFieldItIsGivenAndNothingElse) {
+  const msg::Command c =
+      make_command(5, "omni-fly", "allocator", msg::CMD_SET_ALLOCATOR, 1.5, "constrained");
+  EXPECT_EQ(c.command_id, 5u);
+  EXPECT_EQ(c.sender, std::string_view("omni-fly"));
+  EXPECT_EQ(c.target, std::string_view("allocator"));
+  EXPECT_EQ(c.kind, msg::CMD_SET_ALLOCATOR);
+  EXPECT_EQ(c.param[0], 1.5);
+  EXPECT_EQ(c.text, std::string_view("constrained"));
+  EXPECT_EQ(c.hdr.stamp_ns, 0u);
+  for (std::size_t i = 1; i < c.param.size(); ++i) EXPECT_EQ(c.param[i], 0.0) << i;
+  const msg::Command broadcast = make_command(6, "omnictl", "", msg::CMD_ARM);
+  EXPECT_TRUE(addressed_to(broadcast, "hal-sim"));
+  EXPECT_TRUE(broadcast.text.empty());
 }
 
 TEST(AnswerCommand, AHandledBroadcastIsAckedWithTheJudgesResultAndReason) {

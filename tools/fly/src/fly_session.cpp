@@ -18,6 +18,7 @@
 #include "omni/fly/csv_writer.hpp"
 #include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/clock_id.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace omni::fly {
@@ -193,14 +194,8 @@ class Session {
                                          double p0 = 0.0, const std::string& text = {},
                                          const std::vector<std::string>& also = {}) {
     for (int attempt = 0; attempt < 10; ++attempt) {
-      msg::Command c;
+      msg::Command c = runtime::make_command(++command_id_, "omni-fly", target, kind, p0, text);
       c.hdr.stamp_ns = sim_ns_;
-      c.command_id = ++command_id_;
-      c.sender.assign("omni-fly");
-      c.target.assign(target);
-      c.kind = kind;
-      c.param[0] = p0;
-      c.text.assign(text);
       command_pub_.write(c);
       std::optional<msg::CommandAck> got;
       const auto answered = [&] {

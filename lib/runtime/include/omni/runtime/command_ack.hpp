@@ -14,6 +14,20 @@ inline bool addressed_to(const msg::Command& cmd, std::string_view service) {
   return cmd.target.empty() || cmd.target.view() == service;
 }
 
+// A command from an operator tool (omnictl, omni-fly, a test or a bench); an empty target
+// is every service. Each try of a command gets its own id, so its acks can be told apart.
+inline msg::Command make_command(std::uint64_t id, std::string_view sender, std::string_view target,
+                                 std::uint8_t kind, double p0 = 0.0, std::string_view text = {}) {
+  msg::Command c{};
+  c.command_id = id;
+  c.sender.assign(sender);
+  c.target.assign(target);
+  c.kind = kind;
+  c.param[0] = p0;
+  c.text.assign(text);
+  return c;
+}
+
 inline msg::CommandAck make_ack(const msg::Command& cmd, std::string_view responder,
                                 std::uint8_t result, std::string_view reason) {
   msg::CommandAck ack;
