@@ -4,8 +4,10 @@
 // else.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <map>
 
 #include "domain_lease.hpp"
@@ -57,6 +59,16 @@ class Observer {
   template <class Pred>
   bool until(Pred done, std::chrono::milliseconds timeout) {
     return spin_until(done, timeout, node_);
+  }
+
+  // hal-sim's own stalls so far (its health detail says "stalled N ms"): a trip after a dead
+  // pipeline comes that much later, as the watchdog does not hold them against it.
+  double hal_stalled_ms() const {
+    const auto it = health_.find("hal-sim");
+    if (it == health_.end()) return 0.0;
+    const std::string_view d = it->second.detail.view();
+    const auto at = d.find("stalled ");
+    return at == std::string_view::npos ? 0.0 : std::atof(std::string(d.substr(at + 8)).c_str());
   }
 
   bool healthy(const std::string& service) const {
@@ -126,6 +138,7 @@ TEST_P(CrashRecovery, AKilledServiceLandsTheVehicleSoftlyAndComesBackToFlyAgain)
   ASSERT_EQ(o.fallback_stamp_ns_, 0u) << "the HAL fell back before anything was killed\n"
                                       << launcher.output();
   o.watch_truth_ = true;
+  const double stalled_before_ms = o.hal_stalled_ms();
   const std::uint64_t killed_ns = runtime::monotonic_ns();
   ASSERT_EQ(::kill(pids[victim], SIGKILL), 0);
 
@@ -133,7 +146,13 @@ TEST_P(CrashRecovery, AKilledServiceLandsTheVehicleSoftlyAndComesBackToFlyAgain)
   // Real-time stamps are CLOCK_MONOTONIC: the HAL's own time of the trip, against the kill.
   const double trip_ms = static_cast<double>(o.fallback_stamp_ns_ - killed_ns) * 1e-6;
   RecordProperty("watchdog_trip_ms", std::to_string(trip_ms));
-  EXPECT_LE(trip_ms, 60.0) << "the 50 ms watchdog, plus a tick";
+  // Health goes out every 100 ms: wait for one that covers the trip.
+  o.until([] { return false; }, 300ms);
+  const double stalled_ms = std::min(50.0, o.hal_stalled_ms() - stalled_before_ms);
+  RecordProperty("hal_stalled_ms", std::to_string(stalled_ms));
+  EXPECT_LE(trip_ms, 60.0 + stalled_ms)
+      << "the 50 ms watchdog, plus a tick, plus what hal-sim itself stood still (" << stalled_ms
+      << " ms)";
 
   ASSERT_TRUE(o.until([&] { return !o.hal_.armed && o.hal_.on_ground; }, 40s)) << launcher.output();
   o.watch_truth_ = false;

@@ -286,17 +286,30 @@ TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
     return std::make_pair(rc.value_or(-1), p.output());
   };
   const auto motor = omnictl({"motor", "2", "0.5", "--duration", "1", "--timeout", "5"});
+  const auto motor_done = std::chrono::steady_clock::now() + 1200ms;
   ASSERT_EQ(motor.first, 0) << motor.second << g.logs();
   EXPECT_NE(motor.second.find("hal-sim: ACCEPTED"), std::string::npos) << motor.second;
   // The feedback stream may lag the ack on a loaded machine: wait for what it should show.
   const double half = 0.5 * x500().rotors[2].thrust_max_n;
-  spin_until([&] { return std::abs(max_thrust[2] - half) < 0.1 * half; }, 10s, node);
+  // And past the test's second, so the other rotors had the whole run to move, if wrongly.
+  spin_until(
+      [&] {
+        return std::abs(max_thrust[2] - half) < 0.1 * half &&
+               std::chrono::steady_clock::now() > motor_done;
+      },
+      10s, node);
   EXPECT_NEAR(max_thrust[2], half, 0.1 * half) << "rotor 2 (the file's third) ran";
   for (std::size_t i : {0u, 1u, 3u}) EXPECT_EQ(max_thrust[i], 0.0) << "rotor " << i;
 
   const auto servo = omnictl({"servo", "1", "15", "--duration", "0.5", "--timeout", "5"});
+  const auto servo_done = std::chrono::steady_clock::now() + 700ms;
   ASSERT_EQ(servo.first, 0) << servo.second << g.logs();
-  spin_until([&] { return std::abs(max_tilt[1] - 15.0 * M_PI / 180.0) < 1e-3; }, 10s, node);
+  spin_until(
+      [&] {
+        return std::abs(max_tilt[1] - 15.0 * M_PI / 180.0) < 1e-3 &&
+               std::chrono::steady_clock::now() > servo_done;
+      },
+      10s, node);
   EXPECT_NEAR(max_tilt[1], 15.0 * M_PI / 180.0, 1e-3);
   for (std::size_t i : {0u, 2u, 3u}) EXPECT_EQ(max_tilt[i], 0.0) << "servo " << i;
   EXPECT_EQ(max_offset_m, 0.0) << "props off: nothing pushed the vehicle";

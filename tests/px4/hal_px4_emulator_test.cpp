@@ -143,12 +143,17 @@ struct Rig {
   }
 
   // PX4 counts only the heartbeat it has heard, and the HAL times it from its first write: an
-  // arm PX4 refused because the heartbeat reached it late is tried again, as a user would.
+  // arm refused for a heartbeat too short (by PX4, TEMPORARILY_REJECTED, or by the HAL) is
+  // tried again, as a user would. Any other refusal is the answer.
   std::optional<msg::CommandAck> arm(std::chrono::milliseconds timeout = 20s) {
     std::optional<msg::CommandAck> ack;
     for (int attempt = 0; attempt < 5; ++attempt) {
       ack = command(msg::CMD_ARM, timeout);
       if (!ack || ack->result == msg::ACK_ACCEPTED) return ack;
+      const std::string_view why = ack->reason.view();
+      if (why.find("TEMPORARILY_REJECTED") == std::string_view::npos &&
+          why.find("heartbeat has run") == std::string_view::npos)
+        return ack;
       std::fprintf(stderr, "arm refused (%s); trying again\n",
                    std::string(ack->reason.view()).c_str());
       spin_until([] { return false; }, 500ms);
@@ -324,8 +329,8 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
       EXPECT_FALSE(m.finite) << "setpoints after the takeover";
     }
   }
-  // Re-entry is explicit: arming again puts PX4 back in offboard.
-  const auto ack = rig.arm();
+  // Re-entry is explicit: arming again puts PX4 back in offboard, at the first try.
+  const auto ack = rig.command(msg::CMD_ARM, 20s);
   ASSERT_TRUE(ack);
   EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
 }

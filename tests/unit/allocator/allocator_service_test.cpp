@@ -94,14 +94,14 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
     cmd.target.assign("allocator");
     cmd.kind = msg::CMD_SET_ALLOCATOR;
     cmd.text.assign(name);
-    // A repeat of an accepted swap is refused while that swap is pending, so an acceptance,
-    // when there is one, is the answer.
+    // The first answer is the one judged: every endpoint has matched by now, so a repeat
+    // goes out only for a command that was lost, not for one that was answered.
     std::optional<msg::CommandAck> ack;
     say_until_answered(
         [&] { command_pub.write(cmd); },
         [&] {
           for (const auto& a : acks) {
-            if (a.command_id == id && (!ack || a.result == msg::ACK_ACCEPTED)) ack = a;
+            if (a.command_id == id && !ack) ack = a;
           }
           return ack.has_value();
         },

@@ -28,6 +28,9 @@ TEST(MakeCommand, CarriesEveryFieldItIsGivenAndNothingElse) {
   EXPECT_EQ(c.param[0], 1.5);
   EXPECT_EQ(c.text, std::string_view("constrained"));
   EXPECT_EQ(c.hdr.stamp_ns, 0u);
+  EXPECT_EQ(c.hdr.origin_ns, 0u);
+  EXPECT_EQ(c.hdr.seq, 0u);
+  EXPECT_EQ(c.hdr.clock_id, 0u);
   for (std::size_t i = 1; i < c.param.size(); ++i) EXPECT_EQ(c.param[i], 0.0) << i;
   const msg::Command broadcast = make_command(6, "omnictl", "", msg::CMD_ARM);
   EXPECT_TRUE(addressed_to(broadcast, "hal-sim"));

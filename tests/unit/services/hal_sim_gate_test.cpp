@@ -158,8 +158,21 @@ TEST(CommandWatchdog, AnExcusedStretchMovesTheLimitAndALateOldAnswerKeepsIt) {
   w.on_command(1'010'000'000);  // answers a sample from before the stall
   EXPECT_FALSE(w.stale(1'090'000'000));
   w.reset();
-  w.on_command(1'100'000'000);
-  EXPECT_TRUE(w.stale(1'150'000'001)) << "a reset drops the excuse";
+  w.on_command(1'020'000'000);  // older than the excused reference: only a reset takes it
+  EXPECT_TRUE(w.stale(1'070'000'001)) << "a reset drops the excuse";
+}
+
+TEST(CommandWatchdog, ExcusesAddUpToOneLimitBetweenAnswers) {
+  CommandWatchdog w(50ms);
+  w.on_command(1'000'000'000);
+  w.excuse(30'000'000);
+  w.excuse(30'000'000);  // only 20 of these are left
+  EXPECT_FALSE(w.stale(1'100'000'000));
+  EXPECT_TRUE(w.stale(1'100'000'001));
+  w.on_command(1'200'000'000);  // a new answer: a whole limit of excuse again
+  w.excuse(50'000'000);
+  EXPECT_FALSE(w.stale(1'300'000'000));
+  EXPECT_TRUE(w.stale(1'300'000'001));
 }
 
 }  // namespace

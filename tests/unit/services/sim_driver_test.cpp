@@ -175,6 +175,30 @@ TEST(SimDriver, AStallOfTheHalItselfIsNotHeldAgainstThePipeline) {
   EXPECT_LE(quiet_ms, 53.0);
 }
 
+TEST(SimDriver, TheExcuseIsTheStallAndNoMore) {
+  // 44 of the 45 steps caught up are the stall; the tick's own step is not. With nobody
+  // answering after it, the limit runs out 44 ms later than it would have.
+  ArmedRig r(20ms);
+  r.fly(1, 20);
+  r.tick(65);
+  for (int ms = 66; ms <= 115; ++ms) r.tick(ms);
+  EXPECT_TRUE(r.hal->armed()) << "sim time 114 ms: 50 ms since the answer to 20, less 44";
+  r.tick(116);
+  EXPECT_FALSE(r.hal->armed());
+}
+
+TEST(SimDriver, AHalStarvedAgainAndAgainIsExcusedOneLimitInAll) {
+  // A dead pipeline and a HAL run only every 25 ms: each tick would excuse 24 ms, and the
+  // silence would grow by 1 ms a tick. Capped at one limit, it disarms within two.
+  ArmedRig r(20ms);
+  r.fly(1, 20);
+  for (int ms = 45; ms <= 120; ms += 25) r.tick(ms);
+  EXPECT_TRUE(r.hal->armed());
+  EXPECT_EQ(r.driver->stalls(), 4u);
+  r.tick(145);
+  EXPECT_FALSE(r.hal->armed()) << "100 ms after the last answer, 50 of them excused";
+}
+
 TEST(SimDriver, WithoutTheExcuseTheSameStallWouldHaveDisarmed) {
   // The control case: the same run, judging the stall against the pipeline.
   ArmedRig r(std::chrono::hours(1));

@@ -102,11 +102,16 @@ void SimDriver::pace(WallClock::time_point now) {
   const double wall_s = std::chrono::duration<double>(now - wall_zero_).count();
   const double due_s = wall_zero_sim_s_ + wall_s;
   const double dt = hal_.core().dt_s();
-  const double due_steps = std::floor((due_s - hal_.time_s()) / dt + 1e-9);
-  if (due_steps * dt >= std::chrono::duration<double>(options_.stall_excused_from).count()) {
-    // The first due step is the one this tick is for; the rest is the stall.
-    const double caught_up = std::min(due_steps, double(options_.max_catch_up_steps)) - 1.0;
-    hal_.excuse_stall(static_cast<std::uint64_t>(std::llround(caught_up * dt * 1e9)));
+  // The first due step is the one this tick is for; the rest is how long the HAL stood still.
+  const double late_steps = std::floor((due_s - hal_.time_s()) / dt + 1e-9) - 1.0;
+  if (late_steps >= 1.0 &&
+      late_steps * dt >= std::chrono::duration<double>(options_.stall_excused_from).count()) {
+    const double caught_up =
+        std::max(0.0, std::min(late_steps, double(options_.max_catch_up_steps) - 1.0));
+    const auto ns = static_cast<std::uint64_t>(std::llround(caught_up * dt * 1e9));
+    hal_.excuse_stall(ns);
+    ++stalls_;
+    stalled_ns_ += ns;
   }
   std::uint32_t taken = 0;
   while (hal_.time_s() + dt <= due_s + 1e-12) {

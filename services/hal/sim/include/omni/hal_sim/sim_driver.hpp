@@ -46,9 +46,10 @@ class SimDriver {
     // is answered as a repeat, so saying it often costs nothing but shortens the start.
     std::chrono::nanoseconds first_step_repeat = std::chrono::milliseconds(250);
     std::uint32_t max_catch_up_steps = 50;
-    // Shorter lateness stays on the pipeline's account: jitter cannot stretch the watchdog's
-    // limit, and a trip is late only by a stall at least this long. Below it, the pipeline
-    // still has 30 of its 50 ms to answer what the HAL catches up on.
+    // Shorter lateness stays on the pipeline's account, so jitter cannot stretch the
+    // watchdog's limit; below it, the pipeline still has 30 of its 50 ms to answer what the
+    // HAL catches up on. A trip after a dead pipeline comes later by the stalls excused, at
+    // most one limit in all (CommandWatchdog::excuse).
     std::chrono::nanoseconds stall_excused_from = std::chrono::milliseconds(20);
   };
 
@@ -70,6 +71,9 @@ class SimDriver {
 
   bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }
   std::uint64_t overruns() const { return overruns_; }
+  // Real time: ticks late by stall_excused_from or more, and the time they caught up on.
+  std::uint64_t stalls() const { return stalls_; }
+  std::uint64_t stalled_ns() const { return stalled_ns_; }
   std::uint64_t steps() const { return steps_; }
   // Lockstep: times the first step was re-sent while waiting for the graph.
   std::uint64_t repeats() const { return repeats_; }
@@ -96,6 +100,8 @@ class SimDriver {
   std::uint64_t limit_step_ = 0;
   std::uint64_t repeats_ = 0;
   std::uint64_t overruns_ = 0;
+  std::uint64_t stalls_ = 0;
+  std::uint64_t stalled_ns_ = 0;
   std::uint64_t steps_ = 0;
 };
 

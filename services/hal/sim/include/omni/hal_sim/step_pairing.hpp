@@ -53,15 +53,24 @@ class CommandWatchdog {
  public:
   explicit CommandWatchdog(std::chrono::nanoseconds limit) : limit_ns_(limit.count()) {}
   void on_command(std::uint64_t origin_ns) {
-    // max: an answer to a sample from before an excused stall must not take the excuse back.
-    reference_ns_ = seen_ ? std::max(reference_ns_, origin_ns) : origin_ns;
+    // An answer to a sample from before an excused stall must not take the excuse back; one
+    // newer than the excuse starts the count afresh.
+    if (!seen_ || origin_ns > reference_ns_) {
+      reference_ns_ = origin_ns;
+      excused_ns_ = 0;
+    }
     seen_ = true;
   }
   // The HAL itself stood still for `ns` of data time (its thread was not run, and it is now
   // catching up on the wall clock). Nothing was sent to the pipeline in that stretch, so it
-  // could not have answered: the stretch does not count against it.
+  // could not have answered: the stretch does not count against it. At most one limit in all
+  // between answers, so a HAL starved again and again still trips within twice the limit.
   void excuse(std::uint64_t ns) {
-    if (seen_) reference_ns_ += ns;
+    if (!seen_) return;
+    const auto room = static_cast<std::uint64_t>(limit_ns_) - excused_ns_;
+    const std::uint64_t granted = std::min(ns, room);
+    reference_ns_ += granted;
+    excused_ns_ += granted;
   }
   // True once the newest command, less any excused stretch, is older than the limit at
   // `now_ns`.
@@ -74,6 +83,7 @@ class CommandWatchdog {
  private:
   std::int64_t limit_ns_;
   std::uint64_t reference_ns_ = 0;
+  std::uint64_t excused_ns_ = 0;
   bool seen_ = false;
 };
 
