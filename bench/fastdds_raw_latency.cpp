@@ -97,6 +97,10 @@ void stream_qos(Q& q, bool reliable) {
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 1;
+  // lib/bus turns data sharing off on every endpoint (deploy/dds/fastdds-host.xml says why), so
+  // the reference does too: the same wire, and no segments left in /dev/shm when a pong is
+  // killed.
+  q.data_sharing().off();
 }
 
 }  // namespace
