@@ -335,6 +335,30 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
   EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
 }
 
+TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+  rig.stream(300ms);
+  rig.commands.clear();
+  // The HAL's process is not run for longer than its deadline while the graph keeps
+  // commanding: the stall is the HAL's own, so no fallback (whether its timer or its reader
+  // runs first afterwards; offboard_link_test has the case where the timer does).
+  rig.hal->signal(SIGSTOP);
+  rig.stream(std::chrono::milliseconds(kDeadlineMs + 80));
+  rig.hal->signal(SIGCONT);
+  rig.stream(600ms);
+  for (const auto& c : rig.commands) {
+    EXPECT_NE(c.command, Cmd::VEHICLE_CMD_NAV_LAND) << "a fallback for the HAL's own stall\n"
+                                                    << rig.logs();
+  }
+  ASSERT_TRUE(rig.status);
+  EXPECT_EQ(rig.status->failsafe, msg::FAILSAFE_NONE) << rig.logs();
+  EXPECT_TRUE(rig.status->armed);
+  EXPECT_NE(rig.hal->output().find("hal-px4 stood still: "), std::string::npos)
+      << "the stall was not seen\n"
+      << rig.logs();
+}
+
 TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
   // No HAL: the test plays it, to pin the emulator's rules that the HAL's
   // tests rely on.

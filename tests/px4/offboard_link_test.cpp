@@ -37,11 +37,11 @@ msg::Command graph_command(std::uint8_t kind, std::uint64_t id = 7) {
 
 // A link with the heartbeat running from t = 0 and PX4 connected, disarmed.
 struct Fixture {
-  OffboardLink link{LinkConfig{}};
+  OffboardLink link;
   std::uint64_t t = 0;
   OffboardLink::Outbox out;
 
-  Fixture() {
+  explicit Fixture(LinkConfig config = {}) : link(config) {
     link.plausible();
     advance(0);
     link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
@@ -54,6 +54,12 @@ struct Fixture {
       t += kMs;
     } while (t <= end);
     t = end;
+  }
+  // One tick of the caller's timer at `at`, however late it comes.
+  void tick_at(std::uint64_t at) {
+    t = at;
+    if (link.heartbeat_due(t)) link.heartbeat_sent(t);
+    link.on_tick(t, out);
   }
   std::uint8_t command(std::uint8_t kind, std::string& reason) {
     return link.on_command(graph_command(kind), t, reason, out);
@@ -160,6 +166,77 @@ TEST(OffboardLink, StaleCommandsStopSetpointsAndCommandLandWithinTheDeadline) {
   EXPECT_LE(f.t - last, 50 * kMs + f.link.config.heartbeat_period_ns);
   EXPECT_FALSE(f.link.setpoints_allowed());
   EXPECT_EQ(f.link.hal_failsafe(), msg::FAILSAFE_FALLBACK_LAND);
+}
+
+// The service's real-time link: ticked every 5 ms.
+LinkConfig ticked_every_5ms() {
+  LinkConfig c;
+  c.tick_period_ns = 5 * kMs;
+  return c;
+}
+
+// Armed and flying, with the graph answering every 5 ms up to `f.t`; returns when it last did.
+std::uint64_t fly_with_commands(Fixture& f) {
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.arm();
+  for (int i = 0; i < 20; ++i) {
+    f.link.on_actuator_command(f.t);
+    f.tick_at(f.t + 5 * kMs);
+  }
+  f.link.on_actuator_command(f.t);
+  f.out.commands.clear();
+  return f.t;
+}
+
+TEST(OffboardLink, AStallOfTheHalItselfIsNotHeldAgainstTheGraph) {
+  Fixture f(ticked_every_5ms());
+  const std::uint64_t last = fly_with_commands(f);
+  // The process is not run for 60 ms: its timer ticks first when it is, before the commands
+  // that came meanwhile are read.
+  f.tick_at(last + 65 * kMs);
+  EXPECT_TRUE(f.out.commands.empty()) << "a stall of the HAL is not a dead graph";
+  EXPECT_TRUE(f.link.flying_allowed());
+  EXPECT_EQ(f.link.stalls(), 1u);
+  EXPECT_EQ(f.link.stalled_ns(), 60 * kMs);
+  for (int i = 0; i < 40; ++i) {
+    f.link.on_actuator_command(f.t);
+    f.tick_at(f.t + 5 * kMs);
+  }
+  EXPECT_TRUE(f.out.commands.empty());
+  EXPECT_EQ(f.link.stalls(), 1u);
+}
+
+TEST(OffboardLink, WithoutTheTickPeriodTheSameStallWouldHaveLanded) {
+  Fixture f;  // tick_period_ns 0: ticks follow data, as in lockstep
+  const std::uint64_t last = fly_with_commands(f);
+  f.tick_at(last + 65 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_NAV_LAND);
+  EXPECT_EQ(f.link.stalls(), 0u);
+}
+
+TEST(OffboardLink, ADeadGraphStillLandsWithinTwoDeadlinesThoughTheHalStalls) {
+  Fixture f(ticked_every_5ms());
+  const std::uint64_t last = fly_with_commands(f);  // the graph's last word
+  f.tick_at(last + 5 * kMs);
+  f.tick_at(last + 70 * kMs);  // 60 ms late: only one deadline of it is excused
+  EXPECT_TRUE(f.out.commands.empty());
+  while (f.out.commands.empty() && f.t < last + 500 * kMs) f.tick_at(f.t + 5 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_NAV_LAND);
+  EXPECT_EQ(f.t, last + 105 * kMs) << "the first tick more than 50 ms past the excused 50 ms";
+}
+
+TEST(OffboardLink, TickJitterStaysOnTheGraphsAccount) {
+  Fixture f(ticked_every_5ms());
+  const std::uint64_t last = fly_with_commands(f);
+  f.tick_at(last + 5 * kMs);
+  f.tick_at(last + 25 * kMs);  // 15 ms late: under the 20 ms a stall needs
+  EXPECT_EQ(f.link.stalls(), 0u);
+  while (f.out.commands.empty() && f.t < last + 500 * kMs) f.tick_at(f.t + 5 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.t, last + 55 * kMs) << "the plain deadline: nothing was excused";
 }
 
 TEST(OffboardLink, HoldFallbackCommandsLoiter) {

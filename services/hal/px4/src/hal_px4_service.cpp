@@ -1,5 +1,6 @@
 #include "omni/hal_px4/hal_px4_service.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <time.h>
 
@@ -19,6 +20,15 @@
 namespace omni::hal_px4 {
 
 namespace {
+
+// In real time the link ticks at this period; how late a tick comes is how the link tells
+// that this process stood still.
+constexpr auto kTickPeriod = std::chrono::milliseconds(5);
+
+LinkConfig ticked(LinkConfig link, bool lockstep) {
+  if (!lockstep) link.tick_period_ns = std::chrono::nanoseconds(kTickPeriod).count();
+  return link;
+}
 
 std::int64_t realtime_minus_monotonic_ns() {
   timespec rt{};
@@ -52,7 +62,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       options_(std::move(options)),
       mapping_(vehicle),
       gate_(vehicle),
-      link_(options_.link, "hal-px4"),
+      link_(ticked(options_.link, options_.lockstep), "hal-px4"),
       topics_(options_.px4_namespace),
       heartbeat_pub_(node.publish(topics_.offboard_control_mode)),
       motors_pub_(node.publish(topics_.actuator_motors)),
@@ -109,7 +119,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   // Faster than the heartbeat so its period holds to a few ms. In lockstep time is data time:
   // each SensorCombined ticks instead.
   if (!options_.lockstep) {
-    node.executor().add_timer(std::chrono::milliseconds(5), [this] { on_tick(); });
+    node.executor().add_timer(kTickPeriod, [this] { on_tick(); });
   }
   publish_status(now_ns());
 }
@@ -142,6 +152,14 @@ void HalPx4Service::on_tick() {
     link_.refuse(plausibility_.reason(), out);
   }
   link_.on_tick(now, out);
+  if (link_.stalls() != stalls_said_) {
+    // Said because a fallback after a dead graph comes this much later.
+    stalls_said_ = link_.stalls();
+    stall_log_.warn(
+        "hal-px4 stood still: {} stalls, {:.1f} ms in all, not held against the graph by the "
+        "command deadline",
+        stalls_said_, static_cast<double>(link_.stalled_ns()) * 1e-6);
+  }
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
   if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&
@@ -428,7 +446,11 @@ void HalPx4Service::publish_status(std::uint64_t now_ns) {
   health_.set_state(link_.phase() == OffboardLink::Phase::kRefused
                         ? msg::SERVICE_ERROR
                         : (degraded ? msg::SERVICE_DEGRADED : msg::SERVICE_OK),
-                    std::string("px4 ") + to_string(link_.phase()));
+                    fmt::format("px4 {}{}", to_string(link_.phase()),
+                                link_.stalls() == 0
+                                    ? std::string()
+                                    : fmt::format(" stalled {:.0f} ms",
+                                                  static_cast<double>(link_.stalled_ns()) * 1e-6)));
   if (link_.phase() == OffboardLink::Phase::kRefused) health_.set_error(link_.refusal());
 }
 

@@ -63,7 +63,9 @@ const char* px4_result_name(std::uint8_t result) {
 }
 
 OffboardLink::OffboardLink(LinkConfig c, std::string responder)
-    : config(c), responder_(std::move(responder)) {}
+    : config(c),
+      responder_(std::move(responder)),
+      watchdog_(std::chrono::nanoseconds(config.command_deadline_ns)) {}
 
 bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
   return !heartbeat_since_ns_ || now_ns >= last_heartbeat_ns_ + config.heartbeat_period_ns;
@@ -147,7 +149,7 @@ void OffboardLink::refuse(const std::string& reason, Outbox& out) {
 }
 
 void OffboardLink::on_actuator_command(std::uint64_t now_ns) {
-  last_command_ns_ = now_ns;
+  watchdog_.on_command(now_ns);
 }
 
 void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out) {
@@ -167,6 +169,17 @@ void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out) {
 }
 
 void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
+  if (config.tick_period_ns > 0 && last_tick_ns_ &&
+      now_ns >= *last_tick_ns_ + config.tick_period_ns + config.stall_excused_from_ns) {
+    // A command read just before this tick, by a DDS thread that woke first, is already in the
+    // watchdog and the excuse then stretches past it; that costs a dead graph at most one more
+    // deadline, as any excuse does.
+    const std::uint64_t late = now_ns - *last_tick_ns_ - config.tick_period_ns;
+    watchdog_.excuse(late);
+    ++stalls_;
+    stalled_ns_ += late;
+  }
+  last_tick_ns_ = now_ns;
   if (pending_ && now_ns > pending_->sent_ns + config.ack_timeout_ns) {
     const std::string what = fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
                                          pending_->px4_command, config.ack_timeout_ns * 1e-9);
@@ -175,8 +188,7 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
     finish(msg::ACK_FAILED, what, out);
     if (starting) phase_ = Phase::kReady;
   }
-  if (phase_ == Phase::kActive && flying_allowed() &&
-      now_ns > last_command_ns_ + config.command_deadline_ns) {
+  if (phase_ == Phase::kActive && flying_allowed() && watchdog_.stale(now_ns)) {
     enter_fallback(now_ns, out);
   }
 }
@@ -240,7 +252,8 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       }
       phase_ = Phase::kActive;
       // The graph has the deadline from now on to answer.
-      last_command_ns_ = now_ns;
+      watchdog_.reset();
+      watchdog_.on_command(now_ns);
       out.events.push_back("armed in offboard");
       finish(msg::ACK_ACCEPTED, "armed in PX4 offboard", out);
       return;

@@ -100,6 +100,8 @@ class HalPx4Service {
   Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
+  runtime::RateLimitedLog stall_log_;
+  std::uint64_t stalls_said_ = 0;
   std::uint64_t last_sensor_us_ = 0;
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "omni/hal_sim/step_pairing.hpp"
 #include "omni/msg/command.hpp"
 #include "px4_msgs/msg/VehicleCommand.hpp"
 #include "px4_msgs/msg/VehicleCommandAck.hpp"
@@ -21,7 +22,13 @@ struct LinkConfig {
   // PX4 needs more than 1 s of heartbeat before it allows offboard or arming
   // (commander: offboard_control_mode must be fresh and the mode "available").
   std::uint64_t warmup_ns = 1'100'000'000;
-  std::uint64_t command_deadline_ns = 50'000'000;
+  std::uint64_t command_deadline_ns = 50'000'000;  // read once, when the link is built
+  // In real time, the period the caller ticks at (0: ticks follow PX4's data, as in lockstep).
+  // A tick this much later than its period means the HAL's process itself was not run, so the
+  // commands that came meanwhile have not been read: that stretch is not held against the graph
+  // (the same rule as hal-sim's, CommandWatchdog::excuse), at most one deadline between commands.
+  std::uint64_t tick_period_ns = 0;
+  std::uint64_t stall_excused_from_ns = 20'000'000;
   std::uint64_t ack_timeout_ns = 1'000'000'000;
   std::uint64_t status_timeout_ns = 1'000'000'000;
   StaleFallback fallback = StaleFallback::kLand;
@@ -95,6 +102,9 @@ class OffboardLink {
   std::uint8_t hal_failsafe() const;  // omni::msg::FAILSAFE_*
   const std::string& refusal() const { return refusal_; }
   double heartbeat_age_s(std::uint64_t now_ns) const;
+  // Ticks that came late by stall_excused_from_ns or more, and how late they were in all.
+  std::uint64_t stalls() const { return stalls_; }
+  std::uint64_t stalled_ns() const { return stalled_ns_; }
 
  private:
   enum class Step : std::uint8_t { kSetMode, kArm, kDisarm, kFallbackMode };
@@ -128,7 +138,10 @@ class OffboardLink {
   // not read as a takeover.
   bool seen_offboard_ = false;
   bool seen_armed_ = false;
-  std::uint64_t last_command_ns_ = 0;
+  hal_sim::CommandWatchdog watchdog_;
+  std::optional<std::uint64_t> last_tick_ns_;
+  std::uint64_t stalls_ = 0;
+  std::uint64_t stalled_ns_ = 0;
   std::optional<Pending> pending_;
 };
 
