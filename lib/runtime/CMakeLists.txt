@@ -5,6 +5,7 @@ add_library(omni_runtime STATIC
   src/health_reporter.cpp
   src/latency_stats.cpp
   src/logging.cpp
+  src/stall_report.cpp
   src/service_main.cpp
   src/monotonic_clock.cpp)
 target_include_directories(omni_runtime PUBLIC include)

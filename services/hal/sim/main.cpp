@@ -15,6 +15,7 @@
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
+#include "omni/runtime/stall_report.hpp"
 
 namespace {
 
@@ -181,18 +182,10 @@ int main(int argc, char** argv) {
     report_events();
   });
   std::uint64_t repeats_said = 0;
-  std::uint64_t stalls_said = 0;
-  runtime::RateLimitedLog stall_log;
+  runtime::StallReport stall_report("hal-sim", "the pipeline by the command watchdog");
   node.executor().add_timer(std::chrono::milliseconds(1), [&] {
     driver.on_tick(std::chrono::steady_clock::now());
-    if (driver.stalls() != stalls_said) {
-      // Said because a watchdog trip after a dead pipeline comes this much later.
-      stalls_said = driver.stalls();
-      stall_log.warn(
-          "hal-sim stood still: {} stalls, {:.1f} ms in all, not held against the "
-          "pipeline by the command watchdog",
-          stalls_said, static_cast<double>(driver.stalled_ns()) * 1e-6);
-    }
+    stall_report.update(driver.stalls(), driver.stalled_ns());
     if (driver.repeats() != repeats_said) {
       repeats_said = driver.repeats();
       if (repeats_said == 1 || repeats_said % 20 == 0)
@@ -205,14 +198,10 @@ int main(int argc, char** argv) {
     // In lockstep the status goes out on sim time only, so that when it arrives, relative to
     // the pipeline's data, is the same in every run.
     if (!lockstep) status_pub.write(hal.status());
-    svc.health().set_state(
-        hal.fallback_engaged() ? msg::SERVICE_DEGRADED : msg::SERVICE_OK,
-        fmt::format("{} t={:.1f}s {}{}{}", lockstep ? "lockstep" : "realtime", hal.time_s(),
-                    hal.armed() ? "armed" : "disarmed", driver.paused() ? " paused" : "",
-                    driver.stalls() == 0
-                        ? std::string()
-                        : fmt::format(" stalled {:.0f} ms",
-                                      static_cast<double>(driver.stalled_ns()) * 1e-6)));
+    svc.health().set_state(hal.fallback_engaged() ? msg::SERVICE_DEGRADED : msg::SERVICE_OK,
+                           fmt::format("{} t={:.1f}s {}{}{}", lockstep ? "lockstep" : "realtime",
+                                       hal.time_s(), hal.armed() ? "armed" : "disarmed",
+                                       driver.paused() ? " paused" : "", stall_report.detail()));
   });
   spdlog::info("{} on clock {}, seed {}, {} rotors, dt {} s", lockstep ? "lockstep" : "real time",
                hal.clock_id(), seed, vehicle->rotors.size(), hal.core().dt_s());

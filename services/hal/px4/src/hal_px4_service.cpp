@@ -152,14 +152,7 @@ void HalPx4Service::on_tick() {
     link_.refuse(plausibility_.reason(), out);
   }
   link_.on_tick(now, out);
-  if (link_.stalls() != stalls_said_) {
-    // Said because a fallback after a dead graph comes this much later.
-    stalls_said_ = link_.stalls();
-    stall_log_.warn(
-        "hal-px4 stood still: {} stalls, {:.1f} ms in all, not held against the graph by the "
-        "command deadline",
-        stalls_said_, static_cast<double>(link_.stalled_ns()) * 1e-6);
-  }
+  stalls_.update(link_.stalls(), link_.stalled_ns());
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
   if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&
@@ -446,11 +439,7 @@ void HalPx4Service::publish_status(std::uint64_t now_ns) {
   health_.set_state(link_.phase() == OffboardLink::Phase::kRefused
                         ? msg::SERVICE_ERROR
                         : (degraded ? msg::SERVICE_DEGRADED : msg::SERVICE_OK),
-                    fmt::format("px4 {}{}", to_string(link_.phase()),
-                                link_.stalls() == 0
-                                    ? std::string()
-                                    : fmt::format(" stalled {:.0f} ms",
-                                                  static_cast<double>(link_.stalled_ns()) * 1e-6)));
+                    fmt::format("px4 {}{}", to_string(link_.phase()), stalls_.detail()));
   if (link_.phase() == OffboardLink::Phase::kRefused) health_.set_error(link_.refusal());
 }
 

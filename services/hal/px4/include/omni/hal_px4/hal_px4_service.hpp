@@ -17,6 +17,7 @@
 #include "omni/msg/all.hpp"
 #include "omni/runtime/health_reporter.hpp"
 #include "omni/runtime/logging.hpp"
+#include "omni/runtime/stall_report.hpp"
 
 namespace omni::hal_px4 {
 
@@ -100,8 +101,7 @@ class HalPx4Service {
   Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
-  runtime::RateLimitedLog stall_log_;
-  std::uint64_t stalls_said_ = 0;
+  runtime::StallReport stalls_{"hal-px4", "the graph by the command deadline"};
   std::uint64_t last_sensor_us_ = 0;
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;
