@@ -103,8 +103,8 @@ def graph_table():
                   ", ".join(f"{k} {v:.1%}" for k, v in sorted(per.items())) +
                   f"; omni-launch {med(r['launcher_cpu'] for r in rt):.1%}")
             # Each round's run against the floor of the same round: the table's ratio divides
-            # medians taken over different rounds, and a floor that moves between rounds (it
-            # does here, by 2x) moves it; these show by how much.
+            # medians taken over different rounds, and a floor that moves between rounds moves
+            # it; these show by how much.
             section_name = f"graph_pinned_{cpus}" if cpus else "graph"
             own = sections.get(section_name, sections.get("graph_pinned", {}) if cpus else {})
             round_floors = own.get((raw_key[backend], backend), [])
@@ -113,6 +113,9 @@ def graph_table():
                       ", ".join(f"{r['latency_us']['p50']:.0f} / (4 × {f['one_way_us']['p50']:.1f}) = "
                                 f"{r['latency_us']['p50'] / (4 * f['one_way_us']['p50']):.2f}"
                                 for r, f in zip(rt, round_floors)))
+            else:
+                print(f"Per round, {row_label(backend, cpus)}: not paired ({len(rt)} runs counted "
+                      f"against {len(round_floors)} floors: a run that failed leaves its round out)")
         ls = runs.get(("graph_lockstep", backend, cpus), [])
         if ls:
             print(f"Lockstep {backend}: realtime factors " +

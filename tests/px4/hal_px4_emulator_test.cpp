@@ -67,8 +67,8 @@ struct Rig {
   std::uint64_t next_id = 1;
 
   // The emulator stays on Fast DDS, as PX4's agent is; the HAL may use either backend.
-  explicit Rig(std::vector<std::string> emulator_extra = {},
-               const std::string& hal_dds = "fastdds") {
+  explicit Rig(std::vector<std::string> emulator_extra = {}, const std::string& hal_dds = "fastdds",
+               int deadline_ms = kDeadlineMs) {
     subs.push_back(node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
       if (s.hal_kind == msg::HAL_PX4) status = s;
     }));
@@ -90,7 +90,7 @@ struct Rig {
     // A deadline a loaded 2-core machine keeps; 50 ms is checked over data
     // time in offboard_link_test.
     auto h = base_args(OMNI_BIN_HAL_PX4, hal_dds);
-    h.insert(h.end(), {"--command-deadline-ms", std::to_string(kDeadlineMs)});
+    h.insert(h.end(), {"--command-deadline-ms", std::to_string(deadline_ms)});
     hal = std::make_unique<Process>(h);
   }
 
@@ -336,15 +336,22 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
 }
 
 TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
-  Rig rig;
+  // A stall longer than the deadline, and short of twice it by more than a loaded machine's
+  // wake-up (the excuse is one deadline), and of PX4's 1 s offboard loss.
+  constexpr int kStallDeadlineMs = 500;
+  Rig rig({}, "fastdds", kStallDeadlineMs);
+  std::string health_detail;
+  auto health_sub = rig.node.subscribe(bus::topics::health, [&](const msg::Health& h) {
+    if (h.service.view() == "hal-px4") health_detail = std::string(h.detail.view());
+  });
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
   rig.stream(300ms);
   rig.commands.clear();
-  // The HAL's process is not run for longer than its deadline while the graph keeps
-  // commanding: the stall is the HAL's own, so no fallback (whether its timer or its reader
-  // runs first afterwards; offboard_link_test has the case where the timer does).
+  // The HAL's process is not run while the graph keeps commanding: the stall is the HAL's
+  // own, so no fallback, whether its timer or its reader runs first afterwards
+  // (offboard_link_test has both orders over data time).
   rig.hal->signal(SIGSTOP);
-  rig.stream(std::chrono::milliseconds(kDeadlineMs + 80));
+  rig.stream(std::chrono::milliseconds(kStallDeadlineMs + 150));
   rig.hal->signal(SIGCONT);
   rig.stream(600ms);
   for (const auto& c : rig.commands) {
@@ -357,6 +364,9 @@ TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
   EXPECT_NE(rig.hal->output().find("hal-px4 stood still: "), std::string::npos)
       << "the stall was not seen\n"
       << rig.logs();
+  EXPECT_TRUE(
+      rig.spin_until([&] { return health_detail.find(" stalled ") != std::string::npos; }, 3000ms))
+      << "health detail: " << health_detail;
 }
 
 TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {

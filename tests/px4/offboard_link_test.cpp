@@ -228,6 +228,31 @@ TEST(OffboardLink, ADeadGraphStillLandsWithinTwoDeadlinesThoughTheHalStalls) {
   EXPECT_EQ(f.t, last + 105 * kMs) << "the first tick more than 50 ms past the excused 50 ms";
 }
 
+TEST(OffboardLink, ACommandReadBeforeTheLateTickStillLeavesADeadGraphCaughtInTwoDeadlines) {
+  Fixture f(ticked_every_5ms());
+  const std::uint64_t last = fly_with_commands(f);
+  // After the stall the reader runs first and reads one command; then the late tick excuses
+  // the stall on top of it, and the graph says nothing more.
+  f.link.on_actuator_command(last + 65 * kMs);
+  f.tick_at(last + 65 * kMs);
+  EXPECT_EQ(f.link.stalls(), 1u);
+  while (f.out.commands.empty() && f.t < last + 500 * kMs) f.tick_at(f.t + 5 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.t, last + 65 * kMs + 105 * kMs)
+      << "one whole deadline excused past the command read, then the deadline";
+}
+
+TEST(OffboardLink, ATickExactlyTwentyMillisecondsLateIsAStall) {
+  Fixture f(ticked_every_5ms());
+  const std::uint64_t last = fly_with_commands(f);
+  f.tick_at(last + 5 * kMs + 19 * kMs);
+  EXPECT_EQ(f.link.stalls(), 0u) << "19 ms late is jitter";
+  f.link.on_actuator_command(f.t);
+  f.tick_at(f.t + 5 * kMs + 20 * kMs);
+  EXPECT_EQ(f.link.stalls(), 1u);
+  EXPECT_EQ(f.link.stalled_ns(), 20 * kMs);
+}
+
 TEST(OffboardLink, TickJitterStaysOnTheGraphsAccount) {
   Fixture f(ticked_every_5ms());
   const std::uint64_t last = fly_with_commands(f);
@@ -240,8 +265,9 @@ TEST(OffboardLink, TickJitterStaysOnTheGraphsAccount) {
 }
 
 TEST(OffboardLink, HoldFallbackCommandsLoiter) {
-  Fixture f;
-  f.link.config.fallback = StaleFallback::kHold;
+  LinkConfig hold;
+  hold.fallback = StaleFallback::kHold;
+  Fixture f(hold);
   f.advance(1200 * kMs);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
   f.arm();

@@ -13,8 +13,11 @@ void StallReport::update(std::uint64_t stalls, std::uint64_t stalled_ns) {
   stalled_ns_ = stalled_ns;
   if (stalls == stalls_) return;
   stalls_ = stalls;
-  log_.warn("{} stood still: {} stalls, {:.1f} ms in all, not held against {}", who_, stalls_,
-            static_cast<double>(stalled_ns_) * 1e-6, excused_by_);
+  // The watchdog grants at most one limit of it between two commands, so "up to".
+  log_.warn(
+      "{} stood still: {} stalls, {:.1f} ms in all; up to one limit of it between two "
+      "commands is not held against {}",
+      who_, stalls_, static_cast<double>(stalled_ns_) * 1e-6, excused_by_);
 }
 
 std::string StallReport::detail() const {

@@ -152,7 +152,7 @@ void HalPx4Service::on_tick() {
     link_.refuse(plausibility_.reason(), out);
   }
   link_.on_tick(now, out);
-  stalls_.update(link_.stalls(), link_.stalled_ns());
+  stall_report_.update(link_.stalls(), link_.stalled_ns());
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
   if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&
@@ -439,7 +439,7 @@ void HalPx4Service::publish_status(std::uint64_t now_ns) {
   health_.set_state(link_.phase() == OffboardLink::Phase::kRefused
                         ? msg::SERVICE_ERROR
                         : (degraded ? msg::SERVICE_DEGRADED : msg::SERVICE_OK),
-                    fmt::format("px4 {}{}", to_string(link_.phase()), stalls_.detail()));
+                    fmt::format("px4 {}{}", to_string(link_.phase()), stall_report_.detail()));
   if (link_.phase() == OffboardLink::Phase::kRefused) health_.set_error(link_.refusal());
 }
 

@@ -101,7 +101,7 @@ class HalPx4Service {
   Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
-  runtime::StallReport stalls_{"hal-px4", "the graph by the command deadline"};
+  runtime::StallReport stall_report_{"hal-px4", "the graph by the command deadline"};
   std::uint64_t last_sensor_us_ = 0;
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;

@@ -22,7 +22,7 @@ struct LinkConfig {
   // PX4 needs more than 1 s of heartbeat before it allows offboard or arming
   // (commander: offboard_control_mode must be fresh and the mode "available").
   std::uint64_t warmup_ns = 1'100'000'000;
-  std::uint64_t command_deadline_ns = 50'000'000;  // read once, when the link is built
+  std::uint64_t command_deadline_ns = 50'000'000;
   // In real time, the period the caller ticks at (0: ticks follow PX4's data, as in lockstep).
   // A tick this much later than its period means the HAL's process itself was not run, so the
   // commands that came meanwhile have not been read: that stretch is not held against the graph
@@ -66,7 +66,8 @@ class OffboardLink {
     std::vector<std::string> events;    // for the log and hal_status
   };
 
-  LinkConfig config;
+  // Fixed once the link is built: the command watchdog takes its deadline from it then.
+  const LinkConfig config;
 
   explicit OffboardLink(LinkConfig config, std::string responder = "hal-px4");
 
