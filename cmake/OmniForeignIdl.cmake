@@ -21,9 +21,10 @@ function(omni_foreign_idl)
   set(fast_sources "")
   set(cyc_sources "")
   # fastddsgen 2.3 also regenerates every included file into the output dir of
-  # the file it runs on; running the set's files one after another keeps two
-  # runs from writing the same header at once.
-  set(previous "")
+  # the file it runs on. Each file is therefore generated into a directory of its
+  # own and only its own four files are copied out (if different): no two runs
+  # write the same file, and a run never makes another file's outputs newer than
+  # its own, which left the set out of date after every build.
   foreach(rel IN LISTS ARG_FILES)
     list(APPEND abs_files "${ARG_ROOT}/${rel}")
     get_filename_component(dir "${rel}" DIRECTORY)
@@ -31,17 +32,20 @@ function(omni_foreign_idl)
     list(APPEND plain_headers "${out}/types/${dir}/${stem}.hpp")
 
     set(fdir "${out}/fastdds/${dir}")
+    set(wdir "${out}/fastdds-runs/${dir}/${stem}")
+    set(own "${stem}.cxx" "${stem}.h" "${stem}PubSubTypes.cxx" "${stem}PubSubTypes.h")
     set(fout "${fdir}/${stem}.cxx" "${fdir}/${stem}PubSubTypes.cxx")
     add_custom_command(
       OUTPUT ${fout} "${fdir}/${stem}.h" "${fdir}/${stem}PubSubTypes.h"
-      COMMAND ${CMAKE_COMMAND} -E make_directory "${fdir}"
-      COMMAND ${FASTDDSGEN} -replace -I "${ARG_ROOT}" -d "${fdir}" "${rel}" > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E make_directory "${wdir}" "${fdir}"
+      COMMAND ${FASTDDSGEN} -replace -I "${ARG_ROOT}" -d "${wdir}" "${rel}" > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E chdir "${wdir}" ${CMAKE_COMMAND} -E copy_if_different ${own}
+              "${fdir}"
       WORKING_DIRECTORY "${ARG_ROOT}"
-      DEPENDS "${ARG_ROOT}/${rel}" ${previous}
+      DEPENDS "${ARG_ROOT}/${rel}"
       COMMENT "fastddsgen ${rel}"
       VERBATIM)
     list(APPEND fast_sources ${fout})
-    set(previous ${fout})
 
     set(cdir "${out}/cyclone")
     set(cout "${cdir}/${dir}/${stem}.c")
