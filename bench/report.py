@@ -39,6 +39,16 @@ def row_label(backend, cpus):
     return f"{backend}, pinned to CPU {cpus}" if cpus else backend
 
 
+def floor_section(cpus):
+    """The section of raw floors a row is held against. Pinned runs are held against floors
+    pinned the same way, in the same rounds (graph_pinned_<cpus>; plain graph_pinned in files
+    from before the CPU was named)."""
+    if not cpus:
+        return "graph"
+    named = f"graph_pinned_{cpus}"
+    return named if named in sections else "graph_pinned"
+
+
 def graph_table():
     """The whole graph against four raw one-way hops (the floor of one loop), and its CPU and
     lockstep speed; medians over the rounds."""
@@ -69,10 +79,7 @@ def graph_table():
     for backend, cpus in rows:
         rt = runs.get(("graph_realtime", backend, cpus), [])
         ls = runs.get(("graph_lockstep", backend, cpus), [])
-        # Pinned runs are held against raw floors pinned the same way, in the same rounds
-        # (section graph_pinned_<cpus>; plain graph_pinned in files from before the CPU was named).
-        pinned = floors.get(f"graph_pinned_{cpus}", floors.get("graph_pinned", {}))
-        ref = (pinned if cpus else floors.get("graph", {})).get((raw_key[backend], backend))
+        ref = floors.get(floor_section(cpus), {}).get((raw_key[backend], backend))
         if not rt and not ls:
             continue
         raw_p50 = ref["one_way_us"]["p50"] if ref else 0.0
@@ -105,9 +112,7 @@ def graph_table():
             # Each round's run against the floor of the same round: the table's ratio divides
             # medians taken over different rounds, and a floor that moves between rounds moves
             # it; these show by how much.
-            section_name = f"graph_pinned_{cpus}" if cpus else "graph"
-            own = sections.get(section_name, sections.get("graph_pinned", {}) if cpus else {})
-            round_floors = own.get((raw_key[backend], backend), [])
+            round_floors = sections.get(floor_section(cpus), {}).get((raw_key[backend], backend), [])
             if len(round_floors) == len(rt):
                 print(f"Per round, {row_label(backend, cpus)}: pipeline p50 / (4 × that round's raw) " +
                       ", ".join(f"{r['latency_us']['p50']:.0f} / (4 × {f['one_way_us']['p50']:.1f}) = "
