@@ -4,7 +4,8 @@
 //
 // --closed-loop sends each ping as the previous echo arrives, as ddsperf's ping does without a
 // rate: that is the floor of a lockstep hop, where nobody waits for a timer. --reliable gives
-// both sides the lockstep streams' reliability, with Fast DDS's own acknowledgement traffic.
+// both sides the lockstep streams' reliability, with Fast DDS's own acknowledgement traffic
+// and lib/bus's repair times (heartbeat, responses, NACK suppression).
 #include <time.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "latency_summary.hpp"
+#include "repair_times.hpp"
 
 #pragma push_macro("omni")
 #define omni omni_fastdds
@@ -139,8 +141,10 @@ int main(int argc, char** argv) {
   fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
   stream_qos(wq, reliable);
   wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  omni::bus::detail::fastdds_repair::apply(wq);
   fdds::DataReaderQos rq = sub->get_default_datareader_qos();
   stream_qos(rq, reliable);
+  omni::bus::detail::fastdds_repair::apply(rq);
   Listener listener;
   const bool is_pong = mode == "pong";
   auto* writer = pub->create_datawriter(is_pong ? pong_topic : ping_topic, wq);

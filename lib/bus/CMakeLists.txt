@@ -29,7 +29,8 @@ target_link_libraries(omni_wire_fastdds PUBLIC fastrtps fastcdr)
 
 add_library(omni_bus_fastdds OBJECT
   "${OMNI_GEN_GLUE_DIR}/fastdds_convert.cpp"
-  src/backends/fastdds/participant.cpp)
+  src/backends/fastdds/participant.cpp
+  src/backends/fastdds/repair_times.cpp)
 target_include_directories(omni_bus_fastdds PRIVATE src/backends/fastdds)
 target_link_libraries(omni_bus_fastdds PUBLIC omni_msg omni_wire_fastdds spdlog::spdlog)
 

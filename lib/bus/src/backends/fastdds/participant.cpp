@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "../../participant.hpp"
+#include "repair_times.hpp"
 #include "type_ops.hpp"
 
 namespace omni::bus::detail {
@@ -34,10 +35,6 @@ Duration_t to_duration(std::chrono::nanoseconds ns) {
   return Duration_t(static_cast<int32_t>(ns.count() / 1'000'000'000),
                     static_cast<uint32_t>(ns.count() % 1'000'000'000));
 }
-
-// How fast a reliable stream notices and repairs a lost sample (see create_writer).
-constexpr std::chrono::milliseconds kRepairHeartbeat{10};
-constexpr std::chrono::microseconds kRepairResponse{500};
 
 const char* policy_name(dds::QosPolicyId_t id) {
   switch (id) {
@@ -275,12 +272,7 @@ class Participant final : public ParticipantBackend {
     apply_common(spec.qos, spec.qos.depth, qos);
     // Synchronous publication: the sample is on the wire when write() returns.
     qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
-    // A datagram lost on a busy loopback is repaired only after the next heartbeat, which
-    // Fast DDS sends every 3 s by default: longer than a lockstep HAL waits for a step, so
-    // one lost mocap pose stalled the whole graph. The periodic heartbeat only runs while
-    // samples are unacknowledged, so a short period costs nothing in steady state.
-    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(kRepairHeartbeat);
-    qos.reliable_writer_qos().times.nackResponseDelay = to_duration(kRepairResponse);
+    fastdds_repair::apply(qos);
     dds::DataWriter* dw = core_->publisher->create_datawriter(topic, qos, writer.get());
     if (dw == nullptr)
       throw std::runtime_error("Fast DDS could not create a writer on " + spec.topic);
@@ -296,7 +288,7 @@ class Participant final : public ParticipantBackend {
         std::make_unique<Reader>(spec.topic, *spec.type->fastdds, type, core_, std::move(on_data));
     dds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
     apply_common(spec.qos, spec.qos.depth_for_reader(), qos);
-    qos.reliable_reader_qos().times.heartbeatResponseDelay = to_duration(kRepairResponse);
+    fastdds_repair::apply(qos);
     dds::DataReader* dr = core_->subscriber->create_datareader(topic, qos, reader.get());
     if (dr == nullptr)
       throw std::runtime_error("Fast DDS could not create a reader on " + spec.topic);
