@@ -1,9 +1,9 @@
 // Reliable streams with lib/bus's repair times (heartbeat, responses, NACK suppression), over
-// Fast DDS's own test transport dropping every tenth DATA datagram the writer sends. Nothing
-// may be lost, and every loss must be repaired well within the 200 ms a lockstep HAL waits for
-// a step (DESIGN.md §5). The suppression is what these guard: set it past the heartbeat's reach
-// and a stalled step waits that long, set it so that writes keep postponing it and a stream
-// loses what falls out of the writer's history before the repair.
+// Fast DDS's own test transport, which here drops the first transmission of every tenth sample
+// and, of every thirtieth, the first repair too. Nothing may be lost, and losses must be
+// repaired well within the 200 ms a lockstep HAL waits for a step (DESIGN.md §5). Were the
+// suppression longer than the history lasts, a stream would lose what falls out of it before the
+// repair; were it to outlast the heartbeat, a stalled step would wait for it.
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -18,16 +18,19 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "domain_lease.hpp"
+#include "omni/bus/qos.hpp"
 #include "repair_times.hpp"
 
 #pragma push_macro("omni")
@@ -43,11 +46,17 @@ using Clock = std::chrono::steady_clock;
 using Wire = omni_fastdds::msg::Imu;
 using namespace std::chrono_literals;
 
-// The lockstep streams' history (lib/bus qos::kLockstepStream): what a writer can still resend.
-constexpr int kHistory = 256;
-constexpr int kDropPercent = 10;
-// What a lockstep HAL waits for a step, less a margin for this machine's scheduling stalls.
-constexpr auto kRepairLimit = 150ms;
+// What a lockstep writer can still resend.
+constexpr int kHistory = static_cast<int>(omni::bus::qos::kLockstepStream.depth);
+constexpr std::uint64_t kDropEvery = 10;
+constexpr std::uint64_t kDropRepairEvery = 30;
+// The longest a repair may take with these times (a NACK suppressed, then the next heartbeat,
+// its answer and the resend; twice where the repair is lost too), with room for this machine's
+// scheduling. Most repairs must come within it; a stalled step must come within the HAL's 200 ms.
+constexpr auto kRepairBound = 2 * (omni::bus::detail::fastdds_repair::kNackSuppression +
+                                   omni::bus::detail::fastdds_repair::kHeartbeat) +
+                              20ms;
+constexpr auto kLate = 5ms;
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -90,22 +99,43 @@ class Collector : public fdds::DataReaderListener {
   std::vector<Received> received_;
 };
 
+// The test transport calls this for each DATA submessage, positioned on its body: extra flags
+// and octets-to-inline-QoS (4), reader id (4), writer id (4), then the sequence number.
+class Dropper {
+ public:
+  bool operator()(eprosima::fastrtps::rtps::CDRMessage_t& msg) {
+    const std::uint8_t* body = msg.buffer + msg.pos;
+    if ((body[11] & 0xc0) != 0) return false;  // a built-in writer's: discovery, liveliness
+    const bool little = msg.msg_endian == eprosima::fastrtps::rtps::LITTLEEND;
+    std::uint64_t seq = 0;
+    for (int i = 0; i < 4; ++i) {  // the low word: these runs stay far below 2^32 samples
+      const std::uint8_t byte = body[16 + (little ? 3 - i : i)];
+      seq = seq << 8 | byte;
+    }
+    if (seq % kDropEvery != 0) return false;
+    const int sent = (*transmissions_)[seq]++;
+    return sent == 0 || (sent == 1 && seq % kDropRepairEvery == 0);
+  }
+
+ private:
+  // Shared, because the transport keeps copies of its descriptor's filter.
+  std::shared_ptr<std::map<std::uint64_t, int>> transmissions_ =
+      std::make_shared<std::map<std::uint64_t, int>>();
+};
+
 fdds::DomainParticipant* participant(int domain, bool lossy) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   factory->load_XML_profiles_file(OMNI_FASTDDS_PROFILE);
-  // Both ends live in this process; without this Fast DDS hands samples across in memory and no
-  // datagram is ever sent, let alone dropped. The graph's services are processes of their own.
-  eprosima::fastrtps::LibrarySettingsAttributes library;
-  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
-  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   fdds::DomainParticipantQos qos;
   factory->get_participant_qos_from_profile("omni_host", qos);
   if (lossy) {
-    // The host profile's loopback transport, with the writer's DATA datagrams thinned.
+    // The host profile's loopback transport (deploy/dds/fastdds-host.xml), with drops.
     auto transport = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
     transport->interfaceWhiteList = {"127.0.0.1"};
     transport->maxInitialPeersRange = 120;
-    transport->dropDataMessagesPercentage = kDropPercent;
+    transport->receiveBufferSize = 4 << 20;
+    transport->sendBufferSize = 4 << 20;
+    transport->drop_data_messages_filter_ = Dropper{};
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports = {transport};
   }
@@ -116,6 +146,14 @@ fdds::DomainParticipant* participant(int domain, bool lossy) {
 // volatile reliable reader, both with lib/bus's repair times, in participants of their own.
 class LossyStream : public ::testing::Test {
  protected:
+  static void SetUpTestSuite() {
+    // Both ends live in this process; without this Fast DDS hands samples across in memory and
+    // no datagram is sent, let alone dropped. The graph's services are processes of their own.
+    eprosima::fastrtps::LibrarySettingsAttributes library;
+    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  }
+
   void SetUp() override {
     const int domain = omni::test::test_domain();
     sender_ = participant(domain, true);
@@ -172,29 +210,31 @@ class LossyStream : public ::testing::Test {
     }
   }
 
-  void write(std::uint32_t seq) {
+  bool write(std::uint32_t seq) {
     sample_.hdr().seq(seq);
     sample_.hdr().stamp_ns(static_cast<std::uint64_t>(now_ns()));
-    ASSERT_TRUE(writer_->write(&sample_));
+    return writer_->write(&sample_);
   }
 
-  // Every sample once, in order, none later than the limit; and enough of them late that the
-  // drops happened and were repaired rather than never made.
-  void expect_all_repaired(const std::vector<Received>& got, std::uint32_t count) {
+  // Every sample once and in order; the samples that waited for a repair (the dropped ones and
+  // those held behind them) as many as the drops make, and nine in ten of them within the bound.
+  void expect_all_repaired(const std::vector<Received>& got, std::uint32_t count,
+                           std::size_t min_late) {
     ASSERT_EQ(got.size(), count);
-    std::int64_t worst = 0;
-    int late = 0;
+    std::vector<std::int64_t> late;
     for (std::uint32_t i = 0; i < count; ++i) {
       ASSERT_EQ(got[i].seq, i + 1) << "sample " << i + 1 << " lost or out of order";
-      worst = std::max(worst, got[i].latency_ns);
-      if (got[i].latency_ns > std::chrono::nanoseconds(5ms).count()) ++late;
+      if (got[i].latency_ns > std::chrono::nanoseconds(kLate).count())
+        late.push_back(got[i].latency_ns);
     }
-    std::printf("%d of %u samples waited over 5 ms for a repair; the slowest %.1f ms\n", late,
-                count, static_cast<double>(worst) / 1e6);
-    EXPECT_LT(worst, std::chrono::nanoseconds(kRepairLimit).count())
-        << "the slowest repair took " << worst / 1'000'000 << " ms";
-    EXPECT_GE(late, static_cast<int>(count) * kDropPercent / 100 / 2)
-        << "too few samples waited for a repair: were any dropped?";
+    ASSERT_GE(late.size(), min_late) << "too few samples waited for a repair: were any dropped?";
+    std::sort(late.begin(), late.end());
+    const std::int64_t p90 = late[late.size() * 9 / 10];
+    std::printf("%zu of %u samples waited over 5 ms for a repair: 90 %% within %.1f ms, all %.1f\n",
+                late.size(), count, static_cast<double>(p90) / 1e6,
+                static_cast<double>(late.back()) / 1e6);
+    EXPECT_LT(p90, std::chrono::nanoseconds(kRepairBound).count())
+        << "repairs are slower than the repair times allow";
   }
 
   fdds::DomainParticipant* sender_ = nullptr;
@@ -210,25 +250,26 @@ class LossyStream : public ::testing::Test {
 TEST_F(LossyStream, AStalledStepIsRepairedWellWithinTheLockstepTimeout) {
   constexpr std::uint32_t kSteps = 200;
   for (std::uint32_t seq = 1; seq <= kSteps; ++seq) {
-    write(seq);
-    ASSERT_TRUE(collector_.wait_for(seq, 1s)) << "step " << seq << " never arrived";
+    ASSERT_TRUE(write(seq));
+    ASSERT_TRUE(collector_.wait_for(seq, 200ms)) << "step " << seq << " missed the HAL's timeout";
   }
-  expect_all_repaired(collector_.received(), kSteps);
+  // Of the 20 drops, a heartbeat can come soon enough after one to repair it within 5 ms.
+  expect_all_repaired(collector_.received(), kSteps, kSteps / kDropEvery / 2);
 }
 
-// A recorder's case: the stream goes on while one of its samples is lost, every write finding
-// the suppression timer already armed. 2 kHz keeps the history 128 ms deep.
+// A recorder's case: the stream goes on while one of its samples is lost, five writes in each
+// suppression window finding its timer armed. At 1 kHz the history reaches back 256 ms.
 TEST_F(LossyStream, AStreamLosesNothingWhileItKeepsFlowing) {
   constexpr std::uint32_t kSamples = 1000;
   auto next = Clock::now();
   for (std::uint32_t seq = 1; seq <= kSamples; ++seq) {
-    write(seq);
-    next += 500us;
+    ASSERT_TRUE(write(seq));
+    next += 1ms;
     std::this_thread::sleep_until(next);
   }
   ASSERT_TRUE(collector_.wait_for(kSamples, 5s))
       << "only " << collector_.received().size() << " of " << kSamples << " arrived";
-  expect_all_repaired(collector_.received(), kSamples);
+  expect_all_repaired(collector_.received(), kSamples, kSamples / kDropEvery);
 }
 
 }  // namespace

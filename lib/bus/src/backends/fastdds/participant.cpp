@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "../../participant.hpp"
+#include "duration.hpp"
 #include "repair_times.hpp"
 #include "type_ops.hpp"
 
@@ -28,13 +29,6 @@ namespace omni::bus::detail {
 namespace {
 
 namespace dds = eprosima::fastdds::dds;
-using eprosima::fastrtps::Duration_t;
-
-Duration_t to_duration(std::chrono::nanoseconds ns) {
-  if (ns.count() <= 0) return eprosima::fastrtps::c_TimeInfinite;
-  return Duration_t(static_cast<int32_t>(ns.count() / 1'000'000'000),
-                    static_cast<uint32_t>(ns.count() % 1'000'000'000));
-}
 
 const char* policy_name(dds::QosPolicyId_t id) {
   switch (id) {
