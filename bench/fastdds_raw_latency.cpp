@@ -25,14 +25,9 @@
 #include <thread>
 #include <vector>
 
+#include "imu_wire.hpp"
 #include "latency_summary.hpp"
 #include "repair_times.hpp"
-
-#pragma push_macro("omni")
-#define omni omni_fastdds
-#include "omni/msg/imu.h"
-#include "omni/msg/imuPubSubTypes.h"
-#pragma pop_macro("omni")
 
 namespace {
 

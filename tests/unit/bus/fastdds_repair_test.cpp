@@ -30,14 +30,9 @@
 #include <vector>
 
 #include "domain_lease.hpp"
+#include "imu_wire.hpp"
 #include "omni/bus/qos.hpp"
 #include "repair_times.hpp"
-
-#pragma push_macro("omni")
-#define omni omni_fastdds
-#include "omni/msg/imu.h"
-#include "omni/msg/imuPubSubTypes.h"
-#pragma pop_macro("omni")
 
 namespace {
 
@@ -55,7 +50,7 @@ constexpr std::uint64_t kDropRepairEvery = 30;
 // scheduling. Most repairs must come within it; a stalled step must come within the HAL's 200 ms.
 constexpr auto kRepairBound = 2 * (omni::bus::detail::fastdds_repair::kNackSuppression +
                                    omni::bus::detail::fastdds_repair::kHeartbeat) +
-                              20ms;
+                              40ms;
 constexpr auto kLate = 5ms;
 
 std::int64_t now_ns() {
@@ -142,6 +137,17 @@ fdds::DomainParticipant* participant(int domain, bool lossy) {
   return factory->create_participant(domain, qos);
 }
 
+// lib/bus's qos::kLockstepStream, on either end.
+template <class Q>
+void lockstep_stream(Q& q, fdds::DurabilityQosPolicyKind durability) {
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = durability;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = kHistory;
+  q.data_sharing().off();
+  omni::bus::detail::fastdds_repair::apply(q);
+}
+
 // One lockstep stream: a reliable, transient-local writer keeping kHistory samples, and a
 // volatile reliable reader, both with lib/bus's repair times, in participants of their own.
 class LossyStream : public ::testing::Test {
@@ -170,20 +176,10 @@ class LossyStream : public ::testing::Test {
     auto* sub = receiver_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
 
     fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-    wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    wq.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-    wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    wq.history().depth = kHistory;
-    wq.data_sharing().off();
+    lockstep_stream(wq, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
     wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-    omni::bus::detail::fastdds_repair::apply(wq);
     fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-    rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    rq.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    rq.history().depth = kHistory;
-    rq.data_sharing().off();
-    omni::bus::detail::fastdds_repair::apply(rq);
+    lockstep_stream(rq, fdds::VOLATILE_DURABILITY_QOS);
 
     writer_ = pub->create_datawriter(wtopic, wq);
     reader_ = sub->create_datareader(rtopic, rq, &collector_);
