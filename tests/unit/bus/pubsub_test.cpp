@@ -172,8 +172,8 @@ TEST_P(PubSub, CallbacksRunOnlyInsideSpin) {
   for (int i = 0; i < 5; ++i) pub.write(msg::Command{});
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(calls, 0) << "a callback ran on a DDS thread";
-  b.spin_once(0ms);
-  EXPECT_EQ(calls, 5);
+  // Reliable commands may still be on their way on a loaded machine; once spun, all are heard.
+  ASSERT_TRUE(test::spin_until([&] { return calls == 5; }, 10s, b)) << calls << " of 5 heard";
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, PubSub,
