@@ -33,6 +33,7 @@
 #include "imu_wire.hpp"
 #include "omni/bus/qos.hpp"
 #include "repair_times.hpp"
+#include "wait.hpp"
 
 namespace {
 
@@ -118,21 +119,25 @@ class Dropper {
       std::make_shared<std::map<std::uint64_t, int>>();
 };
 
+// A participant of the host profile (deploy/dds/fastdds-host.xml, loaded by SetUpTestSuite);
+// a lossy one sends through the test transport instead, set as the profile's own is.
 fdds::DomainParticipant* participant(int domain, bool lossy) {
+  namespace rtps = eprosima::fastdds::rtps;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  factory->load_XML_profiles_file(OMNI_FASTDDS_PROFILE);
   fdds::DomainParticipantQos qos;
-  factory->get_participant_qos_from_profile("omni_host", qos);
+  if (factory->get_participant_qos_from_profile("omni_host", qos) != ReturnCode_t::RETCODE_OK)
+    return nullptr;
   if (lossy) {
-    // The host profile's loopback transport (deploy/dds/fastdds-host.xml), with drops.
-    auto transport = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
-    transport->interfaceWhiteList = {"127.0.0.1"};
-    transport->maxInitialPeersRange = 120;
-    transport->receiveBufferSize = 4 << 20;
-    transport->sendBufferSize = 4 << 20;
+    auto& transports = qos.transport().user_transports;
+    const auto* profile =
+        transports.size() == 1
+            ? dynamic_cast<const rtps::SocketTransportDescriptor*>(transports.front().get())
+            : nullptr;
+    if (profile == nullptr) return nullptr;
+    auto transport = std::make_shared<rtps::test_UDPv4TransportDescriptor>();
+    static_cast<rtps::SocketTransportDescriptor&>(*transport) = *profile;
     transport->drop_data_messages_filter_ = Dropper{};
-    qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports = {transport};
+    transports = {transport};
   }
   return factory->create_participant(domain, qos);
 }
@@ -158,6 +163,7 @@ class LossyStream : public ::testing::Test {
     eprosima::fastrtps::LibrarySettingsAttributes library;
     library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+    fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(OMNI_FASTDDS_PROFILE);
   }
 
   void SetUp() override {
@@ -185,15 +191,15 @@ class LossyStream : public ::testing::Test {
     reader_ = sub->create_datareader(rtopic, rq, &collector_);
     ASSERT_NE(writer_, nullptr);
     ASSERT_NE(reader_, nullptr);
-    const auto deadline = Clock::now() + 10s;
     fdds::PublicationMatchedStatus wstatus;
     fdds::SubscriptionMatchedStatus rstatus;
-    while (Clock::now() < deadline) {
-      writer_->get_publication_matched_status(wstatus);
-      reader_->get_subscription_matched_status(rstatus);
-      if (wstatus.current_count == 1 && rstatus.current_count == 1) break;
-      std::this_thread::sleep_for(10ms);
-    }
+    omni::test::wait_until(
+        [&] {
+          writer_->get_publication_matched_status(wstatus);
+          reader_->get_subscription_matched_status(rstatus);
+          return wstatus.current_count == 1 && rstatus.current_count == 1;
+        },
+        10s);
     ASSERT_EQ(wstatus.current_count, 1) << "the writer never matched the reader";
     ASSERT_EQ(rstatus.current_count, 1) << "the reader never matched the writer";
   }
