@@ -6,7 +6,7 @@ target_link_libraries(omni-bench-bus PRIVATE omni_runtime)
 # The floor for Fast DDS: a bare ping-pong on the fastddsgen type, echoing in
 # the listener, with the same host-only profile and no lib/bus in between.
 add_executable(omni-bench-fastdds-raw fastdds_raw_latency.cpp latency_summary.cpp)
-target_link_libraries(omni-bench-fastdds-raw PRIVATE omni_wire_fastdds omni_fastdds_repair
+target_link_libraries(omni-bench-fastdds-raw PRIVATE omni_wire_fastdds omni_fastdds_qos
   CLI11::CLI11)
 target_compile_definitions(omni-bench-fastdds-raw PRIVATE
   OMNI_FASTDDS_PROFILE="${PROJECT_SOURCE_DIR}/deploy/dds/fastdds-host.xml")

@@ -4,8 +4,8 @@
 //
 // --closed-loop sends each ping as the previous echo arrives, as ddsperf's ping does without a
 // rate: that is the floor of a lockstep hop, where nobody waits for a timer. --reliable gives
-// both sides the lockstep streams' reliability, with Fast DDS's own acknowledgement traffic
-// and lib/bus's repair times (heartbeat, responses, NACK suppression).
+// both sides the lockstep streams' QoS, with Fast DDS's own acknowledgement traffic and
+// lib/bus's repair times (heartbeat, responses, NACK suppression).
 #include <time.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
+#include "endpoint_qos.hpp"
 #include "imu_wire.hpp"
 #include "latency_summary.hpp"
-#include "repair_times.hpp"
 
 namespace {
 
@@ -87,19 +87,6 @@ struct Listener : fdds::DataReaderListener {
   }
 };
 
-template <class Q>
-void stream_qos(Q& q, bool reliable) {
-  q.reliability().kind =
-      reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1;
-  // lib/bus turns data sharing off on every endpoint (deploy/dds/fastdds-host.xml says why), so
-  // the reference does too: the same wire, and no segments left in /dev/shm when a pong is
-  // killed.
-  q.data_sharing().off();
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -133,13 +120,14 @@ int main(int argc, char** argv) {
       participant->create_topic("bench_pong", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-  stream_qos(wq, reliable);
-  wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  omni::bus::detail::fastdds_repair::apply(wq);
-  fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-  stream_qos(rq, reliable);
-  omni::bus::detail::fastdds_repair::apply(rq);
+  // The graph's own wire: lib/bus's mapping of a real-time stream, or with --reliable of a
+  // lockstep one, whose readers are ordinary (volatile) ones.
+  const omni::bus::Qos stream =
+      reliable ? omni::bus::qos::kLockstepStream : omni::bus::qos::kStream;
+  const fdds::DataWriterQos wq =
+      omni::bus::fastdds::writer_qos(stream, pub->get_default_datawriter_qos());
+  const fdds::DataReaderQos rq = omni::bus::fastdds::reader_qos(stream.for_ordinary_reader(),
+                                                                sub->get_default_datareader_qos());
   Listener listener;
   const bool is_pong = mode == "pong";
   auto* writer = pub->create_datawriter(is_pong ? pong_topic : ping_topic, wq);

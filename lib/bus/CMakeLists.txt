@@ -27,17 +27,20 @@ set_source_files_properties(${OMNI_GEN_FASTDDS_SOURCES}
 target_include_directories(omni_wire_fastdds PUBLIC "${OMNI_GEN_FASTDDS_DIR}")
 target_link_libraries(omni_wire_fastdds PUBLIC fastrtps fastcdr)
 
-# The repair times of reliable streams, also taken by the bare Fast DDS reference (bench/) and
-# by the test that drops datagrams against them.
-add_library(omni_fastdds_repair STATIC src/backends/fastdds/repair_times.cpp)
-target_include_directories(omni_fastdds_repair PUBLIC src/backends/fastdds)
-target_link_libraries(omni_fastdds_repair PUBLIC fastrtps)
+# lib/bus's QoS in Fast DDS's terms, with the repair times of reliable streams: also taken by
+# the bare Fast DDS reference (bench/) and by the test that drops datagrams against them.
+add_library(omni_fastdds_qos STATIC
+  src/backends/fastdds/endpoint_qos.cpp
+  src/backends/fastdds/repair_times.cpp)
+target_include_directories(omni_fastdds_qos PUBLIC
+  src/backends/fastdds "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(omni_fastdds_qos PUBLIC fastrtps)
 
 add_library(omni_bus_fastdds OBJECT
   "${OMNI_GEN_GLUE_DIR}/fastdds_convert.cpp"
   src/backends/fastdds/participant.cpp)
 target_include_directories(omni_bus_fastdds PRIVATE src/backends/fastdds)
-target_link_libraries(omni_bus_fastdds PUBLIC omni_msg omni_wire_fastdds omni_fastdds_repair
+target_link_libraries(omni_bus_fastdds PUBLIC omni_msg omni_wire_fastdds omni_fastdds_qos
   spdlog::spdlog)
 
 add_library(omni_bus_cyclone OBJECT

@@ -1,9 +1,10 @@
-// Reliable streams with lib/bus's repair times (heartbeat, responses, NACK suppression), over
-// Fast DDS's own test transport, which here drops the first transmission of every tenth sample
-// and, of every thirtieth, the first repair too. Nothing may be lost, and losses must be
-// repaired well within the 200 ms a lockstep HAL waits for a step (DESIGN.md §5). Were the
-// suppression longer than the history lasts, a stream would lose what falls out of it before the
-// repair; were it to outlast the heartbeat, a stalled step would wait for it.
+// A lockstep stream with the QoS lib/bus's Fast DDS backend gives it, repair times included
+// (heartbeat, responses, NACK suppression), over Fast DDS's own test transport, which here
+// drops the first transmission of every tenth sample and, of every thirtieth, the first repair
+// too. Nothing may be lost, and losses must be repaired well within the 200 ms a lockstep HAL
+// waits for a step (DESIGN.md §5). Were the suppression longer than the history lasts, a stream
+// would lose what falls out of it before the repair; were it to outlast the heartbeat, a stalled
+// step would wait for it.
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "domain_lease.hpp"
+#include "endpoint_qos.hpp"
 #include "imu_wire.hpp"
 #include "omni/bus/qos.hpp"
 #include "repair_times.hpp"
@@ -42,8 +44,10 @@ using Clock = std::chrono::steady_clock;
 using Wire = omni_fastdds::msg::Imu;
 using namespace std::chrono_literals;
 
+// The stream under test, mapped to Fast DDS by lib/bus's own endpoint QoS, as the backend maps it.
+constexpr omni::bus::Qos kStream = omni::bus::qos::kLockstepStream;
 // What a lockstep writer can still resend.
-constexpr int kHistory = static_cast<int>(omni::bus::qos::kLockstepStream.depth);
+constexpr int kHistory = static_cast<int>(kStream.depth);
 constexpr std::uint64_t kDropEvery = 10;
 constexpr std::uint64_t kDropRepairEvery = 30;
 // The longest a repair may take with these times (a NACK suppressed, then the next heartbeat,
@@ -142,19 +146,8 @@ fdds::DomainParticipant* participant(int domain, bool lossy) {
   return factory->create_participant(domain, qos);
 }
 
-// lib/bus's qos::kLockstepStream, on either end.
-template <class Q>
-void lockstep_stream(Q& q, fdds::DurabilityQosPolicyKind durability) {
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = durability;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = kHistory;
-  q.data_sharing().off();
-  omni::bus::detail::fastdds_repair::apply(q);
-}
-
 // One lockstep stream: a reliable, transient-local writer keeping kHistory samples, and a
-// volatile reliable reader, both with lib/bus's repair times, in participants of their own.
+// volatile reliable reader, as lib/bus's backend makes them, in participants of their own.
 class LossyStream : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -181,11 +174,10 @@ class LossyStream : public ::testing::Test {
     auto* pub = sender_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     auto* sub = receiver_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
 
-    fdds::DataWriterQos wq = pub->get_default_datawriter_qos();
-    lockstep_stream(wq, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
-    wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-    fdds::DataReaderQos rq = sub->get_default_datareader_qos();
-    lockstep_stream(rq, fdds::VOLATILE_DURABILITY_QOS);
+    const fdds::DataWriterQos wq =
+        omni::bus::fastdds::writer_qos(kStream, pub->get_default_datawriter_qos());
+    const fdds::DataReaderQos rq = omni::bus::fastdds::reader_qos(
+        kStream.for_ordinary_reader(), sub->get_default_datareader_qos());
 
     writer_ = pub->create_datawriter(wtopic, wq);
     reader_ = sub->create_datareader(rtopic, rq, &collector_);

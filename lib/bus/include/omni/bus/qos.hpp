@@ -28,6 +28,13 @@ struct Qos {
   std::optional<Durability> reader_durability{};
 
   constexpr std::uint32_t depth_for_reader() const { return reader_depth ? reader_depth : depth; }
+  // What an ordinary reader subscribes with: reader_durability taken, if any.
+  constexpr Qos for_ordinary_reader() const {
+    Qos q = *this;
+    if (q.reader_durability) q.durability = *q.reader_durability;
+    q.reader_durability.reset();
+    return q;
+  }
 
   constexpr bool operator==(const Qos&) const = default;
 };

@@ -13,16 +13,13 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 
 #include "../../participant.hpp"
-#include "duration.hpp"
-#include "repair_times.hpp"
+#include "endpoint_qos.hpp"
 #include "type_ops.hpp"
 
 namespace omni::bus::detail {
@@ -46,35 +43,6 @@ const char* policy_name(dds::QosPolicyId_t id) {
       return "data representation";
     default:
       return "other";
-  }
-}
-
-template <class EntityQos>
-void apply_common(const Qos& qos, std::uint32_t depth, EntityQos& q) {
-  q.reliability().kind = qos.reliability == Reliability::kReliable
-                             ? dds::RELIABLE_RELIABILITY_QOS
-                             : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = qos.durability == Durability::kTransientLocal
-                            ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                            : dds::VOLATILE_DURABILITY_QOS;
-  // Fast DDS turns data sharing on by itself for bounded types on one host. Its writer then
-  // draws each sample from a shared pool the size of the history, which a reliable reader that
-  // is slow or only half discovered holds on to: the writer refuses samples (seen as lockstep
-  // stalls after take-off), and a killed process leaves its segment in /dev/shm. Everything
-  // goes over loopback UDP instead, as on Cyclone.
-  q.data_sharing().off();
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = static_cast<int32_t>(depth);
-  // Fast DDS refuses a depth above its default 400 samples per instance.
-  auto& limits = q.resource_limits();
-  limits.max_samples_per_instance = std::max(limits.max_samples_per_instance, q.history().depth);
-  limits.max_samples =
-      std::max(limits.max_samples, limits.max_instances * limits.max_samples_per_instance);
-  q.deadline().period = to_duration(qos.deadline);
-  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
-  q.liveliness().lease_duration = to_duration(qos.liveliness_lease);
-  if (qos.liveliness_lease.count() > 0) {
-    q.liveliness().announcement_period = to_duration(qos.liveliness_lease / 3);
   }
 }
 
@@ -262,11 +230,8 @@ class Participant final : public ParticipantBackend {
     std::lock_guard lock(mutex_);
     auto [topic, type] = topic_for(spec);
     auto writer = std::make_unique<Writer>(spec.topic, *spec.type->fastdds, type, core_);
-    dds::DataWriterQos qos = core_->publisher->get_default_datawriter_qos();
-    apply_common(spec.qos, spec.qos.depth, qos);
-    // Synchronous publication: the sample is on the wire when write() returns.
-    qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
-    fastdds_repair::apply(qos);
+    const dds::DataWriterQos qos =
+        fastdds::writer_qos(spec.qos, core_->publisher->get_default_datawriter_qos());
     dds::DataWriter* dw = core_->publisher->create_datawriter(topic, qos, writer.get());
     if (dw == nullptr)
       throw std::runtime_error("Fast DDS could not create a writer on " + spec.topic);
@@ -280,9 +245,8 @@ class Participant final : public ParticipantBackend {
     auto [topic, type] = topic_for(spec);
     auto reader =
         std::make_unique<Reader>(spec.topic, *spec.type->fastdds, type, core_, std::move(on_data));
-    dds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
-    apply_common(spec.qos, spec.qos.depth_for_reader(), qos);
-    fastdds_repair::apply(qos);
+    const dds::DataReaderQos qos =
+        fastdds::reader_qos(spec.qos, core_->subscriber->get_default_datareader_qos());
     dds::DataReader* dr = core_->subscriber->create_datareader(topic, qos, reader.get());
     if (dr == nullptr)
       throw std::runtime_error("Fast DDS could not create a reader on " + spec.topic);
