@@ -75,11 +75,14 @@ int main(int argc, char** argv) {
     while (const msg::VehicleState* s = gate.next(paired)) {
       const std::uint64_t t0 = runtime::monotonic_ns();
       const auto& out = ctl.on_state(*s, paired);
+      // The status before the step's answer: once the step is answered, what it changed (a
+      // flight mode, a finished mission) is on the wire too, for a lockstep script that
+      // decides at a pause on what it has heard.
+      if (out.status_due) status_pub.write(out.status);
       wrench_pub.write(out.wrench);
       last_wrench = out.wrench;
       gate.sent(out.wrench.hdr.origin_ns);
       if (out.has_reference) reference_pub.write(out.reference);
-      if (out.status_due) status_pub.write(out.status);
       // Compute time of the update: the stamps may be sim time (lockstep).
       svc.health().record_latency_ns(runtime::monotonic_ns() - t0);
       svc.health().count_loop();
@@ -126,11 +129,13 @@ int main(int argc, char** argv) {
       return;
     }
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
-    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) {
+    const auto ack = runtime::answer_command(cmd, svc.name(), judge);
+    // Likewise what a command changed goes out before its ack.
+    if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
+    if (ack) {
       ack_pub.write(*ack);
       last_ack = ack;
     }
-    if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
     after_input();
   });
   status_pub.write(ctl.publish_status());

@@ -16,6 +16,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
+#include "omni/fly/mission_watch.hpp"
 #include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
@@ -250,7 +251,11 @@ class Session {
     for (const auto& [name, h] : health_) out.emplace_back(name, h.rejected_inputs);
     return out;
   }
-  void watch_mission(std::uint64_t command_id) { mission_command_id_ = command_id; }
+  void watch_mission(std::uint64_t command_id) {
+    missions_.watch(command_id);
+    rec_.mission_start_ns = missions_.start_ns();
+    rec_.mission_end_ns = missions_.end_ns();
+  }
   std::uint64_t last_command_id() const { return last_command_id_; }
 
   bool flush_all() {
@@ -283,13 +288,9 @@ class Session {
   void on_controller_status(const msg::ControllerStatus& s) {
     controller_ = s;
     has_controller_ = true;
-    if (mission_command_id_ == 0 || s.mission_command_id != mission_command_id_) return;
-    if (s.flight_mode == msg::FLIGHT_MISSION && rec_.mission_start_ns == 0) {
-      rec_.mission_start_ns = s.hdr.stamp_ns;
-    }
-    if (s.mission_complete && rec_.mission_start_ns != 0 && rec_.mission_end_ns == 0) {
-      rec_.mission_end_ns = s.hdr.stamp_ns;
-    }
+    missions_.on_status(s);
+    rec_.mission_start_ns = missions_.start_ns();
+    rec_.mission_end_ns = missions_.end_ns();
   }
 
   const FlyOptions& o_;
@@ -309,7 +310,7 @@ class Session {
   std::map<std::string, msg::Health> health_;
   std::uint64_t command_id_ = 0;
   std::uint64_t last_command_id_ = 0;
-  std::uint64_t mission_command_id_ = 0;
+  MissionWatch missions_;
   Clock::time_point overall_deadline_ = Clock::time_point::max();
 
   std::unique_ptr<CsvWriter<msg::GroundTruth>> truth_csv_;
