@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
         config->omni_accel_xy_max_m_s2, envelope, vehicle->name);
   }
   auto& node = svc.node();
-  controller::LockstepGate gate(node.options().profile == bus::QosProfile::kLockstep);
+  const bool lockstep = node.options().profile == bus::QosProfile::kLockstep;
+  controller::LockstepGate gate(lockstep);
   auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
   auto reference_pub = node.publish(bus::topics::trajectory_reference);
   auto status_pub = node.publish(bus::topics::controller_status);
@@ -75,14 +76,15 @@ int main(int argc, char** argv) {
     while (const msg::VehicleState* s = gate.next(paired)) {
       const std::uint64_t t0 = runtime::monotonic_ns();
       const auto& out = ctl.on_state(*s, paired);
-      // The status before the step's answer: once the step is answered, what it changed (a
-      // flight mode, a finished mission) is on the wire too, for a lockstep script that
-      // decides at a pause on what it has heard.
-      if (out.status_due) status_pub.write(out.status);
+      // In lockstep the status goes before the step's answer: once the step is answered, what
+      // it changed (a flight mode, a finished mission) is on the wire too, for a script that
+      // decides at a pause on what it has heard. In real time the wrench is the latency path.
+      if (out.status_due && lockstep) status_pub.write(out.status);
       wrench_pub.write(out.wrench);
       last_wrench = out.wrench;
       gate.sent(out.wrench.hdr.origin_ns);
       if (out.has_reference) reference_pub.write(out.reference);
+      if (out.status_due && !lockstep) status_pub.write(out.status);
       // Compute time of the update: the stamps may be sim time (lockstep).
       svc.health().record_latency_ns(runtime::monotonic_ns() - t0);
       svc.health().count_loop();
