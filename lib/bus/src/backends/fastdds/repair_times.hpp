@@ -28,6 +28,7 @@ inline constexpr std::chrono::milliseconds kNackSuppression{5};
 static_assert(kNackSuppression < kHeartbeat,
               "a heartbeat must find the samples it announces NACK-able");
 
+// The times, and a writer that heartbeats on its period only (repair_times.cpp says why).
 void apply(eprosima::fastdds::dds::DataWriterQos& qos);
 void apply(eprosima::fastdds::dds::DataReaderQos& qos);
 
