@@ -253,8 +253,7 @@ class Session {
   }
   void watch_mission(std::uint64_t command_id) {
     missions_.watch(command_id);
-    rec_.mission_start_ns = missions_.start_ns();
-    rec_.mission_end_ns = missions_.end_ns();
+    record_mission_phase();
   }
   std::uint64_t last_command_id() const { return last_command_id_; }
 
@@ -289,6 +288,11 @@ class Session {
     controller_ = s;
     has_controller_ = true;
     missions_.on_status(s);
+    record_mission_phase();
+  }
+  // The record holds the watched mission's phase as MissionWatch knows it, for the script and
+  // the metrics.
+  void record_mission_phase() {
     rec_.mission_start_ns = missions_.start_ns();
     rec_.mission_end_ns = missions_.end_ns();
   }
