@@ -4,8 +4,10 @@
 //
 // --closed-loop sends each ping as the previous echo arrives, as ddsperf's ping does without a
 // rate: that is the floor of a lockstep hop, where nobody waits for a timer. --reliable gives
-// both sides the lockstep streams' QoS, with Fast DDS's own acknowledgement traffic and
-// lib/bus's repair times (heartbeat, responses, NACK suppression).
+// both sides a lockstep stream's QoS, with Fast DDS's own acknowledgement traffic and lib/bus's
+// repair times (heartbeat, responses, NACK suppression). --lockstep gives them the QoS of a
+// lockstep step's hops, as the pipeline reads them: a reliable writer read best effort
+// (bus::qos::kLockstepChain).
 #include <time.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -100,10 +102,13 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "Pings per second")->check(CLI::PositiveNumber);
   app.add_option("--seconds", seconds, "Measured duration")->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "Unmeasured lead-in, s")->check(CLI::NonNegativeNumber);
-  bool closed_loop = false, reliable = false;
+  bool closed_loop = false, reliable = false, lockstep = false;
   app.add_flag("--closed-loop", closed_loop,
                "Send each ping when the last echo arrives (no rate), like ddsperf ping");
   app.add_flag("--reliable", reliable, "Reliable instead of best-effort, on both sides");
+  app.add_flag("--lockstep", lockstep,
+               "A lockstep step's hop: reliable writers, read best effort by the pipeline")
+      ->excludes("--reliable");
   CLI11_PARSE(app, argc, argv);
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -120,10 +125,11 @@ int main(int argc, char** argv) {
       participant->create_topic("bench_pong", "omni::msg::Imu", fdds::TOPIC_QOS_DEFAULT);
   auto* pub = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* sub = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  // The graph's own wire: lib/bus's mapping of a real-time stream, or with --reliable of a
-  // lockstep one, whose readers are ordinary (volatile) ones.
-  const omni::bus::Qos stream =
-      reliable ? omni::bus::qos::kLockstepStream : omni::bus::qos::kStream;
+  // The graph's own wire: lib/bus's mapping of a real-time stream, or of a lockstep one, whose
+  // readers are ordinary ones (volatile; best effort on a step's hops).
+  const omni::bus::Qos stream = lockstep   ? omni::bus::qos::kLockstepChain
+                                : reliable ? omni::bus::qos::kLockstepStream
+                                           : omni::bus::qos::kStream;
   const fdds::DataWriterQos wq =
       omni::bus::fastdds::writer_qos(stream, pub->get_default_datawriter_qos());
   const fdds::DataReaderQos rq = omni::bus::fastdds::reader_qos(stream.for_ordinary_reader(),

@@ -94,7 +94,7 @@ def graph_table():
                 ratio = f"{pipe['p50'] / (4 * raw_p50):.2f}"
         cpu = f"{med(r['cpu_fraction_of_core'] for r in rt):.1%}" if rt else ""
         rtf = f"{med(r['realtime_factor'] for r in ls):.2f}×" if ls else ""
-        # A lockstep step is four hops in a row, so with the backend's own closed-loop reliable
+        # A lockstep step is four hops in a row, so with the backend's own closed-loop lockstep
         # hop (nothing else in the step costing anything) 1 kHz steps run at most this fast.
         hop = by.get((closed_loop_key[backend], backend)) if ls else None
         ceiling = f"{1e6 / (4 * hop['one_way_us']['p50']) / 1000:.1f}×" if hop else ""

@@ -57,14 +57,15 @@ paced_floors() {
   unset CYCLONEDDS_URI
   python3 bench/ddsperf_summary.py "$B/ddsperf.txt" | tag_json "$tag" | tee -a "$OUT"
 }
-# The floor of a lockstep hop: reliable, as the lockstep streams are, and each ping sent as the
-# last echo arrives (nobody waits for a timer in lockstep). $1 as above.
+# The floor of a lockstep hop, each ping sent as the last echo arrives (nobody waits for a timer
+# in lockstep): Fast DDS with the QoS of a step's hops (reliable writers read best effort,
+# bus::qos::kLockstepChain); ddsperf reliable, its default. $1 as above.
 closed_loop_floors() {
   local tag=$1
-  echo "== raw Fast DDS ping-pong, reliable, closed loop"
-  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --reliable & pong_pid=$!
+  echo "== raw Fast DDS ping-pong, a lockstep step's hop, closed loop"
+  "$B/omni-bench-fastdds-raw" pong --domain $DOMAIN --lockstep & pong_pid=$!
   sleep 0.5
-  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --reliable \
+  "$B/omni-bench-fastdds-raw" ping --domain $DOMAIN --seconds "$SECONDS_PER_RUN" --lockstep \
     --closed-loop | tag_json "$tag" | tee -a "$OUT"
   stop_pong
 

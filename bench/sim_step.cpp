@@ -17,6 +17,7 @@ using namespace omni;
 struct Nothing : hal_sim::SimDriver::Sink {
   const hal_sim::SimHal::Outputs* last = nullptr;
   void publish(const hal_sim::SimHal::Outputs& out) override { last = &out; }
+  void repeat(const hal_sim::SimHal::Outputs&) override {}
 };
 
 void BM_SimHalLockstepStep(benchmark::State& state) {

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     const auto& out = pipeline.on_wrench(w);
     cmd_pub.write(out.command);
     status_pub.write(out.status);
+    if (out.repeat) return;
     svc.health().count_loop();
     if (out.rejected_because) {
       svc.health().count_rejected();

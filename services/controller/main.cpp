@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
     }
   };
   msg::WrenchSetpoint last_wrench{};
+  bool sent_a_wrench = false;
   const auto drain = [&] {
     const msg::AllocatorStatus* paired = nullptr;
     while (const msg::VehicleState* s = gate.next(paired)) {
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
       if (out.status_due && lockstep) status_pub.write(out.status);
       wrench_pub.write(out.wrench);
       last_wrench = out.wrench;
+      sent_a_wrench = true;
       gate.sent(out.wrench.hdr.origin_ns);
       if (out.has_reference) reference_pub.write(out.reference);
       if (out.status_due && !lockstep) status_pub.write(out.status);
@@ -94,9 +96,13 @@ int main(int argc, char** argv) {
   node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
     switch (gate.push(s)) {
       case controller::LockstepGate::Arrival::kRepeatRun:
-        wrench_pub.write(last_wrench);
-        return;
       case controller::LockstepGate::Arrival::kRepeatQueued:
+        // The HAL said an unanswered step again. Run, the state's wrench may have been lost on
+        // the way: the allocator answers it again. Still queued, the state waits for the
+        // allocator_status of the step before, which may have been lost (both are read best
+        // effort, bus::qos::kLockstepChain): the wrench before, said again, makes the
+        // allocator say that status again.
+        if (sent_a_wrench) wrench_pub.write(last_wrench);
         return;
       case controller::LockstepGate::Arrival::kDroppedOldest:
         bad_input_log.warn("lockstep queue full: oldest state dropped");

@@ -146,7 +146,8 @@ TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
   ASSERT_TRUE(b.report) << explain(b);
   ASSERT_TRUE(a.report["completed"].as<bool>()) << explain(a);
   ASSERT_TRUE(b.report["completed"].as<bool>()) << explain(b);
-  const std::set<std::string> machine_dependent{"wall_time_s", "realtime_factor", "latency_us"};
+  const std::set<std::string> machine_dependent{"wall_time_s", "realtime_factor", "latency_us",
+                                                "repeated_samples"};
   std::size_t compared = 0;
   for (const auto& kv : a.report) {
     const auto key = kv.first.as<std::string>();

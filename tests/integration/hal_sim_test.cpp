@@ -66,6 +66,10 @@ class Pipeline {
   std::atomic<double> top_m{1e9};
   std::atomic<bool> answering{false};
   std::atomic<bool> send_nan{false};
+  // Every imu whose seq is a multiple of this is ignored when first heard, as if lost on the
+  // way to a best-effort reader (bus::qos::kLockstepChain); 0 = none.
+  std::atomic<std::uint64_t> lose_every{0};
+  std::uint64_t lost() const { return lost_; }
 
   bool spin_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
     return test::spin_until(done, timeout, node_);
@@ -121,6 +125,15 @@ class Pipeline {
  private:
   void on_imu(const msg::Imu& imu) {
     if (!answering) return;
+    const std::uint64_t every = lose_every;
+    if (every > 0 && imu.hdr.seq % every == 0 && imu.hdr.stamp_ns != lost_stamp_) {
+      lost_stamp_ = imu.hdr.stamp_ns;
+      ++lost_;
+      return;
+    }
+    // The HAL may say a step again that was only slow; the answer is the same, and counted once.
+    const bool again = imu.hdr.stamp_ns == last_answered_stamp_;
+    last_answered_stamp_ = imu.hdr.stamp_ns;
     msg::ActuatorCommand c;
     c.hdr = {imu.hdr.stamp_ns, imu.hdr.stamp_ns, imu.hdr.seq, imu.hdr.clock_id};
     c.rotor_count = 4;
@@ -134,7 +147,7 @@ class Pipeline {
                                 1.8 * hover_);
     for (std::size_t i = 0; i < 4; ++i) c.thrust_n[i] = send_nan ? std::nan("") : thrust;
     cmd_pub_.write(c);
-    ++answered_;
+    if (!again) ++answered_;
   }
 
   bus::Node node_;
@@ -149,10 +162,15 @@ class Pipeline {
   std::vector<msg::CommandAck> acks_;
   std::uint64_t command_id_ = 0;
   std::atomic<std::uint64_t> answered_{0};
+  std::uint64_t lost_stamp_ = 0;
+  std::uint64_t last_answered_stamp_ = 0;
+  std::atomic<std::uint64_t> lost_{0};
 };
 
 // Flies 1.5 s of sim time in lockstep and returns the true trajectory, step by step.
-std::vector<msg::GroundTruth> lockstep_flight(std::uint64_t seed, const std::string& dds) {
+std::vector<msg::GroundTruth> lockstep_flight(std::uint64_t seed, const std::string& dds,
+                                              std::uint64_t lose_every = 0,
+                                              std::uint64_t* lost = nullptr) {
   Graph g;
   g.start(kHalSim, dds,
           {"--lockstep", "--qos-profile", "lockstep", "--seed", std::to_string(seed), "--scenario",
@@ -162,9 +180,11 @@ std::vector<msg::GroundTruth> lockstep_flight(std::uint64_t seed, const std::str
       << g.logs();
   EXPECT_TRUE(p.spin_until([&] { return p.truth_matched(); }, 20s)) << g.logs();
   EXPECT_TRUE(p.arm()) << g.logs();
+  p.lose_every = lose_every;
   p.answering = true;
   EXPECT_TRUE(p.spin_until([&] { return p.answered() >= 1500; }, 60s)) << g.logs();
   p.answering = false;
+  if (lost) *lost = p.lost();
   std::vector<msg::GroundTruth> t = p.truth();
   // Keep the steps the answered commands flew, from the first one after arming.
   std::vector<msg::GroundTruth> flown;
@@ -197,6 +217,18 @@ TEST_P(HalSimLockstep, TheSameSeedFliesTheSameFlightBitForBitThroughDds) {
   const auto c = lockstep_flight(12, GetParam());
   ASSERT_EQ(c.size(), 1399u);
   EXPECT_FALSE(same(a, c)) << "another seed, other sensor noise, another flight";
+}
+
+// The pipeline reads its hops best effort; the HAL says a step again until it is answered. A
+// stand-in that never heard one imu in 97 still flies every step, none missed, and the same
+// flight as one that heard them all.
+TEST_P(HalSimLockstep, AStepNeverHeardIsSaidAgainAndTheFlightIsTheSame) {
+  const auto a = lockstep_flight(11, GetParam());
+  std::uint64_t lost = 0;
+  const auto b = lockstep_flight(11, GetParam(), 97, &lost);
+  EXPECT_GE(lost, 14u);
+  ASSERT_EQ(b.size(), 1399u);
+  EXPECT_TRUE(same(a, b));
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, HalSimLockstep, ::testing::Values("fastdds", "cyclonedds"),

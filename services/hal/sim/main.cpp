@@ -10,6 +10,7 @@
 #include "omni/hal_sim/sim_driver.hpp"
 #include "omni/hal_sim/sim_hal.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/msg/stamp_rules.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/logging.hpp"
@@ -53,6 +54,10 @@ struct BusSink : hal_sim::SimDriver::Sink {
     }
     truth.write(out.truth);
     clock.write(out.clock);
+  }
+  void repeat(const hal_sim::SimHal::Outputs& out) override {
+    for (std::uint32_t i = 0; i < out.mocap_count; ++i) mocap.write(out.mocap[i]);
+    if (out.imu_due) imu.write(out.imu);
   }
 };
 
@@ -141,7 +146,14 @@ int main(int argc, char** argv) {
     status_pub.write(hal.status());
   };
 
+  // A step said again is answered again (SimDriver::Options::step_repeat); the second answer is
+  // neither a new command nor a new loop.
+  bool have_command = false;
+  msg::StampHeader last_command{};
   node.subscribe(bus::topics::actuator_command, [&](const msg::ActuatorCommand& cmd) {
+    if (lockstep && have_command && msg::same_sample(cmd.hdr, last_command)) return;
+    have_command = true;
+    last_command = cmd.hdr;
     const auto verdict = driver.on_actuator_command(cmd, std::chrono::steady_clock::now());
     if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
       svc.health().count_rejected();
@@ -182,6 +194,8 @@ int main(int argc, char** argv) {
     report_events();
   });
   std::uint64_t repeats_said = 0;
+  std::uint64_t step_repeats_said = 0;
+  runtime::RateLimitedLog repeat_log;
   runtime::StallReport stall_report("hal-sim", "the pipeline by the command watchdog");
   node.executor().add_timer(std::chrono::milliseconds(1), [&] {
     driver.on_tick(std::chrono::steady_clock::now());
@@ -191,6 +205,11 @@ int main(int argc, char** argv) {
       if (repeats_said == 1 || repeats_said % 20 == 0)
         spdlog::info("the graph has not answered the first step yet: said it {} times more",
                      repeats_said);
+    }
+    if (driver.step_repeats() != step_repeats_said) {
+      step_repeats_said = driver.step_repeats();
+      repeat_log.warn("a step went unanswered for {} ms and was said again ({} so far)",
+                      driver_options.step_repeat / std::chrono::milliseconds(1), step_repeats_said);
     }
     report_events();
   });

@@ -160,6 +160,44 @@ TEST(AllocatorPipeline, LiveSwapIsBumplessUnderASteadyWrench) {
   for (double f : settled.status.unallocated_force_frd_n) EXPECT_NEAR(f, 0.0, 1e-6);
 }
 
+// A lockstep HAL says an unanswered step again; the allocator must give the same answer, not
+// run the blend (or the solver) on by one more step.
+TEST(AllocatorPipeline, ARepeatedWrenchGetsItsFirstAnswerAgain) {
+  const std::uint64_t period_ns = 4'000'000;
+  AllocatorPipeline alloc(testing::x500(), {.allocator = "pseudo_inverse", .blend_window_s = 0.05});
+  const model::WrenchVector v = diagonal_push(alloc.model());
+  std::uint64_t k = 0;
+  for (int n = 0; n < 5; ++n) alloc.on_wrench(wrench_msg(v, ++k, period_ns));
+  const char* reason = "";
+  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED) << reason;
+  alloc.on_wrench(wrench_msg(v, ++k, period_ns));
+  const msg::WrenchSetpoint w = wrench_msg(v, ++k, period_ns);
+  const AllocatorPipeline::Output first = alloc.on_wrench(w);
+  ASSERT_TRUE(first.status.blending);
+  EXPECT_FALSE(first.repeat);
+  const AllocatorPipeline::Output again = alloc.on_wrench(w);
+  EXPECT_TRUE(again.repeat);
+  EXPECT_EQ(again.command.hdr.seq, first.command.hdr.seq);
+  EXPECT_EQ(again.status.hdr.seq, first.status.hdr.seq);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(again.command.thrust_n[i], first.command.thrust_n[i]);
+    EXPECT_EQ(again.command.tilt_rad[i], first.command.tilt_rad[i]);
+  }
+  EXPECT_EQ(alloc.repeats(), 1u);
+  // The blend went on by one step only: the next wrench continues from the first answer.
+  const auto& next = alloc.on_wrench(wrench_msg(v, ++k, period_ns));
+  EXPECT_FALSE(next.repeat);
+  EXPECT_EQ(next.command.hdr.seq, first.command.hdr.seq + 1);
+
+  // A rejected wrench said again is not rejected twice.
+  msg::WrenchSetpoint bad = wrench_msg(v, ++k, period_ns);
+  bad.force_frd_n[0] = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_NE(alloc.on_wrench(bad).rejected_because, nullptr);
+  EXPECT_TRUE(alloc.on_wrench(bad).repeat);
+  EXPECT_EQ(alloc.rejected(), 1u);
+  EXPECT_EQ(alloc.repeats(), 2u);
+}
+
 TEST(AllocatorPipeline, ASecondSwapDuringABlendIsRefused) {
   AllocatorPipeline alloc(testing::x500());
   const model::WrenchVector v = hover(alloc.model());

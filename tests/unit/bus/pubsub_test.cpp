@@ -44,16 +44,19 @@ TEST_P(PubSub, ASampleArrivesWithEveryField) {
   EXPECT_EQ(got.front(), m);
 }
 
+// A lockstep stream read reliably (the mocap poses; a step's own hops are read best effort and
+// repaired by the HAL, see qos_test.cpp).
 TEST_P(PubSub, LockstepProfileDeliversEverySampleInOrder) {
   Node a("a", options(QosProfile::kLockstep));
   Node b("b", options(QosProfile::kLockstep));
-  auto pub = a.publish(topics::imu);
+  auto pub = a.publish(topics::mocap_pose);
   std::vector<std::uint64_t> seqs;
-  auto sub = b.subscribe(topics::imu, [&](const msg::Imu& m) { seqs.push_back(m.hdr.seq); });
+  auto sub =
+      b.subscribe(topics::mocap_pose, [&](const msg::MocapPose& m) { seqs.push_back(m.hdr.seq); });
   ASSERT_TRUE(test::spin_until([&] { return pub.matched() == 1 && sub.matched() == 1; }, 10s, b));
   constexpr int kCount = 2000;
   for (int i = 1; i <= kCount; ++i) {
-    msg::Imu m;
+    msg::MocapPose m;
     m.hdr.seq = static_cast<std::uint64_t>(i);
     ASSERT_TRUE(pub.write(m));
     if (i % 32 == 0) b.spin_once(0ms);  // keep the reader's queue from filling
@@ -104,9 +107,9 @@ TEST_P(PubSub, ALateJoinerSeesLatchedHealthAtOnce) {
 // joiners").
 TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
   Node a("a", options(QosProfile::kLockstep));
-  auto pub = a.publish(topics::imu);
+  auto pub = a.publish(topics::mocap_pose);
   for (std::uint64_t i = 1; i <= 10; ++i) {
-    msg::Imu m;
+    msg::MocapPose m;
     m.hdr.seq = i;
     ASSERT_TRUE(pub.write(m));
   }
@@ -116,10 +119,10 @@ TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
   Node recorder("recorder", ro);
   std::vector<std::uint64_t> stage_got;
   std::vector<std::uint64_t> recorder_got;
-  auto s1 =
-      stage.subscribe(topics::imu, [&](const msg::Imu& m) { stage_got.push_back(m.hdr.seq); });
-  auto s2 = recorder.subscribe(topics::imu,
-                               [&](const msg::Imu& m) { recorder_got.push_back(m.hdr.seq); });
+  auto s1 = stage.subscribe(topics::mocap_pose,
+                            [&](const msg::MocapPose& m) { stage_got.push_back(m.hdr.seq); });
+  auto s2 = recorder.subscribe(topics::mocap_pose,
+                               [&](const msg::MocapPose& m) { recorder_got.push_back(m.hdr.seq); });
   // Both sides of each match: a sample written before the writer saw the stage is not sent it.
   ASSERT_TRUE(test::spin_until(
       [&] { return s1.matched() == 1 && s2.matched() == 1 && pub.matched() == 2; }, 10s, stage));
@@ -128,7 +131,7 @@ TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
   // Long enough for the history to have reached the stage too, had it been sent.
   test::spin_until([] { return false; }, 500ms, stage);
   EXPECT_TRUE(stage_got.empty()) << stage_got.size() << " old samples reached a pipeline stage";
-  msg::Imu next;
+  msg::MocapPose next;
   next.hdr.seq = 11;
   ASSERT_TRUE(pub.write(next));
   ASSERT_TRUE(test::spin_until([&] { return !stage_got.empty(); }, 10s, stage));

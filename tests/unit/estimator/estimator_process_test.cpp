@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/foreign/ros2_msgs.hpp"
+#include "omni/msg/stamp_rules.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
 #include "wait.hpp"
@@ -42,8 +44,11 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
   auto pose_pub = node.publish(bus::topics::mocap_pose);
   std::vector<msg::VehicleState> states;
   std::vector<msg::EstimatorStatus> statuses;
-  const bus::Subscription state_sub = node.subscribe(
-      bus::topics::vehicle_state, [&](const msg::VehicleState& s) { states.push_back(s); });
+  // An answer to a step said again is the first answer again, kept once.
+  const bus::Subscription state_sub =
+      node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
+        if (states.empty() || !msg::same_sample(s.hdr, states.back().hdr)) states.push_back(s);
+      });
   const bus::Subscription status_sub = node.subscribe(
       bus::topics::estimator_status, [&](const msg::EstimatorStatus& s) { statuses.push_back(s); });
   // Our writers matched, so nothing written from here on is lost to discovery.
@@ -59,24 +64,30 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
   std::uint64_t pose_seq = 0;
   for (std::uint64_t k = 0; k < kSteps; ++k) {
     const std::uint64_t t = k * kMs;
+    std::optional<msg::MocapPose> pose;
     if (k % 8 == 0) {
-      msg::MocapPose p{};
-      p.hdr = {t, t, ++pose_seq, kClock};
-      p.position_ned_m = {1.0, -2.0, -0.5};
-      p.attitude_wxyz = {1.0, 0.0, 0.0, 0.0};
-      p.tracking_valid = true;
-      p.mean_error_m = 0.0005;
-      ASSERT_TRUE(pose_pub.write(p));
+      pose.emplace();
+      pose->hdr = {t, t, ++pose_seq, kClock};
+      pose->position_ned_m = {1.0, -2.0, -0.5};
+      pose->attitude_wxyz = {1.0, 0.0, 0.0, 0.0};
+      pose->tracking_valid = true;
+      pose->mean_error_m = 0.0005;
     }
     msg::Imu imu{};
     imu.hdr = {t, t + 1, k + 1, kClock};
     imu.accel_frd_m_s2 = {0.0, 0.0, -9.80665};
     imu.mocap_seq = pose_seq;
-    ASSERT_TRUE(imu_pub.write(imu));
-    // Paced as hal-sim paces lockstep: the next step only once this one is answered.
-    ASSERT_TRUE(spin_until([&] { return states.size() > k; }, 10s, node))
-        << "no answer to imu " << k << "\n"
-        << est.output();
+    // Paced as hal-sim paces lockstep: the next step only once this one is answered, and the
+    // step said again every 10 ms until then (the estimator reads imu best effort).
+    bool answered = false;
+    for (int said = 0; said < 1000 && !answered; ++said) {
+      if (pose) {
+        ASSERT_TRUE(pose_pub.write(*pose));
+      }
+      ASSERT_TRUE(imu_pub.write(imu));
+      answered = spin_until([&] { return states.size() > k; }, 10ms, node);
+    }
+    ASSERT_TRUE(answered) << "no answer to imu " << k << "\n" << est.output();
   }
   ASSERT_TRUE(spin_until([&] { return states.size() >= kSteps; }, 30s, node))
       << states.size() << " states\n"

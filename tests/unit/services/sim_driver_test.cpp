@@ -21,6 +21,12 @@ struct Recorder : SimDriver::Sink {
     ++publishes;
     if (out.imu_due) imu_stamps.push_back(out.imu.hdr.stamp_ns);
   }
+  std::vector<std::uint64_t> repeated_imu_stamps;
+  std::uint32_t repeated_poses = 0;
+  void repeat(const SimHal::Outputs& out) override {
+    repeated_poses += out.mocap_count;
+    if (out.imu_due) repeated_imu_stamps.push_back(out.imu.hdr.stamp_ns);
+  }
 };
 
 struct Rig {
@@ -102,6 +108,39 @@ TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {
   EXPECT_EQ(r.driver->steps(), 2u);
   EXPECT_EQ(r.hal->status().missed_steps, 1u);
   EXPECT_TRUE(r.driver->awaiting());
+}
+
+// The pipeline reads its hops best effort: a step whose sample was lost on the way is said
+// again, its imu only, until answered, and is then no missed step.
+TEST(SimDriver, AnUnansweredStepIsSaidAgainUntilItIsAnswered) {
+  Rig r(true);
+  r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  const std::uint64_t awaited = r.sink.imu_stamps.back();
+  const int publishes = r.sink.publishes;
+  r.driver->on_tick(r.t0 + 9ms);
+  EXPECT_EQ(r.driver->step_repeats(), 0u);
+  r.driver->on_tick(r.t0 + 10ms);
+  r.driver->on_tick(r.t0 + 15ms);
+  r.driver->on_tick(r.t0 + 20ms);
+  EXPECT_EQ(r.driver->step_repeats(), 2u);
+  ASSERT_EQ(r.sink.repeated_imu_stamps.size(), 2u);
+  EXPECT_EQ(r.sink.repeated_imu_stamps[0], awaited);
+  EXPECT_EQ(r.sink.repeated_imu_stamps[1], awaited);
+  EXPECT_EQ(r.sink.publishes, publishes);  // truth and clock are not said again
+  EXPECT_EQ(r.driver->steps(), 1u);
+
+  r.driver->on_actuator_command(r.answer_to(awaited), r.t0 + 21ms);
+  EXPECT_EQ(r.driver->steps(), 2u);
+  // The next step has its own 10 ms; a late copy of the old answer moves nothing.
+  r.driver->on_actuator_command(r.answer_to(awaited), r.t0 + 22ms);
+  r.driver->on_tick(r.t0 + 30ms);
+  EXPECT_EQ(r.driver->step_repeats(), 2u);
+  EXPECT_EQ(r.driver->steps(), 2u);
+  r.driver->on_tick(r.t0 + 31ms);
+  EXPECT_EQ(r.driver->step_repeats(), 3u);
+  EXPECT_EQ(r.sink.repeated_imu_stamps.back(), r.sink.imu_stamps.back());
+  EXPECT_EQ(r.hal->status().missed_steps, 0u);
+  EXPECT_EQ(r.driver->repeats(), 0u);
 }
 
 TEST(SimDriver, StepsWithoutAnImuSampleDoNotWait) {

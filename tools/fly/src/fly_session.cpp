@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -17,6 +18,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
 #include "omni/fly/mission_watch.hpp"
+#include "omni/fly/repeat_filter.hpp"
 #include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
@@ -243,6 +245,11 @@ class Session {
   const msg::ControllerStatus& controller() const { return controller_; }
   int wrench_mode() const { return wrench_mode_; }
   const msg::HalStatus& hal() const { return hal_; }
+  std::uint64_t repeated_samples() const {
+    std::uint64_t n = 0;
+    for (const auto& f : repeat_filters_) n += f.repeats();
+    return n;
+  }
   bool has_controller_status() const { return has_controller_; }
   std::uint64_t sim_ns() const { return sim_ns_; }
   FlightRecord& record() { return rec_; }
@@ -272,7 +279,16 @@ class Session {
   template <class T, class F>
   void record(const bus::Topic<T>& topic, std::unique_ptr<CsvWriter<T>>& writer, F&& on) {
     writer = csv<T>(o_, topic.name);
-    node_.subscribe(topic, [this, &writer, on = std::forward<F>(on)](const T& sample) mutable {
+    // What the HAL and the stages say again when a step goes unanswered (qos::kLockstepChain,
+    // and the poses sent with the imu): each has one writer.
+    const bool repeated = topic.lockstep == bus::qos::kLockstepChain ||
+                          topic.name == std::string_view(bus::topics::mocap_pose.name);
+    auto& filter = repeat_filters_.emplace_back();
+    node_.subscribe(topic, [this, &writer, &filter, repeated,
+                            on = std::forward<F>(on)](const T& sample) mutable {
+      if constexpr (requires { sample.hdr; }) {
+        if (repeated && filter.repeat(sample.hdr)) return;
+      }
       if (writer) writer->write(sample);
       on(sample);
     });
@@ -317,6 +333,7 @@ class Session {
   MissionWatch missions_;
   Clock::time_point overall_deadline_ = Clock::time_point::max();
 
+  std::deque<RepeatFilter> repeat_filters_;  // one per recorded topic; never moved
   std::unique_ptr<CsvWriter<msg::GroundTruth>> truth_csv_;
   std::unique_ptr<CsvWriter<msg::TrajectorySetpoint>> reference_csv_;
   std::unique_ptr<CsvWriter<msg::AllocatorStatus>> allocator_csv_;
@@ -533,6 +550,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
 
   r.completed = fly_script();
   r.missed_steps = s.hal().missed_steps;
+  r.repeated_samples = s.repeated_samples();
   r.rejected_by_service = s.rejected_by_service();
   for (const auto& [name, n] : r.rejected_by_service) r.rejected_inputs += n;
   graph.stop();
@@ -590,7 +608,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       "  \"attitude\": {{\"max_abs_roll_deg\": {:.4f}, \"max_abs_pitch_deg\": {:.4f}, "
       "\"rms_tilt_deg\": {:.4f}, \"yaw_rms_deg\": {:.4f}}},\n"
       "  \"latency_us\": {{\"p50\": {:.1f}, \"p99\": {:.1f}, \"max\": {:.1f}}},\n"
-      "  \"missed_steps\": {}, \"rejected_inputs\": {}, \"rejected_by_service\": {},\n"
+      "  \"missed_steps\": {}, \"repeated_samples\": {}, \"rejected_inputs\": {},\n"
+      "  \"rejected_by_service\": {},\n"
       "  \"saturated_fraction\": {:.6f},\n"
       "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {},\n"
       "  \"window_pos_max_m\": {}\n"
@@ -601,7 +620,7 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
       m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,
       m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50, m.latency_us.p99, m.latency_us.max,
-      r.missed_steps, r.rejected_inputs, by_service, m.saturated_fraction,
+      r.missed_steps, r.repeated_samples, r.rejected_inputs, by_service, m.saturated_fraction,
       m.max_touchdown_speed_m_s, swaps, windows);
 }
 

@@ -24,6 +24,8 @@ namespace {
 // In real time the link ticks at this period; how late a tick comes is how the link tells
 // that this process stood still.
 constexpr auto kTickPeriod = std::chrono::milliseconds(5);
+// Lockstep: an unanswered imu is said again this often, as omni-hal-sim does (its step_repeat).
+constexpr auto kStepRepeat = std::chrono::milliseconds(10);
 
 LinkConfig ticked(LinkConfig link, bool lockstep) {
   if (!lockstep) link.tick_period_ns = std::chrono::nanoseconds(kTickPeriod).count();
@@ -120,6 +122,8 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   // each SensorCombined ticks instead.
   if (!options_.lockstep) {
     node.executor().add_timer(kTickPeriod, [this] { on_tick(); });
+  } else {
+    node.executor().add_timer(kStepRepeat / 2, [this] { repeat_unanswered_step(); });
   }
   publish_status(now_ns());
 }
@@ -216,7 +220,23 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   recent_[recent_next_] = {imu.hdr.stamp_ns, s.timestamp};
   recent_next_ = (recent_next_ + 1) % recent_.size();
   imu_pub_.write(imu);
-  if (options_.lockstep) on_tick();
+  if (options_.lockstep) {
+    last_imu_ = imu;
+    imu_written_ = std::chrono::steady_clock::now();
+    on_tick();
+  }
+}
+
+void HalPx4Service::repeat_unanswered_step() {
+  if (awaiting_answer_us_ == 0 || !answered_once_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - imu_written_ < kStepRepeat) return;
+  imu_pub_.write(last_imu_);
+  imu_written_ = now;
+  if (++step_repeats_ == 1 || step_repeats_ % 100 == 0) {
+    spdlog::warn("a step went unanswered for {} ms and was said again ({} so far)",
+                 kStepRepeat / std::chrono::milliseconds(1), step_repeats_);
+  }
 }
 
 void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
@@ -244,6 +264,9 @@ std::uint64_t HalPx4Service::px4_sample_for(std::uint64_t origin_ns) const {
 }
 
 void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
+  if (options_.lockstep && have_command_ && msg::same_sample(cmd.hdr, last_command_hdr_)) return;
+  have_command_ = true;
+  last_command_hdr_ = cmd.hdr;
   const std::uint64_t now = now_ns();
   const std::uint64_t wall_now = runtime::monotonic_ns();
   health_.count_loop();

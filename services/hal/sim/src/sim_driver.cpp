@@ -78,6 +78,7 @@ void SimDriver::run_until_awaiting(WallClock::time_point now) {
     if (out.imu_due && !hal_.fallback_engaged()) {
       if (answered_once_) {
         pairing_.await(out.imu.hdr.stamp_ns, now);
+        next_repeat_ = now + options_.step_repeat;
       } else {
         await_first_answer(out.imu.hdr.stamp_ns, now);
       }
@@ -156,6 +157,12 @@ void SimDriver::on_tick(WallClock::time_point now) {
     }
     hal_.on_missed_step();
     run_until_awaiting(now);
+    return;
+  }
+  if (answered_once_ && pairing_.state() == StepPairing::State::kWaiting && now >= next_repeat_) {
+    sink_.repeat(hal_.sense_outputs());
+    ++step_repeats_;
+    next_repeat_ = now + options_.step_repeat;
   }
 }
 

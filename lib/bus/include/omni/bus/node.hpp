@@ -104,9 +104,7 @@ class Node {
   Qos reader_qos(Qos q) const {
     if (q.reliability == Reliability::kReliable && options_.min_reader_depth > q.depth_for_reader())
       q.reader_depth = options_.min_reader_depth;
-    if (!options_.late_joiner_history) return q.for_ordinary_reader();
-    q.reader_durability.reset();
-    return q;
+    return options_.late_joiner_history ? q.for_recorder() : q.for_ordinary_reader();
   }
 
   void spin() { executor_.spin(); }

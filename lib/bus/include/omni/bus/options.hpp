@@ -29,8 +29,9 @@ struct NodeOptions {
   // Reliable readers keep at least this many samples (0: the topic's depth). A recorder sets
   // it so that a stall of its own (a slow disk) loses nothing of a lockstep run.
   std::uint32_t min_reader_depth = 0;
-  // Readers take what a writer keeps for late joiners (Qos::reader_durability): a recorder that
-  // joins a running graph is sent the lockstep writers' history rather than positioned past it.
+  // Readers take all a writer offers (Qos::for_recorder): a recorder that joins a running graph
+  // is sent the lockstep writers' history rather than positioned past it, and reads reliably
+  // the hops the pipeline reads best effort.
   bool late_joiner_history = false;
 };
 

@@ -26,13 +26,26 @@ struct Qos {
   // What an ordinary reader asks for when it differs from the writer's offer; a node with
   // NodeOptions::late_joiner_history takes the writer's. Empty = the writer's.
   std::optional<Durability> reader_durability{};
+  // The same for reliability: a best-effort reader matches a reliable writer, and is not
+  // repaired by it.
+  std::optional<Reliability> reader_reliability{};
 
   constexpr std::uint32_t depth_for_reader() const { return reader_depth ? reader_depth : depth; }
-  // What an ordinary reader subscribes with: reader_durability taken, if any.
+  // What an ordinary reader subscribes with: reader_durability and reader_reliability taken,
+  // if any.
   constexpr Qos for_ordinary_reader() const {
     Qos q = *this;
     if (q.reader_durability) q.durability = *q.reader_durability;
+    if (q.reader_reliability) q.reliability = *q.reader_reliability;
     q.reader_durability.reset();
+    q.reader_reliability.reset();
+    return q;
+  }
+  // What a recorder subscribes with: everything the writer offers.
+  constexpr Qos for_recorder() const {
+    Qos q = *this;
+    q.reader_durability.reset();
+    q.reader_reliability.reset();
     return q;
   }
 
@@ -61,6 +74,15 @@ inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1,
 // (docs/ARCHITECTURE.md, "Late joiners"). A transient-local reader is sent the samples instead.
 inline constexpr Qos kLockstepStream{
     Reliability::kReliable, Durability::kTransientLocal, 256, 0, {}, {}, Durability::kVolatile};
+// The four hops of a lockstep step (imu, vehicle_state, wrench_setpoint, actuator_command) and
+// the allocator_status the controller pairs with the next one: the same writer, read best
+// effort by the pipeline. On Fast DDS 2.9 a reliable reader costs ~10 us more a hop, and a
+// lockstep step is four hops in series. A lost sample is not repaired
+// by DDS but by the HAL, which says an unanswered step again (DESIGN.md §5 and
+// docs/ARCHITECTURE.md, "A lockstep step is said again"); a recorder still reads reliably.
+inline constexpr Qos kLockstepChain{
+    Reliability::kReliable, Durability::kTransientLocal, 256, 0, {}, {},
+    Durability::kVolatile,  Reliability::kBestEffort};
 // Operator commands and their acks.
 inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
 // State a late joiner needs at once (health, hal_status).

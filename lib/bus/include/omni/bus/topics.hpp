@@ -7,11 +7,13 @@
 // Every topic of the graph (DESIGN.md §3), declared once next to the types.
 namespace omni::bus::topics {
 
-// Pipeline and sensor streams.
-inline constexpr Topic<msg::Imu> imu{"imu", qos::kStream, qos::kLockstepStream};
+// Pipeline and sensor streams. A lockstep step's four hops, and the allocator_status the
+// controller pairs with the next step, are read best effort by the pipeline
+// (qos::kLockstepChain).
+inline constexpr Topic<msg::Imu> imu{"imu", qos::kStream, qos::kLockstepChain};
 inline constexpr Topic<msg::MocapPose> mocap_pose{"mocap_pose", qos::kStream, qos::kLockstepStream};
 inline constexpr Topic<msg::VehicleState> vehicle_state{"vehicle_state", qos::kStream,
-                                                        qos::kLockstepStream};
+                                                        qos::kLockstepChain};
 inline constexpr Topic<msg::TrajectorySetpoint> trajectory_setpoint{
     "trajectory_setpoint", qos::kStream, qos::kLockstepStream};
 // The reference the controller is tracking (mission, takeoff, hold), once per
@@ -19,13 +21,13 @@ inline constexpr Topic<msg::TrajectorySetpoint> trajectory_setpoint{
 inline constexpr Topic<msg::TrajectorySetpoint> trajectory_reference{
     "trajectory_reference", qos::kStream, qos::kLockstepStream};
 inline constexpr Topic<msg::WrenchSetpoint> wrench_setpoint{"wrench_setpoint", qos::kStream,
-                                                            qos::kLockstepStream};
+                                                            qos::kLockstepChain};
 inline constexpr Topic<msg::ActuatorCommand> actuator_command{"actuator_command", qos::kStream,
-                                                              qos::kLockstepStream};
+                                                              qos::kLockstepChain};
 inline constexpr Topic<msg::ActuatorFeedback> actuator_feedback{"actuator_feedback", qos::kStream,
                                                                 qos::kLockstepStream};
 inline constexpr Topic<msg::AllocatorStatus> allocator_status{"allocator_status", qos::kStream,
-                                                              qos::kLockstepStream};
+                                                              qos::kLockstepChain};
 inline constexpr Topic<msg::EstimatorStatus> estimator_status{"estimator_status", qos::kStream,
                                                               qos::kLockstepStream};
 inline constexpr Topic<msg::SimClock> clock{"clock", qos::kStream, qos::kLockstepStream};

@@ -51,6 +51,9 @@ class AllocatorPipeline {
     msg::AllocatorStatus status;
     const char* rejected_because = nullptr;   // set when this wrench was rejected
     const char* fell_back_because = nullptr;  // set when this wrench forced a mode fallback
+    // The wrench was the one before said again (msg::same_sample, a lockstep step the HAL said
+    // again): everything above is the first answer, unchanged, and nothing was run or counted.
+    bool repeat = false;
   };
   const Output& on_wrench(const msg::WrenchSetpoint& wrench);
 
@@ -62,6 +65,7 @@ class AllocatorPipeline {
   std::string_view active_allocator() const;
   bool blending() const { return blending_; }
   std::uint64_t rejected() const { return rejected_; }
+  std::uint64_t repeats() const { return repeats_; }
   const AllocationModel& model() const { return model_; }
 
  private:
@@ -88,6 +92,9 @@ class AllocatorPipeline {
   int rejected_in_a_row_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t seq_ = 0;
+  bool have_input_ = false;
+  msg::StampHeader last_input_{};
+  std::uint64_t repeats_ = 0;
 
   RotorSetpoints rotors_;
   RotorSetpoints old_rotors_;

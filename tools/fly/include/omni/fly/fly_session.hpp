@@ -52,6 +52,9 @@ struct FlyResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t missed_steps = 0;
+  // Samples heard again because the HAL said an unanswered step again (repeat_filter.hpp): kept
+  // out of the recording and the metrics, and a count of losses on the pipeline's hops.
+  std::uint64_t repeated_samples = 0;
   std::uint64_t rejected_inputs = 0;
   // The same by service, in name order: which stage refused what, from its health.
   std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service;

@@ -45,6 +45,7 @@ class HalPx4Service {
 
  private:
   void on_tick();
+  void repeat_unanswered_step();
   void on_sensor_combined(const px4::SensorCombined_& s);
   void on_vehicle_status(const px4::VehicleStatus_& s);
   void on_actuator_command(const msg::ActuatorCommand& cmd);
@@ -109,6 +110,13 @@ class HalPx4Service {
   std::uint64_t awaiting_answer_us_ = 0;  // SensorCombined not answered yet, 0 = none
   bool answered_once_ = false;
   std::uint64_t missed_steps_ = 0;
+  // The pipeline reads its hops best effort (bus::qos::kLockstepChain): an imu not answered
+  // within kStepRepeat is said again, and a command said again is not passed on twice.
+  msg::Imu last_imu_{};
+  std::chrono::steady_clock::time_point imu_written_{};
+  std::uint64_t step_repeats_ = 0;
+  bool have_command_ = false;
+  msg::StampHeader last_command_hdr_{};
   // An actuator test forwarded to PX4, answered when PX4 acks it.
   std::optional<msg::Command> actuator_test_;
   std::uint64_t actuator_test_sent_ns_ = 0;

@@ -36,6 +36,8 @@ class SimDriver {
   struct Sink {
     virtual ~Sink() = default;
     virtual void publish(const SimHal::Outputs& outputs) = 0;
+    // The step's pipeline inputs again (its poses and imu), unchanged: see step_repeat.
+    virtual void repeat(const SimHal::Outputs& outputs) = 0;
   };
 
   struct Options {
@@ -45,6 +47,10 @@ class SimDriver {
     // a graph still discovering itself loses what was said before it matched, and each repeat
     // is answered as a repeat, so saying it often costs nothing but shortens the start.
     std::chrono::nanoseconds first_step_repeat = std::chrono::milliseconds(250);
+    // After the first answer, an unanswered step is said again this often until step_timeout.
+    // The pipeline reads its hops best effort (bus::qos::kLockstepChain), so a sample lost on
+    // loopback is repaired here, not by DDS; every stage answers a repeat with its first answer.
+    std::chrono::nanoseconds step_repeat = std::chrono::milliseconds(10);
     std::uint32_t max_catch_up_steps = 50;
     // Shorter lateness stays on the pipeline's account, so jitter cannot stretch the
     // watchdog's limit; below it, the pipeline still has 30 of its 50 ms to answer what the
@@ -77,6 +83,8 @@ class SimDriver {
   std::uint64_t steps() const { return steps_; }
   // Lockstep: times the first step was re-sent while waiting for the graph.
   std::uint64_t repeats() const { return repeats_; }
+  // Lockstep: times a later step was said again (step_repeat).
+  std::uint64_t step_repeats() const { return step_repeats_; }
 
  private:
   // One physics step, then the next step's sensors out.
@@ -99,6 +107,8 @@ class SimDriver {
   bool paused_ = false;
   std::uint64_t limit_step_ = 0;
   std::uint64_t repeats_ = 0;
+  std::uint64_t step_repeats_ = 0;
+  WallClock::time_point next_repeat_{};
   std::uint64_t overruns_ = 0;
   std::uint64_t stalls_ = 0;
   std::uint64_t stalled_ns_ = 0;
