@@ -11,3 +11,9 @@ omni_unit_test(test_controller
     trajectory_mission_test.cpp
   LIBS omni_controller)
 target_compile_definitions(test_controller PRIVATE OMNI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+omni_unit_test(test_controller_process SOURCES controller_process_test.cpp
+  LIBS omni_test_support omni_runtime LABEL integration TIMEOUT 120)
+target_compile_definitions(test_controller_process PRIVATE
+  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>")
+add_dependencies(test_controller_process omni-controller)
