@@ -106,14 +106,8 @@ void AllocatorPipeline::answer_rejected(const char* reason) {
 const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& w) {
   // Run again, a repeat would not give its first answer: the seq moves on, and a blend or a
   // warm-started solver has moved with the first.
-  if (have_input_ && msg::same_sample(w.hdr, last_input_)) {
-    out_.repeat = true;
-    ++repeats_;
-    return out_;
-  }
-  out_.repeat = false;
-  have_input_ = true;
-  last_input_ = w.hdr;
+  out_.repeat = heard_.repeat(w.hdr);
+  if (out_.repeat) return out_;
   out_.rejected_because = nullptr;
   out_.fell_back_because = nullptr;
   const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);

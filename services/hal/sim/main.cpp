@@ -10,7 +10,7 @@
 #include "omni/hal_sim/sim_driver.hpp"
 #include "omni/hal_sim/sim_hal.hpp"
 #include "omni/model/vehicle.hpp"
-#include "omni/msg/stamp_rules.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/logging.hpp"
@@ -148,12 +148,9 @@ int main(int argc, char** argv) {
 
   // A step said again is answered again (SimDriver::Options::step_repeat); the second answer is
   // neither a new command nor a new loop.
-  bool have_command = false;
-  msg::StampHeader last_command{};
+  msg::RepeatFilter commands_heard;
   node.subscribe(bus::topics::actuator_command, [&](const msg::ActuatorCommand& cmd) {
-    if (lockstep && have_command && msg::same_sample(cmd.hdr, last_command)) return;
-    have_command = true;
-    last_command = cmd.hdr;
+    if (commands_heard.repeat(cmd.hdr) && lockstep) return;
     const auto verdict = driver.on_actuator_command(cmd, std::chrono::steady_clock::now());
     if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
       svc.health().count_rejected();

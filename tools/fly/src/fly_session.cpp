@@ -18,8 +18,8 @@
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
 #include "omni/fly/mission_watch.hpp"
-#include "omni/fly/repeat_filter.hpp"
 #include "omni/launch/launcher_child.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
@@ -333,7 +333,7 @@ class Session {
   MissionWatch missions_;
   Clock::time_point overall_deadline_ = Clock::time_point::max();
 
-  std::deque<RepeatFilter> repeat_filters_;  // one per recorded topic; never moved
+  std::deque<msg::RepeatFilter> repeat_filters_;  // one per recorded topic; never moved
   std::unique_ptr<CsvWriter<msg::GroundTruth>> truth_csv_;
   std::unique_ptr<CsvWriter<msg::TrajectorySetpoint>> reference_csv_;
   std::unique_ptr<CsvWriter<msg::AllocatorStatus>> allocator_csv_;

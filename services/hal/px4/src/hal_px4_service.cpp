@@ -264,9 +264,7 @@ std::uint64_t HalPx4Service::px4_sample_for(std::uint64_t origin_ns) const {
 }
 
 void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
-  if (options_.lockstep && have_command_ && msg::same_sample(cmd.hdr, last_command_hdr_)) return;
-  have_command_ = true;
-  last_command_hdr_ = cmd.hdr;
+  if (commands_heard_.repeat(cmd.hdr) && options_.lockstep) return;
   const std::uint64_t now = now_ns();
   const std::uint64_t wall_now = runtime::monotonic_ns();
   health_.count_loop();

@@ -75,14 +75,16 @@ inline constexpr Qos kStream{Reliability::kBestEffort, Durability::kVolatile, 1,
 inline constexpr Qos kLockstepStream{
     Reliability::kReliable, Durability::kTransientLocal, 256, 0, {}, {}, Durability::kVolatile};
 // The four hops of a lockstep step (imu, vehicle_state, wrench_setpoint, actuator_command) and
-// the allocator_status the controller pairs with the next one: the same writer, read best
-// effort by the pipeline. On Fast DDS 2.9 a reliable reader costs ~10 us more a hop, and a
-// lockstep step is four hops in series. A lost sample is not repaired
-// by DDS but by the HAL, which says an unanswered step again (DESIGN.md §5 and
-// docs/ARCHITECTURE.md, "A lockstep step is said again"); a recorder still reads reliably.
-inline constexpr Qos kLockstepChain{
-    Reliability::kReliable, Durability::kTransientLocal, 256, 0, {}, {},
-    Durability::kVolatile,  Reliability::kBestEffort};
+// the allocator_status the controller pairs with the next one: written as kLockstepStream, read
+// best effort by the pipeline. On Fast DDS 2.9 a reliable reader costs ~10 us more a hop, and a
+// step is four hops in series. A sample lost to a stage is not repaired by DDS but by the HAL,
+// which says an unanswered step again (docs/ARCHITECTURE.md, "A lockstep step is said again");
+// a recorder still reads reliably.
+inline constexpr Qos kLockstepChain = [] {
+  Qos q = kLockstepStream;
+  q.reader_reliability = Reliability::kBestEffort;
+  return q;
+}();
 // Operator commands and their acks.
 inline constexpr Qos kCommand{Reliability::kReliable, Durability::kVolatile, 16, 64, {}, {}};
 // State a late joiner needs at once (health, hal_status).

@@ -28,6 +28,7 @@
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
 namespace omni::allocator {
@@ -65,7 +66,7 @@ class AllocatorPipeline {
   std::string_view active_allocator() const;
   bool blending() const { return blending_; }
   std::uint64_t rejected() const { return rejected_; }
-  std::uint64_t repeats() const { return repeats_; }
+  std::uint64_t repeats() const { return heard_.repeats(); }
   const AllocationModel& model() const { return model_; }
 
  private:
@@ -92,9 +93,7 @@ class AllocatorPipeline {
   int rejected_in_a_row_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint64_t seq_ = 0;
-  bool have_input_ = false;
-  msg::StampHeader last_input_{};
-  std::uint64_t repeats_ = 0;
+  msg::RepeatFilter heard_;
 
   RotorSetpoints rotors_;
   RotorSetpoints old_rotors_;

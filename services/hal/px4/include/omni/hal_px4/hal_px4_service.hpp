@@ -15,6 +15,7 @@
 #include "omni/hal_sim/actuator_command_gate.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/all.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/health_reporter.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/stall_report.hpp"
@@ -115,8 +116,7 @@ class HalPx4Service {
   msg::Imu last_imu_{};
   std::chrono::steady_clock::time_point imu_written_{};
   std::uint64_t step_repeats_ = 0;
-  bool have_command_ = false;
-  msg::StampHeader last_command_hdr_{};
+  msg::RepeatFilter commands_heard_;
   // An actuator test forwarded to PX4, answered when PX4 acks it.
   std::optional<msg::Command> actuator_test_;
   std::uint64_t actuator_test_sent_ns_ = 0;

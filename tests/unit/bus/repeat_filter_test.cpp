@@ -1,9 +1,9 @@
-// What omni-fly keeps out of a recording: a step's samples heard again, and nothing else.
-#include "omni/fly/repeat_filter.hpp"
+// What a stage or a recorder takes as a sample said again, and nothing else.
+#include "omni/msg/repeat_filter.hpp"
 
 #include <gtest/gtest.h>
 
-namespace omni::fly {
+namespace omni::msg {
 namespace {
 
 TEST(RepeatFilter, OnlyTheSampleJustHeardSaidAgainIsARepeat) {
@@ -24,4 +24,4 @@ TEST(RepeatFilter, OnlyTheSampleJustHeardSaidAgainIsARepeat) {
 }
 
 }  // namespace
-}  // namespace omni::fly
+}  // namespace omni::msg
