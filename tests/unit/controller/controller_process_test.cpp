@@ -13,6 +13,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/msg/stamp_rules.hpp"
 #include "process.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -38,12 +39,7 @@ class ControllerProcess : public ::testing::TestWithParam<const char*> {};
 TEST_P(ControllerProcess, ALostAllocatorStatusIsSaidAgainWhenTheStepIs) {
   Process ctl({OMNI_BIN_CONTROLLER, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
                "--qos-profile", "lockstep"});
-  bus::NodeOptions opts;
-  opts.domain = test_domain();
-  opts.profile = bus::QosProfile::kLockstep;
-  opts.late_joiner_history = true;
-  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
-  bus::Node node("controller-test", opts);
+  bus::Node node("controller-test", stand_in_options(GetParam()));
   auto state_pub = node.publish(bus::topics::vehicle_state);
   auto status_pub = node.publish(bus::topics::allocator_status);
 

@@ -18,6 +18,7 @@
 #include "omni/msg/stamp_rules.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -32,14 +33,7 @@ class EstimatorProcess : public ::testing::TestWithParam<const char*> {};
 TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
   Process est({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
                "--qos-profile", "lockstep"});
-  bus::NodeOptions opts;
-  opts.domain = test_domain();
-  opts.profile = bus::QosProfile::kLockstep;
-  // The estimator's writers may match our readers after our side has seen the match: take
-  // what they keep for late joiners, so the first state is not lost to discovery.
-  opts.late_joiner_history = true;
-  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
-  bus::Node node("estimator-test", opts);
+  bus::Node node("estimator-test", stand_in_options(GetParam()));
   auto imu_pub = node.publish(bus::topics::imu);
   auto pose_pub = node.publish(bus::topics::mocap_pose);
   std::vector<msg::VehicleState> states;
