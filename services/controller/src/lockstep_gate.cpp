@@ -1,14 +1,9 @@
 #include "omni/controller/lockstep_gate.hpp"
 
-#include "omni/msg/stamp_rules.hpp"
-
 namespace omni::controller {
 
 LockstepGate::Arrival LockstepGate::push(const msg::VehicleState& state) {
-  if (have_pushed_ && msg::same_sample(state.hdr, last_pushed_))
-    return count_ > 0 ? Arrival::kRepeatQueued : Arrival::kRepeatRun;
-  have_pushed_ = true;
-  last_pushed_ = state.hdr;
+  if (pushed_.repeat(state.hdr)) return count_ > 0 ? Arrival::kRepeatQueued : Arrival::kRepeatRun;
   Arrival arrival = Arrival::kQueued;
   if (count_ == kCapacity) {
     head_ = (head_ + 1) % kCapacity;

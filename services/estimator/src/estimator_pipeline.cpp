@@ -59,14 +59,12 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
 }
 
 void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
-  if (have_imu_in_ && msg::same_sample(imu.hdr, last_imu_in_)) {
+  if (imu_heard_.repeat(imu.hdr)) {
     // Held, it is answered when its pose comes; run, its answer went out and is said again.
     ++counters_.repeats;
     if (held_count_ == 0 && have_answer_) sink.state(last_answer_);
     return;
   }
-  have_imu_in_ = true;
-  last_imu_in_ = imu.hdr;
   follow_clock(imu.hdr.clock_id, sink);
   if (lockstep_ && (held_count_ > 0 || imu.mocap_seq > newest_mocap_seq_)) {
     if (held_count_ == kHoldCapacity) {
@@ -108,12 +106,10 @@ void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
 }
 
 void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink) {
-  if (have_pose_in_ && msg::same_sample(pose.hdr, last_pose_in_)) {
+  if (pose_heard_.repeat(pose.hdr)) {
     ++counters_.repeats;
     return;
   }
-  have_pose_in_ = true;
-  last_pose_in_ = pose.hdr;
   follow_clock(pose.hdr.clock_id, sink);
   // The imu names the pose by seq whatever its content, so a refused pose still counts as
   // arrived; otherwise its imu would wait for ever.

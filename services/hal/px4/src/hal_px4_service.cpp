@@ -233,10 +233,8 @@ void HalPx4Service::repeat_unanswered_step() {
   if (now - imu_written_ < kStepRepeat) return;
   imu_pub_.write(last_imu_);
   imu_written_ = now;
-  if (++step_repeats_ == 1 || step_repeats_ % 100 == 0) {
-    spdlog::warn("a step went unanswered for {} ms and was said again ({} so far)",
-                 kStepRepeat / std::chrono::milliseconds(1), step_repeats_);
-  }
+  repeat_log_.warn("a step went unanswered for {} ms and was said again ({} so far)",
+                   kStepRepeat / std::chrono::milliseconds(1), ++step_repeats_);
 }
 
 void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {

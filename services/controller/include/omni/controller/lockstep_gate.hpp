@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "omni/msg/allocator_status.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/vehicle_state.hpp"
 
 namespace omni::controller {
@@ -56,8 +57,7 @@ class LockstepGate {
   std::uint32_t clock_id_ = 0;
   std::uint32_t reset_count_ = 0;
   bool popped_ = false;
-  bool have_pushed_ = false;
-  msg::StampHeader last_pushed_{};
+  msg::RepeatFilter pushed_;
   std::uint64_t forced_ = 0;
 };
 

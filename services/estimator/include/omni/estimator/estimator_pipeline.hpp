@@ -22,6 +22,7 @@
 #include "omni/estimator/pose_imu_filter.hpp"
 #include "omni/msg/imu.hpp"
 #include "omni/msg/mocap_pose.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/vehicle_state.hpp"
 
 namespace omni::estimator {
@@ -83,10 +84,8 @@ class EstimatorPipeline {
   bool have_clock_ = false;
   std::uint32_t clock_id_ = 0;
   // The newest imu and pose heard, and the answer to the newest imu run, for repeats.
-  bool have_imu_in_ = false;
-  msg::StampHeader last_imu_in_{};
-  bool have_pose_in_ = false;
-  msg::StampHeader last_pose_in_{};
+  msg::RepeatFilter imu_heard_;
+  msg::RepeatFilter pose_heard_;
   bool have_answer_ = false;
   msg::VehicleState last_answer_{};
   bool have_imu_stamp_ = false;

@@ -116,6 +116,7 @@ class HalPx4Service {
   msg::Imu last_imu_{};
   std::chrono::steady_clock::time_point imu_written_{};
   std::uint64_t step_repeats_ = 0;
+  runtime::RateLimitedLog repeat_log_;
   msg::RepeatFilter commands_heard_;
   // An actuator test forwarded to PX4, answered when PX4 acks it.
   std::optional<msg::Command> actuator_test_;
