@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "domain_lease.hpp"
 #include "omni/bus/options.hpp"
@@ -21,6 +22,14 @@ inline bus::NodeOptions stand_in_options(const std::string& backend) {
   o.late_joiner_history = true;
   if (!bus::parse_backend(backend, o.backend)) throw std::invalid_argument("backend " + backend);
   return o;
+}
+
+// The command line of the one service process the stand-in surrounds: same domain and backend,
+// the lockstep profile.
+inline std::vector<std::string> lockstep_service(const std::string& binary,
+                                                 const std::string& backend) {
+  return {binary,          "--domain", std::to_string(test_domain()), "--dds", backend,
+          "--qos-profile", "lockstep"};
 }
 
 }  // namespace omni::test

@@ -37,8 +37,7 @@ msg::VehicleState state(std::uint64_t k) {
 class ControllerProcess : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ControllerProcess, ALostAllocatorStatusIsSaidAgainWhenTheStepIs) {
-  Process ctl({OMNI_BIN_CONTROLLER, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
-               "--qos-profile", "lockstep"});
+  Process ctl(lockstep_service(OMNI_BIN_CONTROLLER, GetParam()));
   bus::Node node("controller-test", stand_in_options(GetParam()));
   auto state_pub = node.publish(bus::topics::vehicle_state);
   auto status_pub = node.publish(bus::topics::allocator_status);

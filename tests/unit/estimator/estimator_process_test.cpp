@@ -31,8 +31,7 @@ constexpr std::uint64_t kMs = 1'000'000;
 class EstimatorProcess : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
-  Process est({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
-               "--qos-profile", "lockstep"});
+  Process est(lockstep_service(OMNI_BIN_ESTIMATOR, GetParam()));
   bus::Node node("estimator-test", stand_in_options(GetParam()));
   auto imu_pub = node.publish(bus::topics::imu);
   auto pose_pub = node.publish(bus::topics::mocap_pose);
