@@ -12,7 +12,7 @@ omni_unit_test(test_hal_px4_logic SOURCES actuator_mapping_test.cpp offboard_lin
 add_executable(omni-px4-emulator px4_emulator.cpp)
 target_link_libraries(omni-px4-emulator PRIVATE omni_hal_px4 omni_runtime)
 
-omni_unit_test(test_hal_px4_emulator SOURCES hal_px4_emulator_test.cpp
+omni_unit_test(test_hal_px4_emulator SOURCES hal_px4_emulator_test.cpp hal_px4_lockstep_test.cpp
   LIBS omni_hal_px4 omni_test_support LABEL integration TIMEOUT 180 SERIAL)
 target_compile_definitions(test_hal_px4_emulator PRIVATE
   OMNI_BIN_HAL_PX4="$<TARGET_FILE:omni-hal-px4>"
