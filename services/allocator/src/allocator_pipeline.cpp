@@ -117,15 +117,17 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   if (has_stream_ && w.hdr.clock_id != clock_id_) {
     // A new time base (DESIGN §2): start the stream over instead of rejecting it.
     has_stream_ = false;
+    order_.restart();
     blending_ = false;
     for (auto& a : allocators_) a->reset();
   }
   const char* reason = check_.reason_to_reject(w);
-  if (!reason && has_stream_ && w.hdr.stamp_ns < last_stamp_ns_) reason = "stamp_ns went back";
+  if (!reason) reason = msg::stamp_reason(order_.judge(w.hdr.stamp_ns), "stamp_ns went back");
   if (reason) {
     answer_rejected(reason);
     return out_;
   }
+  order_.take(w.hdr.stamp_ns);
   rejected_in_a_row_ = 0;
   has_stream_ = true;
   clock_id_ = w.hdr.clock_id;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "omni/controller/attitude_control.hpp"
 #include "omni/controller/input_checks.hpp"
@@ -382,7 +383,8 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   msg::WrenchSetpoint& w = out_.wrench;
   const bool new_stream = !have_state_ || s.hdr.clock_id != last_hdr_.clock_id;
   const char* bad = check_state(s);
-  if (!bad && !new_stream && s.hdr.stamp_ns <= last_hdr_.stamp_ns) bad = "stamp not increasing";
+  if (!bad && !new_stream)
+    bad = msg::stamp_reason(order_.judge(s.hdr.stamp_ns), "stamp not increasing");
   if (bad) {
     ++rejected_;
     last_rejection_ = bad;
@@ -405,6 +407,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   }
   have_state_ = true;
   last_hdr_ = s.hdr;
+  order_.take(s.hdr.stamp_ns);
   last_reset_count_ = s.reset_count;
   now_s_ = stamp_s;
   estimate_status_ = s.status;
@@ -515,7 +518,15 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
 }
 
 bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
-  if (const char* bad = check_setpoint(sp)) {
+  const char* bad = check_setpoint(sp);
+  // A setpoint older than the one in force (a replay, a late duplicate) would take the
+  // reference back and still keep the offboard timeout fed. A new clock is a new sender.
+  if (!bad && sp.hdr.clock_id != setpoint_clock_id_) setpoint_order_.restart();
+  if (!bad) {
+    bad = msg::stamp_reason(setpoint_order_.judge(sp.hdr.stamp_ns),
+                            "setpoint stamp older than the one in force");
+  }
+  if (bad) {
     ++rejected_;
     last_rejection_ = bad;
     return false;
@@ -539,6 +550,8 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
     last_rejection_ = "offboard position outside the geofence";
     return false;
   }
+  setpoint_order_.take(sp.hdr.stamp_ns);
+  setpoint_clock_id_ = sp.hdr.clock_id;
   offboard_ref_ = r;
   offboard_heard_ = true;
   offboard_heard_s_ = now_s_;
@@ -601,7 +614,13 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
   try {
     m = load_mission_file(std::string(cmd.text.view()));
   } catch (const std::exception& e) {
+    // The ack's reason holds 128 characters: the file's name, not its directory, before the
+    // field and the cause, so a deep path does not push them off the end.
     reason_buf_ = e.what();
+    const std::string path(cmd.text.view());
+    if (!path.empty() && reason_buf_.starts_with(path)) {
+      reason_buf_.replace(0, path.size(), std::filesystem::path(path).filename().string());
+    }
     return reject(reason_buf_.c_str(), reason);
   }
   model::Geofence fence = m.geofence ? intersect(vehicle_fence_, *m.geofence) : vehicle_fence_;

@@ -52,7 +52,7 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   ++counters_.clock_changes;
   clock_id_ = clock_id;
   filter_.restart();
-  have_imu_stamp_ = false;
+  imu_order_.restart();
   newest_mocap_seq_ = 0;
   status_due_ = true;
   return true;
@@ -84,8 +84,9 @@ void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
 
 void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
   const char* reason = check_imu(imu, config_.limits);
-  if (reason == nullptr && have_imu_stamp_ && imu.hdr.stamp_ns <= last_imu_stamp_ns_) {
-    reason = "stamp not after the previous imu";
+  if (reason == nullptr) {
+    reason =
+        msg::stamp_reason(imu_order_.judge(imu.hdr.stamp_ns), "stamp not after the previous imu");
   }
   if (reason != nullptr) {
     ++counters_.imu_rejected;
@@ -93,8 +94,7 @@ void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
     answer(imu, sink);
     return;
   }
-  have_imu_stamp_ = true;
-  last_imu_stamp_ns_ = imu.hdr.stamp_ns;
+  imu_order_.take(imu.hdr.stamp_ns);
   ImuInput in;
   in.stamp_ns = imu.hdr.stamp_ns;
   in.gyro_frd_rad_s =
@@ -121,8 +121,8 @@ void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink)
     return;
   }
   const char* reason = check_mocap(pose, config_.limits);
-  if (reason == nullptr && have_imu_stamp_ &&
-      pose.hdr.stamp_ns > last_imu_stamp_ns_ + config_.max_pose_lead_ns) {
+  if (reason == nullptr && imu_order_.started() &&
+      pose.hdr.stamp_ns > imu_order_.last_ns() + config_.max_pose_lead_ns) {
     reason = "stamp too far ahead of the imu";
   }
   if (reason != nullptr) {

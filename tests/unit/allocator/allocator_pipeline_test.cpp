@@ -266,6 +266,28 @@ TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoSafe) {
   EXPECT_TRUE(alloc.on_wrench(wrench_msg(v, ++k)).command.armed);
 }
 
+// One wrench stamped far in the future is held like any bad wrench, not taken as the stream's
+// new time: every later wrench would then look old, and after kHoldRejected of them the motors
+// would stop in flight.
+TEST(AllocatorPipeline, OneWrenchFromTheFarFutureIsRefusedAndTheNextOnesFlown) {
+  AllocatorPipeline alloc(testing::x500());
+  std::uint64_t k = 0;
+  const model::WrenchVector v = hover(alloc.model());
+  ASSERT_EQ(alloc.on_wrench(wrench_msg(v, ++k)).rejected_because, nullptr);
+  msg::WrenchSetpoint future = wrench_msg(v, ++k);
+  future.hdr.stamp_ns = 1'000'000'000'000'000'000ULL;
+  const auto& held = alloc.on_wrench(future);
+  ASSERT_NE(held.rejected_because, nullptr);
+  EXPECT_STREQ(held.rejected_because, "stamp jumped too far ahead of the one before");
+  EXPECT_TRUE(held.command.armed);
+  for (int n = 0; n <= 2 * AllocatorPipeline::kHoldRejected; ++n) {
+    const auto& out = alloc.on_wrench(wrench_msg(v, ++k));
+    ASSERT_EQ(out.rejected_because, nullptr) << "wrench " << k << ": " << out.rejected_because;
+    ASSERT_TRUE(out.command.armed);
+  }
+  EXPECT_EQ(alloc.rejected(), 1u);
+}
+
 TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
   AllocatorPipeline alloc(testing::x500());
   alloc.on_wrench(wrench_msg(hover(alloc.model()), 100));

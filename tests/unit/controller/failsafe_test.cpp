@@ -2,6 +2,8 @@
 // battery, geofence, kill; and bad input keeping the last valid behaviour.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "harness.hpp"
@@ -156,6 +158,48 @@ TEST(Failsafe, BadStatesAreRejectedAndTheLastWrenchHeld) {
   h.ctl.on_state(old, nullptr);
   EXPECT_EQ(h.ctl.rejected_inputs(), before + 5);
   EXPECT_STREQ(h.ctl.last_rejection(), "stamp not increasing");
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+// One state stamped far in the future is refused, and the states after it are flown: taken at
+// its word, it would make every later state look old, and the controller would hold its last
+// wrench for ever.
+TEST(Failsafe, OneStateFromTheFarFutureIsRefusedAndTheNextOnesFlown) {
+  Harness h;
+  h.fly_to_hold();
+  const auto before = h.ctl.rejected_inputs();
+  msg::VehicleState future = h.state;
+  future.hdr.stamp_ns = 1'000'000'000'000'000'000ULL;
+  future.hdr.origin_ns = future.hdr.stamp_ns;
+  const auto& out = h.ctl.on_state(future, nullptr);
+  EXPECT_TRUE(out.wrench.armed);
+  EXPECT_EQ(h.ctl.rejected_inputs(), before + 1);
+  EXPECT_STREQ(h.ctl.last_rejection(), "stamp jumped too far ahead of the one before");
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.rejected_inputs(), before + 1) << h.ctl.last_rejection();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_LT(h.step().wrench.force_frd_n[2], -10.0) << "still holding the vehicle up";
+}
+
+// The ack's reason holds 128 characters: a bad mission in a deep directory still names its field.
+TEST(Failsafe, ARefusedMissionNamesItsFieldWhateverItsDirectory) {
+  const std::string cause = "speed_max_m_s: must be within";
+  // The command's text holds 128 characters too: a path that fits it, and that the reason's
+  // cause would not fit beside.
+  std::filesystem::path dir = ::testing::TempDir();
+  while ((dir / "square_with_negative_speed.yaml").string().size() < 100) dir /= "missions_dir";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "square_with_negative_speed.yaml";
+  ASSERT_LE(file.string().size(), 128u);
+  ASSERT_GT(file.string().size() + 2 + cause.size(), 128u);
+  std::ofstream(file) << "frame: takeoff\nspeed_max_m_s: -1\naccel_max_m_s2: 1\n"
+                         "waypoints:\n  - {position_ned_m: [1, 0, -1]}\n";
+  Harness h;
+  h.fly_to_hold();
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, file.string()), msg::ACK_REJECTED);
+  msg::CommandAck ack{};
+  ack.reason.assign(h.why());
+  EXPECT_NE(ack.reason.view().find(cause), std::string_view::npos) << ack.reason.view();
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
 }
 

@@ -131,6 +131,42 @@ TEST(FlightModes, OffboardTakesOverAndFallsBackToHoldWhenItsSetpointStops) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
 }
 
+// A setpoint older than the one in force (a replay, a late duplicate) neither moves the
+// reference back nor feeds the offboard timeout; a sender on a new clock starts over.
+TEST(FlightModes, AnOffboardSetpointOlderThanTheOneInForceIsRefused) {
+  Harness h;
+  h.fly_to_hold();
+  msg::TrajectorySetpoint sp;
+  sp.hdr = {5'000'000'000, 5'000'000'000, 1, 3};
+  sp.position_ned_m[0] = 1.0;
+  sp.position_ned_m[2] = -1.5;
+  sp.position_valid = true;
+  ASSERT_TRUE(h.ctl.on_trajectory_setpoint(sp));
+  ASSERT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_ACCEPTED) << h.why();
+  h.step();
+  const auto rejected = h.ctl.rejected_inputs();
+  msg::TrajectorySetpoint old = sp;
+  old.hdr.stamp_ns -= 1'000'000;
+  old.position_ned_m[0] = -1.0;
+  EXPECT_FALSE(h.ctl.on_trajectory_setpoint(old));
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 1);
+  h.step();
+  EXPECT_EQ(h.ctl.reference().position_ned_m.x(), 1.0);
+  msg::TrajectorySetpoint far = sp;
+  far.hdr.stamp_ns = 1'000'000'000'000'000'000ULL;
+  EXPECT_FALSE(h.ctl.on_trajectory_setpoint(far)) << "a stamp from the far future";
+  msg::TrajectorySetpoint next = sp;
+  next.hdr.stamp_ns += 1'000'000;
+  next.position_ned_m[0] = 0.5;
+  EXPECT_TRUE(h.ctl.on_trajectory_setpoint(next));
+  msg::TrajectorySetpoint other = next;
+  other.hdr = {1'000, 1'000, 1, 4};
+  EXPECT_TRUE(h.ctl.on_trajectory_setpoint(other)) << "another clock, another sender";
+  h.step();
+  EXPECT_EQ(h.ctl.reference().position_ned_m.x(), 0.5);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_OFFBOARD);
+}
+
 TEST(FlightModes, ControlModeChangesOnTheGroundOrInHoldOnly) {
   Harness h;
   EXPECT_EQ(h.command(msg::CMD_SET_MODE, msg::CONTROL_MODE_CONVENTIONAL), msg::ACK_ACCEPTED);

@@ -153,6 +153,28 @@ TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
                            dirty_sink.states.back().attitude_wxyz.data(), sizeof(double) * 4));
 }
 
+// One imu stamped far in the future is refused like any bad imu; the imus after it are fused, as
+// if it had never come. Taken at its word it would make every later imu look old.
+TEST(EstimatorPipeline, OneImuFromTheFarFutureIsRefusedAndTheNextOnesFused) {
+  EstimatorPipeline clean, dirty;
+  Collect clean_sink, dirty_sink;
+  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
+  feed(clean, clean_sink, 0, 200, ci, cp);
+  feed(dirty, dirty_sink, 0, 200, di, dp);
+  dirty.on_imu(imu_at(1'000'000'000'000'000'000ULL, ++di, dp), dirty_sink);
+  ASSERT_EQ(dirty.counters().imu_rejected, 1u);
+  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
+  EXPECT_NE(dirty_sink.rejections[0].find("too far ahead"), std::string::npos)
+      << dirty_sink.rejections[0];
+  feed(clean, clean_sink, 200, 300, ci, cp);
+  feed(dirty, dirty_sink, 200, 300, di, dp);
+  EXPECT_EQ(dirty.counters().imu_rejected, 1u);
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
+                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().attitude_wxyz.data(),
+                           dirty_sink.states.back().attitude_wxyz.data(), sizeof(double) * 4));
+}
+
 TEST(EstimatorPipeline, TrackingInvalidPosesAreNotFusedNorCountedAsErrors) {
   EstimatorPipeline est;
   Collect sink;

@@ -98,6 +98,20 @@ TEST(ActuatorCommandGate, RejectsTheWrongRotorCountClockOrAStampGoingBack) {
   EXPECT_EQ(gate.rejected(), 3u);
 }
 
+// One command stamped far in the future must not make every later command look old: the HAL
+// would hold it as the command in force, and its watchdog would never find it stale.
+TEST(ActuatorCommandGate, OneCommandFromTheFarFutureIsRefusedAndTheNextOnesTaken) {
+  ActuatorCommandGate gate(x500());
+  ASSERT_EQ(gate.offer(hover(1'000'000), 5), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(1'000'000'000'000'000'000ULL), 5), Verdict::kStampJumpedAhead);
+  EXPECT_NE(gate.last_reason().find("more than 1 s after"), std::string::npos)
+      << gate.last_reason();
+  EXPECT_EQ(gate.in_force().hdr.origin_ns, 1'000'000u);
+  EXPECT_EQ(gate.offer(hover(2'000'000), 5), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(3'000'000), 5), Verdict::kAccepted);
+  EXPECT_EQ(gate.rejected(), 1u);
+}
+
 TEST(ActuatorCommandGate, ResetStopsTheMotors) {
   ActuatorCommandGate gate(x500());
   ASSERT_EQ(gate.offer(hover(100), 5), Verdict::kAccepted);

@@ -26,7 +26,7 @@ void ActuatorCommandGate::reset() {
   in_force_ = msg::ActuatorCommand{};
   in_force_.rotor_count = static_cast<std::uint8_t>(rotor_count_);
   has_command_ = false;
-  last_origin_ns_ = 0;
+  origins_.restart();
 }
 
 ActuatorCommandGate::Verdict ActuatorCommandGate::reject(Verdict v, std::string reason) {
@@ -68,14 +68,21 @@ ActuatorCommandGate::Verdict ActuatorCommandGate::offer(const msg::ActuatorComma
       return out("tilt_rad", cmd.tilt_rad[i], l.tilt_min_rad, l.tilt_max_rad);
     }
   }
-  if (has_command_ && cmd.hdr.origin_ns < last_origin_ns_) {
-    return reject(Verdict::kStampWentBack,
-                  fmt::format("origin_ns {} is older than the command in force ({})",
-                              cmd.hdr.origin_ns, last_origin_ns_));
+  switch (origins_.judge(cmd.hdr.origin_ns)) {
+    case msg::StampOrder::Verdict::kInOrder:
+      break;
+    case msg::StampOrder::Verdict::kNotAfter:
+      return reject(Verdict::kStampWentBack,
+                    fmt::format("origin_ns {} is older than the command in force ({})",
+                                cmd.hdr.origin_ns, origins_.last_ns()));
+    case msg::StampOrder::Verdict::kJumpedAhead:
+      return reject(Verdict::kStampJumpedAhead,
+                    fmt::format("origin_ns {} is more than 1 s after the command in force ({})",
+                                cmd.hdr.origin_ns, origins_.last_ns()));
   }
   in_force_ = cmd;
   has_command_ = true;
-  last_origin_ns_ = cmd.hdr.origin_ns;
+  origins_.take(cmd.hdr.origin_ns);
   return Verdict::kAccepted;
 }
 
@@ -93,6 +100,8 @@ const char* to_string(ActuatorCommandGate::Verdict verdict) {
       return "wrong clock";
     case ActuatorCommandGate::Verdict::kStampWentBack:
       return "stamp went back";
+    case ActuatorCommandGate::Verdict::kStampJumpedAhead:
+      return "stamp jumped ahead";
   }
   return "unknown";
 }

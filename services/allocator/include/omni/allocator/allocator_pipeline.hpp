@@ -29,6 +29,7 @@
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
 #include "omni/msg/repeat_filter.hpp"
+#include "omni/msg/stamp_order.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
 namespace omni::allocator {
@@ -89,6 +90,7 @@ class AllocatorPipeline {
   bool has_stream_ = false;
   std::uint32_t clock_id_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
+  msg::StampOrder order_{/*equal_allowed=*/true};
   bool last_armed_ = false;
   int rejected_in_a_row_ = 0;
   std::uint64_t rejected_ = 0;

@@ -39,6 +39,7 @@
 #include "omni/msg/command.hpp"
 #include "omni/msg/controller_status.hpp"
 #include "omni/msg/health.hpp"
+#include "omni/msg/stamp_order.hpp"
 #include "omni/msg/trajectory_setpoint.hpp"
 #include "omni/msg/vehicle_state.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
@@ -128,6 +129,9 @@ class Controller {
   // Stream state.
   bool have_state_ = false;
   msg::StampHeader last_hdr_{};
+  msg::StampOrder order_{/*equal_allowed=*/false};
+  msg::StampOrder setpoint_order_{/*equal_allowed=*/true};
+  std::uint32_t setpoint_clock_id_ = 0;
   std::uint32_t last_reset_count_ = 0;
   double now_s_ = 0.0;  // data time of the last valid state
   std::uint8_t estimate_status_ = msg::ESTIMATE_UNINITIALISED;

@@ -23,6 +23,7 @@
 #include "omni/msg/imu.hpp"
 #include "omni/msg/mocap_pose.hpp"
 #include "omni/msg/repeat_filter.hpp"
+#include "omni/msg/stamp_order.hpp"
 #include "omni/msg/vehicle_state.hpp"
 
 namespace omni::estimator {
@@ -88,8 +89,7 @@ class EstimatorPipeline {
   msg::RepeatFilter pose_heard_;
   bool have_answer_ = false;
   msg::VehicleState last_answer_{};
-  bool have_imu_stamp_ = false;
-  std::uint64_t last_imu_stamp_ns_ = 0;
+  msg::StampOrder imu_order_{/*equal_allowed=*/false};
   std::uint64_t newest_mocap_seq_ = 0;
   std::array<msg::Imu, kHoldCapacity> held_{};
   std::size_t held_head_ = 0;

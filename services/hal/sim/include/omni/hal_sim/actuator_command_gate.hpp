@@ -7,6 +7,7 @@
 
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/actuator_command.hpp"
+#include "omni/msg/stamp_order.hpp"
 
 namespace omni::hal_sim {
 
@@ -27,6 +28,7 @@ class ActuatorCommandGate {
     kOutOfRange,
     kWrongClock,
     kStampWentBack,
+    kStampJumpedAhead,
   };
   // On acceptance the command becomes the one in force.
   Verdict offer(const msg::ActuatorCommand& cmd, std::uint32_t hal_clock_id);
@@ -52,7 +54,7 @@ class ActuatorCommandGate {
   std::array<Limits, model::kMaxRotors> limits_{};
   msg::ActuatorCommand in_force_{};
   bool has_command_ = false;
-  std::uint64_t last_origin_ns_ = 0;
+  msg::StampOrder origins_{/*equal_allowed=*/true};
   std::uint64_t rejected_ = 0;
   std::string last_reason_;
 };
