@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "omni/hal_px4/px4_input_checks.hpp"
 #include "omni/hal_px4/px4_plausibility.hpp"
@@ -40,6 +41,31 @@ TEST(Px4InputChecks, SensorCombinedRejectsBadSamples) {
   s = resting(2000);
   s.accelerometer_m_s2[2] = 1e4f;
   EXPECT_TRUE(check_sensor_combined(s, 1000));
+}
+
+// The pose forwarded to EKF2: a NaN residual would become a NaN position variance, and its
+// quality an int8 cast of NaN.
+TEST(Px4InputChecks, MocapPoseForwardedToPx4) {
+  msg::MocapPose p{};
+  p.position_ned_m = {1.0, -2.0, -1.5};
+  p.attitude_wxyz = {1.0, 0.0, 0.0, 0.0};
+  p.mean_error_m = 0.0005;
+  p.tracking_valid = true;
+  EXPECT_FALSE(check_mocap_pose(p));
+  msg::MocapPose bad = p;
+  bad.mean_error_m = std::nan("");
+  EXPECT_TRUE(check_mocap_pose(bad));
+  bad.mean_error_m = -0.001;
+  EXPECT_TRUE(check_mocap_pose(bad));
+  bad = p;
+  bad.attitude_wxyz = {0.0, 0.0, 0.0, 0.0};
+  EXPECT_TRUE(check_mocap_pose(bad));
+  bad = p;
+  bad.position_ned_m[2] = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(check_mocap_pose(bad));
+  bad = p;
+  bad.position_ned_m[0] = 5000.0;
+  EXPECT_TRUE(check_mocap_pose(bad));
 }
 
 TEST(Px4InputChecks, VehicleStatusAndTimesync) {

@@ -11,6 +11,9 @@ Ros2Pose enu_flu_to_ned_frd(const Eigen::Vector3d& p_enu, const Eigen::Quaternio
   const Eigen::Matrix3d r = ned_from_enu * q_enu_flu.normalized().toRotationMatrix() * flu_from_frd;
   out.attitude = Eigen::Quaterniond(r).normalized();
   if (out.attitude.w() < 0.0) out.attitude.coeffs() = -out.attitude.coeffs();
+  // Only the frame changes, not the norm: the pipeline's check then judges the quaternion the
+  // driver sent, and a zero or scaled one (some drivers' "not tracked") is refused, not made unit.
+  out.attitude.coeffs() *= q_enu_flu.norm();
   return out;
 }
 

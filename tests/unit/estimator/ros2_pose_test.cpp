@@ -1,8 +1,11 @@
 // ROS 2 (ENU/FLU, CLOCK_REALTIME stamps) to the estimator's NED/FRD pose on CLOCK_MONOTONIC.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <string>
 
+#include "omni/estimator/input_checks.hpp"
 #include "omni/estimator/ros2_pose.hpp"
 
 namespace omni::estimator {
@@ -27,6 +30,28 @@ TEST(Ros2Pose, AKnownEnuFluPoseBecomesTheExpectedNedFrdPose) {
   EXPECT_GE(b.attitude.w(), 0.0);
   // The body's FRD down axis is the world's down when level.
   EXPECT_LT((a.attitude * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+}
+
+// A zero quaternion (some drivers' "not tracked") or a scaled one must reach the pipeline's check
+// as it came, not made unit by the frame change: Eigen normalises a zero quaternion to zero, whose
+// rotation matrix is the identity, a level attitude from nothing.
+TEST(Ros2Pose, ANonUnitQuaternionStaysNonUnitAndIsRefused) {
+  const auto checked = [](const Eigen::Quaterniond& q_enu) {
+    const Ros2Pose r = enu_flu_to_ned_frd(Eigen::Vector3d(1.0, 2.0, 0.5), q_enu);
+    msg::MocapPose pose{};
+    pose.position_ned_m = {r.position_ned_m.x(), r.position_ned_m.y(), r.position_ned_m.z()};
+    pose.attitude_wxyz = {r.attitude.w(), r.attitude.x(), r.attitude.y(), r.attitude.z()};
+    pose.mean_error_m = 0.0005;
+    pose.tracking_valid = true;
+    return check_mocap(pose, InputLimits{});
+  };
+  EXPECT_EQ(checked(Eigen::Quaterniond::Identity()), nullptr);
+  EXPECT_EQ(checked(Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0)),
+            std::string("attitude not normalised"));
+  EXPECT_EQ(checked(Eigen::Quaterniond(2.0, 0.0, 0.0, 0.0)),
+            std::string("attitude not normalised"));
+  const double nan = std::nan("");
+  EXPECT_NE(checked(Eigen::Quaterniond(nan, 0.0, 0.0, 0.0)), nullptr);
 }
 
 TEST(Ros2Pose, StampsMoveFromTheRealtimeToTheMonotonicClock) {

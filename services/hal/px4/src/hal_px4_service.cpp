@@ -251,7 +251,7 @@ void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
 
 void HalPx4Service::reject_input(const std::string& why) {
   health_.count_rejected();
-  input_log_.warn("PX4 sample rejected: {}", why);
+  input_log_.warn("input rejected: {}", why);
 }
 
 std::uint64_t HalPx4Service::px4_sample_for(std::uint64_t origin_ns) const {
@@ -397,13 +397,9 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
     last_mocap_seq_ = pose.hdr.seq;
   }
   if (!options_.forward_mocap) return;
+  // An untracked body's pose is not a measurement, nor an error (the estimator's rule).
   if (!clock_.valid() || !pose.tracking_valid) return;
-  for (double v : pose.position_ned_m) {
-    if (!std::isfinite(v)) return;
-  }
-  double n2 = 0.0;
-  for (double v : pose.attitude_wxyz) n2 += v * v;
-  if (!std::isfinite(n2) || std::abs(std::sqrt(n2) - 1.0) > 1e-3) return;
+  if (const auto bad = check_mocap_pose(pose)) return reject_input(*bad);
   px4::VehicleOdometry_ o{};
   const std::uint64_t now = now_ns();
   o.timestamp = clock_.to_px4_us(now);
