@@ -26,6 +26,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/launch/launcher_child.hpp"
 #include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace {
@@ -369,11 +370,13 @@ int main(int argc, char** argv) {
   app.add_option("--dds", o.dds)->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", o.domain)->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--seconds", o.seconds, "Measured window, in the HAL's 1 s health periods")
-      ->check(CLI::Range(1.0, 600.0))
+      ->check(omni::runtime::finite_range(1.0, 600.0))
       ->capture_default_str();
   app.add_option("--settle-s", o.settle_s, "Hover this long before measuring")
       ->capture_default_str();
-  app.add_option("--takeoff-m", o.takeoff_m)->check(CLI::Range(0.3, 20.0))->capture_default_str();
+  app.add_option("--takeoff-m", o.takeoff_m)
+      ->check(omni::runtime::finite_range(0.3, 20.0))
+      ->capture_default_str();
   app.add_option("--launcher", o.launcher, "omni-launch binary")->capture_default_str();
   app.add_option("--graph", o.graph, "Graph file")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--log", o.log, "Where the graph's log goes")->capture_default_str();

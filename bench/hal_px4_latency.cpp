@@ -17,6 +17,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
+#include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 
 namespace {
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
   double seconds = 5.0;
   double thrust_n = 3.0;
   app.add_option("--domain", domain)->check(CLI::Range(0, 232));
-  app.add_option("--seconds", seconds, "Measuring time")->check(CLI::Range(0.5, 600.0));
+  app.add_option("--seconds", seconds, "Measuring time")
+      ->check(omni::runtime::finite_range(0.5, 600.0));
   app.add_option("--thrust-n", thrust_n, "Thrust of every rotor, armed");
   CLI11_PARSE(app, argc, argv);
 

@@ -10,6 +10,7 @@
 
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
+#include "omni/runtime/common_flags.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
@@ -19,7 +20,8 @@ int main(int argc, char** argv) {
   double seconds = 5.0;
   app.add_option("--dds", dds)->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", domain)->check(CLI::Range(0, 232));
-  app.add_option("--seconds", seconds, "Wall time to measure over")->check(CLI::Range(0.5, 600.0));
+  app.add_option("--seconds", seconds, "Wall time to measure over")
+      ->check(omni::runtime::finite_range(0.5, 600.0));
   CLI11_PARSE(app, argc, argv);
 
   bus::NodeOptions o;

@@ -105,7 +105,7 @@ void add_natnet_flags(CLI::App& app, NatNetFlags& f) {
       ->capture_default_str();
   app.add_option("--natnet-transit-ms", f.transit_ms,
                  "network transit from Motive, subtracted from the arrival time")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(omni::runtime::finite_range(0.0, 100.0))
       ->capture_default_str();
 }
 
@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
   svc.app()
       .add_option("--ros2-max-age-ms", ros2_max_age_ms,
                   "older (or future) ROS stamps are replaced by the arrival time")
-      ->check(CLI::Range(1.0, 10000.0))
+      ->check(omni::runtime::finite_range(1.0, 10000.0))
       ->capture_default_str();
   std::string config_file;
   svc.app().add_option("--config", config_file,

@@ -652,10 +652,10 @@ int main(int argc, char** argv) {
   svc.app().add_option("--px4-namespace", o.ns, "rt/<ns>/fmu/...");
   svc.app()
       .add_option("--imu-rate-hz", o.imu_rate_hz, "IMU_INTEG_RATE")
-      ->check(CLI::Range(50.0, 1000.0));
+      ->check(omni::runtime::finite_range(50.0, 1000.0));
   svc.app()
       .add_option("--com-of-loss-t", o.com_of_loss_t_s, "COM_OF_LOSS_T, s")
-      ->check(CLI::Range(0.1, 60.0));
+      ->check(omni::runtime::finite_range(0.1, 60.0));
   svc.app()
       .add_option("--obl-action", o.obl_action, "COM_OBL_RC_ACT: land or hold")
       ->check(CLI::IsMember({"land", "hold"}));
@@ -669,7 +669,7 @@ int main(int argc, char** argv) {
   mode->add_flag("--realtime{false}", o.lockstep, "Step on the steady clock (the default)");
   svc.app()
       .add_option("--step-timeout-ms", o.step_timeout_ms, "Lockstep: wait this long for an answer")
-      ->check(CLI::Range(1.0, 60000.0));
+      ->check(omni::runtime::finite_range(1.0, 60000.0));
   svc.app()
       .add_option("--scenario", scenario_file, "hal-sim scenario file (lockstep: sensors, start)")
       ->check(CLI::ExistingFile);

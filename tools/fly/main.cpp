@@ -11,6 +11,7 @@
 #include "omni/fly/fly_session.hpp"
 #include "omni/fly/plots.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/data_path.hpp"
 
 namespace {
@@ -62,24 +63,30 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", o.realtime, "HAL on the wall clock instead of lockstep");
   app.add_option("--step-timeout-ms", o.step_timeout_ms,
                  "Lockstep: how long hal-sim waits for a step's command before the step is missed")
-      ->check(CLI::Range(10.0, 60000.0))
+      ->check(omni::runtime::finite_range(10.0, 60000.0))
       ->capture_default_str();
   app.add_option("--out", o.out, "Directory for the recording, report.json and plots")->required();
   app.add_option("--takeoff-m", o.takeoff_m, "Take-off height")
-      ->check(CLI::Range(0.3, 20.0))
+      ->check(omni::runtime::finite_range(0.3, 20.0))
       ->capture_default_str();
   app.add_option("--timeout-s", o.timeout_s, "Wall-clock limit of the whole flight")
-      ->check(CLI::Range(10.0, 7200.0))
+      ->check(omni::runtime::finite_range(10.0, 7200.0))
       ->capture_default_str();
   app.add_option("--swap", swaps,
                  "Live allocator swap T:NAME, T seconds of sim time after the mission starts")
       ->each([&](const std::string& s) {
         const auto colon = s.find(':');
         if (colon == std::string::npos) throw CLI::ValidationError("--swap", "expected T:NAME");
-        o.swaps.emplace_back(std::stod(s.substr(0, colon)), s.substr(colon + 1));
+        std::string t = s.substr(0, colon);
+        // Sim time after the mission starts, within any mission omni-fly's timeout allows.
+        if (const std::string why = omni::runtime::finite_range(0.0, 7200.0)(t); !why.empty()) {
+          throw CLI::ValidationError("--swap", "T of " + s + ": " + why);
+        }
+        o.swaps.emplace_back(std::stod(t), s.substr(colon + 1));
       });
   app.add_option("--mark", o.marks,
-                 "Report the worst tracking error in the 0.5 s from T s after the mission starts");
+                 "Report the worst tracking error in the 0.5 s from T s after the mission starts")
+      ->check(omni::runtime::finite_range(0.0, 7200.0));
   app.add_option("--launcher", o.launcher, "omni-launch binary (default: found beside omni-fly)");
   app.add_option("--launch-arg", o.launch_args, "Extra argument for omni-launch (repeatable)");
   app.add_flag("!--no-csv", o.record_csv, "Do not record the topics to CSV (for benchmarks)");

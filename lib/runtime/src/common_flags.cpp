@@ -1,6 +1,9 @@
 #include "omni/runtime/common_flags.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace omni::runtime {
 
@@ -33,6 +36,25 @@ bus::NodeOptions resolve_node_options(const CommonFlags& flags) {
                                "expected realtime or lockstep, got " + flags.qos_profile);
   }
   return options;
+}
+
+CLI::Validator finite_range(double min, double max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return fmt::format("{} is not a number", text);
+        }
+        if (used != text.size()) return fmt::format("{} is not a number", text);
+        if (!std::isfinite(v) || v < min || v > max) {
+          return fmt::format("{} is not a finite number in [{}, {}]", text, min, max);
+        }
+        return {};
+      },
+      fmt::format("FINITE in [{} - {}]", min, max));
 }
 
 }  // namespace omni::runtime

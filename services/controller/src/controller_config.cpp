@@ -91,6 +91,8 @@ void check_relations(const ControllerConfig& c) {
         "failsafe.degraded_land_after_s: must not be less than failsafe.degraded_hold_after_s");
 }
 
+void assign_param(ControllerConfig& config, std::string_view name, double value);
+
 void walk(const YAML::Node& node, const std::string& prefix, ControllerConfig& config,
           const std::string& origin) {
   for (const auto& kv : node) {
@@ -122,16 +124,16 @@ void walk(const YAML::Node& node, const std::string& prefix, ControllerConfig& c
                         kv.second.as<std::string>() + "'");
     }
     try {
-      set_param(config, key, value);
+      // The relations between parameters are checked once the whole file is read: checked as
+      // each key is read, they would depend on the order of the keys.
+      assign_param(config, key, value);
     } catch (const ConfigError& e) {
       throw ConfigError(origin + ": " + e.what());
     }
   }
 }
 
-}  // namespace
-
-void set_param(ControllerConfig& config, std::string_view name, double value) {
+void assign_param(ControllerConfig& config, std::string_view name, double value) {
   if (!std::isfinite(value)) throw ConfigError(std::string(name) + ": value is not finite");
   if (name == "control_mode") {
     if (value != msg::CONTROL_MODE_OMNI && value != msg::CONTROL_MODE_CONVENTIONAL)
@@ -144,17 +146,19 @@ void set_param(ControllerConfig& config, std::string_view name, double value) {
     if (name != p.name) continue;
     if (value < p.min || value > p.max)
       throw ConfigError(std::string(name) + ": " + describe(p) + ", got " + std::to_string(value));
-    const double old = *p.value;
     *p.value = value * p.scale;
-    try {
-      check_relations(config);
-    } catch (const ConfigError&) {
-      *p.value = old;
-      throw;
-    }
     return;
   }
   throw ConfigError(std::string(name) + ": unknown parameter");
+}
+
+}  // namespace
+
+void set_param(ControllerConfig& config, std::string_view name, double value) {
+  ControllerConfig changed = config;
+  assign_param(changed, name, value);
+  check_relations(changed);
+  config = changed;
 }
 
 ControllerConfig parse_controller_config(const std::string& yaml_text, const std::string& origin) {
@@ -168,6 +172,11 @@ ControllerConfig parse_controller_config(const std::string& yaml_text, const std
   if (root.IsNull()) return config;
   if (!root.IsMap()) throw ConfigError(origin + ": expected a map at the top level");
   walk(root, "", config, origin);
+  try {
+    check_relations(config);
+  } catch (const ConfigError& e) {
+    throw ConfigError(origin + ": " + e.what());
+  }
   return config;
 }
 

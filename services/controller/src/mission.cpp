@@ -26,6 +26,7 @@ struct Reader {
             const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(where, "expected a map");
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) fail(where, "a key that is not a word");
       const auto key = kv.first.as<std::string>();
       if (!allowed.count(key)) fail(where.empty() ? key : where + "." + key, "unknown key");
     }
@@ -51,8 +52,12 @@ struct Reader {
     for (int i = 0; i < 3; ++i) v[i] = number(n[i], field, -limit, limit);
     return v;
   }
+  std::string text(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(field, "expected a word");
+    return n.as<std::string>();
+  }
   std::uint8_t attitude_mode(const YAML::Node& n, const std::string& field) const {
-    const auto s = n.as<std::string>();
+    const auto s = text(n, field);
     if (s == "level") return msg::ATTITUDE_LEVEL;
     if (s == "fixed") return msg::ATTITUDE_FIXED;
     if (s == "min_tilt") return msg::ATTITUDE_MIN_TILT;
@@ -75,9 +80,9 @@ Mission parse_mission_yaml(const std::string& text, const std::string& origin) {
           "attitude", "geofence", "waypoints"});
   Mission m;
   m.name =
-      root["name"] ? root["name"].as<std::string>() : std::filesystem::path(origin).stem().string();
+      root["name"] ? r.text(root["name"], "name") : std::filesystem::path(origin).stem().string();
   if (!root["frame"]) r.fail("frame", "required: takeoff or absolute");
-  const auto frame = root["frame"].as<std::string>();
+  const auto frame = r.text(root["frame"], "frame");
   if (frame == "takeoff") {
     m.relative_to_takeoff = true;
   } else if (frame == "absolute") {

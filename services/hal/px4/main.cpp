@@ -21,12 +21,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   svc.app()
       .add_option("--heartbeat-hz", heartbeat_hz, "OffboardControlMode rate; PX4 needs >= 2 Hz")
-      ->check(CLI::Range(10.0, 200.0))
+      ->check(omni::runtime::finite_range(10.0, 200.0))
       ->capture_default_str();
   svc.app()
       .add_option("--command-deadline-ms", deadline_ms,
                   "actuator_command older than this in flight starts the fallback")
-      ->check(CLI::Range(5.0, 1000.0))
+      ->check(omni::runtime::finite_range(5.0, 1000.0))
       ->capture_default_str();
   svc.app()
       .add_option("--stale-fallback", fallback, "What PX4 is told to do then: land or hold")

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   svc.app().add_option("--seed", seed, "Seed of every random process")->capture_default_str();
   svc.app()
       .add_option("--step-timeout-ms", step_timeout_ms, "Lockstep: wait this long for a command")
-      ->check(CLI::Range(1.0, 60000.0))
+      ->check(omni::runtime::finite_range(1.0, 60000.0))
       ->capture_default_str();
   svc.app()
       .add_option("--fallback-after", fallback_after,
@@ -93,12 +93,12 @@ int main(int argc, char** argv) {
   svc.app()
       .add_option("--command-timeout-ms", command_timeout_ms,
                   "Real time: commands older than this start the fallback landing")
-      ->check(CLI::Range(1.0, 10000.0))
+      ->check(omni::runtime::finite_range(1.0, 10000.0))
       ->capture_default_str();
   svc.app()
       .add_option("--run-until", run_until_s,
                   "Lockstep: pause at this sim time, s, until a CMD_SIM_RUN_UNTIL moves it on")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(omni::runtime::finite_range(0.0, 1e6));
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
   if (lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {

@@ -152,6 +152,14 @@ TEST(Mission, BadFilesAreRejectedNamingTheField) {
                        "speed_max_m_s");
   expect_mission_error("frame: nowhere\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n", "frame: expected");
   expect_mission_error("{{{", "not valid YAML");
+  // A list or a map where a word goes names the field, not only yaml-cpp's line and column.
+  const std::string limits = "speed_max_m_s: 1\naccel_max_m_s2: 1\n";
+  const std::string wp = "waypoints:\n  - {position_ned_m: [1, 0, -1]}\n";
+  expect_mission_error("frame: [takeoff]\n" + limits + wp, "frame: expected a word");
+  expect_mission_error("name: [a, b]\nframe: takeoff\n" + limits + wp, "name: expected a word");
+  expect_mission_error("attitude: [level]\nframe: takeoff\n" + limits + wp,
+                       "attitude: expected a word");
+  expect_mission_error("[a]: 1\nframe: takeoff\n" + limits + wp, "a key that is not a word");
   EXPECT_THROW(load_mission_file("/nonexistent/mission.yaml"), MissionError);
 }
 
@@ -204,6 +212,17 @@ TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
   expect_config_error("control_mode: sideways", "control_mode: expected omni or conventional");
   expect_config_error("failsafe: {degraded_hold_after_s: 3, degraded_land_after_s: 1}",
                       "degraded_land_after_s");
+  // A relation holds of the file, whatever order its keys come in (hold 10 s is past the
+  // default land time of 5 s until the land key is read).
+  for (const char* yaml : {"failsafe: {degraded_hold_after_s: 10, degraded_land_after_s: 20}",
+                           "failsafe: {degraded_land_after_s: 20, degraded_hold_after_s: 10}"}) {
+    ControllerConfig both;
+    EXPECT_NO_THROW(both = parse_controller_config(yaml, "c.yaml")) << yaml;
+    EXPECT_DOUBLE_EQ(both.degraded_hold_after_s, 10.0) << yaml;
+    EXPECT_DOUBLE_EQ(both.degraded_land_after_s, 20.0) << yaml;
+  }
+  expect_config_error("failsafe: {degraded_land_after_s: 1, degraded_hold_after_s: 3}",
+                      "c.yaml: failsafe.degraded_land_after_s: must not be less than");
   EXPECT_THROW(load_controller_config("/nonexistent.yaml"), ConfigError);
 }
 

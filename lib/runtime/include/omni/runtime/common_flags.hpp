@@ -24,6 +24,10 @@ void add_common_flags(CLI::App& app, CommonFlags& flags);
 // the flag (or the variable) whose value is not understood.
 bus::NodeOptions resolve_node_options(const CommonFlags& flags);
 
+// CLI::Range for a real-valued flag that also refuses NaN, which compares false with both bounds
+// and so passes CLI::Range, to become a deadline or a period.
+CLI::Validator finite_range(double min, double max);
+
 }  // namespace omni::runtime
 
 #endif
