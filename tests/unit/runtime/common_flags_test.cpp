@@ -39,6 +39,28 @@ TEST(CommonFlags, OutOfRangeOrUnknownValuesAreRejected) {
   EXPECT_THROW(parse({"--log-level", "loud"}), CLI::ValidationError);
 }
 
+// CLI::Range passes NaN (it compares false with both bounds); a deadline or period must not.
+TEST(CommonFlags, ARealValuedFlagRefusesNanInfinityAndTextNamingTheFlag) {
+  for (const char* bad : {"nan", "NaN", "inf", "-inf", "1e999", "5.0x", "fast", "300", "1"}) {
+    CLI::App app;
+    double deadline_ms = 50.0;
+    app.add_option("--deadline-ms", deadline_ms)->check(finite_range(5.0, 200.0));
+    const char* argv[] = {"t", "--deadline-ms", bad};
+    try {
+      app.parse(3, argv);
+      ADD_FAILURE() << "accepted " << bad << " as " << deadline_ms;
+    } catch (const CLI::ValidationError& e) {
+      EXPECT_NE(std::string(e.what()).find("--deadline-ms"), std::string::npos) << e.what();
+    }
+  }
+  CLI::App app;
+  double deadline_ms = 50.0;
+  app.add_option("--deadline-ms", deadline_ms)->check(finite_range(5.0, 200.0));
+  const char* argv[] = {"t", "--deadline-ms", "120.5"};
+  app.parse(3, argv);
+  EXPECT_EQ(deadline_ms, 120.5);
+}
+
 TEST(Logging, AnUnknownLevelInTheEnvironmentNamesTheVariable) {
   setenv("OMNI_LOG_LEVEL", "loud", 1);
   try {
