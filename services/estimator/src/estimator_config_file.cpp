@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 namespace omni::estimator {
@@ -32,18 +34,45 @@ void read_section(const YAML::Node& root, const std::string& section, const Sett
       it->second(kv.second);
     } catch (const YAML::Exception&) {
       throw std::invalid_argument(where + section + "." + key + ": not a number of the right kind");
+    } catch (const std::domain_error& e) {
+      // Judged here, under the name the file gives it (degrees, not the radians it is kept in).
+      throw std::invalid_argument(where + section + "." + key + ": " + e.what());
     }
   }
 }
 
-auto real(double& out, double scale = 1.0) {
-  return [&out, scale](const YAML::Node& n) { out = n.as<double>() * scale; };
+// Every real-valued setting is a positive quantity; `max` keeps the derived nanosecond figures
+// within 64 bits.
+auto real(double& out, double scale = 1.0, double max = 1e12) {
+  return [&out, scale, max](const YAML::Node& n) {
+    const double v = n.as<double>();
+    if (!(std::isfinite(v) && v > 0.0 && v <= max)) {
+      std::ostringstream why;
+      why << "must be finite, > 0 and <= " << max << " (got " << v << ")";
+      throw std::domain_error(why.str());
+    }
+    out = v * scale;
+  };
+}
+auto bounded(double& out, double lo, double hi) {
+  return [&out, lo, hi](const YAML::Node& n) {
+    const double v = n.as<double>();
+    if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+      std::ostringstream why;
+      why << "must be within [" << lo << ", " << hi << "] (got " << v << ")";
+      throw std::domain_error(why.str());
+    }
+    out = v;
+  };
 }
 template <class T>
 auto whole(T& out) {
   return [&out](const YAML::Node& n) {
     const auto v = n.as<long long>();
-    if (v < 0) throw YAML::Exception(YAML::Mark::null_mark(), "negative");
+    if (v < 0) throw std::domain_error("must not be negative (got " + std::to_string(v) + ")");
+    if (static_cast<unsigned long long>(v) > std::numeric_limits<T>::max()) {
+      throw std::domain_error("too large (got " + std::to_string(v) + ")");
+    }
     out = static_cast<T>(v);
   };
 }
@@ -108,7 +137,8 @@ PipelineConfig load_estimator_config(const std::string& path) {
   double status_rate_hz = 1e9 / static_cast<double>(c.status_period_ns);
   double max_pose_lead_s = static_cast<double>(c.max_pose_lead_ns) * 1e-9;
   read_section(root, "status",
-               {{"rate_hz", real(status_rate_hz)}, {"max_pose_lead_s", real(max_pose_lead_s)}},
+               {{"rate_hz", bounded(status_rate_hz, 0.1, 1000.0)},
+                {"max_pose_lead_s", bounded(max_pose_lead_s, 1e-3, 60.0)}},
                where);
 
   if (const std::string problem = validate(f); !problem.empty()) {

@@ -67,5 +67,20 @@ TEST(EstimatorConfigFile, ValuesAreReadAndBadOnesNameTheField) {
   EXPECT_NE(error_of("filter: [1, 2\n").find(".yaml"), std::string::npos);
 }
 
+// An error names the setting as the file spells it, not as it is kept (radians, other
+// sections), and no number wraps or overflows on its way in.
+TEST(EstimatorConfigFile, ErrorsNameTheFilesOwnKeyAndNothingWraps) {
+  const std::string sigma = error_of("mocap:\n  attitude_sigma_deg: 0\n");
+  EXPECT_NE(sigma.find("mocap.attitude_sigma_deg: must be finite"), std::string::npos) << sigma;
+  const std::string agree = error_of("filter:\n  init_agreement_deg: .nan\n");
+  EXPECT_NE(agree.find("filter.init_agreement_deg"), std::string::npos) << agree;
+  const std::string wraps = error_of("filter:\n  init_poses: 4294967297\n");
+  EXPECT_NE(wraps.find("filter.init_poses: too large"), std::string::npos) << wraps;
+  const std::string slow = error_of("status:\n  rate_hz: 1e-15\n");
+  EXPECT_NE(slow.find("status.rate_hz"), std::string::npos) << slow;
+  const std::string lead = error_of("status:\n  max_pose_lead_s: 1e300\n");
+  EXPECT_NE(lead.find("status.max_pose_lead_s"), std::string::npos) << lead;
+}
+
 }  // namespace
 }  // namespace omni::estimator
