@@ -134,6 +134,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "services[0].cpus: range '3-1' runs backwards"},
         BadCase{"graph: g\ndefaults: {cpus: all}\nservices: [{name: a, binary: b}]\n",
                 "defaults.cpus: expected a CPU list like 1, 0,2 or 2-3, got 'all'"},
+        BadCase{"graph: g\ndomain: 0\ndomain: 7\nservices: [{name: a, binary: b}]\n",
+                "domain: duplicate field"},
+        BadCase{"graph: g\nservices: [{name: a, binary: b, binary: c}]\n",
+                "services[0].binary: duplicate field"},
+        BadCase{"graph: g\nservices: [{name: a, binary: b, env: {X: 1, X: 2}}]\n",
+                "services[0].env.X: duplicate variable"},
         BadCase{"graph: [unclosed\n", "not valid YAML"}));
 
 TEST(GraphFile, AMissingFileIsNamed) {

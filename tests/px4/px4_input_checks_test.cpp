@@ -81,6 +81,15 @@ TEST(Px4InputChecks, VehicleStatusAndTimesync) {
   EXPECT_FALSE(check_timesync(t));
   t.round_trip_time = 2'000'000;
   EXPECT_TRUE(check_timesync(t));
+  // PX4's offset to the companion's realtime clock (decades since 1970), and a corrupt one that
+  // would overflow 64 bits of nanoseconds.
+  t.round_trip_time = 500;
+  t.estimated_offset = 1'765'000'000'000'000;
+  EXPECT_FALSE(check_timesync(t));
+  t.estimated_offset = 9'000'000'000'000'000'000;
+  EXPECT_TRUE(check_timesync(t));
+  t.estimated_offset = -9'000'000'000'000'000'000;
+  EXPECT_TRUE(check_timesync(t));
 }
 
 TEST(Px4Plausibility, A116StreamIsPlausible) {

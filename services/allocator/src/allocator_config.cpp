@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,8 +29,10 @@ PipelineOptions parse_allocator_config(const std::string& yaml_text, const std::
   }
   if (root.IsNull()) return options;
   if (!root.IsMap()) fail(origin, "(file)", "expected a map of keys");
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
+    if (!seen.insert(key).second) fail(origin, key, "duplicate key");
     const YAML::Node& value = kv.second;
     if (key == "allocator") {
       if (!value.IsScalar()) fail(origin, key, "expected an allocator name");

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "omni/msg/wrench_setpoint.hpp"
@@ -95,9 +96,13 @@ void assign_param(ControllerConfig& config, std::string_view name, double value)
 
 void walk(const YAML::Node& node, const std::string& prefix, ControllerConfig& config,
           const std::string& origin) {
+  std::set<std::string> seen;
   for (const auto& kv : node) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(origin + ": " + prefix + ": a key that is not a word");
     const std::string key =
         prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
+    if (!seen.insert(key).second) throw ConfigError(origin + ": " + key + ": duplicate key");
     if (kv.second.IsMap()) {
       walk(kv.second, key, config, origin);
       continue;

@@ -25,9 +25,11 @@ struct Reader {
   void only(const YAML::Node& node, const std::string& where,
             const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(where, "expected a map");
+    std::set<std::string> seen;
     for (const auto& kv : node) {
       if (!kv.first.IsScalar()) fail(where, "a key that is not a word");
       const auto key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) fail(where.empty() ? key : where + "." + key, "duplicate key");
       if (!allowed.count(key)) fail(where.empty() ? key : where + "." + key, "unknown key");
     }
   }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,8 +25,12 @@ void read_section(const YAML::Node& root, const std::string& section, const Sett
   const YAML::Node node = root[section];
   if (!node) return;
   if (!node.IsMap()) throw std::invalid_argument(where + section + ": must be a mapping");
+  std::set<std::string> seen;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
+    if (!seen.insert(key).second) {
+      throw std::invalid_argument(where + section + "." + key + ": duplicate key");
+    }
     const auto it = setters.find(key);
     if (it == setters.end()) {
       throw std::invalid_argument(where + section + "." + key + ": unknown setting");
@@ -91,8 +96,10 @@ PipelineConfig load_estimator_config(const std::string& path) {
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw std::invalid_argument(where + "must be a mapping of sections");
   static const char* const kSections[] = {"imu", "mocap", "initial", "filter", "limits", "status"};
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const std::string s = kv.first.as<std::string>();
+    if (!seen.insert(s).second) throw std::invalid_argument(where + s + ": duplicate section");
     if (std::find(std::begin(kSections), std::end(kSections), s) == std::end(kSections)) {
       throw std::invalid_argument(where + s + ": unknown section");
     }

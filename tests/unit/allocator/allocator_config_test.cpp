@@ -33,6 +33,9 @@ TEST(AllocatorConfig, ErrorsNameTheField) {
   EXPECT_NE(error_of("blend_window_s: 3\n").find("blend_window_s"), std::string::npos);
   EXPECT_NE(error_of("blend_window_s: soon\n").find("blend_window_s"), std::string::npos);
   EXPECT_NE(error_of("alocator: constrained\n").find("alocator: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("allocator: constrained\nallocator: conventional\n")
+                .find("allocator: duplicate key"),
+            std::string::npos);
 }
 
 TEST(AllocatorConfig, TheShippedFileLoads) {

@@ -160,6 +160,10 @@ TEST(Mission, BadFilesAreRejectedNamingTheField) {
   expect_mission_error("attitude: [level]\nframe: takeoff\n" + limits + wp,
                        "attitude: expected a word");
   expect_mission_error("[a]: 1\nframe: takeoff\n" + limits + wp, "a key that is not a word");
+  expect_mission_error("frame: takeoff\nframe: absolute\n" + limits + wp, "frame: duplicate key");
+  expect_mission_error("frame: takeoff\n" + limits +
+                           "waypoints:\n  - {position_ned_m: [1, 0, -1], hold_s: 1, hold_s: 2}\n",
+                       "waypoints[0].hold_s: duplicate key");
   EXPECT_THROW(load_mission_file("/nonexistent/mission.yaml"), MissionError);
 }
 
@@ -223,6 +227,7 @@ TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
   }
   expect_config_error("failsafe: {degraded_land_after_s: 1, degraded_hold_after_s: 3}",
                       "c.yaml: failsafe.degraded_land_after_s: must not be less than");
+  expect_config_error("velocity: {xy_p: 1, xy_p: 2}", "c.yaml: velocity.xy_p: duplicate key");
   EXPECT_THROW(load_controller_config("/nonexistent.yaml"), ConfigError);
 }
 

@@ -78,6 +78,10 @@ TEST(EstimatorConfigFile, ErrorsNameTheFilesOwnKeyAndNothingWraps) {
   EXPECT_NE(wraps.find("filter.init_poses: too large"), std::string::npos) << wraps;
   const std::string slow = error_of("status:\n  rate_hz: 1e-15\n");
   EXPECT_NE(slow.find("status.rate_hz"), std::string::npos) << slow;
+  const std::string twice = error_of("filter:\n  gate_nis: 3\n  gate_nis: 4\n");
+  EXPECT_NE(twice.find("filter.gate_nis: duplicate key"), std::string::npos) << twice;
+  const std::string sections = error_of("filter:\n  gate_nis: 3\nfilter:\n  gate_nis: 4\n");
+  EXPECT_NE(sections.find("filter: duplicate section"), std::string::npos) << sections;
   const std::string lead = error_of("status:\n  max_pose_lead_s: 1e300\n");
   EXPECT_NE(lead.find("status.max_pose_lead_s"), std::string::npos) << lead;
 }

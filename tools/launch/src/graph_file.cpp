@@ -176,6 +176,7 @@ class Fields {
     for (const auto& kv : n) {
       const std::string name = kv.first.as<std::string>();
       const std::string item = field(key) + "." + name;
+      if (out.contains(name)) throw GraphFileError(item + ": duplicate variable");
       if (!std::regex_match(name, kName)) {
         throw GraphFileError(item + ": not a valid environment variable name");
       }
@@ -186,8 +187,10 @@ class Fields {
   }
 
   void refuse_unknown() const {
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) throw error(key, "duplicate field");
       if (!known_.contains(key)) throw error(key, "unknown field");
     }
   }

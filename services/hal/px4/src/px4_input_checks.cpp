@@ -43,6 +43,13 @@ std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncSta
   if (t.round_trip_time > 1'000'000) {
     return "timesync_status round trip " + std::to_string(t.round_trip_time) + " us";
   }
+  // Both ends count from their own boot or epoch: a century apart is a corrupt sample, and in
+  // nanoseconds it would no longer fit 64 bits.
+  constexpr std::int64_t kMaxOffsetUs = 3'200'000'000'000'000;  // ~100 years
+  if (t.estimated_offset > kMaxOffsetUs || t.estimated_offset < -kMaxOffsetUs) {
+    return "timesync_status estimated_offset " + std::to_string(t.estimated_offset) +
+           " us is beyond any clock";
+  }
   return std::nullopt;
 }
 
