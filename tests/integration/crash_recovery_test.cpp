@@ -98,8 +98,17 @@ class Observer {
         [&](auto pred, std::chrono::milliseconds each) { return until(pred, each); }, 500ms, 20s);
   }
 
+  // hal-sim counts a loop for each actuator_command it hears. "Healthy" says each service is up,
+  // not that the pipeline's writers have matched the HAL yet; an arm before they have is
+  // disarmed again by the HAL's watchdog 50 ms later (motors safe, and the take-off lost).
+  bool pipeline_answers_the_hal() const {
+    const auto it = health_.find("hal-sim");
+    return it != health_.end() && it->second.loop_rate_hz > 100.0;
+  }
+
   bool take_off() {
-    return command(msg::CMD_ARM, "", {"controller", "hal-sim"}) &&
+    return until([&] { return pipeline_answers_the_hal(); }, 20s) &&
+           command(msg::CMD_ARM, "", {"controller", "hal-sim"}) &&
            command(msg::CMD_TAKEOFF, "controller", {"controller"}, 1.5) &&
            until([&] { return controller_.flight_mode == msg::FLIGHT_HOLD; }, 30s);
   }
