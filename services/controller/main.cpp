@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   // omnictl re-sends a command until it hears from us: a repeat of the last
   // one gets the same answer again, not a second action.
   std::optional<msg::CommandAck> last_ack;
+  runtime::RateLimitedLog refusal_log;
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     if (last_ack && cmd.command_id == last_ack->command_id && cmd.kind == last_ack->kind) {
       ack_pub.write(*last_ack);
@@ -143,6 +144,12 @@ int main(int argc, char** argv) {
     if (ack) {
       ack_pub.write(*ack);
       last_ack = ack;
+      // The ack carries the reason to the sender; the log keeps it for the flight's record, at
+      // a bounded rate, so a sender that repeats a refused command cannot flood it.
+      if (ack->result == msg::ACK_REJECTED) {
+        refusal_log.warn("command (kind {}) refused in {}: {}", cmd.kind, ctl.describe(),
+                         ack->reason.view());
+      }
     }
     after_input();
   });

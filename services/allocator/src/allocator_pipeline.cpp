@@ -114,9 +114,8 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   out_.command.hdr = hdr;
   out_.status.hdr = hdr;
 
-  if (has_stream_ && w.hdr.clock_id != clock_id_) {
+  if (order_.started() && w.hdr.clock_id != clock_id_) {
     // A new time base (DESIGN §2): start the stream over instead of rejecting it.
-    has_stream_ = false;
     order_.restart();
     blending_ = false;
     for (auto& a : allocators_) a->reset();
@@ -129,7 +128,6 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   }
   order_.take(w.hdr.stamp_ns);
   rejected_in_a_row_ = 0;
-  has_stream_ = true;
   clock_id_ = w.hdr.clock_id;
   last_mode_ = w.control_mode;
   const bool armed =

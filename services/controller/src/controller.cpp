@@ -604,7 +604,6 @@ const char* Controller::arming_refusal() {
 }
 
 std::uint8_t Controller::reject(const char* why, const char*& reason) {
-  spdlog::info("command refused in {}: {}", flight_mode_name(mode_), why);
   reason = why;
   return msg::ACK_REJECTED;
 }

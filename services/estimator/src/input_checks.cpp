@@ -25,16 +25,7 @@ const char* check_imu(const msg::Imu& imu, const InputLimits& limits) {
 }
 
 const char* check_mocap(const msg::MocapPose& pose, const InputLimits& limits) {
-  if (!finite3(pose.position_ned_m)) return "position not finite";
-  const auto& q = pose.attitude_wxyz;
-  if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && std::isfinite(q[3]))) {
-    return "attitude not finite";
-  }
-  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (std::abs(qn - 1.0) > limits.quaternion_norm_tolerance) return "attitude not normalised";
-  if (norm3(pose.position_ned_m) > limits.max_position_m) return "position out of range";
-  if (!std::isfinite(pose.mean_error_m) || pose.mean_error_m < 0.0) return "mean error invalid";
-  return nullptr;
+  return msg::mocap_pose_fault(pose, {limits.max_position_m, limits.quaternion_norm_tolerance});
 }
 
 }  // namespace omni::estimator

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "float_triad.hpp"
+#include "omni/msg/mocap_pose_check.hpp"
 
 namespace omni::hal_px4 {
 
@@ -54,21 +55,7 @@ std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncSta
 }
 
 std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose) {
-  const auto& p = pose.position_ned_m;
-  if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]))) {
-    return "mocap_pose position_ned_m is not finite";
-  }
-  if (std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) > 1000.0) {
-    return "mocap_pose position_ned_m is more than 1 km out";
-  }
-  double n2 = 0.0;
-  for (double v : pose.attitude_wxyz) n2 += v * v;
-  if (!std::isfinite(n2) || std::abs(std::sqrt(n2) - 1.0) > 1e-3) {
-    return "mocap_pose attitude_wxyz is not a unit quaternion";
-  }
-  if (!std::isfinite(pose.mean_error_m) || pose.mean_error_m < 0.0) {
-    return "mocap_pose mean_error_m is not a length";
-  }
+  if (const char* fault = msg::mocap_pose_fault(pose)) return std::string("mocap_pose ") + fault;
   return std::nullopt;
 }
 

@@ -25,7 +25,6 @@ ActuatorCommandGate::ActuatorCommandGate(const model::VehicleSpec& vehicle)
 void ActuatorCommandGate::reset() {
   in_force_ = msg::ActuatorCommand{};
   in_force_.rotor_count = static_cast<std::uint8_t>(rotor_count_);
-  has_command_ = false;
   origins_.restart();
 }
 
@@ -81,7 +80,6 @@ ActuatorCommandGate::Verdict ActuatorCommandGate::offer(const msg::ActuatorComma
                                 cmd.hdr.origin_ns, origins_.last_ns()));
   }
   in_force_ = cmd;
-  has_command_ = true;
   origins_.take(cmd.hdr.origin_ns);
   return Verdict::kAccepted;
 }

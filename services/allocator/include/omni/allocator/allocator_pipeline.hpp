@@ -87,7 +87,6 @@ class AllocatorPipeline {
   std::uint64_t blend_start_ns_ = 0;
 
   std::uint8_t last_mode_ = 0;  // CONTROL_MODE_OMNI until a wrench says otherwise
-  bool has_stream_ = false;
   std::uint32_t clock_id_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
   msg::StampOrder order_{/*equal_allowed=*/true};

@@ -6,14 +6,15 @@
 
 #include "omni/msg/imu.hpp"
 #include "omni/msg/mocap_pose.hpp"
+#include "omni/msg/mocap_pose_check.hpp"
 
 namespace omni::estimator {
 
 struct InputLimits {
   double max_gyro_rad_s = 35.0;   // 2000 °/s, the usual MEMS full scale
   double max_accel_m_s2 = 160.0;  // 16 g
-  double max_position_m = 1000.0;
-  double quaternion_norm_tolerance = 1e-3;
+  double max_position_m = msg::MocapPoseLimits{}.max_position_m;
+  double quaternion_norm_tolerance = msg::MocapPoseLimits{}.quaternion_norm_tolerance;
 };
 
 const char* check_imu(const msg::Imu& imu, const InputLimits& limits);

@@ -19,8 +19,8 @@ std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::Sens
                                                  std::uint64_t last_timestamp_us);
 std::optional<std::string> check_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s);
 std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& t);
-// A tracked mocap pose the link forwards to PX4's EKF2 as visual odometry: the estimator's
-// bounds (finite, within 1 km, a unit quaternion, a residual that is a length).
+// A tracked mocap pose the link forwards to PX4's EKF2 as visual odometry, held to the bounds
+// the estimator holds it to (msg::mocap_pose_fault).
 std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose);
 
 }  // namespace omni::hal_px4

@@ -34,7 +34,7 @@ class ActuatorCommandGate {
   Verdict offer(const msg::ActuatorCommand& cmd, std::uint32_t hal_clock_id);
 
   const msg::ActuatorCommand& in_force() const { return in_force_; }
-  bool has_command() const { return has_command_; }
+  bool has_command() const { return origins_.started(); }
   std::uint64_t rejected() const { return rejected_; }
   // Why the last rejection happened, naming the field and rotor.
   const std::string& last_reason() const { return last_reason_; }
@@ -53,7 +53,6 @@ class ActuatorCommandGate {
   std::size_t rotor_count_;
   std::array<Limits, model::kMaxRotors> limits_{};
   msg::ActuatorCommand in_force_{};
-  bool has_command_ = false;
   msg::StampOrder origins_{/*equal_allowed=*/true};
   std::uint64_t rejected_ = 0;
   std::string last_reason_;
