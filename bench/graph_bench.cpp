@@ -112,7 +112,8 @@ class Bench {
     launch::LauncherChild graph(o_.launcher, args, o_.log);
     graph_ = &graph;
     if (!wait([&] { return graph_up(); }, 120s)) return fail("the graph did not come up");
-    // The estimator needs its first poses before the controller lets it arm.
+    // The estimator needs its first poses before the controller lets it arm, and in real time
+    // the HAL its first actuator_commands.
     bool armed = false;
     for (int attempt = 0; attempt < 60 && !armed; ++attempt) {
       const auto ack = command(msg::CMD_ARM, "", "controller", 0.0, {"hal-sim"});

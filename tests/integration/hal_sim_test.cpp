@@ -94,6 +94,25 @@ class Pipeline {
         },
         [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each); }, 1s, 20s);
   }
+  // The HAL's answer to an arm: its reason when refused, "accepted", or "" if it never answered.
+  std::string arm_answer() {
+    std::string answer;
+    say_until_answered(
+        [&] {
+          spin_until([&] { return command_pub_.matched() > 0; }, 5s);
+          send(msg::CMD_ARM);
+        },
+        [&] {
+          std::lock_guard lock(mutex_);
+          if (acks_.empty() || acks_.back().command_id != command_id_) return false;
+          answer = acks_.back().result == msg::ACK_ACCEPTED
+                       ? std::string("accepted")
+                       : std::string(acks_.back().reason.view());
+          return true;
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each); }, 1s, 20s);
+    return answer;
+  }
   bool wait_status(const std::function<bool(const msg::HalStatus&)>& pred,
                    std::chrono::milliseconds timeout) {
     return spin_until(
@@ -142,7 +161,7 @@ class Pipeline {
     // Above top_m: hold there on the truth (P on height, D on climb rate), so the pipeline
     // can die from a hover rather than from a fast climb.
     const double thrust =
-        up < top_m ? climb.load() * hover_ + 0.05 * imu.accel_frd_m_s2[0]
+        up < top_m ? std::max(0.0, climb.load() * hover_ + 0.05 * imu.accel_frd_m_s2[0])
                    : std::clamp(hover_ * (1.0 + 0.5 * (top_m - up) - 0.6 * climb_rate_m_s()), 0.0,
                                 1.8 * hover_);
     for (std::size_t i = 0; i < 4; ++i) c.thrust_n[i] = send_nan ? std::nan("") : thrust;
@@ -241,8 +260,8 @@ TEST(HalSimRealtime, WhenCommandsStopInFlightItLandsSoftlyAndDisarms) {
   ASSERT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready; }, 20s)) << g.logs();
   p.top_m = 1.0;
   p.climb = 1.4;
+  p.answering = true;  // an arm before the pipeline answers is refused (see the NaN test)
   ASSERT_TRUE(p.arm()) << g.logs();
-  p.answering = true;
   ASSERT_TRUE(p.spin_until([&] { return p.altitude_m() > 1.0; }, 20s)) << g.logs();
   // Settle into a hover first: the PX4-style landing takes over from there.
   p.spin_until([&] { return std::abs(p.climb_rate_m_s()) < 0.2; }, 10s);
@@ -270,9 +289,16 @@ TEST(HalSimRealtime, NanCommandsAreRejectedCountedAndNeverFly) {
   g.start(kHalSim, "cyclonedds", {"--realtime"});
   Pipeline p(bus::QosProfile::kRealtime);
   ASSERT_TRUE(p.wait_status([](const msg::HalStatus& s) { return s.ready; }, 20s)) << g.logs();
-  ASSERT_TRUE(p.arm());
+  // Answered only with NaN, the HAL has no command to fly: it will not arm.
   p.send_nan = true;
   p.answering = true;
+  EXPECT_EQ(p.arm_answer(), "no recent actuator_command: the pipeline is not answering")
+      << g.logs();
+  // Armed on good commands at zero thrust; then NaN, which the watchdog sees as silence.
+  p.climb = 0.0;
+  p.send_nan = false;
+  ASSERT_TRUE(p.arm()) << g.logs();
+  p.send_nan = true;
   ASSERT_TRUE(
       p.wait_status([](const msg::HalStatus& s) { return s.rejected_commands >= 100; }, 20s))
       << g.logs();

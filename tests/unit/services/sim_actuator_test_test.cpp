@@ -33,10 +33,17 @@ struct Bench {
   std::string reason;
 
   std::uint8_t send(const msg::Command& c) { return hal.on_command(c, reason); }
+  // Steps as a graph does, the pipeline answering each imu with a motors-safe command, so an
+  // arm after it is not refused for want of one.
   void run_s(double s) {
     const int steps = static_cast<int>(std::lround(s / hal.core().dt_s()));
     for (int k = 0; k < steps; ++k) {
-      hal.sense();
+      const SimHal::Outputs& out = hal.sense();
+      msg::ActuatorCommand safe{};
+      safe.hdr = {hal.now_ns(), out.imu.hdr.stamp_ns, static_cast<std::uint64_t>(k) + 1,
+                  hal.clock_id()};
+      safe.rotor_count = static_cast<std::uint8_t>(vehicle.rotors.size());
+      hal.on_actuator_command(safe);
       hal.advance();
     }
   }
@@ -60,7 +67,7 @@ TEST(SimActuatorTest, AMotorSpinsAloneWithThePropsOffAndStopsAfterItsDuration) {
   EXPECT_FALSE(b.hal.actuator_test_running());
   EXPECT_TRUE(b.hal.core().props_fitted());
   EXPECT_LT(b.actuators().thrust_n[2], 0.05) << "stopped after 1 s";
-  EXPECT_EQ(b.send(plain(msg::CMD_ARM)), msg::ACK_ACCEPTED);
+  EXPECT_EQ(b.send(plain(msg::CMD_ARM)), msg::ACK_ACCEPTED) << b.reason;
 }
 
 TEST(SimActuatorTest, AServoTurnsAloneAndNoMotorRuns) {
@@ -89,7 +96,8 @@ TEST(SimActuatorTest, RefusedArmedAndForRequestsOutsideTheVehicleFile) {
   EXPECT_FALSE(b.hal.actuator_test_running());
   EXPECT_TRUE(b.hal.core().props_fitted());
 
-  ASSERT_EQ(b.send(plain(msg::CMD_ARM)), msg::ACK_ACCEPTED);
+  b.run_s(0.01);
+  ASSERT_EQ(b.send(plain(msg::CMD_ARM)), msg::ACK_ACCEPTED) << b.reason;
   EXPECT_EQ(b.send(actuator_test(0, 0.2, 0, 1.0)), msg::ACK_REJECTED);
   EXPECT_NE(b.reason.find("armed"), std::string::npos) << b.reason;
 }

@@ -170,6 +170,8 @@ TEST(SimDriver, RealTimeFollowsTheWallClockAndCapsTheCatchUp) {
 struct ArmedRig : Rig {
   explicit ArmedRig(std::chrono::nanoseconds stall_excused_from)
       : Rig(false, 1000.0, 200ms, stall_excused_from) {
+    // The pipeline answers the first step, or the arm is refused.
+    driver->on_actuator_command(answer_to(sink.imu_stamps.back()), t0);
     msg::Command arm;
     arm.kind = msg::CMD_ARM;
     std::string reason;

@@ -47,6 +47,13 @@ struct Fixture {
     std::string reason;
     return hal->on_command(c, reason);
   }
+  // Arms as a graph does: the pipeline answers the step before (motors safe), then the arm.
+  std::uint8_t arm() {
+    hal->sense();
+    hal->on_actuator_command(answer(*hal, 0.0, false));
+    hal->advance();
+    return send(command(msg::CMD_ARM));
+  }
   // Flies `steps` steps answering each with `thrust` (or not answering when negative).
   void fly(int steps, double thrust) {
     for (int k = 0; k < steps; ++k) {
@@ -78,7 +85,7 @@ TEST(SimHal, RestsOnTheGroundDisarmedAndItsImuFeelsGravity) {
 
 TEST(SimHal, ArmedItClimbsOnTheCommandedThrustAndDisarmIsRefusedInTheAir) {
   Fixture f;
-  EXPECT_EQ(f.send(command(msg::CMD_ARM)), msg::ACK_ACCEPTED);
+  EXPECT_EQ(f.arm(), msg::ACK_ACCEPTED);
   f.fly(1500, 1.3 * f.hover());
   EXPECT_LT(f.z(), -0.3);
   EXPECT_FALSE(f.hal->status().on_ground);
@@ -91,7 +98,7 @@ TEST(SimHal, ArmedItClimbsOnTheCommandedThrustAndDisarmIsRefusedInTheAir) {
 
 TEST(SimHal, KillStopsTheMotorsAtOnceEvenInTheAir) {
   Fixture f;
-  f.send(command(msg::CMD_ARM));
+  f.arm();
   f.fly(1000, 1.3 * f.hover());
   const double climbing_vz = f.hal->core().state().velocity_ned_m_s.z();
   EXPECT_EQ(f.send(command(msg::CMD_KILL)), msg::ACK_ACCEPTED);
@@ -111,9 +118,36 @@ TEST(SimHal, ArmingInTheAirIsRefused) {
   EXPECT_EQ(reason, "not on the ground");
 }
 
+// In real time an arm waits for the pipeline: the watchdog would take an arm without commands
+// back one command timeout later. In lockstep time waits for the pipeline instead.
+TEST(SimHal, InRealTimeAnArmIsRefusedUntilThePipelineAnswers) {
+  Fixture f;
+  std::string reason;
+  EXPECT_EQ(f.hal->on_command(command(msg::CMD_ARM), reason), msg::ACK_REJECTED);
+  EXPECT_EQ(reason, "no recent actuator_command: the pipeline is not answering");
+  f.hal->sense();
+  msg::ActuatorCommand nan = answer(*f.hal, 0.0, false);
+  nan.tilt_rad[1] = std::nan("");
+  f.hal->on_actuator_command(nan);  // refused by the gate: no answer
+  f.hal->advance();
+  EXPECT_EQ(f.send(command(msg::CMD_ARM)), msg::ACK_REJECTED);
+  EXPECT_EQ(f.arm(), msg::ACK_ACCEPTED);
+  EXPECT_TRUE(f.hal->armed());
+  EXPECT_EQ(f.send(command(msg::CMD_DISARM)), msg::ACK_ACCEPTED);
+  // Answers that stopped 60 ms ago are no longer a pipeline answering.
+  f.fly(1, 0.0);
+  f.fly(60, -1.0);
+  EXPECT_EQ(f.send(command(msg::CMD_ARM)), msg::ACK_REJECTED);
+  f.fly(1, 0.0);
+  EXPECT_EQ(f.send(command(msg::CMD_ARM)), msg::ACK_ACCEPTED);
+
+  Fixture lockstep(true);
+  EXPECT_EQ(lockstep.send(command(msg::CMD_ARM)), msg::ACK_ACCEPTED);
+}
+
 TEST(SimHal, ANanCommandIsRejectedAndTheLastGoodOneFlies) {
   Fixture f;
-  f.send(command(msg::CMD_ARM));
+  f.arm();
   f.fly(200, 1.3 * f.hover());
   f.hal->sense();
   msg::ActuatorCommand bad = answer(*f.hal, 1.3 * f.hover());
@@ -129,7 +163,7 @@ TEST(SimHal, ANanCommandIsRejectedAndTheLastGoodOneFlies) {
 
 TEST(SimHal, CommandsThatStopInFlightBringThePx4StyleLandingThenDisarm) {
   Fixture f;
-  f.send(command(msg::CMD_ARM));
+  f.arm();
   f.fly(1500, 1.3 * f.hover());
   f.fly(300, f.hover());
   ASSERT_LT(f.z(), -0.5);
@@ -150,7 +184,7 @@ TEST(SimHal, CommandsThatStopInFlightBringThePx4StyleLandingThenDisarm) {
 
 TEST(SimHal, CommandsThatStopOnTheGroundDisarm) {
   Fixture f;
-  f.send(command(msg::CMD_ARM));
+  f.arm();
   f.fly(200, -1.0);
   EXPECT_FALSE(f.hal->armed());
   EXPECT_FALSE(f.hal->fallback_engaged());
@@ -158,7 +192,7 @@ TEST(SimHal, CommandsThatStopOnTheGroundDisarm) {
 
 TEST(SimHal, ArmedOnTheGroundWithMotorsOffItDisarmsAfterTwoSeconds) {
   Fixture f;
-  f.send(command(msg::CMD_ARM));
+  f.arm();
   for (int k = 0; k < 1900; ++k) {
     f.hal->sense();
     f.hal->on_actuator_command(answer(*f.hal, 0.0, false));
@@ -217,7 +251,7 @@ TEST(SimHal, TheSameSeedRepeatsBitForBit) {
     f.options.seed = seed;
     f.options.scenario.gusts = {0.5, 1.0};
     f.hal = std::make_unique<SimHal>(f.vehicle, f.options);
-    f.send(command(msg::CMD_ARM));
+    f.arm();
     std::vector<double> trace;
     for (int k = 0; k < 2000; ++k) {
       const SimHal::Outputs& out = f.hal->sense();

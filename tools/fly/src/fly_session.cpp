@@ -462,7 +462,8 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     } else {
       if (!set_allocator() || !set_mode()) return false;
     }
-    // The estimator needs its first poses before the controller lets it arm.
+    // The estimator needs its first poses before the controller lets it arm, and in real time
+    // the HAL its first actuator_commands.
     std::optional<msg::CommandAck> armed;
     for (int attempt = 0; attempt < 60; ++attempt) {
       armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {o.hal});

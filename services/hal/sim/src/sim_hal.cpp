@@ -230,6 +230,13 @@ std::uint8_t SimHal::on_command(const msg::Command& cmd, std::string& reason) {
         reason = "not on the ground";
         return msg::ACK_REJECTED;
       }
+      // In real time an arm before the pipeline answers would be taken back by the watchdog
+      // one command timeout later; refused, the sender hears why and can try again. In lockstep
+      // time waits for the pipeline, so there is nothing to refuse.
+      if (!options_.lockstep && !watchdog_.fresh(now_ns())) {
+        reason = "no recent actuator_command: the pipeline is not answering";
+        return msg::ACK_REJECTED;
+      }
       armed_ = true;
       idle_on_ground_s_ = 0.0;
       gate_.reset();

@@ -49,7 +49,9 @@ struct SimHalOptions {
 // when the vehicle is armed and airborne and its commands have gone (real time: older than
 // command_timeout_s in data time; lockstep: fallback_after_missed missed steps); on the ground
 // the same loss disarms. Once engaged it lands, stops the motors and disarms, and ignores
-// actuator commands until then, as PX4 does after an offboard loss.
+// actuator commands until then, as PX4 does after an offboard loss. In real time an arm is
+// refused until a valid command has come within command_timeout_s: the same watchdog would
+// disarm it again at once.
 class SimHal {
  public:
   SimHal(const model::VehicleSpec& vehicle, const SimHalOptions& options);

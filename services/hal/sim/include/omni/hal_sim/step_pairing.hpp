@@ -78,6 +78,8 @@ class CommandWatchdog {
     return seen_ && now_ns > reference_ns_ &&
            now_ns - reference_ns_ > static_cast<std::uint64_t>(limit_ns_);
   }
+  // A command is in hand and not yet stale: the pipeline is answering.
+  bool fresh(std::uint64_t now_ns) const { return seen_ && !stale(now_ns); }
   void reset() { seen_ = false; }
 
  private:
