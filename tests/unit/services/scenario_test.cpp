@@ -68,9 +68,14 @@ TEST(Scenario, MistakesAreNamedByTheirField) {
             std::string::npos);
   EXPECT_NE(error_of("mocap: {dropout_mode: sometimes}").find("mocap.dropout_mode"),
             std::string::npos);
-  EXPECT_NE(error_of("mocap: {dropouts: [{t0_s: 3, t1_s: 2}]}").find("mocap.scheduled_dropouts"),
+  // The cross-field checks of the sensor configs name the field as the file spells it.
+  EXPECT_NE(error_of("mocap: {dropouts: [{t0_s: 1, t1_s: 2}, {t0_s: 3, t1_s: 2}]}")
+                .find("mocap.dropouts[1]: t0_s must be < t1_s"),
             std::string::npos)
-      << error_of("mocap: {dropouts: [{t0_s: 3, t1_s: 2}]}");
+      << error_of("mocap: {dropouts: [{t0_s: 1, t1_s: 2}, {t0_s: 3, t1_s: 2}]}");
+  EXPECT_NE(error_of("mocap: {dropout_gap_frames: [5, 4]}").find("mocap.dropout_gap_frames: "),
+            std::string::npos)
+      << error_of("mocap: {dropout_gap_frames: [5, 4]}");
   EXPECT_NE(error_of("imu: {rate_hz: .nan}").find("imu.rate_hz"), std::string::npos);
   EXPECT_NE(error_of("wind: [1, 2]").find("wind"), std::string::npos);
 }

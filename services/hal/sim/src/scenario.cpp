@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <span>
 #include <sstream>
 
 #include "omni/model/field_reader.hpp"
@@ -155,11 +156,33 @@ void parse_mocap(const FieldReader& r, const YAML::Node& n, const std::string& f
   });
 }
 
-// The sensor configs have their own cross-field checks; report them against the file.
-void check_sensor(const FieldReader& r, const std::string& section, const std::string& problem) {
-  if (!problem.empty())
-    r.fail(section + "." + problem.substr(0, problem.find(':')),
-           problem.substr(problem.find(':') + 2));
+// Where a scenario file spells a sensor config's field otherwise (in other units, or one list
+// for two fields).
+struct FileSpelling {
+  std::string_view config;
+  std::string_view file;
+};
+constexpr FileSpelling kMocapSpellings[] = {
+    {"scheduled_dropouts", "dropouts"},
+    {"dropout_gap_min_frames", "dropout_gap_frames"},
+    {"dropout_gap_max_frames", "dropout_gap_frames"},
+    {"attitude_sigma_rad", "attitude_sigma_deg"},
+    {"outlier_attitude_rad", "outlier_attitude_deg"},
+};
+
+// The sensor configs have their own cross-field checks; report them against the file, by the
+// name the file gives the field.
+void check_sensor(const FieldReader& r, const std::string& section, const std::string& problem,
+                  std::span<const FileSpelling> spellings = {}) {
+  if (problem.empty()) return;
+  std::string field = problem.substr(0, problem.find(':'));
+  for (const FileSpelling& s : spellings) {
+    if (field.starts_with(s.config)) {
+      field.replace(0, s.config.size(), s.file);
+      break;
+    }
+  }
+  r.fail(section + "." + field, problem.substr(problem.find(':') + 2));
 }
 
 }  // namespace
@@ -199,7 +222,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
     r.fail("", std::string("unexpected YAML error: ") + error.what());
   }
   check_sensor(r, "imu", validate(s.imu));
-  check_sensor(r, "mocap", validate(s.mocap));
+  check_sensor(r, "mocap", validate(s.mocap), kMocapSpellings);
   return s;
 }
 
