@@ -577,7 +577,17 @@ void Controller::on_health(const msg::Health& h) {
       return;
     }
   }
-  if (hashes_.size() < 64) hashes_.push_back({service, hash, now_s_});
+  // Bounded, and a full table makes room by forgetting the service heard longest ago: a flood
+  // of made-up names must not keep a real service with another schema out of the check.
+  constexpr std::size_t kMaxServices = 64;
+  if (hashes_.size() < kMaxServices) {
+    hashes_.push_back({service, hash, now_s_});
+    return;
+  }
+  auto oldest = std::min_element(hashes_.begin(), hashes_.end(), [](const auto& a, const auto& b) {
+    return a.heard_s < b.heard_s;
+  });
+  *oldest = {service, hash, now_s_};
 }
 
 const char* Controller::arming_refusal() {

@@ -216,6 +216,24 @@ TEST(FlightModes, ArmingIsRefusedWithTheReason) {
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   }
   {
+    // A flood of made-up service names fills the table; a real service with another schema,
+    // heard after it, is still checked.
+    Harness h;
+    msg::Health fake;
+    fake.schema_hash.assign(msg::schema_hash());
+    for (int i = 0; i < 200; ++i) {
+      fake.service.assign("fake-" + std::to_string(i));
+      h.ctl.on_health(fake);
+    }
+    h.step(1);
+    msg::Health other;
+    other.service.assign("estimator");
+    other.schema_hash.assign("deadbeef");
+    h.ctl.on_health(other);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    EXPECT_NE(h.why().find("schema hash mismatch: estimator"), std::string::npos) << h.why();
+  }
+  {
     Controller fresh(x500(), {}, msg::schema_hash());
     msg::Command arm;
     arm.kind = msg::CMD_ARM;
