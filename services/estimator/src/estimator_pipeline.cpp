@@ -55,6 +55,15 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   imu_order_.restart();
   newest_mocap_seq_ = 0;
   status_due_ = true;
+  if (has_early_pose_) {
+    has_early_pose_ = false;
+    if (early_pose_.hdr.clock_id == clock_id) {
+      take_mocap(early_pose_, sink);
+    } else {
+      ++counters_.mocap_rejected;
+      sink.rejected("mocap_pose", "clock_id is not the imu's");
+    }
+  }
   return true;
 }
 
@@ -110,7 +119,20 @@ void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink)
     ++counters_.repeats;
     return;
   }
-  follow_clock(pose.hdr.clock_id, sink);
+  if (have_clock_ && pose.hdr.clock_id != clock_id_) {
+    if (has_early_pose_) {
+      ++counters_.mocap_rejected;
+      sink.rejected("mocap_pose", "clock_id is not the imu's");
+    }
+    early_pose_ = pose;
+    has_early_pose_ = true;
+    return;
+  }
+  follow_clock(pose.hdr.clock_id, sink);  // the first sample of all names the clock
+  take_mocap(pose, sink);
+}
+
+void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sink) {
   // The imu names the pose by seq whatever its content, so a refused pose still counts as
   // arrived; otherwise its imu would wait for ever.
   if (lockstep_ && pose.hdr.seq > newest_mocap_seq_) newest_mocap_seq_ = pose.hdr.seq;

@@ -210,6 +210,31 @@ TEST(EstimatorPipeline, ANewClockIdStartsOver) {
   EXPECT_EQ(sink.states.back().reset_count, 2u);
 }
 
+// Only the HAL's imu names the time base: a pose on another clock (a second mocap source, a
+// process left over from another run) is refused and counted, and the filter flies on.
+TEST(EstimatorPipeline, APoseOnAnotherClockIsRefusedAndDoesNotStartOver) {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 100, imu_seq, pose_seq);
+  ASSERT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  const std::uint32_t resets = sink.states.back().reset_count;
+  std::uint64_t stranger_seq = 0;
+  for (std::uint64_t t = 100; t < 200; t += 20) {
+    est.on_mocap(pose_at(5 * kMs, ++stranger_seq, 3.0, kClock + 5), sink);
+    feed(est, sink, t, 20, imu_seq, pose_seq);
+  }
+  EXPECT_EQ(est.counters().clock_changes, 0u);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(sink.states.back().reset_count, resets);
+  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock);
+  EXPECT_NEAR(sink.states.back().position_ned_m[0], 0.0, 0.05) << "the stranger's 3 m unused";
+  // Each stranger pose but the newest, which is kept in case an imu on its clock follows.
+  EXPECT_EQ(est.counters().mocap_rejected, 4u);
+  ASSERT_FALSE(sink.rejections.empty());
+  EXPECT_EQ(sink.rejections.back(), "mocap_pose: clock_id is not the imu's");
+}
+
 TEST(EstimatorPipeline, StatusGoesOutAtTenHertzOfDataTime) {
   EstimatorPipeline est;
   Collect sink;
@@ -241,6 +266,29 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
   Collect rt_sink;
   rt.on_imu(imu_at(0, 1, 1), rt_sink);
   EXPECT_EQ(rt_sink.states.size(), 1u);
+}
+
+// A HAL swapped in lockstep: its first pose may overtake its first imu. The pose waits for the
+// imu that moves the pipeline to its clock, and the imu, which names it, is answered at once.
+TEST(EstimatorPipelineLockstep, ANewHalsFirstPoseMayComeBeforeItsFirstImu) {
+  EstimatorPipeline est({}, /*lockstep=*/true);
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  feed(est, sink, 0, 40, imu_seq, pose_seq);
+  ASSERT_EQ(sink.states.size(), 40u);
+  est.on_mocap(pose_at(0, 1, 0.0, kClock + 1), sink);
+  EXPECT_EQ(est.counters().clock_changes, 0u);
+  est.on_imu(imu_at(0, 1, /*mocap_seq=*/1, kClock + 1), sink);
+  ASSERT_EQ(sink.states.size(), 41u) << "not held for a pose that already came";
+  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock + 1);
+  EXPECT_EQ(est.counters().clock_changes, 1u);
+  EXPECT_EQ(est.counters().mocap_rejected, 0u);
+  imu_seq = 1;
+  pose_seq = 1;
+  feed(est, sink, 1, 100, imu_seq, pose_seq, kClock + 1);
+  EXPECT_EQ(sink.states.size(), 141u);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(est.counters().hold_overflows, 0u);
 }
 
 // A lockstep HAL says its first step again until the graph answers it: whatever of it got

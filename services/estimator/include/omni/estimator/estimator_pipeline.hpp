@@ -10,6 +10,11 @@
 // counted); the filter then fuses exactly the poses up to that seq, so arrival order never
 // changes the result. In real time nothing waits: each imu fuses what has arrived.
 //
+// Only the imu, the HAL's own stream, moves the pipeline to a new clock_id (DESIGN.md §2): a
+// pose on another clock (a second mocap source, a process left from another run) is refused,
+// not taken as a new time base that would restart the filter in flight. The newest such pose
+// is kept, for a new HAL whose first pose overtakes its first imu.
+//
 // estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
 // in lockstep and costs nothing per sample.
 
@@ -48,7 +53,7 @@ class PipelineSink {
 
 struct PipelineCounters {
   std::uint64_t imu_rejected = 0;
-  std::uint64_t mocap_rejected = 0;     // bad values, non-monotonic or wrong-clock stamps
+  std::uint64_t mocap_rejected = 0;     // bad values, non-monotonic stamps, a clock not the imu's
   std::uint64_t mocap_not_tracked = 0;  // tracking_valid = false: not fused, not an error
   std::uint64_t clock_changes = 0;
   std::uint64_t held = 0;            // imu held in lockstep for its mocap_pose
@@ -74,6 +79,7 @@ class EstimatorPipeline {
 
  private:
   bool follow_clock(std::uint32_t clock_id, PipelineSink& sink);
+  void take_mocap(const msg::MocapPose& pose, PipelineSink& sink);
   void process_imu(const msg::Imu& imu, PipelineSink& sink);
   void release_held(PipelineSink& sink);
   void answer(const msg::Imu& imu, PipelineSink& sink);
@@ -84,6 +90,10 @@ class EstimatorPipeline {
   PipelineCounters counters_;
   bool have_clock_ = false;
   std::uint32_t clock_id_ = 0;
+  // The newest pose on a clock the imu has not named (yet): a new HAL's first pose may come
+  // before its first imu, and is taken once that imu switches the clock.
+  bool has_early_pose_ = false;
+  msg::MocapPose early_pose_{};
   // The newest imu and pose heard, and the answer to the newest imu run, for repeats.
   msg::RepeatFilter imu_heard_;
   msg::RepeatFilter pose_heard_;
