@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     return std::make_shared<allocator::AllocatorPipeline>(*loaded_vehicle, options);
   });
   if (!pipeline_ptr) return runtime::ServiceMain::kBadConfig;
+  if (svc.checking()) return svc.checked();
   allocator::AllocatorPipeline& pipeline = **pipeline_ptr;
 
   auto cmd_pub = svc.node().publish(bus::topics::actuator_command);

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
     return controller::load_controller_config(path);
   });
   if (!config) return runtime::ServiceMain::kBadConfig;
+  if (svc.checking()) return svc.checked();
 
   controller::Controller ctl(*vehicle, *config, msg::schema_hash());
   const double envelope = ctl.cascade().limits().level_lateral_accel_m_s2;

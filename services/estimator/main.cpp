@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
   add_natnet_flags(svc.app(), natnet_flags);
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  const bool lockstep = svc.node().options().profile == bus::QosProfile::kLockstep;
+  const bool lockstep = svc.node_options().profile == bus::QosProfile::kLockstep;
   const auto pipeline = svc.load([&] {
     const estimator::PipelineConfig config = config_file.empty()
                                                  ? estimator::PipelineConfig{}
@@ -192,6 +192,18 @@ int main(int argc, char** argv) {
     return std::make_shared<estimator::EstimatorPipeline>(config, lockstep);
   });
   if (!pipeline) return runtime::ServiceMain::kBadConfig;
+  if (mocap_source == "natnet" && lockstep) {
+    spdlog::error("--mocap-source natnet streams in real time; it cannot run in lockstep");
+    return runtime::ServiceMain::kBadConfig;
+  }
+  using Ros2PoseTopic = decltype(bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(""));
+  std::optional<Ros2PoseTopic> ros2_pose_topic;
+  if (mocap_source == "ros2") {
+    ros2_pose_topic = svc.load(
+        [&] { return bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(ros2_topic); });
+    if (!ros2_pose_topic) return runtime::ServiceMain::kBadConfig;
+  }
+  if (svc.checking()) return svc.checked();
   estimator::EstimatorPipeline& est = **pipeline;
   BusSink sink(svc);
   svc.node().subscribe(bus::topics::imu, [&](const msg::Imu& imu) {
@@ -211,9 +223,7 @@ int main(int argc, char** argv) {
     svc.node().subscribe(bus::topics::mocap_pose,
                          [&](const msg::MocapPose& pose) { est.on_mocap(pose, sink); });
   } else if (mocap_source == "ros2") {
-    const auto topic = svc.load(
-        [&] { return bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(ros2_topic); });
-    if (!topic) return runtime::ServiceMain::kBadConfig;
+    const auto& topic = ros2_pose_topic;
     const auto max_age_ns = static_cast<std::uint64_t>(std::llround(ros2_max_age_ms * 1e6));
     svc.node().subscribe(*topic, [&, max_age_ns](const geometry_msgs::msg::dds_::PoseStamped_& m) {
       timespec rt{};
@@ -238,10 +248,6 @@ int main(int argc, char** argv) {
       est.on_mocap(pose, sink);
     });
   } else {
-    if (lockstep) {
-      spdlog::error("--mocap-source natnet streams in real time; it cannot run in lockstep");
-      return runtime::ServiceMain::kBadConfig;
-    }
     estimator::natnet::DecoderConfig dc;
     dc.rigid_body_id = natnet_flags.rigid_body_id;
     dc.rigid_body_name = natnet_flags.rigid_body_name;

@@ -58,6 +58,32 @@ TEST(LaunchErrors, CheckPrintsThePlanWithTheBuildTreeBinaries) {
   ASSERT_NE(hal, std::string::npos) << r.output;
   EXPECT_NE(r.output.find("omni-hal-sim --seed=4", hal), std::string::npos) << r.output;
   EXPECT_LT(r.output.find("estimator: /"), hal) << r.output;
+  // Each service checked itself, with the graph's arguments.
+  for (const char* s : {"estimator", "controller", "allocator", "hal-sim"}) {
+    EXPECT_NE(r.output.find(std::string("  ") + s + ": check passed"), std::string::npos)
+        << s << "\n"
+        << r.output;
+  }
+}
+
+// A bad config file is found by --check, named with its service, before anything starts.
+TEST(LaunchErrors, CheckRunsEachServicesOwnCheckAndNamesTheOneThatFails) {
+  TempFile config("attitude: {roll_p: -1}\n");
+  TempFile graph(
+      "graph: g\n"
+      "services:\n"
+      "  - {name: estimator, binary: omni-estimator}\n"
+      "  - {name: controller, binary: omni-controller, args: [--config, " +
+      config.path() +
+      "]}\n"
+      "  - {name: mute, binary: sleep, args: ['60']}\n");
+  const RunResult r = launch_once({graph.path(), "--check"});
+  EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
+  EXPECT_NE(r.output.find("controller fails its check"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(config.path() + ": attitude.roll_p"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  estimator: check passed"), std::string::npos) << r.output;
+  // `sleep` has no --check: it is looked up, never run with arguments it does not know.
+  EXPECT_NE(r.output.find("  mute: no --check, not run"), std::string::npos) << r.output;
 }
 
 TEST(LaunchErrors, ABadFlagExits2) {

@@ -461,6 +461,21 @@ TEST(HalPx4Flags, BadConfigIsAClearError) {
   ASSERT_TRUE(f.exit_code);
   EXPECT_NE(*f.exit_code, 0) << f.output;
   EXPECT_NE(f.output.find("stale-fallback"), std::string::npos) << f.output;
+
+  // --check judges the same and exits without joining the bus: 0 on good flags, 2 on a bad
+  // vehicle, or on --lockstep without the lockstep QoS.
+  auto check = base_args(OMNI_BIN_HAL_PX4);
+  check.push_back("--check");
+  const auto good = run(check, std::chrono::seconds(30));
+  EXPECT_EQ(good.exit_code.value_or(-1), 0) << good.output;
+  EXPECT_NE(good.output.find("omni-hal-px4: check passed"), std::string::npos) << good.output;
+  bad_vehicle.push_back("--check");
+  EXPECT_EQ(run(bad_vehicle, std::chrono::seconds(30)).exit_code.value_or(-1), 2);
+  check.push_back("--lockstep");
+  const auto unpaired = run(check, std::chrono::seconds(30));
+  EXPECT_EQ(unpaired.exit_code.value_or(-1), 2) << unpaired.output;
+  EXPECT_NE(unpaired.output.find("--lockstep needs --qos-profile lockstep"), std::string::npos)
+      << unpaired.output;
 }
 
 }  // namespace

@@ -28,6 +28,8 @@ add_library(omni_launch STATIC
   src/child_process.cpp
   src/health_watch.cpp
   src/launcher_child.cpp
+  src/service_check.cpp
+  src/service_environment.cpp
   src/supervisor.cpp)
 target_link_libraries(omni_launch PUBLIC omni_launch_spec omni_bus PRIVATE spdlog::spdlog)
 

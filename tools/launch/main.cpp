@@ -8,11 +8,16 @@
 #include "omni/launch/cpu_list.hpp"
 #include "omni/launch/graph_file.hpp"
 #include "omni/launch/overrides.hpp"
+#include "omni/launch/service_check.hpp"
 #include "omni/launch/start_order.hpp"
 #include "omni/launch/supervisor.hpp"
 #include "omni/runtime/logging.hpp"
 
 namespace {
+
+// A service's own check loads a few files and exits: ten seconds is generous even on a loaded
+// companion computer.
+constexpr std::chrono::milliseconds kCheckTimeout{10000};
 
 // --check: what would run, without starting anything.
 void print_plan(const omni::launch::GraphSpec& g, const std::vector<std::string>& bin_dirs) {
@@ -72,7 +77,9 @@ int main(int argc, char** argv) {
                  "(the real-time pipeline on one CPU: docs/companion.md)");
   app.add_option("--ready-file", options.ready_file,
                  "Write 'NAME PID' lines here once the graph is up (and after each restart)");
-  app.add_flag("--check", check, "Check the graph file and the binaries, print the plan, exit");
+  app.add_flag("--check", check,
+               "Check the graph file, the binaries and each service's flags and files (its own "
+               "--check), print the plan, exit");
   app.footer(
       "Exit status: 0 stopped by SIGINT/SIGTERM, 1 bring-up failed, 2 bad graph file, "
       "flag or binary, 3 every service ended and some failed.");
@@ -94,7 +101,18 @@ int main(int argc, char** argv) {
     check_cpus(graph, allowed_cpus());
     if (check) {
       print_plan(graph, options.bin_dirs);
-      return 0;
+      int failed = 0;
+      for (const ServiceCheck& c : check_services(graph, options.bin_dirs, kCheckTimeout)) {
+        if (!c.supported) {
+          std::cout << "  " << c.service << ": no --check, not run\n";
+        } else if (c.passed) {
+          std::cout << "  " << c.service << ": check passed\n";
+        } else {
+          ++failed;
+          std::cerr << "omni-launch: " << c.service << " fails its check:\n" << c.output;
+        }
+      }
+      return failed == 0 ? 0 : kExitBadGraph;
     }
   } catch (const std::exception& e) {
     std::cerr << "omni-launch: " << e.what() << "\n";

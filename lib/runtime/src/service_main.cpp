@@ -18,6 +18,9 @@ ServiceMain::ServiceMain(std::string name, std::string description)
     : name_(std::move(name)), app_(std::move(description), "omni-" + name_) {
   add_common_flags(app_, flags_);
   app_.add_option("--name", name_, "Service name in health (default: " + name_ + ")");
+  app_.add_flag("--check", check_only_,
+                "Check the flags, the environment and the files, then exit (0: they would "
+                "start) without joining the bus");
 }
 
 ServiceMain::~ServiceMain() = default;
@@ -36,7 +39,9 @@ std::optional<int> ServiceMain::parse(int argc, char** argv) {
   }
   try {
     init_logging(name_, flags_.log_level);
-    const bus::NodeOptions options = resolve_node_options(flags_);
+    node_options_ = resolve_node_options(flags_);
+    if (check_only_) return std::nullopt;
+    const bus::NodeOptions& options = node_options_;
     bus::install_shutdown_handlers();
     node_ = std::make_unique<bus::Node>(name_, options);
     health_ = std::make_unique<HealthReporter>(*node_, name_);
@@ -51,6 +56,13 @@ std::optional<int> ServiceMain::parse(int argc, char** argv) {
     return 1;
   }
   return std::nullopt;
+}
+
+int ServiceMain::checked() const {
+  std::cout << "omni-" << name_ << ": check passed (" << bus::to_string(node_options_.backend)
+            << " domain " << node_options_.domain << ", " << bus::to_string(node_options_.profile)
+            << " QoS)\n";
+  return 0;
 }
 
 void ServiceMain::report_error(const char* what) const {

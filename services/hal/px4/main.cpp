@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
                  "every rule runs in data time (needs --qos-profile lockstep)");
   mode->add_flag("--realtime{false}", options.lockstep, "PX4 time by time sync (the default)");
   if (auto rc = svc.parse(argc, argv)) return *rc;
-  if (options.lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
+  if (options.lockstep && svc.node_options().profile != bus::QosProfile::kLockstep) {
     spdlog::error("--lockstep needs --qos-profile lockstep: a best-effort stream may drop a step");
     return runtime::ServiceMain::kBadConfig;
   }
@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
   options.link.fallback =
       fallback == "hold" ? hal_px4::StaleFallback::kHold : hal_px4::StaleFallback::kLand;
   options.link.target_system = static_cast<std::uint8_t>(target_system);
+  // The link itself is built on the node, so a check ends with the flags and the vehicle.
+  if (svc.checking()) return svc.checked();
   const auto service = svc.load([&] {
     return std::make_unique<hal_px4::HalPx4Service>(svc.node(), svc.health(), *vehicle, options);
   });

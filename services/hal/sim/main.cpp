@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
       ->check(omni::runtime::finite_range(0.0, 1e6));
   if (auto rc = svc.parse(argc, argv)) return *rc;
 
-  if (lockstep && svc.node().options().profile != bus::QosProfile::kLockstep) {
+  if (lockstep && svc.node_options().profile != bus::QosProfile::kLockstep) {
     spdlog::error(
         "--lockstep needs --qos-profile lockstep (or OMNI_QOS_PROFILE=lockstep) on "
         "every service: a best-effort stream may drop the step being waited for");
@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
   const auto hal_ptr =
       svc.load([&] { return std::make_unique<hal_sim::SimHal>(*vehicle, options); });
   if (!hal_ptr) return runtime::ServiceMain::kBadConfig;
+  if (svc.checking()) return svc.checked();
   hal_sim::SimHal& hal = **hal_ptr;
 
   auto& node = svc.node();

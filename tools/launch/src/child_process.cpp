@@ -1,6 +1,7 @@
 #include "omni/launch/child_process.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -121,6 +122,38 @@ SpawnedChild spawn_child(const SpawnRequest& request) {
   }
   ::fcntl(out[0], F_SETFL, ::fcntl(out[0], F_GETFL) | O_NONBLOCK);
   return SpawnedChild{pid, out[0]};
+}
+
+FinishedChild run_child_to_end(const SpawnRequest& request, std::chrono::milliseconds timeout) {
+  const SpawnedChild child = spawn_child(request);
+  FinishedChild done;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  char buf[4096];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      done.timed_out = true;
+      break;
+    }
+    pollfd p{child.output_fd, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(left.count())) < 0 && errno != EINTR) break;
+    const ssize_t n = ::read(child.output_fd, buf, sizeof buf);
+    if (n > 0) {
+      done.output.append(buf, static_cast<std::size_t>(n));
+    } else if (n == 0) {
+      break;  // every writer closed: the child has ended, or is about to
+    } else if (errno != EAGAIN && errno != EINTR) {
+      break;
+    }
+  }
+  ::close(child.output_fd);
+  if (done.timed_out) ::kill(-child.pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  done.status = exit_status_from_wait(status);
+  return done;
 }
 
 }  // namespace omni::launch

@@ -17,6 +17,7 @@
 #include "omni/bus/qos.hpp"
 #include "omni/launch/binary_search.hpp"
 #include "omni/launch/child_process.hpp"
+#include "omni/launch/service_environment.hpp"
 #include "omni/launch/start_order.hpp"
 #include "omni/msg/health.hpp"
 
@@ -106,17 +107,7 @@ void Supervisor::emit(const std::string& text) const {
 }
 
 std::map<std::string, std::string> Supervisor::environment_for(const Service& s) const {
-  auto env = current_environment();
-  for (const auto& [k, v] : graph_.env) env[k] = v;
-  for (const auto& [k, v] : s.spec->env) env[k] = v;
-  // Last, so the graph's bus settings reach every process whatever a
-  // service's env says; a mixed graph sets a service's `dds:` instead.
-  env["OMNI_DDS"] = s.spec->dds.empty() ? graph_.dds : s.spec->dds;
-  env["OMNI_DOMAIN"] = std::to_string(graph_.domain);
-  env["OMNI_QOS_PROFILE"] = graph_.qos_profile;
-  if (!graph_.log_level.empty()) env["OMNI_LOG_LEVEL"] = graph_.log_level;
-  env["OMNI_RESTART_COUNT"] = std::to_string(s.tracker.restarts());
-  return env;
+  return service_environment(graph_, *s.spec, s.tracker.restarts());
 }
 
 void Supervisor::start(Service& s) {

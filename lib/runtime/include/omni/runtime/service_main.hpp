@@ -30,7 +30,18 @@ class ServiceMain {
   // Parses flags, sets up logging, signal handling, the node and health.
   // Returns the exit code when the process should end now (--help, a bad
   // flag or environment value, DDS failing to start), else nullopt.
+  // With --check nothing of the bus is started: the main loads what it
+  // loads, then returns checked() before it touches node() or health().
   std::optional<int> parse(int argc, char** argv);
+
+  // --check: the flags, the environment and the files the main loads are
+  // judged, and the process exits without joining the bus (omni-launch
+  // --check runs every service so before a flight).
+  bool checking() const { return check_only_; }
+  // Says the check passed and returns the exit code for main.
+  int checked() const;
+  // What the node is, or would be, started with; valid after parse().
+  const bus::NodeOptions& node_options() const { return node_options_; }
 
   bus::Node& node() { return *node_; }
   HealthReporter& health() { return *health_; }
@@ -59,6 +70,8 @@ class ServiceMain {
   std::string name_;
   CLI::App app_;
   CommonFlags flags_;
+  bool check_only_ = false;
+  bus::NodeOptions node_options_;
   std::string vehicle_file_;
   std::unique_ptr<bus::Node> node_;
   std::unique_ptr<HealthReporter> health_;

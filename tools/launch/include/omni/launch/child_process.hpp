@@ -3,6 +3,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
@@ -32,6 +33,16 @@ struct SpawnedChild {
 // synchronous). Call from the thread that will outlive the children: the
 // parent-death signal follows it.
 SpawnedChild spawn_child(const SpawnRequest& request);
+
+struct FinishedChild {
+  ExitStatus status;
+  std::string output;  // stdout and stderr together
+  bool timed_out = false;
+};
+
+// Runs a child as spawn_child does and waits for it to end, for at most `timeout`; a child
+// still running then is killed with its process group.
+FinishedChild run_child_to_end(const SpawnRequest& request, std::chrono::milliseconds timeout);
 
 // Marks every descriptor above stderr close-on-exec, so an exec'd child starts with stdin,
 // stdout and stderr only. Async-signal-safe: for use between fork and exec.

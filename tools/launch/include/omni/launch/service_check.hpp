@@ -1,0 +1,29 @@
+#ifndef OMNI_LAUNCH_SERVICE_CHECK_HPP
+#define OMNI_LAUNCH_SERVICE_CHECK_HPP
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "omni/launch/graph_spec.hpp"
+
+namespace omni::launch {
+
+struct ServiceCheck {
+  std::string service;
+  bool supported = false;  // its --help lists --check (every runtime::ServiceMain does)
+  bool passed = false;
+  std::string output;  // what it said, for a failure
+};
+
+// Asks each service of the graph to check itself, with the flags and the environment it would
+// start with (`BINARY ARGS... --check`), so a bad config file or flag is found before a flight
+// rather than at bring-up. A binary without --check (MicroXRCEAgent, a test's `sleep`) is only
+// resolved: it is never run with arguments it does not know.
+std::vector<ServiceCheck> check_services(const GraphSpec& graph,
+                                         const std::vector<std::string>& bin_dirs,
+                                         std::chrono::milliseconds timeout_each);
+
+}  // namespace omni::launch
+
+#endif

@@ -1,0 +1,40 @@
+#include "omni/launch/service_check.hpp"
+
+#include "omni/launch/binary_search.hpp"
+#include "omni/launch/child_process.hpp"
+#include "omni/launch/service_environment.hpp"
+#include "omni/launch/start_order.hpp"
+
+namespace omni::launch {
+
+std::vector<ServiceCheck> check_services(const GraphSpec& graph,
+                                         const std::vector<std::string>& bin_dirs,
+                                         std::chrono::milliseconds timeout_each) {
+  const auto dirs = search_dirs(bin_dirs);
+  std::vector<ServiceCheck> checks;
+  for (const auto i : start_order(graph)) {
+    const ServiceSpec& spec = graph.services[i];
+    ServiceCheck c;
+    c.service = spec.name;
+    SpawnRequest req;
+    req.path = resolve_binary(spec.binary, dirs);
+    req.env = service_environment(graph, spec, 0);
+    req.argv = {req.path, "--help"};
+    const FinishedChild help = run_child_to_end(req, timeout_each);
+    c.supported = !help.timed_out && help.output.find("--check") != std::string::npos;
+    if (c.supported) {
+      req.argv = {req.path};
+      req.argv.insert(req.argv.end(), spec.args.begin(), spec.args.end());
+      req.argv.push_back("--check");
+      const FinishedChild run = run_child_to_end(req, timeout_each);
+      c.passed = !run.timed_out && !run.status.failed();
+      c.output = run.timed_out ? "no answer within " + std::to_string(timeout_each.count()) +
+                                     " ms\n" + run.output
+                               : run.output;
+    }
+    checks.push_back(std::move(c));
+  }
+  return checks;
+}
+
+}  // namespace omni::launch
