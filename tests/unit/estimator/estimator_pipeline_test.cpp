@@ -58,6 +58,18 @@ void feed(EstimatorPipeline& p, PipelineSink& sink, std::uint64_t t0_ms, std::ui
   }
 }
 
+// A pipeline already fed `ms` steps of a vehicle at rest, with the counts to go on feeding it.
+struct Fed {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0;
+  std::uint64_t pose_seq = 0;
+  explicit Fed(std::uint64_t ms, bool lockstep = false) : est({}, lockstep) { more(0, ms); }
+  void more(std::uint64_t t0_ms, std::uint64_t ms, std::uint32_t clock = kClock) {
+    feed(est, sink, t0_ms, ms, imu_seq, pose_seq, clock);
+  }
+};
+
 bool all_finite(const msg::VehicleState& s) {
   for (double v : s.position_ned_m)
     if (!std::isfinite(v)) return false;
@@ -89,17 +101,14 @@ TEST(EstimatorPipeline, AnswersEveryImuCarryingItsOriginEvenUninitialised) {
 }
 
 TEST(EstimatorPipeline, InitialisesFromPosesAndReportsOk) {
-  EstimatorPipeline est;
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 100, imu_seq, pose_seq);
-  const msg::VehicleState& s = sink.states.back();
+  Fed f(100);
+  const msg::VehicleState& s = f.sink.states.back();
   EXPECT_EQ(s.status, msg::ESTIMATE_OK);
   EXPECT_EQ(s.reset_count, 1u);
   EXPECT_NEAR(s.position_ned_m[2], -1.0, 1e-3);
   EXPECT_GT(s.position_var_m2[0], 0.0);
   EXPECT_NEAR(s.angular_velocity_frd_rad_s[0], 0.001, 1e-3);
-  EXPECT_EQ(sink.states.size(), 100u);
+  EXPECT_EQ(f.sink.states.size(), 100u);
 }
 
 TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
@@ -192,56 +201,47 @@ TEST(EstimatorPipeline, TrackingInvalidPosesAreNotFusedNorCountedAsErrors) {
 }
 
 TEST(EstimatorPipeline, ANewClockIdStartsOver) {
-  EstimatorPipeline est;
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 100, imu_seq, pose_seq);
-  ASSERT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  Fed f(100);
+  ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
   // A new HAL: its stamps restart near zero, which would otherwise be "going back".
-  est.on_imu(imu_at(1 * kMs, 1, 0, kClock + 1), sink);
-  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
-  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock + 1);
-  EXPECT_EQ(est.counters().clock_changes, 1u);
-  EXPECT_EQ(est.counters().imu_rejected, 0u);
-  imu_seq = 1;
-  pose_seq = 0;
-  feed(est, sink, 2, 100, imu_seq, pose_seq, kClock + 1);
-  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
-  EXPECT_EQ(sink.states.back().reset_count, 2u);
+  f.est.on_imu(imu_at(1 * kMs, 1, 0, kClock + 1), f.sink);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
+  EXPECT_EQ(f.est.counters().clock_changes, 1u);
+  EXPECT_EQ(f.est.counters().imu_rejected, 0u);
+  f.imu_seq = 1;
+  f.pose_seq = 0;
+  f.more(2, 100, kClock + 1);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.sink.states.back().reset_count, 2u);
 }
 
 // Only the HAL's imu names the time base: a pose on another clock (a second mocap source, a
 // process left over from another run) is refused and counted, and the filter flies on.
 TEST(EstimatorPipeline, APoseOnAnotherClockIsRefusedAndDoesNotStartOver) {
-  EstimatorPipeline est;
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 100, imu_seq, pose_seq);
-  ASSERT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
-  const std::uint32_t resets = sink.states.back().reset_count;
+  Fed f(100);
+  ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  const std::uint32_t resets = f.sink.states.back().reset_count;
   std::uint64_t stranger_seq = 0;
   for (std::uint64_t t = 100; t < 200; t += 20) {
-    est.on_mocap(pose_at(5 * kMs, ++stranger_seq, 3.0, kClock + 5), sink);
-    feed(est, sink, t, 20, imu_seq, pose_seq);
+    f.est.on_mocap(pose_at(5 * kMs, ++stranger_seq, 3.0, kClock + 5), f.sink);
+    f.more(t, 20);
   }
-  EXPECT_EQ(est.counters().clock_changes, 0u);
-  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
-  EXPECT_EQ(sink.states.back().reset_count, resets);
-  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock);
-  EXPECT_NEAR(sink.states.back().position_ned_m[0], 0.0, 0.05) << "the stranger's 3 m unused";
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.sink.states.back().reset_count, resets);
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock);
+  EXPECT_NEAR(f.sink.states.back().position_ned_m[0], 0.0, 0.05) << "the stranger's 3 m unused";
   // Each stranger pose but the newest, which is kept in case an imu on its clock follows.
-  EXPECT_EQ(est.counters().mocap_rejected, 4u);
-  ASSERT_FALSE(sink.rejections.empty());
-  EXPECT_EQ(sink.rejections.back(), "mocap_pose: clock_id is not the imu's");
+  EXPECT_EQ(f.est.counters().mocap_rejected, 4u);
+  ASSERT_FALSE(f.sink.rejections.empty());
+  EXPECT_EQ(f.sink.rejections.back(), "mocap_pose: clock_id is not the imu's");
 }
 
 TEST(EstimatorPipeline, StatusGoesOutAtTenHertzOfDataTime) {
-  EstimatorPipeline est;
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 1000, imu_seq, pose_seq);
-  EXPECT_EQ(sink.statuses.size(), 10u);
-  const msg::EstimatorStatus& st = sink.statuses.back();
+  Fed f(1000);
+  EXPECT_EQ(f.sink.statuses.size(), 10u);
+  const msg::EstimatorStatus& st = f.sink.statuses.back();
   EXPECT_EQ(st.hdr.stamp_ns, 900 * kMs);
   EXPECT_EQ(st.status, msg::ESTIMATE_OK);
   EXPECT_GT(st.fused_count, 100u);
@@ -271,56 +271,50 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
 // A HAL swapped in lockstep: its first pose may overtake its first imu. The pose waits for the
 // imu that moves the pipeline to its clock, and the imu, which names it, is answered at once.
 TEST(EstimatorPipelineLockstep, ANewHalsFirstPoseMayComeBeforeItsFirstImu) {
-  EstimatorPipeline est({}, /*lockstep=*/true);
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 40, imu_seq, pose_seq);
-  ASSERT_EQ(sink.states.size(), 40u);
-  est.on_mocap(pose_at(0, 1, 0.0, kClock + 1), sink);
-  EXPECT_EQ(est.counters().clock_changes, 0u);
-  est.on_imu(imu_at(0, 1, /*mocap_seq=*/1, kClock + 1), sink);
-  ASSERT_EQ(sink.states.size(), 41u) << "not held for a pose that already came";
-  EXPECT_EQ(sink.states.back().hdr.clock_id, kClock + 1);
-  EXPECT_EQ(est.counters().clock_changes, 1u);
-  EXPECT_EQ(est.counters().mocap_rejected, 0u);
-  imu_seq = 1;
-  pose_seq = 1;
-  feed(est, sink, 1, 100, imu_seq, pose_seq, kClock + 1);
-  EXPECT_EQ(sink.states.size(), 141u);
-  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
-  EXPECT_EQ(est.counters().hold_overflows, 0u);
+  Fed f(40, /*lockstep=*/true);
+  ASSERT_EQ(f.sink.states.size(), 40u);
+  f.est.on_mocap(pose_at(0, 1, 0.0, kClock + 1), f.sink);
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  f.est.on_imu(imu_at(0, 1, /*mocap_seq=*/1, kClock + 1), f.sink);
+  ASSERT_EQ(f.sink.states.size(), 41u) << "not held for a pose that already came";
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
+  EXPECT_EQ(f.est.counters().clock_changes, 1u);
+  EXPECT_EQ(f.est.counters().mocap_rejected, 0u);
+  f.imu_seq = 1;
+  f.pose_seq = 1;
+  f.more(1, 100, kClock + 1);
+  EXPECT_EQ(f.sink.states.size(), 141u);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.est.counters().hold_overflows, 0u);
 }
 
 // A lockstep HAL says its first step again until the graph answers it: whatever of it got
 // through the first time is answered again, byte for byte, and nothing counts as rejected.
 TEST(EstimatorPipelineLockstep, ARepeatedSampleIsAnsweredAgainNotRejected) {
-  EstimatorPipeline est({}, /*lockstep=*/true);
-  Collect sink;
-  std::uint64_t imu_seq = 0, pose_seq = 0;
-  feed(est, sink, 0, 40, imu_seq, pose_seq);
-  const std::size_t answered = sink.states.size();
+  Fed f(40, /*lockstep=*/true);
+  const std::size_t answered = f.sink.states.size();
   ASSERT_EQ(answered, 40u);
-  const msg::MocapPose pose = pose_at(40 * kMs, ++pose_seq);
-  const msg::Imu imu = imu_at(40 * kMs, ++imu_seq, pose_seq);
-  est.on_imu(imu, sink);
-  est.on_imu(imu, sink);  // said again while it still waits for its pose
-  EXPECT_EQ(sink.states.size(), answered) << "held: answered once its pose comes";
-  est.on_mocap(pose, sink);
-  ASSERT_EQ(sink.states.size(), answered + 1);
-  est.on_mocap(pose, sink);
-  est.on_imu(imu, sink);
-  ASSERT_EQ(sink.states.size(), answered + 2);
-  EXPECT_EQ(
-      std::memcmp(&sink.states[answered], &sink.states[answered + 1], sizeof(msg::VehicleState)),
-      0);
-  EXPECT_EQ(est.counters().repeats, 3u);
-  EXPECT_EQ(est.rejected_total(), 0u);
-  EXPECT_TRUE(sink.rejections.empty()) << sink.rejections.front();
+  const msg::MocapPose pose = pose_at(40 * kMs, ++f.pose_seq);
+  const msg::Imu imu = imu_at(40 * kMs, ++f.imu_seq, f.pose_seq);
+  f.est.on_imu(imu, f.sink);
+  f.est.on_imu(imu, f.sink);  // said again while it still waits for its pose
+  EXPECT_EQ(f.sink.states.size(), answered) << "held: answered once its pose comes";
+  f.est.on_mocap(pose, f.sink);
+  ASSERT_EQ(f.sink.states.size(), answered + 1);
+  f.est.on_mocap(pose, f.sink);
+  f.est.on_imu(imu, f.sink);
+  ASSERT_EQ(f.sink.states.size(), answered + 2);
+  EXPECT_EQ(std::memcmp(&f.sink.states[answered], &f.sink.states[answered + 1],
+                        sizeof(msg::VehicleState)),
+            0);
+  EXPECT_EQ(f.est.counters().repeats, 3u);
+  EXPECT_EQ(f.est.rejected_total(), 0u);
+  EXPECT_TRUE(f.sink.rejections.empty()) << f.sink.rejections.front();
   // The same stamp under a new seq is not a repeat: a writer that did not advance its clock.
   msg::Imu stuck = imu;
   ++stuck.hdr.seq;
-  est.on_imu(stuck, sink);
-  EXPECT_EQ(est.counters().imu_rejected, 1u);
+  f.est.on_imu(stuck, f.sink);
+  EXPECT_EQ(f.est.counters().imu_rejected, 1u);
 }
 
 TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
