@@ -137,7 +137,7 @@ VehicleSpec parse_document(const FieldReader& reader, const YAML::Node& root) {
 
 VehicleSpec parse_vehicle_yaml(const std::string& text, const std::string& origin_name_for_errors) {
   const FieldReader reader(origin_name_for_errors);
-  const YAML::Node root = detail::load_single_document(reader, text);
+  const YAML::Node root = detail::load_single_document(reader, text, "a vehicle description");
   try {
     return parse_document(reader, root);
   } catch (const YAML::Exception& error) {

@@ -51,7 +51,8 @@ DocumentScan scan_documents(const std::string& text) {
 
 }  // namespace
 
-YAML::Node load_single_document(const FieldReader& reader, const std::string& text) {
+YAML::Node load_single_document(const FieldReader& reader, const std::string& text,
+                                std::string_view expected) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -63,7 +64,7 @@ YAML::Node load_single_document(const FieldReader& reader, const std::string& te
     reader.fail("", "malformed YAML" + where + ": " + error.msg);
   }
   const DocumentScan scan = scan_documents(text);
-  if (!scan.has_content) reader.fail("", "is empty, expected a vehicle description");
+  if (!scan.has_content) reader.fail("", "is empty, expected " + std::string(expected));
   if (scan.has_second_document) {
     reader.fail("", "holds more than one YAML document (a second '---'), expected one");
   }

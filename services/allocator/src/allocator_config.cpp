@@ -27,7 +27,9 @@ PipelineOptions parse_allocator_config(const std::string& yaml_text, const std::
   } catch (const YAML::Exception& e) {
     fail(origin, "(file)", std::string("not valid YAML: ") + e.what());
   }
-  if (root.IsNull()) return options;
+  // An empty file is more often a truncated or wrong one than a wish for the defaults.
+  if (root.IsNull())
+    fail(origin, "(file)", "is empty (no settings): write {} to take every default");
   if (!root.IsMap()) fail(origin, "(file)", "expected a map of keys");
   std::set<std::string> seen;
   for (const auto& kv : root) {

@@ -174,7 +174,9 @@ ControllerConfig parse_controller_config(const std::string& yaml_text, const std
     throw ConfigError(origin + ": not valid YAML: " + e.what());
   }
   ControllerConfig config;
-  if (root.IsNull()) return config;
+  // An empty file is more often a truncated or wrong one than a wish for the defaults.
+  if (root.IsNull())
+    throw ConfigError(origin + ": is empty (no settings): write {} to take every default");
   if (!root.IsMap()) throw ConfigError(origin + ": expected a map at the top level");
   walk(root, "", config, origin);
   try {

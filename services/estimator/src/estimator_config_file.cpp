@@ -93,7 +93,9 @@ PipelineConfig load_estimator_config(const std::string& path) {
     throw std::invalid_argument(where + e.what());
   }
   PipelineConfig c;
-  if (!root || root.IsNull()) return c;
+  // An empty file is more often a truncated or wrong one than a wish for the defaults.
+  if (!root || root.IsNull())
+    throw std::invalid_argument(where + "is empty (no settings): write {} to take every default");
   if (!root.IsMap()) throw std::invalid_argument(where + "must be a mapping of sections");
   static const char* const kSections[] = {"imu", "mocap", "initial", "filter", "limits", "status"};
   std::set<std::string> seen;

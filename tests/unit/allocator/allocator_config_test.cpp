@@ -22,9 +22,16 @@ TEST(AllocatorConfig, ReadsBothKeys) {
       parse_allocator_config("allocator: constrained\nblend_window_s: 0.1\n", "t");
   EXPECT_EQ(o.allocator, "constrained");
   EXPECT_DOUBLE_EQ(o.blend_window_s, 0.1);
-  const PipelineOptions d = parse_allocator_config("", "t");
+  const PipelineOptions d = parse_allocator_config("{}", "t");
   EXPECT_EQ(d.allocator, "pseudo_inverse");
   EXPECT_DOUBLE_EQ(d.blend_window_s, 0.05);
+}
+
+// An empty file (or one of comments only) is more often a truncated or wrong one than a wish for
+// the defaults, which `{}` says.
+TEST(AllocatorConfig, AnEmptyFileIsRefused) {
+  EXPECT_NE(error_of("").find("is empty"), std::string::npos) << error_of("");
+  EXPECT_NE(error_of("# allocator: constrained\n").find("write {}"), std::string::npos);
 }
 
 TEST(AllocatorConfig, ErrorsNameTheField) {

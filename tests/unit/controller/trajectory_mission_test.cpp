@@ -209,6 +209,9 @@ TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
   EXPECT_NEAR(c.tilt_max_rad, M_PI / 4.0, 1e-12);
   EXPECT_NO_THROW(load_controller_config(std::string(OMNI_SOURCE_DIR) +
                                          "/deploy/controllers/hexa-gimbal.yaml"));
+  expect_config_error("", "c.yaml: is empty (no settings): write {} to take every default");
+  expect_config_error("# velocity: {xy_p: 2}\n", "c.yaml: is empty");
+  EXPECT_NO_THROW(parse_controller_config("{}", "c.yaml"));
   expect_config_error("velocity: {xy_p: .nan}", "velocity.xy_p: value is not finite");
   expect_config_error("velocity: {xy_p: -2}", "velocity.xy_p: must be within");
   expect_config_error("velocity: {xy_q: 1}", "velocity.xy_q: unknown parameter");

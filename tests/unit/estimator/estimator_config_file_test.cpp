@@ -52,6 +52,10 @@ TEST(EstimatorConfigFile, ValuesAreReadAndBadOnesNameTheField) {
   EXPECT_EQ(c.filter.history_length, 64u);
   EXPECT_EQ(c.status_period_ns, 50'000'000u);
 
+  EXPECT_NE(error_of("").find("is empty (no settings): write {} to take every default"),
+            std::string::npos)
+      << error_of("");
+  EXPECT_EQ(error_of("{}"), "");
   EXPECT_NE(error_of("filter:\n  gate_nis: -3\n").find("filter.gate_nis"), std::string::npos);
   EXPECT_NE(error_of("filter:\n  gate_nsi: 3\n").find("filter.gate_nsi: unknown"),
             std::string::npos);

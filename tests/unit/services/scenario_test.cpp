@@ -77,6 +77,8 @@ TEST(Scenario, MistakesAreNamedByTheirField) {
             std::string::npos)
       << error_of("mocap: {dropout_gap_frames: [5, 4]}");
   EXPECT_NE(error_of("imu: {rate_hz: .nan}").find("imu.rate_hz"), std::string::npos);
+  EXPECT_NE(error_of("# calm\n").find("is empty, expected a scenario"), std::string::npos)
+      << error_of("# calm\n");
   EXPECT_NE(error_of("wind: [1, 2]").find("wind"), std::string::npos);
 }
 

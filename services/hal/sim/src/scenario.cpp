@@ -189,7 +189,8 @@ void check_sensor(const FieldReader& r, const std::string& section, const std::s
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& origin) {
   const FieldReader r(origin);
-  const YAML::Node root = model::detail::load_single_document(r, yaml_text);
+  const YAML::Node root =
+      model::detail::load_single_document(r, yaml_text, "a scenario ({} is the calm default)");
   Scenario s;
   try {
     r.expect_map(root, "", {"physics", "initial", "wind", "gusts", "pulses", "imu", "mocap"});
