@@ -32,6 +32,7 @@ struct Rig {
     ctl.on_hal_status(hal);
     command(msg::CMD_ARM, "");
     command(msg::CMD_TAKEOFF, "");
+    hal.armed = true;
     hal.on_ground = false;
     ctl.on_hal_status(hal);
     state.position_ned_m[2] = -1.5;

@@ -100,7 +100,7 @@ class Observer {
 
   // hal-sim counts a loop for each actuator_command it hears. "Healthy" says each service is up,
   // not that the pipeline's writers have matched the HAL yet; an arm before they have is
-  // disarmed again by the HAL's watchdog 50 ms later (motors safe, and the take-off lost).
+  // refused by the HAL ("no recent actuator_command"), and the controller's taken back.
   bool pipeline_answers_the_hal() const {
     const auto it = health_.find("hal-sim");
     return it != health_.end() && it->second.loop_rate_hz > 100.0;

@@ -16,6 +16,10 @@ namespace {
 
 constexpr double kStatusPeriod_s = 0.1;
 constexpr double kHashFresh_s = 5.0;
+// The HAL and the controller arm apart, and the HAL may refuse (no actuator_command yet, an
+// actuator test): alone armed, the controller would take off against still motors, and the next
+// arm would find it mid-take-off. PX4 reports an arm within a few hundred ms.
+constexpr double kHalArmWait_s = 2.0;
 constexpr double kFenceMargin_m = 0.2;
 // While landing, the height reference never leads the vehicle by more than
 // this, so a vehicle on the ground is pushed down gently, and a blocked
@@ -347,12 +351,14 @@ void Controller::update_reference() {
 void Controller::shift_times(double d) {
   phase_start_s_ += d;
   hal_heard_s_ += d;
+  armed_at_s_ += d;
   offboard_heard_s_ += d;
   failsafe_since_s_ += d;
   if (touchdown_since_s_ >= 0.0) touchdown_since_s_ += d;
   if (degraded_since_s_ >= 0.0) degraded_since_s_ += d;
   if (status_published_s_ >= 0.0) status_published_s_ += d;
   for (auto& h : hashes_) h.heard_s += d;
+  if (unchecked_service_s_ >= 0.0) unchecked_service_s_ += d;
 }
 
 void Controller::fill_reference_msg(const msg::VehicleState& s) {
@@ -426,6 +432,10 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
         Eigen::Vector3d::Map(allocator->unallocated_torque_frd_nm.data());
   }
 
+  if (!hal_armed_since_arm_ && (mode_ == msg::FLIGHT_ARMED_IDLE || airborne_mode()) &&
+      now_s_ - armed_at_s_ > kHalArmWait_s) {
+    set_mode(msg::FLIGHT_DISARMED, "the HAL did not arm the motors");
+  }
   evaluate_failsafes(s);
   update_reference();
 
@@ -510,6 +520,7 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
   hal_ = hal;
   hal_heard_ = true;
   hal_heard_s_ = now_s_;
+  if (hal.armed) hal_armed_since_arm_ = true;
   // The HAL owns the motors: once it has disarmed them (its fallback landing ended, a kill,
   // PX4 or a pilot), flying on would only fight it, and the next arm must start from here.
   if (hal_was_armed && !hal.armed && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED)
@@ -577,17 +588,25 @@ void Controller::on_health(const msg::Health& h) {
       return;
     }
   }
-  // Bounded, and a full table makes room by forgetting the service heard longest ago: a flood
-  // of made-up names must not keep a real service with another schema out of the check.
+  // Bounded. A full table makes room by forgetting what the check no longer needs (an entry not
+  // heard for kHashFresh_s, or one with our own schema), the longest unheard first, and never a
+  // fresh mismatch. A newcomer with no room holds arming back: a flood of made-up names must not
+  // keep a real service with another schema out of the check.
   constexpr std::size_t kMaxServices = 64;
   if (hashes_.size() < kMaxServices) {
     hashes_.push_back({service, hash, now_s_});
     return;
   }
-  auto oldest = std::min_element(hashes_.begin(), hashes_.end(), [](const auto& a, const auto& b) {
-    return a.heard_s < b.heard_s;
-  });
-  *oldest = {service, hash, now_s_};
+  auto room = hashes_.end();
+  for (auto it = hashes_.begin(); it != hashes_.end(); ++it) {
+    const bool needed = now_s_ - it->heard_s <= kHashFresh_s && it->hash != own_hash_;
+    if (!needed && (room == hashes_.end() || it->heard_s < room->heard_s)) room = it;
+  }
+  if (room == hashes_.end()) {
+    unchecked_service_s_ = now_s_;
+    return;
+  }
+  *room = {service, hash, now_s_};
 }
 
 const char* Controller::arming_refusal() {
@@ -602,6 +621,9 @@ const char* Controller::arming_refusal() {
   if (!hal_.link_ok) return "HAL link not ok";
   if (hal_.battery_remaining >= 0.0 && hal_.battery_remaining < config_.battery_low)
     return "battery low";
+  if (unchecked_service_s_ >= 0.0 && now_s_ - unchecked_service_s_ <= kHashFresh_s) {
+    return "more services heard than the schema check holds (64)";
+  }
   for (const auto& e : hashes_) {
     if (now_s_ - e.heard_s > kHashFresh_s) continue;
     if (e.hash != own_hash_) {
@@ -666,6 +688,8 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
       mission_complete_ = false;
       waypoint_index_ = -1;
       takeoff_point_ = est_.position_ned_m;
+      armed_at_s_ = now_s_;
+      hal_armed_since_arm_ = hal_heard_ && hal_.armed;
       set_mode(msg::FLIGHT_ARMED_IDLE, "armed");
       return msg::ACK_ACCEPTED;
     }

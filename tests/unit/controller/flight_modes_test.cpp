@@ -230,8 +230,28 @@ TEST(FlightModes, ArmingIsRefusedWithTheReason) {
     other.service.assign("estimator");
     other.schema_hash.assign("deadbeef");
     h.ctl.on_health(other);
+    // and it is not forgotten while the flood goes on.
+    for (int i = 200; i < 400; ++i) {
+      fake.service.assign("fake-" + std::to_string(i));
+      h.ctl.on_health(fake);
+    }
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
     EXPECT_NE(h.why().find("schema hash mismatch: estimator"), std::string::npos) << h.why();
+  }
+  {
+    // A table full of services with another schema has no room for a newcomer, which holds
+    // arming back too, until the table has room again.
+    Harness h;
+    msg::Health other;
+    other.schema_hash.assign("deadbeef");
+    for (int i = 0; i < 65; ++i) {
+      other.service.assign("old-" + std::to_string(i));
+      h.ctl.on_health(other);
+    }
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
+    h.seconds(5.5);  // all of them unheard for longer than the check's 5 s
+    EXPECT_NE(h.why().find("schema"), std::string::npos) << h.why();
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   }
   {
     Controller fresh(x500(), {}, msg::schema_hash());
@@ -255,6 +275,25 @@ TEST(FlightModes, StatusGoesOutOnEveryChangeAndAtTenHertz) {
   EXPECT_EQ(st.flight_mode, msg::FLIGHT_ARMED_IDLE);
   EXPECT_FALSE(h.ctl.status_dirty());
   EXPECT_EQ(h.ctl.describe(), "ARMED_IDLE omni");
+}
+
+// The HAL may refuse an arm the controller took (no actuator_command yet, an actuator test): the
+// controller does not stay armed alone, to take off against still motors.
+TEST(FlightModes, AnArmTheHalDoesNotFollowIsTakenBack) {
+  Harness h;
+  h.hal_follows_arm = false;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  h.seconds(1.9);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF);
+  h.seconds(0.2);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  EXPECT_FALSE(h.step().wrench.armed);
+  // Followed, the same arm stands.
+  h.hal_follows_arm = true;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  h.seconds(5.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
 }
 
 TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {

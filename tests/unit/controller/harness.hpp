@@ -46,7 +46,10 @@ struct Harness {
     c.command_id = ++id;
     c.param[0] = p0;
     c.text.assign(text);
-    return ctl.judge(c, reason);
+    const std::uint8_t result = ctl.judge(c, reason);
+    // The HAL arms with the controller, and says so in its next status.
+    if (kind == msg::CMD_ARM && result == msg::ACK_ACCEPTED && hal_follows_arm) hal.armed = true;
+    return result;
   }
   std::string why() const { return reason ? reason : ""; }
 
@@ -65,6 +68,7 @@ struct Harness {
   msg::HalStatus hal{};
   msg::VehicleState state{};
   bool send_hal = true;
+  bool hal_follows_arm = true;
   const char* reason = nullptr;
   std::uint64_t id = 0;
 };

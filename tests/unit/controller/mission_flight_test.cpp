@@ -73,7 +73,10 @@ Flight fly_square(std::uint8_t control_mode) {
     if (f.modes.empty() || f.modes.back() != ctl.flight_mode())
       f.modes.push_back(ctl.flight_mode());
 
-    if (k == 500) command(msg::CMD_ARM, 0, "");
+    if (k == 500) {
+      command(msg::CMD_ARM, 0, "");
+      hal.armed = true;  // the HAL arms too, and says so in its next status
+    }
     if (k == 1000) command(msg::CMD_TAKEOFF, 1.5, "");
     if (ctl.flight_mode() == msg::FLIGHT_HOLD && !f.completed && id == 2)
       command(msg::CMD_MISSION, 0, mission_path("square.yaml"));

@@ -142,6 +142,10 @@ class Controller {
   bool hal_heard_ = false;
   msg::HalStatus hal_{};
   double hal_heard_s_ = 0.0;
+  // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken
+  // back (kHalArmWait_s).
+  double armed_at_s_ = 0.0;
+  bool hal_armed_since_arm_ = false;
   bool offboard_heard_ = false;
   Reference offboard_ref_;
   double offboard_heard_s_ = 0.0;
@@ -151,6 +155,7 @@ class Controller {
     double heard_s = 0.0;
   };
   std::vector<HashEntry> hashes_;
+  double unchecked_service_s_ = -1.0;  // when a service last found the table full of needed ones
 
   // Reference generation.
   Reference ref_;
