@@ -203,6 +203,23 @@ int main(int argc, char** argv) {
         [&] { return bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(ros2_topic); });
     if (!ros2_pose_topic) return runtime::ServiceMain::kBadConfig;
   }
+  std::unique_ptr<estimator::natnet::NatNetDecoder> decoder;
+  if (mocap_source == "natnet") {
+    estimator::natnet::DecoderConfig dc;
+    dc.rigid_body_id = natnet_flags.rigid_body_id;
+    dc.rigid_body_name = natnet_flags.rigid_body_name;
+    dc.conversion.up =
+        natnet_flags.up_axis == "z" ? estimator::natnet::UpAxis::kZ : estimator::natnet::UpAxis::kY;
+    dc.conversion.yaw_offset_rad = natnet_flags.yaw_offset_deg * std::numbers::pi / 180.0;
+    dc.clock_hz = natnet_flags.clock_hz;
+    dc.network_transit_ns = static_cast<std::uint64_t>(std::llround(natnet_flags.transit_ms * 1e6));
+    if (!svc.load([&] {
+          decoder = std::make_unique<estimator::natnet::NatNetDecoder>(dc);
+          return true;
+        })) {
+      return runtime::ServiceMain::kBadConfig;
+    }
+  }
   if (svc.checking()) return svc.checked();
   estimator::EstimatorPipeline& est = **pipeline;
   BusSink sink(svc);
@@ -215,7 +232,6 @@ int main(int argc, char** argv) {
   });
 
   std::unique_ptr<DatagramQueue> queue;
-  std::unique_ptr<estimator::natnet::NatNetDecoder> decoder;
   std::unique_ptr<estimator::natnet::NatNetClient> client;
   runtime::RateLimitedLog natnet_log;
   std::uint64_t ros2_seq = 0;
@@ -248,17 +264,8 @@ int main(int argc, char** argv) {
       est.on_mocap(pose, sink);
     });
   } else {
-    estimator::natnet::DecoderConfig dc;
-    dc.rigid_body_id = natnet_flags.rigid_body_id;
-    dc.rigid_body_name = natnet_flags.rigid_body_name;
-    dc.conversion.up =
-        natnet_flags.up_axis == "z" ? estimator::natnet::UpAxis::kZ : estimator::natnet::UpAxis::kY;
-    dc.conversion.yaw_offset_rad = natnet_flags.yaw_offset_deg * std::numbers::pi / 180.0;
-    dc.clock_hz = natnet_flags.clock_hz;
-    dc.network_transit_ns = static_cast<std::uint64_t>(std::llround(natnet_flags.transit_ms * 1e6));
     queue = std::make_unique<DatagramQueue>();
     const std::optional<bool> ok = svc.load([&] {
-      decoder = std::make_unique<estimator::natnet::NatNetDecoder>(dc);
       const auto source = svc.node().executor().add_source([&] {
         queue->drain([&](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
           const char* why = nullptr;

@@ -84,6 +84,15 @@ TEST(LaunchErrors, CheckRunsEachServicesOwnCheckAndNamesTheOneThatFails) {
   EXPECT_NE(r.output.find("  estimator: check passed"), std::string::npos) << r.output;
   // `sleep` has no --check: it is looked up, never run with arguments it does not know.
   EXPECT_NE(r.output.find("  mute: no --check, not run"), std::string::npos) << r.output;
+
+  // Flags a service refuses only past its files (NatNet without a rigid body, a pause in real
+  // time) are judged by the check as well.
+  const RunResult f = launch_once({kSimGraph, "--check", "--arg", "estimator=--mocap-source=natnet",
+                                   "--arg", "hal-sim=--run-until=3"});
+  EXPECT_EQ(f.exit_code.value_or(-1), 2) << f.output;
+  EXPECT_NE(f.output.find("one must select the rigid body"), std::string::npos) << f.output;
+  EXPECT_NE(f.output.find("--run-until: only a lockstep HAL can pause"), std::string::npos)
+      << f.output;
 }
 
 TEST(LaunchErrors, ABadFlagExits2) {

@@ -54,8 +54,8 @@
 //    noise of SensorCombined and an emulated OptiTrack, published as the
 //    graph's mocap_pose, with ground_truth and clock as hal-sim publishes them,
 //    so the estimator and omni-fly see what they see with hal-sim. The mocap
-//    carries the clock_id of omni-hal-px4's hal_status (the estimator restarts
-//    on any other), and is published before the SensorCombined of the step it
+//    carries the clock_id of omni-hal-px4's hal_status (the estimator refuses
+//    a pose on any other), and is published before the SensorCombined of the step it
 //    is due in, so omni-hal-px4 names it in that imu's mocap_seq.
 // In real time (the default) the time rules run on the steady clock and the
 // IMU is noiseless, without mocap.

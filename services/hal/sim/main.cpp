@@ -125,6 +125,10 @@ int main(int argc, char** argv) {
   const auto hal_ptr =
       svc.load([&] { return std::make_unique<hal_sim::SimHal>(*vehicle, options); });
   if (!hal_ptr) return runtime::ServiceMain::kBadConfig;
+  if (run_until_s >= 0.0 && !lockstep) {
+    spdlog::error("--run-until: only a lockstep HAL can pause; this one follows the wall clock");
+    return runtime::ServiceMain::kBadConfig;
+  }
   if (svc.checking()) return svc.checked();
   hal_sim::SimHal& hal = **hal_ptr;
 

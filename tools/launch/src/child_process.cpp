@@ -148,9 +148,20 @@ FinishedChild run_child_to_end(const SpawnRequest& request, std::chrono::millise
     }
   }
   ::close(child.output_fd);
-  if (done.timed_out) ::kill(-child.pid, SIGKILL);
+  // A child may close its output and run on: it too has until the deadline.
   int status = 0;
-  while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+  pid_t reaped = 0;
+  while (!done.timed_out && (reaped = ::waitpid(child.pid, &status, WNOHANG)) == 0) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      done.timed_out = true;
+    } else {
+      ::usleep(1000);
+    }
+  }
+  if (reaped != child.pid) {
+    ::kill(-child.pid, SIGKILL);
+    while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+    }
   }
   done.status = exit_status_from_wait(status);
   return done;

@@ -1,5 +1,7 @@
 #include "omni/launch/service_check.hpp"
 
+#include <filesystem>
+
 #include "omni/launch/binary_search.hpp"
 #include "omni/launch/child_process.hpp"
 #include "omni/launch/service_environment.hpp"
@@ -18,10 +20,24 @@ std::vector<ServiceCheck> check_services(const GraphSpec& graph,
     c.service = spec.name;
     SpawnRequest req;
     req.path = resolve_binary(spec.binary, dirs);
+    // Only omnirotor's own binaries are run at all: another (MicroXRCEAgent, a wrapper script)
+    // might start for real on --help.
+    if (!std::filesystem::path(req.path).filename().string().starts_with("omni-")) {
+      checks.push_back(std::move(c));
+      continue;
+    }
     req.env = service_environment(graph, spec, 0);
     req.argv = {req.path, "--help"};
     const FinishedChild help = run_child_to_end(req, timeout_each);
-    c.supported = !help.timed_out && help.output.find("--check") != std::string::npos;
+    if (help.timed_out || help.status.failed()) {
+      // It cannot even show its help (a missing library, a crash): it would not start either.
+      c.supported = true;
+      c.output = (help.timed_out ? "--help: no answer\n" : "--help failed\n") + help.output;
+      checks.push_back(std::move(c));
+      continue;
+    }
+    c.supported = help.output.find("--check ") != std::string::npos ||
+                  help.output.find("--check\n") != std::string::npos;
     if (c.supported) {
       req.argv = {req.path};
       req.argv.insert(req.argv.end(), spec.args.begin(), spec.args.end());

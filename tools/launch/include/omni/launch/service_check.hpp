@@ -11,15 +11,15 @@ namespace omni::launch {
 
 struct ServiceCheck {
   std::string service;
-  bool supported = false;  // its --help lists --check (every runtime::ServiceMain does)
+  bool supported = false;  // an omni-* binary whose --help lists --check (runtime::ServiceMain)
   bool passed = false;
   std::string output;  // what it said, for a failure
 };
 
 // Asks each service of the graph to check itself, with the flags and the environment it would
 // start with (`BINARY ARGS... --check`), so a bad config file or flag is found before a flight
-// rather than at bring-up. A binary without --check (MicroXRCEAgent, a test's `sleep`) is only
-// resolved: it is never run with arguments it does not know.
+// rather than at bring-up. Only omnirotor's binaries (omni-*) are run, first with --help to see
+// whether they take --check; any other (MicroXRCEAgent, a test's `sleep`) is only looked up.
 std::vector<ServiceCheck> check_services(const GraphSpec& graph,
                                          const std::vector<std::string>& bin_dirs,
                                          std::chrono::milliseconds timeout_each);
