@@ -18,8 +18,9 @@ constexpr double kStatusPeriod_s = 0.1;
 constexpr double kHashFresh_s = 5.0;
 // The HAL and the controller arm apart, and the HAL may refuse (no actuator_command yet, an
 // actuator test): alone armed, the controller would take off against still motors, and the next
-// arm would find it mid-take-off. PX4 reports an arm within a few hundred ms.
-constexpr double kHalArmWait_s = 2.0;
+// arm would find it mid-take-off. omni-hal-px4 arms PX4 in two steps of at most 1 s each, then
+// reports it at 10 Hz.
+constexpr double kHalArmWait_s = 3.0;
 constexpr double kFenceMargin_m = 0.2;
 // While landing, the height reference never leads the vehicle by more than
 // this, so a vehicle on the ground is pushed down gently, and a blocked
@@ -432,9 +433,13 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
         Eigen::Vector3d::Map(allocator->unallocated_torque_frd_nm.data());
   }
 
-  if (!hal_armed_since_arm_ && (mode_ == msg::FLIGHT_ARMED_IDLE || airborne_mode()) &&
-      now_s_ - armed_at_s_ > kHalArmWait_s) {
-    set_mode(msg::FLIGHT_DISARMED, "the HAL did not arm the motors");
+  if (!hal_armed_since_arm_ && now_s_ - armed_at_s_ > kHalArmWait_s) {
+    // Taken off (by mode), only a HAL that says it is disarmed is believed: a silent one may be
+    // flying, and its silence is the HAL failsafe's to handle, by a landing.
+    const bool hal_fresh =
+        config_.hal_timeout_s <= 0.0 || now_s_ - hal_heard_s_ <= config_.hal_timeout_s;
+    if (mode_ == msg::FLIGHT_ARMED_IDLE || (airborne_mode() && hal_fresh && !hal_.armed))
+      set_mode(msg::FLIGHT_DISARMED, "the HAL did not arm the motors");
   }
   evaluate_failsafes(s);
   update_reference();
@@ -616,6 +621,8 @@ const char* Controller::arming_refusal() {
     return reason_buf_.c_str();
   }
   if (!hal_heard_) return "no hal_status received yet";
+  if (config_.hal_timeout_s > 0.0 && now_s_ - hal_heard_s_ > config_.hal_timeout_s)
+    return "hal_status stale";
   if (!hal_.ready) return "HAL not ready";
   if (!hal_.on_ground) return "vehicle not on the ground";
   if (!hal_.link_ok) return "HAL link not ok";
@@ -681,6 +688,8 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
   switch (cmd.kind) {
     case msg::CMD_ARM: {
       if (mode_ == msg::FLIGHT_ARMED_IDLE || airborne_mode()) {
+        // A sender retrying while the HAL refused: the HAL's wait starts again with the retry.
+        if (mode_ == msg::FLIGHT_ARMED_IDLE && !hal_armed_since_arm_) armed_at_s_ = now_s_;
         reason = "already armed";
         return msg::ACK_ACCEPTED;
       }

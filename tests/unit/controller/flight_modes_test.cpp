@@ -244,13 +244,17 @@ TEST(FlightModes, ArmingIsRefusedWithTheReason) {
     Harness h;
     msg::Health other;
     other.schema_hash.assign("deadbeef");
-    for (int i = 0; i < 65; ++i) {
+    for (int i = 0; i < 64; ++i) {
       other.service.assign("old-" + std::to_string(i));
       h.ctl.on_health(other);
     }
+    h.seconds(3.0);
+    other.service.assign("newcomer");
+    h.ctl.on_health(other);  // no room: all 64 are fresh mismatches
+    h.seconds(2.5);          // the 64 unheard for 5.5 s, the newcomer 2.5 s ago
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
-    h.seconds(5.5);  // all of them unheard for longer than the check's 5 s
-    EXPECT_NE(h.why().find("schema"), std::string::npos) << h.why();
+    EXPECT_EQ(h.why(), "more services heard than the schema check holds (64)");
+    h.seconds(3.0);
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   }
   {
@@ -284,16 +288,42 @@ TEST(FlightModes, AnArmTheHalDoesNotFollowIsTakenBack) {
   h.hal_follows_arm = false;
   ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
-  h.seconds(1.9);
+  h.seconds(2.9);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF);
   h.seconds(0.2);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   EXPECT_FALSE(h.step().wrench.armed);
+  // A sender that retries the arm while the HAL refuses restarts the wait.
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  h.seconds(2.5);
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  EXPECT_EQ(h.why(), "already armed");
+  h.seconds(2.5);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   // Followed, the same arm stands.
   h.hal_follows_arm = true;
   ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   h.seconds(5.0);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
+}
+
+// Flying, a HAL that falls silent is not taken for one that refused the arm: its silence is
+// the HAL failsafe's, a landing, never motors stopped in the air.
+TEST(FlightModes, AHalSilentSinceTheArmBringsALandingNotADisarm) {
+  Harness h;
+  h.hal_follows_arm = false;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  // Its last word, before it would have said armed: lifting off. Then nothing.
+  h.hal.on_ground = false;
+  h.ctl.on_hal_status(h.hal);
+  h.set_z(-1.0);
+  h.send_hal = false;
+  h.seconds(3.1);  // past the HAL's 3 s to arm, and the failsafe's 2 s of silence
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
 }
 
 TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {

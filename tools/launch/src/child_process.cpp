@@ -158,12 +158,13 @@ FinishedChild run_child_to_end(const SpawnRequest& request, std::chrono::millise
       ::usleep(1000);
     }
   }
-  if (reaped != child.pid) {
+  if (reaped == 0) {
     ::kill(-child.pid, SIGKILL);
-    while (::waitpid(child.pid, &status, 0) < 0 && errno == EINTR) {
+    while ((reaped = ::waitpid(child.pid, &status, 0)) < 0 && errno == EINTR) {
     }
   }
-  done.status = exit_status_from_wait(status);
+  // Reaped by someone else (SIGCHLD ignored), the outcome is unknown: never a pass.
+  done.status = reaped == child.pid ? exit_status_from_wait(status) : ExitStatus{255, 0};
   return done;
 }
 
