@@ -200,6 +200,11 @@ bool Controller::airborne_mode() const {
          mode_ == msg::FLIGHT_MISSION || mode_ == msg::FLIGHT_OFFBOARD || mode_ == msg::FLIGHT_LAND;
 }
 
+bool Controller::hal_fresh() const {
+  return hal_heard_ &&
+         (config_.hal_timeout_s <= 0.0 || now_s_ - hal_heard_s_ <= config_.hal_timeout_s);
+}
+
 bool Controller::hal_failsafe_condition() const {
   if (config_.hal_timeout_s > 0.0 && (!hal_heard_ || now_s_ - hal_heard_s_ > config_.hal_timeout_s))
     return true;
@@ -268,7 +273,9 @@ bool Controller::touchdown() {
   const bool light =
       -cascade_.output().force_ned_n.z() < kTouchdownThrustFraction * limits_.hover_thrust_n;
   const bool settled = now_s_ - phase_start_s_ >= kTouchdownMinDescent_s;
-  const bool touching = (hal_heard_ && hal_.on_ground) || (slow && blocked && light && settled);
+  // The HAL's word only while it is heard: a status gone silent (this landing may be the HAL
+  // failsafe's) may still say "on the ground" from before the take-off.
+  const bool touching = (hal_fresh() && hal_.on_ground) || (slow && blocked && light && settled);
   if (!touching) {
     touchdown_since_s_ = -1.0;
     return false;
@@ -436,9 +443,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   if (!hal_armed_since_arm_ && now_s_ - armed_at_s_ > kHalArmWait_s) {
     // Taken off (by mode), only a HAL that says it is disarmed is believed: a silent one may be
     // flying, and its silence is the HAL failsafe's to handle, by a landing.
-    const bool hal_fresh =
-        config_.hal_timeout_s <= 0.0 || now_s_ - hal_heard_s_ <= config_.hal_timeout_s;
-    if (mode_ == msg::FLIGHT_ARMED_IDLE || (airborne_mode() && hal_fresh && !hal_.armed))
+    if (mode_ == msg::FLIGHT_ARMED_IDLE || (airborne_mode() && hal_fresh() && !hal_.armed))
       set_mode(msg::FLIGHT_DISARMED, "the HAL did not arm the motors");
   }
   evaluate_failsafes(s);

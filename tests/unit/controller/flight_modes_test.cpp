@@ -326,6 +326,20 @@ TEST(FlightModes, AHalSilentSinceTheArmBringsALandingNotADisarm) {
   EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
 }
 
+// A HAL silent from the take-off on: its last status said "on the ground", which the landing
+// its silence brings must not take for a touchdown while the vehicle is still up.
+TEST(FlightModes, ASilentHalsLastOnTheGroundIsNoTouchdown) {
+  Harness h;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  h.ctl.on_hal_status(h.hal);  // armed, on the ground: its last word
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  h.send_hal = false;
+  h.set_z(-1.0);
+  h.seconds(2.8);  // the failsafe's landing from 2 s; a touchdown would take 0.5 s
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
+}
+
 TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {
   Harness h;
   ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();

@@ -110,6 +110,8 @@ class Controller {
   void fill_reference_msg(const msg::VehicleState& s);
   std::uint8_t start_mission(const msg::Command& cmd, const char*& reason);
   void shift_times(double d);
+  // A hal_status heard within failsafe.hal_timeout_s (or ever, with the timeout off).
+  bool hal_fresh() const;
   bool hal_failsafe_condition() const;
 
   ControllerConfig config_;
