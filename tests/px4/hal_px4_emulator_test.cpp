@@ -10,10 +10,14 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
+
+#include <unistd.h>
 
 #include "domain_lease.hpp"
 #include "omni/bus/node.hpp"
@@ -68,7 +72,7 @@ struct Rig {
 
   // The emulator stays on Fast DDS, as PX4's agent is; the HAL may use either backend.
   explicit Rig(std::vector<std::string> emulator_extra = {}, const std::string& hal_dds = "fastdds",
-               int deadline_ms = kDeadlineMs) {
+               int deadline_ms = kDeadlineMs, std::vector<std::string> hal_extra = {}) {
     subs.push_back(node.subscribe(bus::topics::hal_status, [this](const msg::HalStatus& s) {
       if (s.hal_kind == msg::HAL_PX4) status = s;
     }));
@@ -91,6 +95,7 @@ struct Rig {
     // time in offboard_link_test.
     auto h = base_args(OMNI_BIN_HAL_PX4, hal_dds);
     h.insert(h.end(), {"--command-deadline-ms", std::to_string(deadline_ms)});
+    h.insert(h.end(), hal_extra.begin(), hal_extra.end());
     hal = std::make_unique<Process>(h);
   }
 
@@ -335,6 +340,50 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
   EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
 }
 
+// The poses EKF2 is fed are the ones the estimator's config takes, and as rotations.
+TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsNormalised) {
+  const std::string config =
+      ::testing::TempDir() + "/hal-px4-limits-" + std::to_string(::getpid()) + ".yaml";
+  { std::ofstream(config) << "limits: {quaternion_norm_tolerance: 0.01}\n"; }
+  Rig rig({}, "fastdds", kDeadlineMs, {"--estimator-config", config});
+  std::vector<px4::VehicleOdometry_> forwarded;
+  rig.subs.push_back(
+      rig.node.subscribe(rig.topics.vehicle_visual_odometry,
+                         [&](const px4::VehicleOdometry_& o) { forwarded.push_back(o); }));
+  auto pose_pub = rig.node.publish(bus::topics::mocap_pose);
+  // Off by 0.4 %: refused by the default tolerance (0.1 %), taken by this config's 1 %; off by
+  // 2 %: refused by both. Each says which it is by its x.
+  const auto send = [&](double w, double x) {
+    msg::MocapPose p{};
+    p.hdr.stamp_ns = static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+            .count());
+    p.position_ned_m = {x, 0.0, -1.0};
+    p.attitude_wxyz = {w, 0.0, 0.0, 0.0};
+    p.mean_error_m = 0.0005;
+    p.tracking_valid = true;
+    pose_pub.write(p);
+  };
+  auto next_send = Clock::now();
+  const bool reached = rig.spin_until(
+      [&] {
+        if (Clock::now() >= next_send) {
+          send(1.004, 1.0);
+          send(1.02, 2.0);
+          next_send = Clock::now() + 20ms;
+        }
+        return forwarded.size() >= 5;
+      },
+      20s);
+  std::remove(config.c_str());
+  ASSERT_TRUE(reached) << rig.logs();
+  for (const auto& o : forwarded) {
+    EXPECT_FLOAT_EQ(o.position[0], 1.0f) << "a pose beyond the tolerance reached EKF2";
+    EXPECT_NEAR(std::sqrt(o.q[0] * o.q[0] + o.q[1] * o.q[1] + o.q[2] * o.q[2] + o.q[3] * o.q[3]),
+                1.0, 1e-6);
+  }
+}
+
 TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
   // A stall longer than the deadline, and short of twice it by more than a loaded machine's
   // wake-up (the excuse is one deadline), and of PX4's 1 s offboard loss.
@@ -476,6 +525,27 @@ TEST(HalPx4Flags, BadConfigIsAClearError) {
   EXPECT_EQ(unpaired.exit_code.value_or(-1), 2) << unpaired.output;
   EXPECT_NE(unpaired.output.find("--lockstep needs --qos-profile lockstep"), std::string::npos)
       << unpaired.output;
+}
+
+// The mocap limits come from the estimator's own config file, judged as the estimator judges it.
+TEST(HalPx4Flags, EstimatorConfigGivesTheMocapLimits) {
+  const std::string dir = ::testing::TempDir() + "/hal-px4-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string wide = dir + "/wide.yaml", bad = dir + "/bad.yaml";
+  { std::ofstream(wide) << "limits: {max_position_m: 3000, quaternion_norm_tolerance: 0.01}\n"; }
+  { std::ofstream(bad) << "limits: {quaternion_norm_tolerance: -0.1}\n"; }
+
+  auto good = base_args(OMNI_BIN_HAL_PX4);
+  good.insert(good.end(), {"--estimator-config", wide, "--check"});
+  const auto g = run(good, std::chrono::seconds(30));
+  EXPECT_EQ(g.exit_code.value_or(-1), 0) << g.output;
+
+  auto refused = base_args(OMNI_BIN_HAL_PX4);
+  refused.insert(refused.end(), {"--estimator-config", bad, "--check"});
+  const auto r = run(refused, std::chrono::seconds(30));
+  EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
+  EXPECT_NE(r.output.find("limits.quaternion_norm_tolerance"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

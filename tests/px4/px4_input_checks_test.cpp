@@ -68,6 +68,22 @@ TEST(Px4InputChecks, MocapPoseForwardedToPx4) {
   EXPECT_TRUE(check_mocap_pose(bad));
 }
 
+// A hall or a mocap source the estimator's config allows for (--estimator-config) is allowed for
+// here too: EKF2 must not lose the poses the graph's estimator takes.
+TEST(Px4InputChecks, MocapPoseTakesTheEstimatorsLimits) {
+  msg::MocapPose p{};
+  p.position_ned_m = {1500.0, 0.0, -1.0};
+  p.attitude_wxyz = {1.004, 0.0, 0.0, 0.0};
+  p.mean_error_m = 0.0005;
+  EXPECT_EQ(check_mocap_pose(p).value_or(""), "mocap_pose attitude not normalised");
+  const msg::MocapPoseLimits wide{2000.0, 0.01};
+  EXPECT_FALSE(check_mocap_pose(p, wide));
+  p.attitude_wxyz[0] = 1.0;
+  EXPECT_EQ(check_mocap_pose(p).value_or(""), "mocap_pose position out of range");
+  p.position_ned_m[0] = 2500.0;
+  EXPECT_EQ(check_mocap_pose(p, wide).value_or(""), "mocap_pose position out of range");
+}
+
 TEST(Px4InputChecks, VehicleStatusAndTimesync) {
   EXPECT_FALSE(check_vehicle_status(status(1)));
   auto s = status(1);

@@ -206,8 +206,7 @@ bool Controller::hal_fresh() const {
 }
 
 bool Controller::hal_failsafe_condition() const {
-  if (config_.hal_timeout_s > 0.0 && (!hal_heard_ || now_s_ - hal_heard_s_ > config_.hal_timeout_s))
-    return true;
+  if (config_.hal_timeout_s > 0.0 && !hal_fresh()) return true;
   if (!hal_heard_) return false;
   return !hal_.link_ok ||
          (hal_.battery_remaining >= 0.0 && hal_.battery_remaining < config_.battery_low);
@@ -626,8 +625,7 @@ const char* Controller::arming_refusal() {
     return reason_buf_.c_str();
   }
   if (!hal_heard_) return "no hal_status received yet";
-  if (config_.hal_timeout_s > 0.0 && now_s_ - hal_heard_s_ > config_.hal_timeout_s)
-    return "hal_status stale";
+  if (!hal_fresh()) return "hal_status stale";
   if (!hal_.ready) return "HAL not ready";
   if (!hal_.on_ground) return "vehicle not on the ground";
   if (!hal_.link_ok) return "HAL link not ok";

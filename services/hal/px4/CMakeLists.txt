@@ -12,5 +12,5 @@ target_link_libraries(omni_hal_px4
   PRIVATE spdlog::spdlog)
 
 add_executable(omni-hal-px4 main.cpp)
-target_link_libraries(omni-hal-px4 PRIVATE omni_hal_px4 omni_runtime)
+target_link_libraries(omni-hal-px4 PRIVATE omni_hal_px4 omni_estimator omni_runtime)
 install(TARGETS omni-hal-px4)

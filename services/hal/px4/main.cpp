@@ -1,6 +1,7 @@
 // omni-hal-px4: the real vehicle's HAL, over PX4's uXRCE-DDS bridge (docs/px4.md).
 #include <spdlog/spdlog.h>
 
+#include "omni/estimator/estimator_config_file.hpp"
 #include "omni/hal_px4/hal_px4_service.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/runtime/clock_id.hpp"
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
       .add_option("--target-system", target_system, "PX4's MAV_SYS_ID")
       ->check(CLI::Range(1, 255))
       ->capture_default_str();
+  std::string estimator_config;
+  svc.app().add_option("--estimator-config", estimator_config,
+                       "The estimator's --config: its limits bound the mocap poses forwarded to "
+                       "PX4 (the estimator's defaults without)");
   svc.app().add_flag("--no-mocap-forward{false}", options.forward_mocap,
                      "Do not forward mocap_pose to fmu/in/vehicle_visual_odometry");
   auto* mode = svc.app().add_option_group("stepping", "How time runs");
@@ -51,6 +56,12 @@ int main(int argc, char** argv) {
 
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
+  if (!estimator_config.empty()) {
+    const auto limits = svc.load(
+        [&] { return estimator::load_estimator_config(estimator_config).limits.pose_limits(); });
+    if (!limits) return runtime::ServiceMain::kBadConfig;
+    options.mocap_limits = *limits;
+  }
   options.clock_id = runtime::fresh_clock_id();
   options.link.heartbeat_period_ns = static_cast<std::uint64_t>(1e9 / heartbeat_hz);
   options.link.command_deadline_ns = static_cast<std::uint64_t>(deadline_ms * 1e6);

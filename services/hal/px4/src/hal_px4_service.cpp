@@ -399,14 +399,17 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   if (!options_.forward_mocap) return;
   // An untracked body's pose is not a measurement, nor an error (the estimator's rule).
   if (!clock_.valid() || !pose.tracking_valid) return;
-  if (const auto bad = check_mocap_pose(pose)) return reject_input(*bad);
+  if (const auto bad = check_mocap_pose(pose, options_.mocap_limits)) return reject_input(*bad);
   px4::VehicleOdometry_ o{};
   const std::uint64_t now = now_ns();
   o.timestamp = clock_.to_px4_us(now);
   o.timestamp_sample = clock_.to_px4_us(pose.hdr.stamp_ns);
   o.pose_frame = px4_msgs::msg::VehicleOdometry_Constants::POSE_FRAME_NED;
   for (int i = 0; i < 3; ++i) o.position[i] = static_cast<float>(pose.position_ned_m[i]);
-  for (int i = 0; i < 4; ++i) o.q[i] = static_cast<float>(pose.attitude_wxyz[i]);  // PX4: w first
+  // Within the tolerance the estimator allows, yet EKF2 takes q as a rotation: normalised here.
+  const auto& q = pose.attitude_wxyz;
+  const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0; i < 4; ++i) o.q[i] = static_cast<float>(q[i] / qn);  // PX4: w first
   o.velocity_frame = px4_msgs::msg::VehicleOdometry_Constants::VELOCITY_FRAME_UNKNOWN;
   const float nan = std::nanf("");
   o.velocity = {nan, nan, nan};

@@ -54,8 +54,11 @@ std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncSta
   return std::nullopt;
 }
 
-std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose) {
-  if (const char* fault = msg::mocap_pose_fault(pose)) return std::string("mocap_pose ") + fault;
+std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose,
+                                            const msg::MocapPoseLimits& limits) {
+  if (const char* fault = msg::mocap_pose_fault(pose, limits)) {
+    return std::string("mocap_pose ") + fault;
+  }
   return std::nullopt;
 }
 

@@ -15,6 +15,8 @@ struct InputLimits {
   double max_accel_m_s2 = 160.0;  // 16 g
   double max_position_m = msg::MocapPoseLimits{}.max_position_m;
   double quaternion_norm_tolerance = msg::MocapPoseLimits{}.quaternion_norm_tolerance;
+
+  msg::MocapPoseLimits pose_limits() const { return {max_position_m, quaternion_norm_tolerance}; }
 };
 
 const char* check_imu(const msg::Imu& imu, const InputLimits& limits);

@@ -15,6 +15,7 @@
 #include "omni/hal_sim/actuator_command_gate.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/all.hpp"
+#include "omni/msg/mocap_pose_check.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/health_reporter.hpp"
 #include "omni/runtime/logging.hpp"
@@ -27,6 +28,9 @@ struct HalPx4Options {
   LinkConfig link;
   std::uint32_t clock_id = 1;
   bool forward_mocap = true;  // mocap_pose -> fmu/in/vehicle_visual_odometry
+  // The estimator's bounds for a pose (its config's limits), so PX4's EKF2 is fed the poses the
+  // graph's estimator takes and no other.
+  msg::MocapPoseLimits mocap_limits;
   // Against the PX4 emulator in lockstep: PX4 time is the graph clock, every rule runs on the
   // data time of the last SensorCombined, and every accepted actuator_command is answered with
   // one ActuatorMotors/ActuatorServos pair (NaN while not flying) naming its SensorCombined.

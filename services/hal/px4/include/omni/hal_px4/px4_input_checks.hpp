@@ -6,6 +6,7 @@
 #include <string>
 
 #include "omni/msg/mocap_pose.hpp"
+#include "omni/msg/mocap_pose_check.hpp"
 #include "px4_msgs/msg/SensorCombined.hpp"
 #include "px4_msgs/msg/TimesyncStatus.hpp"
 #include "px4_msgs/msg/VehicleStatus.hpp"
@@ -20,8 +21,9 @@ std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::Sens
 std::optional<std::string> check_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s);
 std::optional<std::string> check_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& t);
 // A tracked mocap pose the link forwards to PX4's EKF2 as visual odometry, held to the bounds
-// the estimator holds it to (msg::mocap_pose_fault).
-std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose);
+// the estimator holds it to (msg::mocap_pose_fault; the limits of its config, --estimator-config).
+std::optional<std::string> check_mocap_pose(const msg::MocapPose& pose,
+                                            const msg::MocapPoseLimits& limits = {});
 
 }  // namespace omni::hal_px4
 
