@@ -52,13 +52,18 @@ int main(int argc, char** argv) {
   runtime::RateLimitedLog fallback_log;
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
-    cmd_pub.write(out.command);
-    status_pub.write(out.status);
+    if (out.answer) {
+      cmd_pub.write(out.command);
+      status_pub.write(out.status);
+    }
     if (out.repeat) return;
     svc.health().count_loop();
     if (out.rejected_because) {
       svc.health().count_rejected();
-      reject_log.warn("rejected wrench_setpoint seq {}: {}", w.hdr.seq, out.rejected_because);
+      reject_log.warn("rejected wrench_setpoint seq {}: {}{}", w.hdr.seq, out.rejected_because,
+                      out.answer ? ""
+                                 : " (too many in a row while armed: not answered, so the "
+                                   "HAL's failsafe lands)");
     } else {
       svc.health().record_latency_ns(out.status.solve_time_ns);
     }

@@ -81,6 +81,15 @@ int main(int argc, char** argv) {
       // In lockstep the status goes before the step's answer: once the step is answered, what
       // it changed (a flight mode, a finished mission) is on the wire too, for a script that
       // decides at a pause on what it has heard. In real time the wrench is the latency path.
+      if (!out.answer) {
+        sent_a_wrench = false;  // nor is a step said again answered
+        after_input();
+        bad_input_log.warn(
+            "{} vehicle_states in a row rejected while armed: no wrench until a "
+            "good one, the HAL's failsafe lands",
+            controller::Controller::kHoldRejectedStates);
+        continue;
+      }
       if (out.status_due && lockstep) status_pub.write(out.status);
       wrench_pub.write(out.wrench);
       last_wrench = out.wrench;

@@ -57,6 +57,10 @@ TEST(Px4InputChecks, MocapPoseForwardedToPx4) {
   EXPECT_TRUE(check_mocap_pose(bad));
   bad.mean_error_m = -0.001;
   EXPECT_TRUE(check_mocap_pose(bad));
+  bad.mean_error_m = 1e39;  // a float variance of it would be infinite
+  EXPECT_TRUE(check_mocap_pose(bad));
+  bad.mean_error_m = 1.0;
+  EXPECT_FALSE(check_mocap_pose(bad));
   bad = p;
   bad.attitude_wxyz = {0.0, 0.0, 0.0, 0.0};
   EXPECT_TRUE(check_mocap_pose(bad));

@@ -93,8 +93,8 @@ void AllocatorPipeline::answer_rejected(const char* reason) {
   ++rejected_in_a_row_;
   out_.rejected_because = reason;
   const bool hold = last_armed_ && rejected_in_a_row_ <= kHoldRejected;
-  if (!hold) {
-    last_armed_ = false;
+  out_.answer = hold || !last_armed_;
+  if (!last_armed_) {
     blending_ = false;
     for (auto& a : allocators_) a->reset();
   }
@@ -110,6 +110,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   if (out_.repeat) return out_;
   out_.rejected_because = nullptr;
   out_.fell_back_because = nullptr;
+  out_.answer = true;
   const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
   out_.command.hdr = hdr;
   out_.status.hdr = hdr;

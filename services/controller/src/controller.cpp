@@ -401,6 +401,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   if (bad) {
     ++rejected_;
     last_rejection_ = bad;
+    out_.answer = !last_wrench_.armed || ++rejected_in_a_row_ <= kHoldRejectedStates;
     // Keep the last valid behaviour: the last wrench (zero when disarmed).
     w = last_wrench_;
     w.hdr = msg::answering(s.hdr, ++wrench_seq_);
@@ -421,6 +422,8 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   have_state_ = true;
   last_hdr_ = s.hdr;
   order_.take(s.hdr.stamp_ns);
+  rejected_in_a_row_ = 0;
+  out_.answer = true;
   last_reset_count_ = s.reset_count;
   now_s_ = stamp_s;
   estimate_status_ = s.status;

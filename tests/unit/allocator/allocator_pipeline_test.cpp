@@ -222,7 +222,7 @@ TEST(AllocatorPipeline, OmniWrenchesMakeConventionalFallBackToThePseudoInverse) 
   EXPECT_EQ(out.command.allocator, "pseudo_inverse");
 }
 
-TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoSafe) {
+TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoUnanswered) {
   AllocatorPipeline alloc(testing::x500());
   std::uint64_t k = 0;
   model::WrenchVector v = hover(alloc.model());
@@ -256,14 +256,35 @@ TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoSafe) {
   EXPECT_NE(alloc.on_wrench(back).rejected_because, nullptr);
   EXPECT_EQ(alloc.rejected(), rejected + 2);
 
-  // A controller that keeps sending garbage gets the motors-safe state.
-  msg::ActuatorCommand last{};
-  for (int n = 0; n <= AllocatorPipeline::kHoldRejected; ++n) {
-    last = alloc.on_wrench(wrench_msg(bad[0], ++k)).command;
+  // A controller that keeps sending garbage is held for the bound, then not answered at all:
+  // the HAL's watchdog lands the vehicle, where motors stopped would drop it.
+  ASSERT_EQ(alloc.on_wrench(wrench_msg(v, ++k)).rejected_because, nullptr);
+  for (int n = 1; n <= AllocatorPipeline::kHoldRejected; ++n) {
+    const auto& out = alloc.on_wrench(wrench_msg(bad[0], ++k));
+    ASSERT_TRUE(out.answer) << "wrench " << n;
+    ASSERT_TRUE(out.command.armed);
   }
-  EXPECT_TRUE(motors_safe(last));
+  EXPECT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer);
+  EXPECT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer);
   // And recovers on the next good wrench.
-  EXPECT_TRUE(alloc.on_wrench(wrench_msg(v, ++k)).command.armed);
+  const auto& recovered = alloc.on_wrench(wrench_msg(v, ++k));
+  EXPECT_TRUE(recovered.answer);
+  EXPECT_TRUE(recovered.command.armed);
+}
+
+// Disarmed, a bad wrench is answered with the motors-safe state however many come.
+TEST(AllocatorPipeline, DisarmedEveryBadWrenchIsAnsweredMotorsSafe) {
+  AllocatorPipeline alloc(testing::x500());
+  model::WrenchVector nan = model::WrenchVector::Zero();
+  nan[2] = std::numeric_limits<double>::quiet_NaN();
+  for (std::uint64_t k = 1; k <= 3 * AllocatorPipeline::kHoldRejected; ++k) {
+    msg::WrenchSetpoint w = wrench_msg(nan, k);
+    w.armed = false;
+    w.status = msg::WRENCH_DISARMED;
+    const auto& out = alloc.on_wrench(w);
+    ASSERT_TRUE(out.answer) << "wrench " << k;
+    ASSERT_TRUE(motors_safe(out.command));
+  }
 }
 
 // One wrench stamped far in the future is held like any bad wrench, not taken as the stream's

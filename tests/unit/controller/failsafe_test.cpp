@@ -161,6 +161,48 @@ TEST(Failsafe, BadStatesAreRejectedAndTheLastWrenchHeld) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
 }
 
+// An estimator that only sends garbage is a dead one: past the bound the controller stops
+// answering, so the HAL's watchdog lands the vehicle, rather than flying its last wrench open
+// loop for ever. One good state brings the answers back.
+TEST(Failsafe, TheHoldOfTheLastWrenchEndsAfterABoundedRunOfBadStates) {
+  Harness h;
+  h.fly_to_hold();
+  msg::VehicleState bad = h.state;
+  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  for (int n = 1; n <= Controller::kHoldRejectedStates; ++n) {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    ASSERT_TRUE(h.ctl.on_state(bad, nullptr).answer) << "state " << n;
+  }
+  for (int n = 0; n < 3; ++n) {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    EXPECT_FALSE(h.ctl.on_state(bad, nullptr).answer);
+  }
+  msg::VehicleState good = h.state;
+  good.hdr.stamp_ns = bad.hdr.stamp_ns + 1'000'000;
+  good.hdr.origin_ns = good.hdr.stamp_ns;
+  const auto& out = h.ctl.on_state(good, nullptr);
+  EXPECT_TRUE(out.answer);
+  EXPECT_TRUE(out.wrench.armed);
+  EXPECT_EQ(out.wrench.hdr.origin_ns, good.hdr.origin_ns);
+}
+
+// Disarmed, a bad state costs nothing to answer: the zero wrench goes on, whatever the run.
+TEST(Failsafe, DisarmedEveryBadStateIsStillAnswered) {
+  Harness h;
+  h.step();
+  msg::VehicleState bad = h.state;
+  bad.velocity_ned_m_s[1] = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    const auto& out = h.ctl.on_state(bad, nullptr);
+    ASSERT_TRUE(out.answer) << "state " << n;
+    ASSERT_FALSE(out.wrench.armed);
+  }
+}
+
 // One state stamped far in the future is refused, and the states after it are flown: taken at
 // its word, it would make every later state look old, and the controller would hold its last
 // wrench for ever.

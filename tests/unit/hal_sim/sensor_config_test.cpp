@@ -60,6 +60,7 @@ TEST(SensorConfig, MocapErrorsNameTheField) {
       {"position_sigma_m", [](C& c) { c.position_sigma_m = -1e-4; }},
       {"attitude_sigma_rad", [](C& c) { c.attitude_sigma_rad = kNaN; }},
       {"mean_error_m", [](C& c) { c.mean_error_m = -1.0; }},
+      {"mean_error_m", [](C& c) { c.mean_error_m = 1.5; }},  // every pose would be refused
       {"dropout_probability", [](C& c) { c.dropout_probability = 1.5; }},
       {"dropout_probability", [](C& c) { c.dropout_probability = kNaN; }},
       {"dropout_gap_min_frames", [](C& c) { c.dropout_gap_min_frames = 0; }},
@@ -93,6 +94,7 @@ TEST(SensorConfig, EdgeValuesAreAccepted) {
   mocap.dropout_probability = 1.0;
   mocap.outlier_probability = 1.0;
   mocap.scheduled_dropouts = {{0.0, 1e-6}};
+  mocap.mean_error_m = 1.0;
   EXPECT_EQ(validate(mocap), "");
   ImuConfig imu;
   imu.gyro.noise_density_rad_s_sqrt_hz = 0.0;

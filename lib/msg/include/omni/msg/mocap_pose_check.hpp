@@ -13,6 +13,9 @@ namespace omni::msg {
 struct MocapPoseLimits {
   double max_position_m = 1000.0;
   double quaternion_norm_tolerance = 1e-3;
+  // A residual beyond this is no tracking, and forwarded to EKF2 as a variance it would overflow
+  // a float.
+  static constexpr double kMaxMeanError_m = 1.0;
 };
 
 // Why the pose is unusable, as a static string for the rate-limited log, or nullptr.
@@ -32,7 +35,9 @@ inline const char* mocap_pose_fault(const MocapPose& pose, const MocapPoseLimits
   if (!(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) <= limits.max_position_m)) {
     return "position out of range";
   }
-  if (!std::isfinite(pose.mean_error_m) || pose.mean_error_m < 0.0) return "mean error invalid";
+  if (!(pose.mean_error_m >= 0.0 && pose.mean_error_m <= MocapPoseLimits::kMaxMeanError_m)) {
+    return "mean error invalid";
+  }
   return nullptr;
 }
 

@@ -11,8 +11,10 @@
 //   command moves linearly from the old answer to the new one, so no step is larger than
 //   |new - old| * (stamp step / window).
 // - A rejected wrench (non-finite, absurd, bad enum, stamp going back) is counted and answered
-//   with the last good command for up to kHoldRejected wrenches in a row, then with the
-//   motors-safe state.
+//   with the last good command for up to kHoldRejected wrenches in a row. Past that, armed, it
+//   is not answered at all (Output::answer), so the HAL's command watchdog starts the HAL's own
+//   landing: stopping the motors would drop the vehicle, and flying on the held command flies
+//   it open loop. Disarmed, it is answered with the motors-safe state.
 // - A wrench whose control mode the active allocator cannot serve makes the pipeline fall back
 //   to pseudo_inverse (blended), because allocating it anyway would drop part of the wrench.
 
@@ -53,6 +55,7 @@ class AllocatorPipeline {
     msg::AllocatorStatus status;
     const char* rejected_because = nullptr;   // set when this wrench was rejected
     const char* fell_back_because = nullptr;  // set when this wrench forced a mode fallback
+    bool answer = true;  // false: publish nothing for this wrench (the bound above)
     // The wrench was the one before said again (msg::same_sample, a lockstep step the HAL said
     // again): everything above is the first answer, unchanged, and nothing was run or counted.
     bool repeat = false;

@@ -51,6 +51,11 @@ const char* failsafe_name(std::uint8_t failsafe);
 
 struct ControllerOutputs {
   msg::WrenchSetpoint wrench{};
+  // False once more than Controller::kHoldRejectedStates states in a row were rejected while
+  // the wrench was armed: no wrench goes out, so the HAL's command watchdog (or, in lockstep, its
+  // missed steps) starts the HAL's own landing. Nothing here can fly the vehicle without a
+  // state, and holding the last wrench on would fly it open loop.
+  bool answer = true;
   bool has_reference = false;  // not while disarmed or killed
   msg::TrajectorySetpoint reference{};
   bool status_due = false;  // on a change, and at 10 Hz of data time
@@ -59,10 +64,13 @@ struct ControllerOutputs {
 
 class Controller {
  public:
+  static constexpr int kHoldRejectedStates = 50;
+
   Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
              std::string own_schema_hash);
 
-  // One output set per state, always (DESIGN.md §5 rule 1). `allocator` is
+  // One output set per state (DESIGN.md §5 rule 1), but for the bound on rejected states
+  // (ControllerOutputs::answer). `allocator` is
   // the allocator_status this state pairs with (lockstep: the one answering
   // the previous wrench), or nullptr.
   const ControllerOutputs& on_state(const msg::VehicleState& state,
@@ -139,6 +147,7 @@ class Controller {
   std::uint8_t estimate_status_ = msg::ESTIMATE_UNINITIALISED;
   Estimate est_;
   msg::WrenchSetpoint last_wrench_{};
+  int rejected_in_a_row_ = 0;
 
   // Side inputs.
   bool hal_heard_ = false;

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "config_checks.hpp"
+#include "omni/msg/mocap_pose_check.hpp"
 
 namespace omni::hal_sim {
 
@@ -49,6 +50,13 @@ std::string check_windows(const MocapConfig& config) {
   return {};
 }
 
+// What the graph's estimator takes (msg::mocap_pose_fault): beyond it every pose would be refused.
+std::string check_mean_error(double value) {
+  if (value >= 0.0 && value <= msg::MocapPoseLimits::kMaxMeanError_m) return {};
+  return config_checks::format("mean_error_m: must be in [0, %g] m (got %g)",
+                               msg::MocapPoseLimits::kMaxMeanError_m, value);
+}
+
 std::string check_outlier_attitude(double value) {
   if (value >= 0.0 && value <= std::numbers::pi) return {};
   return config_checks::format("outlier_attitude_rad: must be in [0, pi] (got %g)", value);
@@ -66,7 +74,7 @@ std::string validate(const MocapConfig& config) {
       check_latency(config),
       finite_non_negative("position_sigma_m", config.position_sigma_m),
       finite_non_negative("attitude_sigma_rad", config.attitude_sigma_rad),
-      finite_non_negative("mean_error_m", config.mean_error_m),
+      check_mean_error(config.mean_error_m),
       probability("dropout_probability", config.dropout_probability),
       check_gap_lengths(config),
       check_windows(config),

@@ -47,7 +47,8 @@ struct SimHalOptions {
 // What flies, per step: the fallback lander while it is engaged; else, when armed, the gate's
 // command in force if it is armed; else motors stopped and tilts neutral. The fallback engages
 // when the vehicle is armed and airborne and its commands have gone (real time: older than
-// command_timeout_s in data time; lockstep: fallback_after_missed missed steps); on the ground
+// command_timeout_s in data time; lockstep: fallback_after_missed steps in a row missed or
+// answered with a rejected command, since a rejected answer moves time on too); on the ground
 // the same loss disarms. Once engaged it lands, stops the motors and disarms, and ignores
 // actuator commands until then, as PX4 does after an offboard loss. In real time an arm is
 // refused until a valid command has come within command_timeout_s: the same watchdog would
@@ -103,6 +104,8 @@ class SimHal {
   const std::string& last_event() const { return last_event_; }
 
  private:
+  // One more step in a row without an accepted command; enough of them start the fallback.
+  void escalate_unanswered();
   std::uint64_t stamp_of(double t_s) const;
   void disarm(const char* why);
   void engage_fallback(const char* why);
@@ -123,7 +126,7 @@ class SimHal {
   msg::HalStatus status_{};
   std::uint64_t mocap_published_ = 0;
   std::uint64_t missed_steps_ = 0;
-  std::uint32_t consecutive_missed_ = 0;
+  std::uint32_t consecutive_missed_ = 0;  // steps in a row without an accepted command
   std::uint64_t step_seq_ = 0;
   double idle_on_ground_s_ = 0.0;
   bool armed_ = false;
