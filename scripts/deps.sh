@@ -21,15 +21,37 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "deps: all ${#PACKAGES[@]} Debian packages present"
-  exit 0
+else
+  echo "deps: missing: ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "deps: installing packages needs root; run: sudo make deps" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  echo "deps: installed ${#missing[@]} package(s)"
 fi
 
-echo "deps: missing: ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "deps: installing packages needs root; run: sudo make deps" >&2
-  exit 1
+# The DDS profiles ask for 4 MiB socket buffers and the kernel silently caps them at its
+# maxima: Debian's 208 KiB overflow under a loaded lockstep graph (docs/PERFORMANCE.md,
+# "Socket buffers"), and the tests that swap a HAL then crawl. Raised only, never lowered, and
+# kept across boots the way deploy/install-companion.sh keeps them on a vehicle.
+SYSCTL_SRC="$(dirname "$0")/../deploy/sysctl/60-omnirotor.conf"
+want=4194304
+low=0
+for key in net.core.rmem_max net.core.wmem_max; do
+  have=$(sysctl -n "$key" 2>/dev/null || echo "$want")
+  [ "$have" -lt "$want" ] && low=1
+done
+if [ "$low" -eq 1 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "deps: net.core.rmem_max/wmem_max are under 4 MiB; as root: sudo make deps" >&2
+  elif install -m 0644 "$SYSCTL_SRC" /etc/sysctl.d/60-omnirotor.conf &&
+    sysctl -q -p /etc/sysctl.d/60-omnirotor.conf; then
+    echo "deps: socket buffer maxima raised to 4 MiB (/etc/sysctl.d/60-omnirotor.conf)"
+  else
+    # A container may not own the host's network sysctls; the tests still run, slower.
+    echo "deps: could not raise net.core.rmem_max/wmem_max to 4 MiB here" >&2
+  fi
 fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "deps: installed ${#missing[@]} package(s)"

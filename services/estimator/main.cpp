@@ -142,6 +142,11 @@ class DatagramQueue {
     }
   }
 
+  std::uint64_t dropped() {
+    std::lock_guard<std::mutex> lock(m_);
+    return dropped_;
+  }
+
  private:
   struct Slot {
     std::array<std::uint8_t, kMaxBytes> bytes{};
@@ -234,6 +239,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<DatagramQueue> queue;
   std::unique_ptr<estimator::natnet::NatNetClient> client;
   runtime::RateLimitedLog natnet_log;
+  std::uint64_t natnet_dropped = 0;
   std::uint64_t ros2_seq = 0;
   if (mocap_source == "topic") {
     svc.node().subscribe(bus::topics::mocap_pose,
@@ -269,7 +275,11 @@ int main(int argc, char** argv) {
       const auto source = svc.node().executor().add_source([&] {
         queue->drain([&](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
           const char* why = nullptr;
+          const std::uint64_t malformed = decoder->counters().malformed;
           const auto pose = decoder->handle(d, arrival_ns, est.clock_id(), &why);
+          // A datagram that does not decode is bad input; a frame without the selected body, or
+          // before the clock rate is known, is not, and is only logged.
+          if (decoder->counters().malformed != malformed) svc.health().count_rejected();
           if (pose) {
             est.on_mocap(*pose, sink);
           } else if (why != nullptr) {
@@ -277,6 +287,13 @@ int main(int argc, char** argv) {
           }
           client->set_satisfied(decoder->clock_hz() != 0 && decoder->selected_id() >= 0);
         });
+        if (const std::uint64_t dropped = queue->dropped(); dropped != natnet_dropped) {
+          natnet_log.warn(
+              "natnet: {} datagrams dropped in all: the estimator fell behind the "
+              "stream (the newest are kept)",
+              dropped);
+          natnet_dropped = dropped;
+        }
       });
       client = std::make_unique<estimator::natnet::NatNetClient>(
           natnet_flags.client,

@@ -340,8 +340,9 @@ TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {
   EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view();
 }
 
-// The poses EKF2 is fed are the ones the estimator's config takes, and as rotations.
-TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsNormalised) {
+// The poses EKF2 is fed are the ones the estimator's config takes, on the graph's clock, and as
+// rotations.
+TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsOnTheGraphClockNormalised) {
   const std::string config =
       ::testing::TempDir() + "/hal-px4-limits-" + std::to_string(::getpid()) + ".yaml";
   { std::ofstream(config) << "limits: {quaternion_norm_tolerance: 0.01}\n"; }
@@ -352,9 +353,10 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsNormalised) {
                          [&](const px4::VehicleOdometry_& o) { forwarded.push_back(o); }));
   auto pose_pub = rig.node.publish(bus::topics::mocap_pose);
   // Off by 0.4 %: refused by the default tolerance (0.1 %), taken by this config's 1 %; off by
-  // 2 %: refused by both. Each says which it is by its x.
-  const auto send = [&](double w, double x) {
+  // 2 %: refused by both; on another clock: refused. Each says which it is by its x.
+  const auto send = [&](double w, double x, bool foreign_clock = false) {
     msg::MocapPose p{};
+    p.hdr.clock_id = rig.imu->hdr.clock_id + (foreign_clock ? 1 : 0);
     p.hdr.stamp_ns = static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
             .count());
@@ -367,9 +369,10 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsNormalised) {
   auto next_send = Clock::now();
   const bool reached = rig.spin_until(
       [&] {
-        if (Clock::now() >= next_send) {
+        if (rig.imu && Clock::now() >= next_send) {
           send(1.004, 1.0);
           send(1.02, 2.0);
+          send(1.0, 3.0, true);
           next_send = Clock::now() + 20ms;
         }
         return forwarded.size() >= 5;
@@ -378,7 +381,7 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsNormalised) {
   std::remove(config.c_str());
   ASSERT_TRUE(reached) << rig.logs();
   for (const auto& o : forwarded) {
-    EXPECT_FLOAT_EQ(o.position[0], 1.0f) << "a pose beyond the tolerance reached EKF2";
+    EXPECT_FLOAT_EQ(o.position[0], 1.0f) << "a pose beyond the tolerance or clock reached EKF2";
     EXPECT_NEAR(std::sqrt(o.q[0] * o.q[0] + o.q[1] * o.q[1] + o.q[2] * o.q[2] + o.q[3] * o.q[3]),
                 1.0, 1e-6);
   }

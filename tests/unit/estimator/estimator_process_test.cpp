@@ -1,8 +1,12 @@
 // omni-estimator as a process on real DDS: imu and mocap_pose in, one vehicle_state per imu
 // out (with its origin), estimator_status at its cadence, in the lockstep profile where the
 // estimator pairs each imu with the pose it names.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -160,6 +164,58 @@ TEST_P(EstimatorProcess, ARos2PoseStampedWriterReachesTheEstimatorInNed) {
   // Nose east: yaw +90° about down.
   EXPECT_NEAR(last.attitude_wxyz[0], std::sqrt(0.5), 0.01);
   EXPECT_NEAR(last.attitude_wxyz[3], std::sqrt(0.5), 0.01);
+}
+
+// A NatNet datagram that does not decode is bad input like any other: counted in health (and
+// logged at a limited rate), and the estimator goes on.
+TEST_P(EstimatorProcess, AMalformedNatNetDatagramIsCountedInHealth) {
+  const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(tx, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  {  // A free port, for the estimator to bind a moment later.
+    ASSERT_EQ(::bind(tx, reinterpret_cast<sockaddr*>(&to), sizeof to), 0);
+    socklen_t len = sizeof to;
+    ::getsockname(tx, reinterpret_cast<sockaddr*>(&to), &len);
+    ::close(tx);
+  }
+  const int sender = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(sender, 0);
+  Process est({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
+               "--mocap-source", "natnet", "--natnet-multicast", "", "--natnet-interface",
+               "127.0.0.1", "--natnet-data-port", std::to_string(ntohs(to.sin_port)),
+               "--natnet-rigid-body-id", "1", "--natnet-clock-hz", "1000000"});
+  bus::NodeOptions opts;
+  opts.domain = test_domain();
+  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
+  bus::Node node("natnet-sender", opts);
+  std::optional<msg::Health> health;
+  const bus::Subscription health_sub =
+      node.subscribe(bus::topics::health, [&](const msg::Health& h) {
+        if (h.service.view() == "estimator") health = h;
+      });
+  ASSERT_TRUE(spin_until([&] { return health.has_value(); }, 20s, node)) << est.output();
+  EXPECT_EQ(health->rejected_inputs, 0u);
+  // A frame (message id 7) whose header claims more bytes than came.
+  const std::uint8_t bad[] = {7, 0, 0xff, 0x00, 1, 2};
+  auto next = std::chrono::steady_clock::now();
+  const bool counted = spin_until(
+      [&] {
+        if (std::chrono::steady_clock::now() >= next) {
+          ::sendto(sender, bad, sizeof bad, 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+          next += 50ms;
+        }
+        return health->rejected_inputs > 0;
+      },
+      20s, node);
+  ::close(sender);
+  ASSERT_TRUE(counted) << est.output();
+  EXPECT_NE(est.output().find("natnet: "), std::string::npos) << est.output();
+  est.signal(SIGTERM);
+  const auto rc = est.wait(20s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << est.output();
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, EstimatorProcess, ::testing::Values("fastdds", "cyclonedds"),

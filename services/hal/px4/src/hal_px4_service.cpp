@@ -400,6 +400,16 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   // An untracked body's pose is not a measurement, nor an error (the estimator's rule).
   if (!clock_.valid() || !pose.tracking_valid) return;
   if (const auto bad = check_mocap_pose(pose, options_.mocap_limits)) return reject_input(*bad);
+  // The estimator's rules too: a pose on another clock (another mocap source, a process left from
+  // another run) would reach EKF2 stamped on the wrong time base, and one out of order is old.
+  if (pose.hdr.clock_id != options_.clock_id) {
+    return reject_input("mocap_pose clock_id is not the HAL's");
+  }
+  if (const char* late = msg::stamp_reason(mocap_order_.judge(pose.hdr.stamp_ns),
+                                           "mocap_pose stamp not increasing")) {
+    return reject_input(late);
+  }
+  mocap_order_.take(pose.hdr.stamp_ns);
   px4::VehicleOdometry_ o{};
   const std::uint64_t now = now_ns();
   o.timestamp = clock_.to_px4_us(now);

@@ -17,6 +17,7 @@
 #include "omni/msg/all.hpp"
 #include "omni/msg/mocap_pose_check.hpp"
 #include "omni/msg/repeat_filter.hpp"
+#include "omni/msg/stamp_order.hpp"
 #include "omni/runtime/health_reporter.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/stall_report.hpp"
@@ -112,6 +113,7 @@ class HalPx4Service {
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;
   std::uint64_t last_mocap_seq_ = 0;
+  msg::StampOrder mocap_order_{false};    // of the poses forwarded
   std::uint64_t awaiting_answer_us_ = 0;  // SensorCombined not answered yet, 0 = none
   bool answered_once_ = false;
   std::uint64_t missed_steps_ = 0;
