@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<estimator::natnet::NatNetClient> client;
   runtime::RateLimitedLog natnet_log;
   std::uint64_t natnet_dropped = 0;
+  runtime::RateLimitedLog ros2_stamp_log;
   std::uint64_t ros2_seq = 0;
   if (mocap_source == "topic") {
     svc.node().subscribe(bus::topics::mocap_pose,
@@ -258,8 +259,17 @@ int main(int argc, char** argv) {
       const estimator::Ros2Pose ned = estimator::enu_flu_to_ned_frd(
           Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z));
       msg::MocapPose pose{};
+      bool used_arrival = false;
       const std::uint64_t stamp = estimator::ros_stamp_to_monotonic_ns(
-          m.header.stamp.sec, m.header.stamp.nanosec, realtime, mono, max_age_ns);
+          m.header.stamp.sec, m.header.stamp.nanosec, realtime, mono, max_age_ns, &used_arrival);
+      // Still a pose, so not rejected; but a driver whose clock is off by more than the max age
+      // (not synced to this machine's) costs the filter its latency correction, and is told.
+      if (used_arrival) {
+        ros2_stamp_log.warn(
+            "ros2 pose stamp {}.{:09} s is not within {} ms before now on "
+            "CLOCK_REALTIME: its arrival time is taken",
+            m.header.stamp.sec, m.header.stamp.nanosec, ros2_max_age_ms);
+      }
       pose.hdr = {stamp, stamp, ++ros2_seq, est.clock_id()};
       pose.position_ned_m = {ned.position_ned_m.x(), ned.position_ned_m.y(),
                              ned.position_ned_m.z()};

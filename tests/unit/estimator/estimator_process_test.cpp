@@ -164,6 +164,19 @@ TEST_P(EstimatorProcess, ARos2PoseStampedWriterReachesTheEstimatorInNed) {
   // Nose east: yaw +90° about down.
   EXPECT_NEAR(last.attitude_wxyz[0], std::sqrt(0.5), 0.01);
   EXPECT_NEAR(last.attitude_wxyz[3], std::sqrt(0.5), 0.01);
+
+  // A driver whose clock is not this machine's: the pose is taken at its arrival, and said so.
+  geometry_msgs::msg::dds_::PoseStamped_ unsynced{};
+  unsynced.header.stamp.sec = 1;
+  unsynced.pose.position = {1.0, 2.0, 3.0};
+  unsynced.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+  const bool told = spin_until(
+      [&] {
+        pose_pub.write(unsynced);
+        return est.output().find("its arrival time is taken") != std::string::npos;
+      },
+      10s, node);
+  EXPECT_TRUE(told) << est.output();
 }
 
 // A NatNet datagram that does not decode is bad input like any other: counted in health (and
