@@ -387,6 +387,21 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsOnTheGraphClock
   }
 }
 
+// A battery monitor that goes silent: the HAL stops reporting the charge it last heard, rather
+// than hold the graph's low-battery failsafe on an old figure for ever.
+TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
+  Rig rig({"--battery-for-s", "1"});
+  ASSERT_TRUE(rig.spin_until(
+      [&] { return rig.status && std::abs(rig.status->battery_remaining - 0.8) < 1e-6; }, 20s))
+      << rig.logs();
+  const auto known = Clock::now();
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status->battery_remaining < 0.0; }, 20s))
+      << rig.logs();
+  EXPECT_GE(Clock::now() - known, 3s) << "unknown before the silence had lasted";
+  EXPECT_EQ(rig.status->battery_v, 0.0);
+  EXPECT_NE(rig.hal->output().find("battery_status silent"), std::string::npos) << rig.logs();
+}
+
 TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
   // A stall longer than the deadline, and short of twice it by more than a loaded machine's
   // wake-up (the excuse is one deadline), and of PX4's 1 s offboard loss.

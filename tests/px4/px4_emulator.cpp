@@ -119,6 +119,7 @@ struct Options {
   std::string obl_action = "land";
   bool arm_only_in_offboard = true;
   double land_time_s = 1.0;
+  double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
   bool garble = false;
   bool lockstep = false;
   double step_timeout_ms = 200.0;
@@ -568,7 +569,8 @@ class Emulator {
     t.observed_offset = t.estimated_offset;
     t.round_trip_time = 200;
     timesync_pub_.write(t);
-    if (++slow_ticks_ % 10 == 0) {
+    if (++slow_ticks_ % 10 == 0 &&
+        (o_.battery_for_s < 0.0 || slow_ticks_ <= o_.battery_for_s * 10)) {
       px4::BatteryStatus_ b{};
       b.timestamp = t.timestamp;
       b.connected = true;
@@ -663,6 +665,8 @@ int main(int argc, char** argv) {
                      "Accept ARM in any mode");
   svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  svc.app().add_option("--battery-for-s", o.battery_for_s,
+                       "Stop battery_status after this long (a battery monitor lost)");
   auto* mode = svc.app().add_option_group("stepping", "How the emulated vehicle steps");
   mode->add_flag("--lockstep", o.lockstep,
                  "Sim time, paired with the companion's answers (needs --qos-profile lockstep)");

@@ -109,6 +109,8 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
     battery_remaining_ =
         std::isfinite(b.remaining) && b.remaining >= 0.f && b.remaining <= 1.f ? b.remaining : -1.0;
     battery_scale_ = ActuatorMapping::usable_battery_scale(b.scale);
+    battery_heard_ns_ = now_ns();
+    battery_known_ = true;
   });
   node.subscribe(topics_.vehicle_odometry,
                  [this](const px4::VehicleOdometry_& o) { plausibility_.on_vehicle_odometry(o); });
@@ -157,6 +159,16 @@ void HalPx4Service::on_tick() {
   }
   link_.on_tick(now, out);
   stall_report_.update(link_.stalls(), link_.stalled_ns());
+  if (battery_known_ && now > battery_heard_ns_ + kBatterySilence_ns) {
+    // The graph's low-battery failsafe then no longer acts on an old charge; PX4's own still
+    // reads its monitor. No sag compensation without a scale.
+    battery_known_ = false;
+    battery_v_ = 0.0;
+    battery_remaining_ = -1.0;
+    battery_scale_ = 1.0;
+    spdlog::warn("battery_status silent for {} s: the battery is reported unknown",
+                 kBatterySilence_ns / 1'000'000'000);
+  }
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
   if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&

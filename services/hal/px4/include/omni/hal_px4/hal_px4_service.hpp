@@ -102,6 +102,10 @@ class HalPx4Service {
   std::uint64_t last_setpoint_ns_ = 0;
   std::uint64_t last_status_pub_ns_ = 0;
   std::uint64_t rejected_commands_ = 0;
+  // A battery_status older than this says nothing of the battery now: it is reported unknown.
+  static constexpr std::uint64_t kBatterySilence_ns = 5'000'000'000;
+  std::uint64_t battery_heard_ns_ = 0;
+  bool battery_known_ = false;
   double battery_v_ = 0.0;
   double battery_remaining_ = -1.0;
   double battery_scale_ = 1.0;
