@@ -35,19 +35,25 @@ fi
 
 # The DDS profiles ask for 4 MiB socket buffers and the kernel silently caps them at its
 # maxima: Debian's 208 KiB overflow under a loaded lockstep graph (docs/PERFORMANCE.md,
-# "Socket buffers"), and the tests that swap a HAL then crawl. Raised only, never lowered, and
-# kept across boots the way deploy/install-companion.sh keeps them on a vehicle.
-SYSCTL_SRC="$(dirname "$0")/../deploy/sysctl/60-omnirotor.conf"
+# "Socket buffers"), and the tests that swap a HAL then crawl. Raised only, never lowered (a key
+# already higher keeps its value), and kept across boots the way deploy/install-companion.sh
+# keeps them on a vehicle (deploy/sysctl/60-omnirotor.conf).
 want=4194304
-low=0
-for key in net.core.rmem_max net.core.wmem_max; do
-  have=$(sysctl -n "$key" 2>/dev/null || echo "$want")
-  [ "$have" -lt "$want" ] && low=1
+conf=""
+for key in rmem_max wmem_max; do
+  have=$(cat "/proc/sys/net/core/$key" 2>/dev/null || true)
+  case "$have" in
+    '' | *[!0-9]*) continue ;;  # not readable here: nothing to judge
+  esac
+  if [ "$have" -lt "$want" ]; then
+    conf+="net.core.$key = $want"$'\n'
+  fi
 done
-if [ "$low" -eq 1 ]; then
+if [ -n "$conf" ]; then
   if [ "$(id -u)" -ne 0 ]; then
     echo "deps: net.core.rmem_max/wmem_max are under 4 MiB; as root: sudo make deps" >&2
-  elif install -m 0644 "$SYSCTL_SRC" /etc/sysctl.d/60-omnirotor.conf &&
+  elif printf '# omnirotor (scripts/deps.sh): room for the DDS profiles%s 4 MiB socket buffers\n%s' \
+    "'" "$conf" > /etc/sysctl.d/60-omnirotor.conf &&
     sysctl -q -p /etc/sysctl.d/60-omnirotor.conf; then
     echo "deps: socket buffer maxima raised to 4 MiB (/etc/sysctl.d/60-omnirotor.conf)"
   else

@@ -401,9 +401,18 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   if (bad) {
     ++rejected_;
     last_rejection_ = bad;
-    out_.answer = !last_wrench_.armed || ++rejected_in_a_row_ <= kHoldRejectedStates;
-    // Keep the last valid behaviour: the last wrench (zero when disarmed).
+    // Keep the last valid behaviour: the last wrench (zero when disarmed). Disarmed or killed
+    // since (by a command, or by the HAL once its own landing ended), nothing is held any more:
+    // that mode's zero wrench goes out, one per state again, so a lockstep loop is not stalled.
+    const bool holding =
+        last_wrench_.armed && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED;
+    out_.answer = !holding || ++rejected_in_a_row_ <= kHoldRejectedStates;
     w = last_wrench_;
+    if (!holding && w.armed) {
+      for (int i = 0; i < 3; ++i) w.force_frd_n[i] = w.torque_frd_nm[i] = 0.0;
+      w.armed = false;
+      w.status = mode_ == msg::FLIGHT_KILLED ? msg::WRENCH_KILL : msg::WRENCH_DISARMED;
+    }
     w.hdr = msg::answering(s.hdr, ++wrench_seq_);
     w.allocator_status_seq = allocator ? allocator->hdr.seq : 0;
     return out_;

@@ -166,6 +166,11 @@ PipelineConfig load_estimator_config(const std::string& path) {
                                   std::to_string(v) + ")");
     }
   }
+  // A tolerance of 1 takes the zero quaternion some drivers send for "not tracked".
+  if (!(c.limits.quaternion_norm_tolerance < 0.5)) {
+    throw std::invalid_argument(where + "limits.quaternion_norm_tolerance: must be < 0.5 (got " +
+                                std::to_string(c.limits.quaternion_norm_tolerance) + ")");
+  }
   c.status_period_ns = static_cast<std::uint64_t>(std::llround(1e9 / status_rate_hz));
   c.max_pose_lead_ns = static_cast<std::uint64_t>(std::llround(max_pose_lead_s * 1e9));
   return c;

@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   svc.app()
       .add_option("--fallback-after", fallback_after,
-                  "Lockstep: missed steps in a row before the fallback landing")
+                  "Lockstep: steps in a row missed or answered with a refused command before the "
+                  "fallback landing")
       ->check(CLI::Range(1u, 100000u))
       ->capture_default_str();
   svc.app()

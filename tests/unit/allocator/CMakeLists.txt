@@ -6,7 +6,7 @@ omni_unit_test(test_allocator_config SOURCES allocator_config_test.cpp LIBS omni
 
 # The service as a process on real DDS.
 omni_unit_test(test_allocator_service SOURCES allocator_service_test.cpp
-  LIBS omni_bus omni_test_support LABEL integration TIMEOUT 120)
+  LIBS omni_allocator omni_bus omni_test_support LABEL integration TIMEOUT 120)
 target_compile_definitions(test_allocator_service PRIVATE
   OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>")
 add_dependencies(test_allocator_service omni-allocator)

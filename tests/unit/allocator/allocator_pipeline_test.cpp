@@ -264,11 +264,26 @@ TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoUnanswered) {
     ASSERT_TRUE(out.answer) << "wrench " << n;
     ASSERT_TRUE(out.command.armed);
   }
-  EXPECT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer);
-  EXPECT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer);
-  // And recovers on the next good wrench.
+  for (int n = 1; n <= AllocatorPipeline::kUnansweredRejected; ++n) {
+    ASSERT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer) << "wrench " << n;
+  }
+  // Then, the HAL's own landing long since under way, the motors-safe state, one per wrench, so
+  // a lockstep loop steps on.
+  for (int n = 0; n < 3; ++n) {
+    const auto& out = alloc.on_wrench(wrench_msg(bad[0], ++k));
+    ASSERT_TRUE(out.answer);
+    EXPECT_TRUE(motors_safe(out.command));
+  }
+  // And recovers on good wrenches: after more than a second of stamps without one taken, as
+  // soon as msg::StampOrder takes the jump (the first ones are answered motors-safe).
+  for (int n = 1; n < msg::StampOrder::kConfirmations; ++n) {
+    const auto& out = alloc.on_wrench(wrench_msg(v, ++k));
+    ASSERT_TRUE(out.answer);
+    EXPECT_STREQ(out.rejected_because, "stamp jumped too far ahead of the one before");
+  }
   const auto& recovered = alloc.on_wrench(wrench_msg(v, ++k));
   EXPECT_TRUE(recovered.answer);
+  EXPECT_EQ(recovered.rejected_because, nullptr);
   EXPECT_TRUE(recovered.command.armed);
 }
 

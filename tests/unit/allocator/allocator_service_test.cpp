@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "domain_lease.hpp"
+#include "omni/allocator/allocator_pipeline.hpp"
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "process.hpp"
@@ -129,6 +130,69 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
       },
       30s, node))
       << service.output();
+}
+
+// A controller that only sends garbage while armed: the service answers the first 50 with the
+// held command, publishes nothing for the next 1 000 (so the HAL's watchdog lands the vehicle),
+// then answers motors-safe again.
+TEST(AllocatorService, ARunOfBadWrenchesGoesUnansweredThenMotorsSafe) {
+  Process service(service_args({}));
+  bus::NodeOptions o;
+  o.domain = test_domain();
+  bus::Node node("allocator-test", o);
+  auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
+  std::vector<msg::ActuatorCommand> commands;
+  std::size_t statuses = 0;
+  auto s1 = node.subscribe(bus::topics::actuator_command,
+                           [&](const msg::ActuatorCommand& c) { commands.push_back(c); });
+  auto s2 = node.subscribe(bus::topics::allocator_status,
+                           [&](const msg::AllocatorStatus&) { ++statuses; });
+  std::uint64_t k = 0;
+  const auto send_wrench = [&](bool good) {
+    ++k;
+    msg::WrenchSetpoint w;
+    w.hdr = {k * 1'000'000, k, k, 3};
+    w.force_frd_n[2] = good ? -2.045 * 9.80665 : std::nan("");
+    w.control_mode = msg::CONTROL_MODE_OMNI;
+    w.status = msg::WRENCH_ACTIVE;
+    w.armed = true;
+    wrench_pub.write(w);
+  };
+  ASSERT_TRUE(spin_until(
+      [&] {
+        send_wrench(true);
+        return !commands.empty() && commands.back().armed && statuses > 0;
+      },
+      30s, node))
+      << service.output();
+  const std::uint64_t first_bad = k + 1;
+  constexpr int kBad = allocator::AllocatorPipeline::kHoldRejected +
+                       allocator::AllocatorPipeline::kUnansweredRejected + 20;
+  for (int n = 0; n < kBad; ++n) {
+    send_wrench(false);
+    node.spin_once(std::chrono::microseconds(200));
+  }
+  const std::uint64_t last_bad = k;
+  spin_until([&] { return !commands.empty() && commands.back().hdr.origin_ns == last_bad; }, 10s,
+             node);
+  std::size_t held = 0, unanswered = 0, safe = 0;
+  for (const auto& c : commands) {
+    if (c.hdr.origin_ns < first_bad) continue;
+    const std::uint64_t n = c.hdr.origin_ns - first_bad + 1;  // 1: the first bad wrench
+    if (n <= allocator::AllocatorPipeline::kHoldRejected) {
+      ++held;
+      EXPECT_TRUE(c.armed) << "wrench " << n;
+    } else if (n <= allocator::AllocatorPipeline::kHoldRejected +
+                        allocator::AllocatorPipeline::kUnansweredRejected) {
+      ++unanswered;
+    } else {
+      ++safe;
+      EXPECT_FALSE(c.armed) << "wrench " << n;
+    }
+  }
+  EXPECT_GT(held, 0u) << service.output();
+  EXPECT_EQ(unanswered, 0u) << "commands published for wrenches past the hold";
+  EXPECT_GT(safe, 0u) << service.output();
 }
 
 }  // namespace

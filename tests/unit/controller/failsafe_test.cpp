@@ -188,6 +188,35 @@ TEST(Failsafe, TheHoldOfTheLastWrenchEndsAfterABoundedRunOfBadStates) {
   EXPECT_EQ(out.wrench.hdr.origin_ns, good.hdr.origin_ns);
 }
 
+// The silence lasts only while there is a flight to hand over: once the HAL has landed and
+// disarmed (its hal_status says so), bad states are answered again, with the zero wrench, so a
+// lockstep loop does not wait out a timeout at every step from then on.
+TEST(Failsafe, OnceTheHalHasDisarmedBadStatesAreAnsweredAgain) {
+  Harness h;
+  h.fly_to_hold();
+  msg::VehicleState bad = h.state;
+  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  const auto next_bad = [&]() -> const ControllerOutputs& {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    return h.ctl.on_state(bad, nullptr);
+  };
+  for (int n = 0; n < Controller::kHoldRejectedStates; ++n) next_bad();
+  ASSERT_FALSE(next_bad().answer);
+  msg::HalStatus landed = h.hal;
+  landed.armed = false;
+  landed.on_ground = true;
+  ASSERT_TRUE(h.ctl.on_hal_status(landed));
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
+    const auto& out = next_bad();
+    ASSERT_TRUE(out.answer) << "state " << n;
+    ASSERT_FALSE(out.wrench.armed);
+    ASSERT_EQ(out.wrench.status, msg::WRENCH_DISARMED);
+    ASSERT_EQ(out.wrench.force_frd_n[2], 0.0);
+  }
+}
+
 // Disarmed, a bad state costs nothing to answer: the zero wrench goes on, whatever the run.
 TEST(Failsafe, DisarmedEveryBadStateIsStillAnswered) {
   Harness h;

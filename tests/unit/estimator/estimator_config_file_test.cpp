@@ -68,6 +68,10 @@ TEST(EstimatorConfigFile, ValuesAreReadAndBadOnesNameTheField) {
             std::string::npos);
   EXPECT_NE(error_of("limits:\n  max_gyro_rad_s: 0\n").find("limits.max_gyro_rad_s"),
             std::string::npos);
+  // A tolerance of 1 would take a zero quaternion (a driver's "not tracked") as a pose.
+  EXPECT_NE(error_of("limits:\n  quaternion_norm_tolerance: 1\n")
+                .find("limits.quaternion_norm_tolerance: must be < 0.5"),
+            std::string::npos);
   EXPECT_NE(error_of("filter: [1, 2\n").find(".yaml"), std::string::npos);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "omni/model/vehicle.hpp"
@@ -99,6 +100,35 @@ TEST(SimDriver, TheFirstStepIsSaidAgainSoonerThanALongStepTimeout) {
   r.driver->on_tick(r.t0 + 2310ms);
   EXPECT_EQ(r.hal->status().missed_steps, 1u);
   EXPECT_EQ(r.driver->repeats(), 1u);
+}
+
+// A refused answer moves lockstep time on like a good one, so a pipeline answering only with
+// garbage is as dead as a silent one: as many refused answers in a row as missed steps start the
+// fallback, and a good answer between them starts the count over. A refused command that answers
+// no awaited step (a stray one) is not counted.
+TEST(SimDriver, InLockstepRefusedAnswersInARowStartTheFallbackToo) {
+  Rig r(true);
+  std::string reason;
+  msg::Command arm{};
+  arm.kind = msg::CMD_ARM;
+  ASSERT_EQ(r.hal->on_command(arm, reason), msg::ACK_ACCEPTED) << reason;
+  const auto answer = [&](bool good, std::uint64_t offset = 0) {
+    msg::ActuatorCommand c = r.answer_to(r.sink.imu_stamps.back() + offset);
+    c.armed = true;
+    for (int i = 0; i < 4; ++i) c.thrust_n[i] = 1.3 * r.vehicle.hover_thrust_n();
+    if (!good) c.thrust_n[1] = std::nan("");
+    r.driver->on_actuator_command(c, r.t0);
+  };
+  for (int k = 0; k < 1500; ++k) answer(true);
+  ASSERT_FALSE(r.hal->core().ground().on_ground);
+  for (int k = 0; k < 4; ++k) answer(false);
+  answer(true);
+  for (int k = 0; k < 4; ++k) answer(false);
+  for (int k = 0; k < 3; ++k) answer(false, 1);  // no awaited step's answer
+  EXPECT_FALSE(r.hal->fallback_engaged());
+  answer(false);
+  EXPECT_TRUE(r.hal->fallback_engaged());
+  EXPECT_EQ(r.hal->status().missed_steps, 0u) << "every step was answered";
 }
 
 TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {

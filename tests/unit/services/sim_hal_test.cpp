@@ -220,31 +220,6 @@ TEST(SimHal, InLockstepOnlyMissedStepsInARowStartTheFallback) {
   EXPECT_EQ(f.hal->status().missed_steps, 5u);
 }
 
-// A rejected answer moves lockstep time on like a good one, so a pipeline answering only with
-// garbage is as dead as a silent one: the same run of steps starts the fallback, and a good
-// command between them starts the count over.
-TEST(SimHal, InLockstepRejectedAnswersInARowStartTheFallbackToo) {
-  Fixture f(true);
-  f.send(command(msg::CMD_ARM));
-  f.fly(1500, 1.3 * f.hover());
-  const auto garbage = [&](int steps) {
-    for (int k = 0; k < steps; ++k) {
-      f.hal->sense();
-      msg::ActuatorCommand c = answer(*f.hal, f.hover());
-      c.thrust_n[1] = std::numeric_limits<double>::quiet_NaN();
-      EXPECT_NE(f.hal->on_actuator_command(c), ActuatorCommandGate::Verdict::kAccepted);
-      f.hal->advance();
-    }
-  };
-  garbage(4);
-  f.fly(1, f.hover());
-  garbage(4);
-  EXPECT_FALSE(f.hal->fallback_engaged());
-  garbage(1);
-  EXPECT_TRUE(f.hal->fallback_engaged());
-  EXPECT_EQ(f.hal->status().missed_steps, 0u) << "every step was answered";
-}
-
 TEST(SimHal, MocapPosesAreNumberedInOrderAndTheImuNamesTheLast) {
   Fixture f;
   std::uint64_t last_seq = 0;

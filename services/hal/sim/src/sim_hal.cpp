@@ -195,20 +195,16 @@ ActuatorCommandGate::Verdict SimHal::on_actuator_command(const msg::ActuatorComm
   if (verdict == ActuatorCommandGate::Verdict::kAccepted) {
     watchdog_.on_command(cmd.hdr.origin_ns);
     consecutive_missed_ = 0;
-  } else if (options_.lockstep) {
-    // The rejected command answers its step (SimDriver), so without this a pipeline that only
-    // ever answers with garbage would fly the last good command for ever.
-    escalate_unanswered();
   }
   return verdict;
 }
 
 void SimHal::on_missed_step() {
   ++missed_steps_;
-  escalate_unanswered();
+  on_refused_answer();
 }
 
-void SimHal::escalate_unanswered() {
+void SimHal::on_refused_answer() {
   ++consecutive_missed_;
   if (!armed_ || lander_.engaged() || consecutive_missed_ < options_.fallback_after_missed) return;
   if (core_.ground().on_ground) {

@@ -10,7 +10,7 @@ namespace omni::msg {
 // further ahead is taken only once the samples after it agree, as a stream that resumed after a
 // gap would: one stamp from the far future, taken at its word, would make every later sample look
 // as if it went back, and the stage would refuse its whole input on the word of one bad message
-// (the allocator then stops the motors).
+// (the allocator then stops answering, and the HAL lands).
 class StampOrder {
  public:
   enum class Verdict { kInOrder, kNotAfter, kJumpedAhead };

@@ -117,7 +117,8 @@ class HalPx4Service {
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;
   std::uint64_t last_mocap_seq_ = 0;
-  msg::StampOrder mocap_order_{false};    // of the poses forwarded
+  // Of the poses forwarded: later only, however much later (a tracking gap), as the estimator.
+  msg::StampOrder mocap_order_{false, UINT64_MAX};
   std::uint64_t awaiting_answer_us_ = 0;  // SensorCombined not answered yet, 0 = none
   bool answered_once_ = false;
   std::uint64_t missed_steps_ = 0;

@@ -79,6 +79,10 @@ class SimHal {
   std::uint8_t on_command(const msg::Command& cmd, std::string& reason);
   // Lockstep: the command for the awaited step did not come.
   void on_missed_step();
+  // Lockstep: the command answering the awaited step was refused. It moves time on as an
+  // answer does, so without counting it towards the same fallback a pipeline that only answers
+  // with garbage would fly the last good command for ever.
+  void on_refused_answer();
   // Real time: the HAL's thread stood still for `ns` and is catching up; the command
   // watchdog does not hold that stretch against the pipeline (CommandWatchdog::excuse).
   void excuse_stall(std::uint64_t ns) { watchdog_.excuse(ns); }
@@ -104,8 +108,6 @@ class SimHal {
   const std::string& last_event() const { return last_event_; }
 
  private:
-  // One more step in a row without an accepted command; enough of them start the fallback.
-  void escalate_unanswered();
   std::uint64_t stamp_of(double t_s) const;
   void disarm(const char* why);
   void engage_fallback(const char* why);
