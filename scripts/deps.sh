@@ -40,21 +40,25 @@ fi
 # keeps them on a vehicle (deploy/sysctl/60-omnirotor.conf).
 want=4194304
 conf=""
+low=0
 for key in rmem_max wmem_max; do
   have=$(cat "/proc/sys/net/core/$key" 2>/dev/null || true)
   case "$have" in
     '' | *[!0-9]*) continue ;;  # not readable here: nothing to judge
   esac
   if [ "$have" -lt "$want" ]; then
-    conf+="net.core.$key = $want"$'\n'
+    low=1
+    have=$want
   fi
+  conf+="net.core.$key = $have"$'\n'
 done
-if [ -n "$conf" ]; then
+SYSCTL=$(command -v sysctl || echo /usr/sbin/sysctl)  # `su` without `-` leaves sbin off PATH
+if [ "$low" -eq 1 ]; then
   if [ "$(id -u)" -ne 0 ]; then
     echo "deps: net.core.rmem_max/wmem_max are under 4 MiB; as root: sudo make deps" >&2
   elif printf '# omnirotor (scripts/deps.sh): room for the DDS profiles%s 4 MiB socket buffers\n%s' \
     "'" "$conf" > /etc/sysctl.d/60-omnirotor.conf &&
-    sysctl -q -p /etc/sysctl.d/60-omnirotor.conf; then
+    "$SYSCTL" -q -p /etc/sysctl.d/60-omnirotor.conf; then
     echo "deps: socket buffer maxima raised to 4 MiB (/etc/sysctl.d/60-omnirotor.conf)"
   else
     # A container may not own the host's network sysctls; the tests still run, slower.

@@ -353,13 +353,16 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsOnTheGraphClock
                          [&](const px4::VehicleOdometry_& o) { forwarded.push_back(o); }));
   auto pose_pub = rig.node.publish(bus::topics::mocap_pose);
   // Off by 0.4 %: refused by the default tolerance (0.1 %), taken by this config's 1 %; off by
-  // 2 %: refused by both; on another clock: refused. Each says which it is by its x.
-  const auto send = [&](double w, double x, bool foreign_clock = false) {
+  // 2 %: refused by both; on another clock, or a minute ahead of the imu: refused. Each says
+  // which it is by its x.
+  const auto send = [&](double w, double x, bool foreign_clock = false,
+                        std::uint64_t ahead_ns = 0) {
     msg::MocapPose p{};
     p.hdr.clock_id = rig.imu->hdr.clock_id + (foreign_clock ? 1 : 0);
-    p.hdr.stamp_ns = static_cast<std::uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-            .count());
+    p.hdr.stamp_ns =
+        ahead_ns + static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                  Clock::now().time_since_epoch())
+                                                  .count());
     p.position_ned_m = {x, 0.0, -1.0};
     p.attitude_wxyz = {w, 0.0, 0.0, 0.0};
     p.mean_error_m = 0.0005;
@@ -373,6 +376,7 @@ TEST(HalPx4Emulator, MocapPosesReachEkf2WithinTheEstimatorsLimitsOnTheGraphClock
           send(1.004, 1.0);
           send(1.02, 2.0);
           send(1.0, 3.0, true);
+          send(1.0, 4.0, false, 60'000'000'000);  // a minute ahead of the imu
           next_send = Clock::now() + 20ms;
         }
         return forwarded.size() >= 5;

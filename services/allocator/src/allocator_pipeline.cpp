@@ -93,8 +93,7 @@ void AllocatorPipeline::answer_rejected(const char* reason) {
   ++rejected_in_a_row_;
   out_.rejected_because = reason;
   const bool hold = last_armed_ && rejected_in_a_row_ <= kHoldRejected;
-  out_.answer = !last_armed_ || hold || rejected_in_a_row_ > kHoldRejected + kUnansweredRejected;
-  if (out_.answer && !hold) last_armed_ = false;
+  out_.answer = !last_armed_ || hold;
   if (!last_armed_) {
     blending_ = false;
     for (auto& a : allocators_) a->reset();

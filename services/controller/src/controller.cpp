@@ -150,6 +150,14 @@ void Controller::set_mode(std::uint8_t mode, const char* why) {
     failsafe_ = msg::CONTROLLER_FAILSAFE_NONE;
     cascade_.reset();
   }
+  if (mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED) {
+    // What a rejected state is answered with from here on: this mode's zero wrench, never a
+    // flight's held one (a re-arm while the states are still bad would answer with it).
+    for (int i = 0; i < 3; ++i) last_wrench_.force_frd_n[i] = last_wrench_.torque_frd_nm[i] = 0.0;
+    last_wrench_.armed = false;
+    last_wrench_.status = mode == msg::FLIGHT_KILLED ? msg::WRENCH_KILL : msg::WRENCH_DISARMED;
+    rejected_in_a_row_ = 0;
+  }
   mode_ = mode;
   phase_start_s_ = now_s_;
   touchdown_since_s_ = -1.0;
@@ -401,18 +409,12 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   if (bad) {
     ++rejected_;
     last_rejection_ = bad;
-    // Keep the last valid behaviour: the last wrench (zero when disarmed). Disarmed or killed
-    // since (by a command, or by the HAL once its own landing ended), nothing is held any more:
-    // that mode's zero wrench goes out, one per state again, so a lockstep loop is not stalled.
-    const bool holding =
-        last_wrench_.armed && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED;
+    // Keep the last valid behaviour: the last wrench (zero once disarmed or killed, set_mode).
+    // The silence past the bound is for a flight to hand over: with motors the HAL has not armed
+    // (an arm it refused, or not yet followed) there is none, and the wrench goes on.
+    const bool holding = last_wrench_.armed && hal_heard_ && hal_.armed;
     out_.answer = !holding || ++rejected_in_a_row_ <= kHoldRejectedStates;
     w = last_wrench_;
-    if (!holding && w.armed) {
-      for (int i = 0; i < 3; ++i) w.force_frd_n[i] = w.torque_frd_nm[i] = 0.0;
-      w.armed = false;
-      w.status = mode_ == msg::FLIGHT_KILLED ? msg::WRENCH_KILL : msg::WRENCH_DISARMED;
-    }
     w.hdr = msg::answering(s.hdr, ++wrench_seq_);
     w.allocator_status_seq = allocator ? allocator->hdr.seq : 0;
     return out_;

@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string estimator_config;
   svc.app().add_option("--estimator-config", estimator_config,
-                       "The estimator's --config: its limits bound the mocap poses forwarded to "
-                       "PX4 (the estimator's defaults without)");
+                       "The estimator's --config: its limits and status.max_pose_lead_s bound the "
+                       "mocap poses forwarded to PX4 (the estimator's defaults without)");
   svc.app().add_flag("--no-mocap-forward{false}", options.forward_mocap,
                      "Do not forward mocap_pose to fmu/in/vehicle_visual_odometry");
   auto* mode = svc.app().add_option_group("stepping", "How time runs");
@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
   if (!estimator_config.empty()) {
-    const auto limits = svc.load(
-        [&] { return estimator::load_estimator_config(estimator_config).limits.pose_limits(); });
-    if (!limits) return runtime::ServiceMain::kBadConfig;
-    options.mocap_limits = *limits;
+    const auto config =
+        svc.load([&] { return estimator::load_estimator_config(estimator_config); });
+    if (!config) return runtime::ServiceMain::kBadConfig;
+    options.mocap_limits = config->limits.pose_limits();
+    options.max_pose_lead_ns = config->max_pose_lead_ns;
   }
   options.clock_id = runtime::fresh_clock_id();
   options.link.heartbeat_period_ns = static_cast<std::uint64_t>(1e9 / heartbeat_hz);

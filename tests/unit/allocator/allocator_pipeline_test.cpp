@@ -256,29 +256,23 @@ TEST(AllocatorPipeline, BadWrenchesHoldTheLastGoodCommandThenGoUnanswered) {
   EXPECT_NE(alloc.on_wrench(back).rejected_because, nullptr);
   EXPECT_EQ(alloc.rejected(), rejected + 2);
 
-  // A controller that keeps sending garbage is held for the bound, then not answered at all:
-  // the HAL's watchdog lands the vehicle, where motors stopped would drop it.
+  // A controller that keeps sending garbage is held for the bound, then not answered until a good
+  // wrench comes: the HAL's watchdog lands the vehicle, where motors stopped would drop it.
   ASSERT_EQ(alloc.on_wrench(wrench_msg(v, ++k)).rejected_because, nullptr);
   for (int n = 1; n <= AllocatorPipeline::kHoldRejected; ++n) {
     const auto& out = alloc.on_wrench(wrench_msg(bad[0], ++k));
     ASSERT_TRUE(out.answer) << "wrench " << n;
     ASSERT_TRUE(out.command.armed);
   }
-  for (int n = 1; n <= AllocatorPipeline::kUnansweredRejected; ++n) {
+  // However many: no count can say the HAL has taken over.
+  for (int n = 1; n <= 2000; ++n) {
     ASSERT_FALSE(alloc.on_wrench(wrench_msg(bad[0], ++k)).answer) << "wrench " << n;
   }
-  // Then, the HAL's own landing long since under way, the motors-safe state, one per wrench, so
-  // a lockstep loop steps on.
-  for (int n = 0; n < 3; ++n) {
-    const auto& out = alloc.on_wrench(wrench_msg(bad[0], ++k));
-    ASSERT_TRUE(out.answer);
-    EXPECT_TRUE(motors_safe(out.command));
-  }
-  // And recovers on good wrenches: after more than a second of stamps without one taken, as
-  // soon as msg::StampOrder takes the jump (the first ones are answered motors-safe).
+  // Good wrenches end it: after more than a second of stamps without one taken, as soon as
+  // msg::StampOrder takes the jump (the ones before are refused, and still not answered).
   for (int n = 1; n < msg::StampOrder::kConfirmations; ++n) {
     const auto& out = alloc.on_wrench(wrench_msg(v, ++k));
-    ASSERT_TRUE(out.answer);
+    EXPECT_FALSE(out.answer);
     EXPECT_STREQ(out.rejected_because, "stamp jumped too far ahead of the one before");
   }
   const auto& recovered = alloc.on_wrench(wrench_msg(v, ++k));

@@ -133,9 +133,9 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
 }
 
 // A controller that only sends garbage while armed: the service answers the first 50 with the
-// held command, publishes nothing for the next 1 000 (so the HAL's watchdog lands the vehicle),
-// then answers motors-safe again.
-TEST(AllocatorService, ARunOfBadWrenchesGoesUnansweredThenMotorsSafe) {
+// held command, then publishes nothing (so the HAL's watchdog lands the vehicle) until a good
+// wrench comes.
+TEST(AllocatorService, ARunOfBadWrenchesGoesUnansweredUntilAGoodOne) {
   Process service(service_args({}));
   bus::NodeOptions o;
   o.domain = test_domain();
@@ -166,33 +166,47 @@ TEST(AllocatorService, ARunOfBadWrenchesGoesUnansweredThenMotorsSafe) {
       30s, node))
       << service.output();
   const std::uint64_t first_bad = k + 1;
-  constexpr int kBad = allocator::AllocatorPipeline::kHoldRejected +
-                       allocator::AllocatorPipeline::kUnansweredRejected + 20;
-  for (int n = 0; n < kBad; ++n) {
+  constexpr int kHold = allocator::AllocatorPipeline::kHoldRejected;
+  // The held ones one at a time, each said again until answered (the stream is best effort and
+  // a lost one would shift the count); a repeat is answered again, not counted again.
+  for (int n = 0; n < kHold; ++n) {
     send_wrench(false);
-    node.spin_once(std::chrono::microseconds(200));
+    const std::uint64_t sent = k;
+    const bool answered = spin_until(
+        [&] {
+          if (!commands.empty() && commands.back().hdr.origin_ns == sent) return true;
+          --k;
+          send_wrench(false);
+          return false;
+        },
+        10s, node);
+    ASSERT_TRUE(answered) << "bad wrench " << n + 1 << " of the hold\n" << service.output();
+  }
+  for (int n = 0; n < 200; ++n) {
+    send_wrench(false);
+    node.spin_once(std::chrono::microseconds(500));
   }
   const std::uint64_t last_bad = k;
-  spin_until([&] { return !commands.empty() && commands.back().hdr.origin_ns == last_bad; }, 10s,
-             node);
-  std::size_t held = 0, unanswered = 0, safe = 0;
+  ASSERT_TRUE(spin_until(
+      [&] {
+        send_wrench(true);
+        return commands.back().hdr.origin_ns > last_bad;
+      },
+      30s, node))
+      << service.output();
+  std::size_t held = 0, unanswered = 0;
   for (const auto& c : commands) {
-    if (c.hdr.origin_ns < first_bad) continue;
-    const std::uint64_t n = c.hdr.origin_ns - first_bad + 1;  // 1: the first bad wrench
-    if (n <= allocator::AllocatorPipeline::kHoldRejected) {
+    if (c.hdr.origin_ns < first_bad || c.hdr.origin_ns > last_bad) continue;
+    if (c.hdr.origin_ns - first_bad < kHold) {
       ++held;
-      EXPECT_TRUE(c.armed) << "wrench " << n;
-    } else if (n <= allocator::AllocatorPipeline::kHoldRejected +
-                        allocator::AllocatorPipeline::kUnansweredRejected) {
-      ++unanswered;
+      EXPECT_TRUE(c.armed);
     } else {
-      ++safe;
-      EXPECT_FALSE(c.armed) << "wrench " << n;
+      ++unanswered;
     }
   }
   EXPECT_GT(held, 0u) << service.output();
   EXPECT_EQ(unanswered, 0u) << "commands published for wrenches past the hold";
-  EXPECT_GT(safe, 0u) << service.output();
+  EXPECT_TRUE(commands.back().armed) << "a good wrench flies again";
 }
 
 }  // namespace

@@ -217,6 +217,48 @@ TEST(Failsafe, OnceTheHalHasDisarmedBadStatesAreAnsweredAgain) {
   }
 }
 
+// Armed by the controller but not by the HAL (an arm it refused, or not yet followed), there is
+// no flight to hand over: bad states go on being answered, so a lockstep loop is not stalled.
+TEST(Failsafe, WithMotorsTheHalHasNotArmedBadStatesAreStillAnswered) {
+  Harness h;
+  h.hal_follows_arm = false;
+  h.step();
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  msg::VehicleState bad = h.state;
+  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    ASSERT_TRUE(h.ctl.on_state(bad, nullptr).answer) << "state " << n;
+  }
+}
+
+// Disarmed by the HAL mid-run, then armed again while the states are still bad: what is held is
+// the idle wrench, never the flight's hover wrench from before.
+TEST(Failsafe, ARearmDuringBadStatesNeverAnswersWithTheOldFlightsWrench) {
+  Harness h;
+  h.fly_to_hold();
+  msg::VehicleState bad = h.state;
+  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  const auto next_bad = [&]() -> const ControllerOutputs& {
+    bad.hdr.stamp_ns += 1'000'000;
+    bad.hdr.origin_ns = bad.hdr.stamp_ns;
+    return h.ctl.on_state(bad, nullptr);
+  };
+  for (int n = 0; n < 10; ++n) next_bad();
+  h.hal.armed = false;
+  h.hal.on_ground = true;
+  ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  h.command(msg::CMD_ARM);  // refused or not, no flight wrench may come back
+  ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+  for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
+    const auto& out = next_bad();
+    ASSERT_TRUE(out.answer) << "state " << n;
+    ASSERT_EQ(out.wrench.force_frd_n[2], 0.0) << "state " << n;
+  }
+}
+
 // Disarmed, a bad state costs nothing to answer: the zero wrench goes on, whatever the run.
 TEST(Failsafe, DisarmedEveryBadStateIsStillAnswered) {
   Harness h;

@@ -232,6 +232,7 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   recent_[recent_next_] = {imu.hdr.stamp_ns, s.timestamp};
   recent_next_ = (recent_next_ + 1) % recent_.size();
   imu_pub_.write(imu);
+  last_imu_stamp_ns_ = imu.hdr.stamp_ns;
   if (options_.lockstep) {
     last_imu_ = imu;
     imu_written_ = std::chrono::steady_clock::now();
@@ -410,12 +411,17 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   }
   if (!options_.forward_mocap) return;
   // An untracked body's pose is not a measurement, nor an error (the estimator's rule).
-  if (!clock_.valid() || !pose.tracking_valid) return;
+  if (!clock_.valid() || !pose.tracking_valid || last_imu_stamp_ns_ == 0) return;
   if (const auto bad = check_mocap_pose(pose, options_.mocap_limits)) return reject_input(*bad);
   // The estimator's rules too: a pose on another clock (another mocap source, a process left from
   // another run) would reach EKF2 stamped on the wrong time base, and one out of order is old.
   if (pose.hdr.clock_id != options_.clock_id) {
     return reject_input("mocap_pose clock_id is not the HAL's");
+  }
+  // Ahead of the imu by more than the estimator allows, one pose taken would make every later
+  // one look old, and EKF2 would lose vision until a restart.
+  if (pose.hdr.stamp_ns > last_imu_stamp_ns_ + options_.max_pose_lead_ns) {
+    return reject_input("mocap_pose stamped too far ahead of the imu");
   }
   if (const char* late = msg::stamp_reason(mocap_order_.judge(pose.hdr.stamp_ns),
                                            "mocap_pose stamp not increasing")) {

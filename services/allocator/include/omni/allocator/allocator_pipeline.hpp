@@ -11,12 +11,14 @@
 //   command moves linearly from the old answer to the new one, so no step is larger than
 //   |new - old| * (stamp step / window).
 // - A rejected wrench (non-finite, absurd, bad enum, stamp going back) is counted and answered
-//   with the last good command for up to kHoldRejected wrenches in a row. Past that, armed, the
-//   next kUnansweredRejected are not answered at all (Output::answer), so the HAL's command
-//   watchdog (lockstep: its missed steps) starts the HAL's own landing, which then ignores
-//   commands: stopping the motors would drop the vehicle, and flying on the held command flies
-//   it open loop. After those, or disarmed, it is answered with the motors-safe state, one per
-//   wrench again, so that a lockstep loop is not stalled for good.
+//   with the last good command for up to kHoldRejected wrenches in a row. Past that, armed, no
+//   wrench is answered (Output::answer) until a good one comes, so the HAL's command watchdog
+//   (lockstep: its missed steps) starts the HAL's own landing: stopping the motors would drop
+//   the vehicle, and flying on the held command flies it open loop. No count of wrenches can
+//   say when the HAL has taken over (its timeouts are its own flags), so the silence has no
+//   end of its own; only a controller that never sends a good wrench again keeps it, and in
+//   lockstep each step then waits out its timeout. Disarmed, a bad wrench is answered with the
+//   motors-safe state.
 // - A wrench whose control mode the active allocator cannot serve makes the pipeline fall back
 //   to pseudo_inverse (blended), because allocating it anyway would drop part of the wrench.
 
@@ -46,8 +48,6 @@ struct PipelineOptions {
 class AllocatorPipeline {
  public:
   static constexpr int kHoldRejected = 50;
-  // A second at 1 kHz: far past the HAL's 50 ms watchdog or 5 missed steps.
-  static constexpr int kUnansweredRejected = 1000;
   static constexpr std::string_view kFallbackAllocator = "pseudo_inverse";
 
   // Throws std::invalid_argument naming the allocator and the known ones for an unknown name,
