@@ -167,25 +167,14 @@ TEST(Failsafe, BadStatesAreRejectedAndTheLastWrenchHeld) {
 TEST(Failsafe, TheHoldOfTheLastWrenchEndsAfterABoundedRunOfBadStates) {
   Harness h;
   h.fly_to_hold();
-  msg::VehicleState bad = h.state;
-  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
   for (int n = 1; n <= Controller::kHoldRejectedStates; ++n) {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    ASSERT_TRUE(h.ctl.on_state(bad, nullptr).answer) << "state " << n;
+    ASSERT_TRUE(h.bad_step().answer) << "state " << n;
   }
-  for (int n = 0; n < 3; ++n) {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    EXPECT_FALSE(h.ctl.on_state(bad, nullptr).answer);
-  }
-  msg::VehicleState good = h.state;
-  good.hdr.stamp_ns = bad.hdr.stamp_ns + 1'000'000;
-  good.hdr.origin_ns = good.hdr.stamp_ns;
-  const auto& out = h.ctl.on_state(good, nullptr);
+  for (int n = 0; n < 3; ++n) EXPECT_FALSE(h.bad_step().answer);
+  const auto& out = h.step();
   EXPECT_TRUE(out.answer);
   EXPECT_TRUE(out.wrench.armed);
-  EXPECT_EQ(out.wrench.hdr.origin_ns, good.hdr.origin_ns);
+  EXPECT_EQ(out.wrench.hdr.origin_ns, h.state.hdr.origin_ns);
 }
 
 // The silence lasts only while there is a flight to hand over: once the HAL has landed and
@@ -194,22 +183,14 @@ TEST(Failsafe, TheHoldOfTheLastWrenchEndsAfterABoundedRunOfBadStates) {
 TEST(Failsafe, OnceTheHalHasDisarmedBadStatesAreAnsweredAgain) {
   Harness h;
   h.fly_to_hold();
-  msg::VehicleState bad = h.state;
-  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
-  const auto next_bad = [&]() -> const ControllerOutputs& {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    return h.ctl.on_state(bad, nullptr);
-  };
-  for (int n = 0; n < Controller::kHoldRejectedStates; ++n) next_bad();
-  ASSERT_FALSE(next_bad().answer);
-  msg::HalStatus landed = h.hal;
-  landed.armed = false;
-  landed.on_ground = true;
-  ASSERT_TRUE(h.ctl.on_hal_status(landed));
+  for (int n = 0; n < Controller::kHoldRejectedStates; ++n) h.bad_step();
+  ASSERT_FALSE(h.bad_step().answer);
+  h.hal.armed = false;
+  h.hal.on_ground = true;
+  ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
   ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
-    const auto& out = next_bad();
+    const auto& out = h.bad_step();
     ASSERT_TRUE(out.answer) << "state " << n;
     ASSERT_FALSE(out.wrench.armed);
     ASSERT_EQ(out.wrench.status, msg::WRENCH_DISARMED);
@@ -224,12 +205,8 @@ TEST(Failsafe, WithMotorsTheHalHasNotArmedBadStatesAreStillAnswered) {
   h.hal_follows_arm = false;
   h.step();
   ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
-  msg::VehicleState bad = h.state;
-  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
   for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    ASSERT_TRUE(h.ctl.on_state(bad, nullptr).answer) << "state " << n;
+    ASSERT_TRUE(h.bad_step().answer) << "state " << n;
   }
 }
 
@@ -238,14 +215,7 @@ TEST(Failsafe, WithMotorsTheHalHasNotArmedBadStatesAreStillAnswered) {
 TEST(Failsafe, ARearmDuringBadStatesNeverAnswersWithTheOldFlightsWrench) {
   Harness h;
   h.fly_to_hold();
-  msg::VehicleState bad = h.state;
-  bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
-  const auto next_bad = [&]() -> const ControllerOutputs& {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    return h.ctl.on_state(bad, nullptr);
-  };
-  for (int n = 0; n < 10; ++n) next_bad();
+  for (int n = 0; n < 10; ++n) h.bad_step();
   h.hal.armed = false;
   h.hal.on_ground = true;
   ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
@@ -253,7 +223,7 @@ TEST(Failsafe, ARearmDuringBadStatesNeverAnswersWithTheOldFlightsWrench) {
   h.command(msg::CMD_ARM);  // refused or not, no flight wrench may come back
   ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
   for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
-    const auto& out = next_bad();
+    const auto& out = h.bad_step();
     ASSERT_TRUE(out.answer) << "state " << n;
     ASSERT_EQ(out.wrench.force_frd_n[2], 0.0) << "state " << n;
   }
@@ -263,12 +233,8 @@ TEST(Failsafe, ARearmDuringBadStatesNeverAnswersWithTheOldFlightsWrench) {
 TEST(Failsafe, DisarmedEveryBadStateIsStillAnswered) {
   Harness h;
   h.step();
-  msg::VehicleState bad = h.state;
-  bad.velocity_ned_m_s[1] = std::numeric_limits<double>::infinity();
   for (int n = 0; n < 3 * Controller::kHoldRejectedStates; ++n) {
-    bad.hdr.stamp_ns += 1'000'000;
-    bad.hdr.origin_ns = bad.hdr.stamp_ns;
-    const auto& out = h.ctl.on_state(bad, nullptr);
+    const auto& out = h.bad_step();
     ASSERT_TRUE(out.answer) << "state " << n;
     ASSERT_FALSE(out.wrench.armed);
   }

@@ -5,6 +5,7 @@
 // data time whose content the test sets, a hal_status and commands.
 
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "closed_loop.hpp"
@@ -39,6 +40,15 @@ struct Harness {
     return *out;
   }
   void seconds(double s) { step(static_cast<int>(s * 1000.0)); }
+  // One state 1 ms after the last, refused for its NaN position.
+  const ControllerOutputs& bad_step() {
+    state.hdr.stamp_ns += 1'000'000;
+    state.hdr.origin_ns = state.hdr.stamp_ns;
+    ++state.hdr.seq;
+    msg::VehicleState bad = state;
+    bad.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+    return ctl.on_state(bad, nullptr);
+  }
 
   std::uint8_t command(std::uint8_t kind, double p0 = 0.0, const std::string& text = "") {
     msg::Command c;
