@@ -140,8 +140,8 @@ PipelineConfig load_estimator_config(const std::string& path) {
   read_section(root, "limits",
                {{"max_gyro_rad_s", real(c.limits.max_gyro_rad_s)},
                 {"max_accel_m_s2", real(c.limits.max_accel_m_s2)},
-                {"max_position_m", real(c.limits.max_position_m)},
-                {"quaternion_norm_tolerance", real(c.limits.quaternion_norm_tolerance)}},
+                {"max_position_m", real(c.limits.pose.max_position_m)},
+                {"quaternion_norm_tolerance", real(c.limits.pose.quaternion_norm_tolerance)}},
                where);
   double status_rate_hz = 1e9 / static_cast<double>(c.status_period_ns);
   double max_pose_lead_s = static_cast<double>(c.max_pose_lead_ns) * 1e-9;
@@ -156,8 +156,8 @@ PipelineConfig load_estimator_config(const std::string& path) {
   const std::pair<const char*, double> limits[] = {
       {"limits.max_gyro_rad_s", c.limits.max_gyro_rad_s},
       {"limits.max_accel_m_s2", c.limits.max_accel_m_s2},
-      {"limits.max_position_m", c.limits.max_position_m},
-      {"limits.quaternion_norm_tolerance", c.limits.quaternion_norm_tolerance},
+      {"limits.max_position_m", c.limits.pose.max_position_m},
+      {"limits.quaternion_norm_tolerance", c.limits.pose.quaternion_norm_tolerance},
       {"status.rate_hz", status_rate_hz},
       {"status.max_pose_lead_s", max_pose_lead_s}};
   for (const auto& [field, v] : limits) {
@@ -167,9 +167,9 @@ PipelineConfig load_estimator_config(const std::string& path) {
     }
   }
   // A tolerance of 1 takes the zero quaternion some drivers send for "not tracked".
-  if (!(c.limits.quaternion_norm_tolerance < 0.5)) {
+  if (!(c.limits.pose.quaternion_norm_tolerance < 0.5)) {
     throw std::invalid_argument(where + "limits.quaternion_norm_tolerance: must be < 0.5 (got " +
-                                std::to_string(c.limits.quaternion_norm_tolerance) + ")");
+                                std::to_string(c.limits.pose.quaternion_norm_tolerance) + ")");
   }
   c.status_period_ns = static_cast<std::uint64_t>(std::llround(1e9 / status_rate_hz));
   c.max_pose_lead_ns = static_cast<std::uint64_t>(std::llround(max_pose_lead_s * 1e9));

@@ -25,7 +25,7 @@ const char* check_imu(const msg::Imu& imu, const InputLimits& limits) {
 }
 
 const char* check_mocap(const msg::MocapPose& pose, const InputLimits& limits) {
-  return msg::mocap_pose_fault(pose, limits.pose_limits());
+  return msg::mocap_pose_fault(pose, limits.pose);
 }
 
 }  // namespace omni::estimator

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     const auto config =
         svc.load([&] { return estimator::load_estimator_config(estimator_config); });
     if (!config) return runtime::ServiceMain::kBadConfig;
-    options.mocap_limits = config->limits.pose_limits();
+    options.mocap_limits = config->limits.pose;
     options.max_pose_lead_ns = config->max_pose_lead_ns;
   }
   options.clock_id = runtime::fresh_clock_id();

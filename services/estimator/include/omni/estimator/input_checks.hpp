@@ -13,10 +13,7 @@ namespace omni::estimator {
 struct InputLimits {
   double max_gyro_rad_s = 35.0;   // 2000 °/s, the usual MEMS full scale
   double max_accel_m_s2 = 160.0;  // 16 g
-  double max_position_m = msg::MocapPoseLimits{}.max_position_m;
-  double quaternion_norm_tolerance = msg::MocapPoseLimits{}.quaternion_norm_tolerance;
-
-  msg::MocapPoseLimits pose_limits() const { return {max_position_m, quaternion_norm_tolerance}; }
+  msg::MocapPoseLimits pose;      // the rule omni-hal-px4 holds the poses it forwards to, too
 };
 
 const char* check_imu(const msg::Imu& imu, const InputLimits& limits);
