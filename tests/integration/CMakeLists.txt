@@ -1,5 +1,5 @@
 omni_unit_test(test_integration_graph
-  SOURCES graph_health_test.cpp service_flags_test.cpp
+  SOURCES graph_health_test.cpp service_flags_test.cpp bad_input_test.cpp
   LIBS omni_test_support
   LABEL integration TIMEOUT 180)
 target_compile_definitions(test_integration_graph PRIVATE

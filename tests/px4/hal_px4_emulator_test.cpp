@@ -406,6 +406,37 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
   EXPECT_NE(rig.hal->output().find("battery_status silent"), std::string::npos) << rig.logs();
 }
 
+// An IMU that goes silent while PX4 still reports its status: the graph has no imu, so the HAL
+// says it is not ready, its health is degraded, and it refuses an arm. Before, it stayed ready
+// and OK, and would have armed a graph with nothing to estimate from.
+TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
+  Rig rig({"--sensors-for-s", "5"});
+  std::optional<msg::Health> health;
+  auto health_sub = rig.node.subscribe(bus::topics::health, [&](const msg::Health& h) {
+    if (h.service.view() == "hal-px4") health = h;
+  });
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready; }, 20s)) << rig.logs();
+  EXPECT_TRUE(health && health->state == msg::SERVICE_OK) << rig.logs();
+  ASSERT_TRUE(rig.spin_until([&] { return !rig.status->ready; }, 20s)) << rig.logs();
+  EXPECT_TRUE(rig.status->link_ok) << "vehicle_status still flows";
+  // One refusal is the answer here, so command() rather than arm(), which tries again.
+  const auto ack = rig.command(msg::CMD_ARM, 20s);
+  ASSERT_TRUE(ack.has_value()) << rig.logs();
+  EXPECT_EQ(ack->result, msg::ACK_REJECTED) << ack->reason.view();
+  EXPECT_NE(ack->reason.view().find("sensor_combined"), std::string_view::npos)
+      << ack->reason.view();
+  EXPECT_FALSE(rig.status->armed);
+  ASSERT_TRUE(rig.spin_until(
+      [&] {
+        return health->state == msg::SERVICE_DEGRADED &&
+               health->detail.view().find("no sensor_combined") != std::string_view::npos;
+      },
+      10s))
+      << health->detail.view() << "\n"
+      << rig.logs();
+  EXPECT_NE(rig.hal->output().find("sensor_combined silent"), std::string::npos) << rig.logs();
+}
+
 TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
   // A stall longer than the deadline, and short of twice it by more than a loaded machine's
   // wake-up (the excuse is one deadline), and of PX4's 1 s offboard loss.

@@ -120,6 +120,7 @@ struct Options {
   bool arm_only_in_offboard = true;
   double land_time_s = 1.0;
   double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
+  double sensors_for_s = -1.0;  // real time: then SensorCombined stops (an IMU gone); < 0: never
   bool garble = false;
   bool lockstep = false;
   double step_timeout_ms = 200.0;
@@ -503,6 +504,7 @@ class Emulator {
 
   void publish_sensor() {
     const std::uint64_t now = runtime::monotonic_ns();
+    if (o_.sensors_for_s >= 0.0 && slow_ticks_ > o_.sensors_for_s * 10) return;
     px4::SensorCombined_ s{};
     s.timestamp = px4_us(now);
     const auto& x = core_.state();
@@ -667,6 +669,8 @@ int main(int argc, char** argv) {
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
   svc.app().add_option("--battery-for-s", o.battery_for_s,
                        "Stop battery_status after this long (a battery monitor lost)");
+  svc.app().add_option("--sensors-for-s", o.sensors_for_s,
+                       "Real time: stop SensorCombined after this long (an IMU lost)");
   auto* mode = svc.app().add_option_group("stepping", "How the emulated vehicle steps");
   mode->add_flag("--lockstep", o.lockstep,
                  "Sim time, paired with the companion's answers (needs --qos-profile lockstep)");

@@ -134,6 +134,11 @@ std::uint64_t HalPx4Service::now_ns() const {
   return options_.lockstep ? data_now_ns_ : runtime::monotonic_ns();
 }
 
+bool HalPx4Service::sensors_fresh(std::uint64_t now_ns) const {
+  return options_.lockstep ||
+         (sensor_heard_ns_ != 0 && now_ns <= sensor_heard_ns_ + kSensorSilence_ns);
+}
+
 void HalPx4Service::flush(OffboardLink::Outbox& out, std::uint64_t now_ns) {
   for (auto& vc : out.commands) {
     vc.timestamp = clock_.valid() ? clock_.to_px4_us(now_ns) : 0;
@@ -159,6 +164,17 @@ void HalPx4Service::on_tick() {
   }
   link_.on_tick(now, out);
   stall_report_.update(link_.stalls(), link_.stalled_ns());
+  if (sensors_fresh(now) != sensors_were_fresh_) {
+    sensors_were_fresh_ = !sensors_were_fresh_;
+    if (sensors_were_fresh_) {
+      spdlog::info("sensor_combined flows: the graph has its imu");
+    } else if (sensor_heard_ns_ != 0) {
+      // Flying, the graph then starves and the command deadline hands the vehicle to PX4.
+      spdlog::warn("sensor_combined silent for {} ms: no imu for the graph, not ready",
+                   kSensorSilence_ns / 1'000'000);
+    }
+    publish_status(now);
+  }
   if (battery_known_ && now > battery_heard_ns_ + kBatterySilence_ns) {
     // The graph's low-battery failsafe then no longer acts on an old charge; PX4's own still
     // reads its monitor. No sag compensation without a scale.
@@ -210,6 +226,7 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
   if (const auto bad = check_sensor_combined(s, last_sensor_us_)) return reject_input(*bad);
   last_sensor_us_ = s.timestamp;
+  sensor_heard_ns_ = now;
   clock_.on_arrival(s.timestamp, now);
   if (options_.lockstep) {
     // The emulator moves on without our answer only after its step timeout: a step lost.
@@ -334,6 +351,12 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   OffboardLink::Outbox out;
   std::string reason;
   const auto judge = [&](const msg::Command& c, const char*& r) {
+    // A PX4 refused or not yet checked has its own, more telling, reason.
+    if (c.kind == msg::CMD_ARM && link_.phase() != OffboardLink::Phase::kRefused &&
+        link_.phase() != OffboardLink::Phase::kConnecting && !sensors_fresh(now)) {
+      r = "no sensor_combined from PX4: the graph would fly without an imu";
+      return msg::ACK_REJECTED;
+    }
     const std::uint8_t result = link_.on_command(c, now, reason, out);
     r = reason.c_str();
     return result;
@@ -458,7 +481,8 @@ msg::HalStatus HalPx4Service::status(std::uint64_t now_ns) const {
   s.hdr.clock_id = options_.clock_id;
   s.hal_kind = msg::HAL_PX4;
   s.ready = link_.phase() != OffboardLink::Phase::kConnecting &&
-            link_.phase() != OffboardLink::Phase::kRefused && link_.link_ok(now_ns);
+            link_.phase() != OffboardLink::Phase::kRefused && link_.link_ok(now_ns) &&
+            sensors_fresh(now_ns);
   s.armed = link_.px4_armed();
   s.link_ok = link_.link_ok(now_ns);
   s.lockstep = options_.lockstep;
@@ -481,11 +505,13 @@ void HalPx4Service::publish_status(std::uint64_t now_ns) {
   s.hdr.seq = ++status_seq_;
   status_pub_.write(s);
   last_status_pub_ns_ = now_ns;
-  const bool degraded = s.failsafe != msg::FAILSAFE_NONE || !s.link_ok;
+  const bool sensors = sensors_fresh(now_ns);
+  const bool degraded = s.failsafe != msg::FAILSAFE_NONE || !s.link_ok || !sensors;
   health_.set_state(link_.phase() == OffboardLink::Phase::kRefused
                         ? msg::SERVICE_ERROR
                         : (degraded ? msg::SERVICE_DEGRADED : msg::SERVICE_OK),
-                    fmt::format("px4 {}{}", to_string(link_.phase()), stall_report_.detail()));
+                    fmt::format("px4 {}{}{}", to_string(link_.phase()),
+                                sensors ? "" : ", no sensor_combined", stall_report_.detail()));
   if (link_.phase() == OffboardLink::Phase::kRefused) health_.set_error(link_.refusal());
 }
 

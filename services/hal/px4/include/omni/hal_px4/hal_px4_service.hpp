@@ -66,6 +66,8 @@ class HalPx4Service {
   std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
   // The time every rule runs on: data time in lockstep, CLOCK_MONOTONIC otherwise.
   std::uint64_t now_ns() const;
+  // Real time only: in lockstep a silent PX4 is time standing still, not a fault.
+  bool sensors_fresh(std::uint64_t now_ns) const;
   bool on_actuator_test(const msg::Command& cmd, std::uint64_t now_ns);
 
   bus::Node& node_;
@@ -108,6 +110,11 @@ class HalPx4Service {
   static constexpr std::uint64_t kBatterySilence_ns = 5'000'000'000;
   std::uint64_t battery_heard_ns_ = 0;
   bool battery_known_ = false;
+  // In real time, a gap this long in sensor_combined (a few samples at any IMU_INTEG_RATE)
+  // means the graph has no imu: the HAL is not ready, and says so, until it flows again.
+  static constexpr std::uint64_t kSensorSilence_ns = 100'000'000;
+  std::uint64_t sensor_heard_ns_ = 0;
+  bool sensors_were_fresh_ = false;
   double battery_v_ = 0.0;
   double battery_remaining_ = -1.0;
   double battery_scale_ = 1.0;
