@@ -410,14 +410,16 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
 // says it is not ready, its health is degraded, and it refuses an arm. Before, it stayed ready
 // and OK, and would have armed a graph with nothing to estimate from.
 TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
-  Rig rig({"--sensors-for-s", "5"});
+  Rig rig;
   std::optional<msg::Health> health;
   auto health_sub = rig.node.subscribe(bus::topics::health, [&](const msg::Health& h) {
     if (h.service.view() == "hal-px4") health = h;
   });
-  ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready; }, 20s)) << rig.logs();
-  EXPECT_TRUE(health && health->state == msg::SERVICE_OK) << rig.logs();
-  ASSERT_TRUE(rig.spin_until([&] { return !rig.status->ready; }, 20s)) << rig.logs();
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready; }, 40s)) << rig.logs();
+  ASSERT_TRUE(rig.spin_until([&] { return health && health->state == msg::SERVICE_OK; }, 10s))
+      << rig.logs();
+  rig.emulator->signal(SIGUSR2);  // the IMU lost; vehicle_status flows on
+  ASSERT_TRUE(rig.spin_until([&] { return !rig.status->ready; }, 10s)) << rig.logs();
   EXPECT_TRUE(rig.status->link_ok) << "vehicle_status still flows";
   // One refusal is the answer here, so command() rather than arm(), which tries again.
   const auto ack = rig.command(msg::CMD_ARM, 20s);
@@ -426,7 +428,7 @@ TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
   EXPECT_NE(ack->reason.view().find("sensor_combined"), std::string_view::npos)
       << ack->reason.view();
   EXPECT_FALSE(rig.status->armed);
-  ASSERT_TRUE(rig.spin_until(
+  EXPECT_TRUE(rig.spin_until(
       [&] {
         return health->state == msg::SERVICE_DEGRADED &&
                health->detail.view().find("no sensor_combined") != std::string_view::npos;
@@ -466,6 +468,8 @@ TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
   EXPECT_NE(rig.hal->output().find("hal-px4 stood still: "), std::string::npos)
       << "the stall was not seen\n"
       << rig.logs();
+  // The samples PX4 sent meanwhile were waiting in the HAL's own reader.
+  EXPECT_EQ(rig.hal->output().find("sensor_combined silent"), std::string::npos) << rig.logs();
   EXPECT_TRUE(
       rig.spin_until([&] { return health_detail.find(" stalled ") != std::string::npos; }, 3000ms))
       << "health detail: " << health_detail;

@@ -22,7 +22,8 @@
 //  * SensorCombined at IMU_INTEG_RATE (200 Hz default), stamped with PX4's
 //    boot-time microseconds; TimesyncStatus with estimated_offset = companion
 //    CLOCK_REALTIME - PX4 time; BatteryStatus with a compensation scale.
-//  * SIGUSR1 plays the pilot switching to Position mode on the RC.
+//  * SIGUSR1 plays the pilot switching to Position mode on the RC; SIGUSR2, in real time, an
+//    IMU lost: SensorCombined stops, the rest flows on.
 //  * --garble plays an older PX4 whose layout differs: the fields arrive
 //    shifted, so timestamps and enums are nonsense (the HAL must refuse).
 //  * The vehicle is lib/model's SimulatorCore, stepped on the steady clock:
@@ -95,6 +96,10 @@ std::atomic<bool> g_takeover{false};
 extern "C" void on_usr1(int) {
   g_takeover = true;
 }
+std::atomic<bool> g_imu_lost{false};
+extern "C" void on_usr2(int) {
+  g_imu_lost = true;
+}
 
 std::int64_t realtime_minus_monotonic_ns() {
   timespec rt{};
@@ -120,7 +125,6 @@ struct Options {
   bool arm_only_in_offboard = true;
   double land_time_s = 1.0;
   double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
-  double sensors_for_s = -1.0;  // real time: then SensorCombined stops (an IMU gone); < 0: never
   bool garble = false;
   bool lockstep = false;
   double step_timeout_ms = 200.0;
@@ -504,7 +508,7 @@ class Emulator {
 
   void publish_sensor() {
     const std::uint64_t now = runtime::monotonic_ns();
-    if (o_.sensors_for_s >= 0.0 && slow_ticks_ > o_.sensors_for_s * 10) return;
+    if (g_imu_lost) return;
     px4::SensorCombined_ s{};
     s.timestamp = px4_us(now);
     const auto& x = core_.state();
@@ -669,8 +673,6 @@ int main(int argc, char** argv) {
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
   svc.app().add_option("--battery-for-s", o.battery_for_s,
                        "Stop battery_status after this long (a battery monitor lost)");
-  svc.app().add_option("--sensors-for-s", o.sensors_for_s,
-                       "Real time: stop SensorCombined after this long (an IMU lost)");
   auto* mode = svc.app().add_option_group("stepping", "How the emulated vehicle steps");
   mode->add_flag("--lockstep", o.lockstep,
                  "Sim time, paired with the companion's answers (needs --qos-profile lockstep)");
@@ -688,6 +690,7 @@ int main(int argc, char** argv) {
     return runtime::ServiceMain::kBadConfig;
   }
   std::signal(SIGUSR1, on_usr1);
+  std::signal(SIGUSR2, on_usr2);
   const auto vehicle = svc.load([&] { return model::load_vehicle_file(vehicle_file); });
   if (!vehicle) return runtime::ServiceMain::kBadConfig;
   const auto scenario = svc.load([&] {

@@ -164,11 +164,16 @@ void HalPx4Service::on_tick() {
   }
   link_.on_tick(now, out);
   stall_report_.update(link_.stalls(), link_.stalled_ns());
+  if (link_.stalls() != stalls_seen_) {
+    // The HAL's own stall: the samples PX4 sent meanwhile wait in its reader, unread.
+    stalls_seen_ = link_.stalls();
+    if (sensor_heard_ns_ != 0) sensor_heard_ns_ = std::max(sensor_heard_ns_, now);
+  }
   if (sensors_fresh(now) != sensors_were_fresh_) {
     sensors_were_fresh_ = !sensors_were_fresh_;
     if (sensors_were_fresh_) {
       spdlog::info("sensor_combined flows: the graph has its imu");
-    } else if (sensor_heard_ns_ != 0) {
+    } else {
       // Flying, the graph then starves and the command deadline hands the vehicle to PX4.
       spdlog::warn("sensor_combined silent for {} ms: no imu for the graph, not ready",
                    kSensorSilence_ns / 1'000'000);
@@ -351,9 +356,10 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   OffboardLink::Outbox out;
   std::string reason;
   const auto judge = [&](const msg::Command& c, const char*& r) {
-    // A PX4 refused or not yet checked has its own, more telling, reason.
+    // A PX4 refused, not yet checked or silent altogether has its own, more telling, reason.
     if (c.kind == msg::CMD_ARM && link_.phase() != OffboardLink::Phase::kRefused &&
-        link_.phase() != OffboardLink::Phase::kConnecting && !sensors_fresh(now)) {
+        link_.phase() != OffboardLink::Phase::kConnecting && link_.link_ok(now) &&
+        !sensors_fresh(now)) {
       r = "no sensor_combined from PX4: the graph would fly without an imu";
       return msg::ACK_REJECTED;
     }
