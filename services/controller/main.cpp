@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     if (ctl.rejected_inputs() != rejected_seen) {
       svc.health().count_rejected(ctl.rejected_inputs() - rejected_seen);
       rejected_seen = ctl.rejected_inputs();
-      bad_input_log.warn("input rejected: {}", ctl.last_rejection());
+      bad_input_log.warn("rejected {}: {}", ctl.last_rejected_input(), ctl.last_rejection());
     }
     if (ctl.describe() != shown) {
       shown = ctl.describe();

@@ -1,14 +1,19 @@
+# Where graph_fixture.hpp finds the service processes.
+function(omni_graph_binaries target)
+  target_compile_definitions(${target} PRIVATE
+    OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
+    OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
+    OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
+    OMNI_BIN_ALLOCATOR_DRIFT="$<TARGET_FILE:omni-allocator-drift>"
+    OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
+    OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
+endfunction()
+
 omni_unit_test(test_integration_graph
   SOURCES graph_health_test.cpp service_flags_test.cpp
   LIBS omni_test_support
   LABEL integration TIMEOUT 180)
-target_compile_definitions(test_integration_graph PRIVATE
-  OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
-  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
-  OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
-  OMNI_BIN_ALLOCATOR_DRIFT="$<TARGET_FILE:omni-allocator-drift>"
-  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
-  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
+omni_graph_binaries(test_integration_graph)
 # The processes under test must be built before the test runs.
 add_dependencies(test_integration_graph
   omni-estimator omni-controller omni-allocator omni-allocator-drift omni-hal-sim omnictl)
@@ -18,13 +23,7 @@ omni_unit_test(test_integration_bad_input
   SOURCES bad_input_test.cpp
   LIBS omni_test_support omni_runtime
   LABEL integration TIMEOUT 300 SERIAL)
-target_compile_definitions(test_integration_bad_input PRIVATE
-  OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
-  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
-  OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
-  OMNI_BIN_ALLOCATOR_DRIFT="$<TARGET_FILE:omni-allocator-drift>"
-  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
-  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
+omni_graph_binaries(test_integration_bad_input)
 add_dependencies(test_integration_bad_input
   omni-estimator omni-controller omni-allocator omni-hal-sim)
 
@@ -32,13 +31,7 @@ omni_unit_test(test_integration_hal_sim
   SOURCES hal_sim_test.cpp
   LIBS omni_test_support omni_model
   LABEL integration TIMEOUT 180 SERIAL)
-target_compile_definitions(test_integration_hal_sim PRIVATE
-  OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
-  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
-  OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
-  OMNI_BIN_ALLOCATOR_DRIFT="$<TARGET_FILE:omni-allocator-drift>"
-  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
-  OMNI_BIN_OMNICTL="$<TARGET_FILE:omnictl>")
+omni_graph_binaries(test_integration_hal_sim)
 add_dependencies(test_integration_hal_sim omni-hal-sim)
 
 omni_unit_test(test_integration_fly

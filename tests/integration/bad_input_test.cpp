@@ -18,6 +18,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "graph_fixture.hpp"
@@ -90,7 +91,10 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
   }
 
   GraphBadInput() : node_("bad-input", tap_options(GetParam())) {
-    g_.start_four(GetParam());
+    // Neither test is about the 50 ms figure: a longer watchdog keeps a descheduled stage on a
+    // loaded machine from disarming the HAL in the middle of the garbage.
+    g_.start(kHalSim, GetParam(), {"--command-timeout-ms", "250"});
+    for (const auto* b : {&kEstimator, &kController, &kAllocator}) g_.start(*b, GetParam());
     for (std::size_t i = 0; i < services_.size(); ++i)
       process_[services_[i]] = g_.processes()[i].get();
     tap(bus::topics::health,
@@ -102,7 +106,7 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
     tap(bus::topics::mocap_pose, [this](const msg::MocapPose& m) { keep(latest_.pose, m); });
     tap(bus::topics::vehicle_state, [this](const msg::VehicleState& m) { keep(latest_.state, m); });
     tap(bus::topics::wrench_setpoint, [this](const msg::WrenchSetpoint& m) {
-      if (ours_.contains(m.hdr.stamp_ns)) answered_.insert(m.hdr.stamp_ns);
+      if (ours_.contains(m.hdr.stamp_ns)) answered_[m.hdr.stamp_ns] = m.armed;
       keep(latest_.wrench, m);
     });
     tap(bus::topics::actuator_command, [this](const msg::ActuatorCommand& m) {
@@ -160,9 +164,18 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
     return m;
   }
 
-  void pause(std::chrono::milliseconds d) {
-    spin_until([] { return false; }, d, node_);
+  // Writes a copy of the graph's latest sample on `topic`, spoiled by `how`.
+  template <class T>
+  std::function<void()> spoiled(std::optional<T>& latest, bus::Publisher<T>& pub,
+                                std::type_identity_t<std::function<void(T&)>> how) {
+    return [this, &latest, &pub, how] {
+      T m = ahead(latest);
+      how(m);
+      pub.write(m);
+    };
   }
+
+  void pause(std::chrono::milliseconds d) { spin_for(d, node_); }
 
   template <class T, class F>
   void tap(const bus::Topic<T>& topic, F f) {
@@ -182,8 +195,8 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
   std::optional<msg::HalStatus> hal_;
   std::map<std::uint64_t, std::vector<msg::CommandAck>> acks_;
   Latest latest_;
-  std::set<std::uint64_t> ours_;      // stamps of the samples this test wrote
-  std::set<std::uint64_t> answered_;  // of those, the ones a wrench_setpoint answered
+  std::set<std::uint64_t> ours_;            // stamps of the samples this test wrote
+  std::map<std::uint64_t, bool> answered_;  // of those, the ones a wrench answered: armed?
   int feedback_seen_ = 0, bad_feedback_ = 0, commands_seen_ = 0, bad_commands_ = 0;
   bus::Publisher<msg::Command> command_pub_ = node_.publish(bus::topics::command);
   bus::Publisher<msg::Imu> imu_pub_ = node_.publish(bus::topics::imu);
@@ -208,45 +221,33 @@ TEST_P(GraphBadInput, EveryServiceRefusesCountsAndSaysWhatWasWrongAndGoesOn) {
   // down may refuse that answer for its order; those stages are then checked already.
   const std::vector<Garbage> garbage{
       {"actuator_command with a NaN thrust", "hal-sim", "thrust_n[0] is not finite",
-       [&] {
-         auto m = ahead(latest_.command);
-         m.allocator.assign(kOurAllocator);
-         m.thrust_n[0] = kNan;
-         actuator_pub_.write(m);
-       }},
+       spoiled(latest_.command, actuator_pub_,
+               [](auto& m) {
+                 m.allocator.assign(kOurAllocator);
+                 m.thrust_n[0] = kNan;
+               })},
       {"actuator_command tilted past the gimbal's stop", "hal-sim", "tilt_rad[3] = 3 outside",
-       [&] {
-         auto m = ahead(latest_.command);
-         m.allocator.assign(kOurAllocator);
-         m.tilt_rad[3] = 3.0;
-         actuator_pub_.write(m);
-       }},
+       spoiled(latest_.command, actuator_pub_,
+               [](auto& m) {
+                 m.allocator.assign(kOurAllocator);
+                 m.tilt_rad[3] = 3.0;
+               })},
       {"wrench_setpoint with a NaN force", "allocator", "force_frd_n is not finite",
-       [&] {
-         auto m = ahead(latest_.wrench);
-         m.force_frd_n[2] = kNan;
-         wrench_pub_.write(m);
-       }},
+       spoiled(latest_.wrench, wrench_pub_, [](auto& m) { m.force_frd_n[2] = kNan; })},
       {"wrench_setpoint with a torque beyond any the rotors make", "allocator",
        "torque_frd_nm is over ten times",
-       [&] {
-         auto m = ahead(latest_.wrench);
-         m.torque_frd_nm[0] = 1e6;
-         wrench_pub_.write(m);
-       }},
-      {"vehicle_state with an infinite velocity", "controller", "velocity not finite or absurd",
-       [&] {
-         auto m = ahead(latest_.state);
-         m.velocity_ned_m_s[0] = kInf;
-         state_pub_.write(m);
-       }},
-      {"vehicle_state with a zero quaternion", "controller", "attitude not a unit quaternion",
-       [&] {
-         auto m = ahead(latest_.state);
-         m.attitude_wxyz = {0.0, 0.0, 0.0, 0.0};
-         state_pub_.write(m);
-       }},
-      {"trajectory_setpoint with a NaN position", "controller", "position not finite or absurd",
+       spoiled(latest_.wrench, wrench_pub_, [](auto& m) { m.torque_frd_nm[0] = 1e6; })},
+      {"vehicle_state with an infinite velocity", "controller",
+       "rejected vehicle_state: velocity not finite or absurd",
+       spoiled(latest_.state, state_pub_, [](auto& m) { m.velocity_ned_m_s[0] = kInf; })},
+      {"vehicle_state with a zero quaternion", "controller",
+       "rejected vehicle_state: attitude not a unit quaternion",
+       spoiled(latest_.state, state_pub_,
+               [](auto& m) {
+                 m.attitude_wxyz = {0.0, 0.0, 0.0, 0.0};
+               })},
+      {"trajectory_setpoint with a NaN position", "controller",
+       "rejected trajectory_setpoint: position not finite or absurd",
        [&] {
          msg::TrajectorySetpoint m{};
          m.hdr = ahead(latest_.state).hdr;
@@ -256,36 +257,23 @@ TEST_P(GraphBadInput, EveryServiceRefusesCountsAndSaysWhatWasWrongAndGoesOn) {
          setpoint_pub_.write(m);
        }},
       {"imu with a NaN gyro", "estimator", "rejected imu: gyro not finite",
-       [&] {
-         auto m = ahead(latest_.imu);
-         m.gyro_frd_rad_s[1] = kNan;
-         imu_pub_.write(m);
-       }},
+       spoiled(latest_.imu, imu_pub_, [](auto& m) { m.gyro_frd_rad_s[1] = kNan; })},
       {"imu beyond the accelerometer's full scale", "estimator",
        "rejected imu: accel beyond full scale",
-       [&] {
-         auto m = ahead(latest_.imu);
-         m.accel_frd_m_s2[2] = 1e4;
-         imu_pub_.write(m);
-       }},
+       spoiled(latest_.imu, imu_pub_, [](auto& m) { m.accel_frd_m_s2[2] = 1e4; })},
       {"mocap_pose with a NaN position", "estimator", "rejected mocap_pose: position not finite",
-       [&] {
-         auto m = ahead(latest_.pose);
-         m.position_ned_m[0] = kNan;
-         pose_pub_.write(m);
-       }},
+       spoiled(latest_.pose, pose_pub_, [](auto& m) { m.position_ned_m[0] = kNan; })},
       {"mocap_pose with a quaternion of norm 2", "estimator",
        "rejected mocap_pose: attitude not normalised",
-       [&] {
-         auto m = ahead(latest_.pose);
-         m.attitude_wxyz = {2.0, 0.0, 0.0, 0.0};
-         pose_pub_.write(m);
-       }},
+       spoiled(latest_.pose, pose_pub_,
+               [](auto& m) {
+                 m.attitude_wxyz = {2.0, 0.0, 0.0, 0.0};
+               })},
   };
 
   for (const Garbage& bad : garbage) {
-    // The count to beat is from a health report made after the last kind stopped, so a count
-    // still on its way from that one is not taken for this one.
+    // The count to beat is from a health report made after the last kind stopped, so that most
+    // of the last kind's count is not taken for this one; the log says which check refused.
     pause(100ms);
     const std::uint64_t seq_at_stop = health_[bad.service].hdr.seq;
     ASSERT_TRUE(spin_until([&] { return health_[bad.service].hdr.seq > seq_at_stop; }, 10s, node_))
@@ -342,58 +330,60 @@ TEST_P(GraphBadInput, ARunOfBadStatesArmedHandsTheVehicleToTheHal) {
   // the controller (before both, it answers bad states with the zero wrench, as it should).
   ASSERT_TRUE(spin_until([&] { return latest_.wrench->armed; }, 5s, node_)) << g_.logs();
   pause(300ms);
-  // From here only the test's states reach the controller, at once: a gap of 50 ms without
-  // any would trip the HAL's watchdog before the run.
-  const std::optional<msg::VehicleState> base = latest_.state;
+  const std::size_t hal_log_mark = process_["hal-sim"]->output().size();
+  // From here only the test's states reach the controller: a good one still on its way has
+  // 20 ms to land (it would start the hold over), well inside the HAL's watchdog.
   process_["estimator"]->signal(SIGSTOP);
-  // Bad states at about 1 kHz until the HAL has disarmed and a little after.
-  std::vector<std::uint64_t> stamps;
-  std::size_t sent_when_disarmed = 0;
-  for (std::uint64_t k = 1;
-       k <= 2000 && (sent_when_disarmed == 0 || stamps.size() < sent_when_disarmed + 20); ++k) {
-    msg::VehicleState m = *base;
+  pause(20ms);
+  const msg::VehicleState base = *latest_.state;
+  std::uint64_t last_stamp = 0, k = 0;
+  const auto bad_state = [&] {
+    msg::VehicleState m = base;
     // On the HAL's real-time clock (CLOCK_MONOTONIC), so that the held wrenches are fresh to
-    // its watchdog however slowly this loop runs; odd, off the graph's 1 ms grid.
-    m.hdr.stamp_ns = std::max(base->hdr.stamp_ns + kLead_ns, runtime::monotonic_ns()) | 1;
-    if (!stamps.empty()) m.hdr.stamp_ns = std::max(m.hdr.stamp_ns, stamps.back() + 2);
+    // its watchdog however slowly this loop runs.
+    m.hdr.stamp_ns =
+        std::max({base.hdr.stamp_ns + kLead_ns, runtime::monotonic_ns(), last_stamp + 1});
     m.hdr.origin_ns = m.hdr.stamp_ns;
-    m.hdr.seq += k;
+    m.hdr.seq += ++k;
     m.velocity_ned_m_s[0] = kInf;
-    ours_.insert(m.hdr.stamp_ns);
-    stamps.push_back(m.hdr.stamp_ns);
+    last_stamp = m.hdr.stamp_ns;
+    ours_.insert(last_stamp);
     state_pub_.write(m);
     pause(1ms);
-    if (sent_when_disarmed == 0 && hal_ && !hal_->armed) sent_when_disarmed = stamps.size();
-  }
-  pause(200ms);
-  ASSERT_GT(sent_when_disarmed, 0u) << "the HAL never disarmed\n" << g_.logs();
-  EXPECT_NE(process_["hal-sim"]->output().find("actuator commands stopped while on the ground"),
+  };
+  // About 1 kHz of bad states until the HAL has disarmed: the controller held, then went
+  // silent, and the HAL's watchdog saw a dead pipeline.
+  const bool disarmed = spin_until(
+      [&] {
+        bad_state();
+        return hal_ && !hal_->armed;
+      },
+      10s, node_);
+  const std::uint64_t disarm_seen = last_stamp;
+  // The HAL's disarm ends the silence: the controller answers again, with the zero wrench.
+  const auto unarmed_answer_after = [&] {
+    for (auto it = answered_.upper_bound(disarm_seen); it != answered_.end(); ++it)
+      if (!it->second) return true;
+    return false;
+  };
+  const bool answered_again = spin_until(
+      [&] {
+        bad_state();
+        return unarmed_answer_after();
+      },
+      5s, node_);
+  process_["estimator"]->signal(SIGCONT);
+  ASSERT_TRUE(disarmed) << "the HAL never disarmed\n" << g_.logs();
+  EXPECT_NE(process_["hal-sim"]->output().find("actuator commands stopped while on the ground",
+                                               hal_log_mark),
             std::string::npos)
       << g_.logs();
-  // Held, then silent: the first run of unanswered states (a loss is a short one) starts after
-  // at most 50 answers (controller.cpp, kHoldRejectedStates) and lasts until the HAL's trip.
-  constexpr std::size_t kNone = SIZE_MAX;
-  std::size_t silent_from = kNone, run = 0, held = 0;
-  for (std::size_t i = 0; i < sent_when_disarmed && silent_from == kNone; ++i) {
-    if (answered_.contains(stamps[i])) {
-      ++held;
-      run = 0;  // a short gap was losses, not the silence
-    } else if (++run == 10) {
-      silent_from = i + 1 - run;
-    }
-  }
-  ASSERT_NE(silent_from, kNone) << "no silence in the " << sent_when_disarmed
-                                << " states before the HAL disarmed; " << answered_.size()
-                                << " answered\n"
-                                << g_.logs();
+  std::size_t held = 0;
+  for (const auto& [stamp, armed] : answered_) held += armed ? 1 : 0;
   EXPECT_GT(held, 0u) << "the last wrench was not held at all";
+  // controller.cpp, kHoldRejectedStates; a loss on the way only makes it fewer.
   EXPECT_LE(held, 50u) << "held for more than the bound";
-  // The HAL's disarm ends the silence: the controller answers again, with the zero wrench.
-  int answered_after = 0;
-  for (std::size_t i = sent_when_disarmed; i < stamps.size(); ++i)
-    answered_after += answered_.contains(stamps[i]) ? 1 : 0;
-  EXPECT_GT(answered_after, 0) << "still silent after the HAL disarmed\n" << g_.logs();
-  process_["estimator"]->signal(SIGCONT);
+  EXPECT_TRUE(answered_again) << "no zero wrench after the HAL disarmed\n" << g_.logs();
   for (auto& p : g_.processes()) EXPECT_TRUE(p->running()) << p->output();
 }
 

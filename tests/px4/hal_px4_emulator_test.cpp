@@ -421,6 +421,19 @@ TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
   rig.emulator->signal(SIGUSR2);  // the IMU lost; vehicle_status flows on
   ASSERT_TRUE(rig.spin_until([&] { return !rig.status->ready; }, 10s)) << rig.logs();
   EXPECT_TRUE(rig.status->link_ok) << "vehicle_status still flows";
+  // A stall of the HAL's own is excused for an IMU that flows, not for one already lost.
+  bool ready_again = false;
+  auto ready_sub = rig.node.subscribe(bus::topics::hal_status, [&](const msg::HalStatus& s) {
+    ready_again = ready_again || (s.hal_kind == msg::HAL_PX4 && s.ready);
+  });
+  rig.hal->signal(SIGSTOP);
+  rig.spin_until([] { return false; }, 150ms);
+  rig.hal->signal(SIGCONT);
+  rig.spin_until([] { return false; }, 300ms);
+  EXPECT_FALSE(ready_again) << "a stall of the HAL took the lost IMU for found\n" << rig.logs();
+  EXPECT_NE(rig.hal->output().find("hal-px4 stood still: "), std::string::npos)
+      << "the stall was not seen\n"
+      << rig.logs();
   // One refusal is the answer here, so command() rather than arm(), which tries again.
   const auto ack = rig.command(msg::CMD_ARM, 20s);
   ASSERT_TRUE(ack.has_value()) << rig.logs();
@@ -437,6 +450,11 @@ TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
       << health->detail.view() << "\n"
       << rig.logs();
   EXPECT_NE(rig.hal->output().find("sensor_combined silent"), std::string::npos) << rig.logs();
+  rig.emulator->signal(SIGUSR2);  // the IMU back
+  EXPECT_TRUE(
+      rig.spin_until([&] { return rig.status->ready && health->state == msg::SERVICE_OK; }, 10s))
+      << rig.logs();
+  EXPECT_NE(rig.hal->output().find("sensor_combined flows"), std::string::npos) << rig.logs();
 }
 
 TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {

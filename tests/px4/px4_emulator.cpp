@@ -23,7 +23,7 @@
 //    boot-time microseconds; TimesyncStatus with estimated_offset = companion
 //    CLOCK_REALTIME - PX4 time; BatteryStatus with a compensation scale.
 //  * SIGUSR1 plays the pilot switching to Position mode on the RC; SIGUSR2, in real time, an
-//    IMU lost: SensorCombined stops, the rest flows on.
+//    IMU lost (SensorCombined stops, the rest flows on) or, sent again, found.
 //  * --garble plays an older PX4 whose layout differs: the fields arrive
 //    shifted, so timestamps and enums are nonsense (the HAL must refuse).
 //  * The vehicle is lib/model's SimulatorCore, stepped on the steady clock:
@@ -98,7 +98,7 @@ extern "C" void on_usr1(int) {
 }
 std::atomic<bool> g_imu_lost{false};
 extern "C" void on_usr2(int) {
-  g_imu_lost = true;
+  g_imu_lost = !g_imu_lost;
 }
 
 std::int64_t realtime_minus_monotonic_ns() {

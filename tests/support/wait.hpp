@@ -19,6 +19,12 @@ bool spin_until(Pred done, std::chrono::milliseconds timeout, Nodes&... nodes) {
   return true;
 }
 
+// Spins the nodes for `d`, serving whatever comes.
+template <class... Nodes>
+void spin_for(std::chrono::milliseconds d, Nodes&... nodes) {
+  spin_until([] { return false; }, d, nodes...);
+}
+
 template <class Pred>
 bool wait_until(Pred done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -407,8 +407,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   if (!bad && !new_stream)
     bad = msg::stamp_reason(order_.judge(s.hdr.stamp_ns), "stamp not increasing");
   if (bad) {
-    ++rejected_;
-    last_rejection_ = bad;
+    refuse_input("vehicle_state", bad);
     // Keep the last valid behaviour: the last wrench (zero once disarmed or killed, set_mode).
     // The silence past the bound is for a flight to hand over: with motors the HAL has not armed
     // (an arm it refused, or not yet followed) there is none, and the wrench goes on.
@@ -489,8 +488,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
         }
       } else {
         // Cannot happen with checked inputs; never let it reach an actuator.
-        ++rejected_;
-        last_rejection_ = "cascade produced a non-finite wrench";
+        refuse_input("vehicle_state", "cascade produced a non-finite wrench");
         for (int i = 0; i < 3; ++i) {
           w.force_frd_n[i] = last_wrench_.force_frd_n[i];
           w.torque_frd_nm[i] = last_wrench_.torque_frd_nm[i];
@@ -535,8 +533,7 @@ msg::ControllerStatus Controller::publish_status() {
 
 bool Controller::on_hal_status(const msg::HalStatus& hal) {
   if (const char* bad = check_hal_status(hal)) {
-    ++rejected_;
-    last_rejection_ = bad;
+    refuse_input("hal_status", bad);
     return false;
   }
   const bool hal_was_armed = hal_heard_ && hal_.armed;
@@ -561,8 +558,7 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
                             "setpoint stamp older than the one in force");
   }
   if (bad) {
-    ++rejected_;
-    last_rejection_ = bad;
+    refuse_input("trajectory_setpoint", bad);
     return false;
   }
   Reference r;
@@ -580,8 +576,7 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
   r.velocity_valid = sp.velocity_valid;
   r.acceleration_valid = sp.acceleration_valid;
   if (r.position_valid && !fence_.contains(r.position_ned_m)) {
-    ++rejected_;
-    last_rejection_ = "offboard position outside the geofence";
+    refuse_input("trajectory_setpoint", "offboard position outside the geofence");
     return false;
   }
   setpoint_order_.take(sp.hdr.stamp_ns);
@@ -592,10 +587,15 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
   return true;
 }
 
+void Controller::refuse_input(const char* input, const char* why) {
+  ++rejected_;
+  last_rejected_input_ = input;
+  last_rejection_ = why;
+}
+
 bool Controller::check_allocator(const msg::AllocatorStatus& a) {
   if (const char* bad = check_allocator_status(a)) {
-    ++rejected_;
-    last_rejection_ = bad;
+    refuse_input("allocator_status", bad);
     return false;
   }
   return true;

@@ -158,6 +158,7 @@ TEST(Failsafe, BadStatesAreRejectedAndTheLastWrenchHeld) {
   h.ctl.on_state(old, nullptr);
   EXPECT_EQ(h.ctl.rejected_inputs(), before + 5);
   EXPECT_STREQ(h.ctl.last_rejection(), "stamp not increasing");
+  EXPECT_STREQ(h.ctl.last_rejected_input(), "vehicle_state");
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
 }
 

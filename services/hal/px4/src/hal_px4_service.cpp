@@ -164,10 +164,13 @@ void HalPx4Service::on_tick() {
   }
   link_.on_tick(now, out);
   stall_report_.update(link_.stalls(), link_.stalled_ns());
-  if (link_.stalls() != stalls_seen_) {
-    // The HAL's own stall: the samples PX4 sent meanwhile wait in its reader, unread.
-    stalls_seen_ = link_.stalls();
-    if (sensor_heard_ns_ != 0) sensor_heard_ns_ = std::max(sensor_heard_ns_, now);
+  if (link_.stalled_ns() != stalled_seen_ns_) {
+    // The HAL's own stall: the samples PX4 sent meanwhile wait in its reader, unread. It is
+    // excused for its length, and only for an IMU that was flowing: a lost one stays lost.
+    if (sensors_were_fresh_) {
+      sensor_heard_ns_ = std::min(sensor_heard_ns_ + (link_.stalled_ns() - stalled_seen_ns_), now);
+    }
+    stalled_seen_ns_ = link_.stalled_ns();
   }
   if (sensors_fresh(now) != sensors_were_fresh_) {
     sensors_were_fresh_ = !sensors_were_fresh_;

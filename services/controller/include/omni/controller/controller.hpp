@@ -100,11 +100,14 @@ class Controller {
   const Reference& reference() const { return ref_; }
   std::uint64_t rejected_inputs() const { return rejected_; }
   const char* last_rejection() const { return last_rejection_; }
+  // The topic the last refused input came on.
+  const char* last_rejected_input() const { return last_rejected_input_; }
   // "MODE failsafe=X": for health detail.
   std::string describe() const;
   const Eigen::Vector3d& takeoff_point() const { return takeoff_point_; }
 
  private:
+  void refuse_input(const char* input, const char* why);
   void set_mode(std::uint8_t mode, const char* why);
   void trigger_failsafe(std::uint8_t failsafe, std::uint8_t mode, const char* why);
   void enter_hold(const Eigen::Vector3d& position, double yaw, const char* why);
@@ -191,6 +194,7 @@ class Controller {
   std::string detail_ = "started";
   std::uint64_t rejected_ = 0;
   const char* last_rejection_ = "";
+  const char* last_rejected_input_ = "";
   std::string reason_buf_;
 };
 

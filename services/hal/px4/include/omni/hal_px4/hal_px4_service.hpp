@@ -115,7 +115,7 @@ class HalPx4Service {
   static constexpr std::uint64_t kSensorSilence_ns = 100'000'000;
   std::uint64_t sensor_heard_ns_ = 0;
   bool sensors_were_fresh_ = false;
-  std::uint64_t stalls_seen_ = 0;
+  std::uint64_t stalled_seen_ns_ = 0;
   double battery_v_ = 0.0;
   double battery_remaining_ = -1.0;
   double battery_scale_ = 1.0;
