@@ -26,6 +26,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -58,22 +59,14 @@ constexpr std::uint64_t kLead_ns = 2'500'001;
 // The X500-gimbal's rotors tilt ±40°; a little over that for the servo model's overshoot.
 constexpr double kTiltBound_rad = 0.75;
 
-bool finite_and_bounded(const msg::ActuatorFeedback& f) {
-  for (int i = 0; i < f.rotor_count; ++i) {
+// Every rotor's thrust, speed and tilt are finite and the tilt within the gimbal's stops: the
+// allocator's commands and the HAL's feedback alike.
+template <class RotorMessage>
+bool finite_and_bounded(const RotorMessage& m) {
+  for (int i = 0; i < m.rotor_count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (!std::isfinite(f.thrust_n[k]) || !std::isfinite(f.speed_rad_s[k]) ||
-        !std::isfinite(f.tilt_rad[k]) || std::abs(f.tilt_rad[k]) > kTiltBound_rad) {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool finite(const msg::ActuatorCommand& c) {
-  for (int i = 0; i < c.rotor_count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!std::isfinite(c.thrust_n[k]) || !std::isfinite(c.speed_rad_s[k]) ||
-        !std::isfinite(c.tilt_rad[k])) {
+    if (!std::isfinite(m.thrust_n[k]) || !std::isfinite(m.speed_rad_s[k]) ||
+        !std::isfinite(m.tilt_rad[k]) || std::abs(m.tilt_rad[k]) > kTiltBound_rad) {
       return false;
     }
   }
@@ -83,14 +76,7 @@ bool finite(const msg::ActuatorCommand& c) {
 // The four services, a tap on the streams they read, writers onto them, and the arm.
 class GraphBadInput : public ::testing::TestWithParam<const char*> {
  protected:
-  static bus::NodeOptions tap_options(const char* dds) {
-    bus::NodeOptions o;
-    o.domain = test_domain();
-    if (!bus::parse_backend(dds, o.backend)) throw std::invalid_argument(dds);
-    return o;
-  }
-
-  GraphBadInput() : node_("bad-input", tap_options(GetParam())) {
+  GraphBadInput() : node_("bad-input", test_node_options(GetParam())) {
     // Neither test is about the 50 ms figure: a longer watchdog keeps a descheduled stage on a
     // loaded machine from disarming the HAL in the middle of the garbage.
     g_.start(kHalSim, GetParam(), {"--command-timeout-ms", "250"});
@@ -112,7 +98,7 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
     tap(bus::topics::actuator_command, [this](const msg::ActuatorCommand& m) {
       if (m.allocator.view() == kOurAllocator) return;
       ++commands_seen_;
-      if (!finite(m)) ++bad_commands_;
+      if (!finite_and_bounded(m)) ++bad_commands_;
       latest_.command = m;
     });
     tap(bus::topics::actuator_feedback, [this](const msg::ActuatorFeedback& f) {
@@ -138,16 +124,13 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
       EXPECT_EQ(health_[s].rejected_inputs, 0u) << s << " rejected input before any garbage";
     }
     std::uint64_t id = 0;
-    const auto accepted_by = [&](const char* who) {
-      for (const auto& a : acks_[id])
-        if (a.responder.view() == who && a.result == msg::ACK_ACCEPTED) return true;
-      return false;
-    };
     ASSERT_TRUE(say_until_answered(
         [&] {
           command_pub_.write(runtime::make_command(++id, "bad-input-test", "", msg::CMD_ARM));
         },
-        [&] { return accepted_by("controller") && accepted_by("hal-sim"); },
+        [&] {
+          return accepted_by_all(acks_[id], {"controller", "hal-sim"});
+        },
         [&](auto pred, std::chrono::milliseconds each) { return spin_until(pred, each, node_); },
         500ms, 30s))
         << g_.logs();

@@ -88,13 +88,7 @@ class Observer {
                double p0 = 0.0) {
     return say_until_answered(
         [&] { command_.write(runtime::make_command(++id_, "crash-test", target, kind, p0)); },
-        [&] {
-          std::size_t accepted = 0;
-          for (const auto& a : acks_[id_])
-            for (const auto& f : from)
-              accepted += a.responder.view() == f && a.result == msg::ACK_ACCEPTED ? 1 : 0;
-          return accepted == from.size();
-        },
+        [&] { return accepted_by_all(acks_[id_], from); },
         [&](auto pred, std::chrono::milliseconds each) { return until(pred, each); }, 500ms, 20s);
   }
 

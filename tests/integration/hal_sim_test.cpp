@@ -13,6 +13,7 @@
 #include "graph_fixture.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/model/vehicle.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -51,8 +52,7 @@ class Pipeline {
   }
 
   static bus::NodeOptions options(bus::QosProfile profile) {
-    bus::NodeOptions o;
-    o.domain = test_domain();
+    bus::NodeOptions o = test_node_options();
     o.profile = profile;
     // A lockstep truth writer that matches this reader late still sends what it kept, so the
     // first steps are not lost to discovery (real-time streams keep nothing either way).

@@ -10,6 +10,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/msg/health.hpp"
+#include "stand_in_node.hpp"
 
 namespace omni::test {
 namespace {
@@ -19,7 +20,7 @@ using namespace std::chrono_literals;
 // The latest health per pid, as any listener on the graph sees it.
 class HealthListener {
  public:
-  HealthListener() : node_("launch-test", options()) {
+  HealthListener() : node_("launch-test", test_node_options()) {
     node_.subscribe(bus::topics::health, [this](const msg::Health& h) {
       std::lock_guard lock(mutex_);
       restarts_[h.pid] = h.restarts;
@@ -38,11 +39,6 @@ class HealthListener {
   }
 
  private:
-  static bus::NodeOptions options() {
-    bus::NodeOptions o;
-    o.domain = test_domain();
-    return o;
-  }
   bus::Node node_;
   std::mutex mutex_;
   std::map<int, std::uint32_t> restarts_;

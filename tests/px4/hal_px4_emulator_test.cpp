@@ -24,6 +24,7 @@
 #include "omni/bus/topics.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
 #include "process.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -53,11 +54,7 @@ struct Observed {
 struct Rig {
   std::unique_ptr<Process> emulator;
   std::unique_ptr<Process> hal;
-  bus::Node node{"px4-test", [] {
-                   bus::NodeOptions o;
-                   o.domain = test_domain();
-                   return o;
-                 }()};
+  bus::Node node{"px4-test", test_node_options()};
   hal_px4::Px4Topics topics{""};
   std::optional<msg::HalStatus> status;
   std::optional<msg::Imu> imu;
@@ -496,9 +493,7 @@ TEST(HalPx4Emulator, AStallOfTheHalItselfIsNotAFallback) {
 TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
   // No HAL: the test plays it, to pin the emulator's rules that the HAL's
   // tests rely on.
-  bus::NodeOptions o;
-  o.domain = test_domain();
-  bus::Node node("px4-rules", o);
+  bus::Node node("px4-rules", test_node_options());
   hal_px4::Px4Topics topics("");
   Process emulator(base_args(OMNI_BIN_PX4_EMULATOR));
   auto hb = node.publish(topics.offboard_control_mode);

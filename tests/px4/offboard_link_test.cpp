@@ -311,6 +311,36 @@ TEST(OffboardLink, RefusedLinkNeverArms) {
   EXPECT_FALSE(f.link.setpoints_allowed());
 }
 
+TEST(OffboardLink, WithoutPx4sImuTheArmIsRefusedAndNothingGoesToPx4) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.link.set_sensors_fresh(false);
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("sensor_combined"), std::string::npos) << reason;
+  EXPECT_TRUE(f.out.commands.empty());
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kReady);
+
+  f.link.set_sensors_fresh(true);
+  f.arm();
+}
+
+TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
+  Fixture silent;
+  silent.link.set_sensors_fresh(false);
+  silent.advance(2200 * kMs);  // no vehicle_status for over a second
+  std::string reason;
+  EXPECT_EQ(silent.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("vehicle_status_v1"), std::string::npos) << reason;
+
+  Fixture refused;
+  refused.link.set_sensors_fresh(false);
+  refused.link.refuse("sensor_combined timestamps do not advance: needs PX4 v1.16", refused.out);
+  EXPECT_EQ(refused.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("1.16"), std::string::npos) << reason;
+}
+
 TEST(OffboardLink, DisarmIsSentAndAcked) {
   Fixture f;
   f.advance(1200 * kMs);

@@ -10,17 +10,25 @@
 
 namespace omni::test {
 
+// This test's domain, on the backend named (the default one for an empty name).
+inline bus::NodeOptions test_node_options(const std::string& backend = {}) {
+  bus::NodeOptions o;
+  o.domain = test_domain();
+  if (!backend.empty() && !bus::parse_backend(backend, o.backend)) {
+    throw std::invalid_argument("backend " + backend);
+  }
+  return o;
+}
+
 // A test node standing in for the rest of a lockstep graph around one service process: this
 // test's domain, the lockstep profile, and readers that take what the writers offer. The
 // service's writers may match after this side has seen the match, so its first samples would
 // otherwise be lost to discovery; and the stand-in reads the hops reliably, as a recorder does,
 // while the service reads what the stand-in writes best effort.
 inline bus::NodeOptions stand_in_options(const std::string& backend) {
-  bus::NodeOptions o;
-  o.domain = test_domain();
+  bus::NodeOptions o = test_node_options(backend);
   o.profile = bus::QosProfile::kLockstep;
   o.late_joiner_history = true;
-  if (!bus::parse_backend(backend, o.backend)) throw std::invalid_argument("backend " + backend);
   return o;
 }
 

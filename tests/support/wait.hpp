@@ -1,10 +1,14 @@
 #ifndef OMNI_TESTS_SUPPORT_WAIT_HPP
 #define OMNI_TESTS_SUPPORT_WAIT_HPP
 
+#include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "omni/bus/node.hpp"
+#include "omni/msg/command.hpp"
 
 namespace omni::test {
 
@@ -50,6 +54,16 @@ bool say_until_answered(Say say, Answered answered, Wait wait, std::chrono::mill
   return false;
 }
 
+// Whether each of `from` has accepted, among one command's answers.
+inline bool accepted_by_all(const std::vector<msg::CommandAck>& answers,
+                            const std::vector<std::string>& from) {
+  return std::all_of(from.begin(), from.end(), [&](const std::string& who) {
+    return std::any_of(answers.begin(), answers.end(), [&](const msg::CommandAck& a) {
+      return a.responder.view() == who && a.result == msg::ACK_ACCEPTED;
+    });
+  });
+}
+
 }  // namespace omni::test
 
-#endif
+#endif  // OMNI_TESTS_SUPPORT_WAIT_HPP

@@ -12,6 +12,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "process.hpp"
+#include "stand_in_node.hpp"
 #include "wait.hpp"
 
 namespace omni::test {
@@ -38,9 +39,7 @@ TEST(AllocatorService, AnUnknownStartUpAllocatorIsABadConfig) {
 TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
   Process service(service_args({"--allocator", "pseudo_inverse", "--config",
                                 std::string(OMNI_SOURCE_DIR) + "/deploy/allocator.yaml"}));
-  bus::NodeOptions o;
-  o.domain = test_domain();
-  bus::Node node("allocator-test", o);
+  bus::Node node("allocator-test", test_node_options());
   auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
   auto command_pub = node.publish(bus::topics::command);
   std::vector<msg::ActuatorCommand> commands;
@@ -137,9 +136,7 @@ TEST(AllocatorService, AllocatesAndSwapsLiveByCommand) {
 // wrench comes.
 TEST(AllocatorService, ARunOfBadWrenchesGoesUnansweredUntilAGoodOne) {
   Process service(service_args({}));
-  bus::NodeOptions o;
-  o.domain = test_domain();
-  bus::Node node("allocator-test", o);
+  bus::Node node("allocator-test", test_node_options());
   auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
   std::vector<msg::ActuatorCommand> commands;
   std::size_t statuses = 0;

@@ -114,10 +114,7 @@ TEST_P(EstimatorProcess, AnswersEveryImuAndInitialisesFromMocapPoses) {
 TEST_P(EstimatorProcess, ARos2PoseStampedWriterReachesTheEstimatorInNed) {
   Process est({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(test_domain()), "--dds", GetParam(),
                "--mocap-source", "ros2", "--ros2-topic", "/vrpn_mocap/quad/pose"});
-  bus::NodeOptions opts;
-  opts.domain = test_domain();
-  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
-  bus::Node node("ros2-driver", opts);
+  bus::Node node("ros2-driver", test_node_options(GetParam()));
   const auto topic =
       bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>("/vrpn_mocap/quad/pose");
   ASSERT_EQ(topic.name, "rt/vrpn_mocap/quad/pose");
@@ -199,10 +196,7 @@ TEST_P(EstimatorProcess, AMalformedNatNetDatagramIsCountedInHealth) {
                "--mocap-source", "natnet", "--natnet-multicast", "", "--natnet-interface",
                "127.0.0.1", "--natnet-data-port", std::to_string(ntohs(to.sin_port)),
                "--natnet-rigid-body-id", "1", "--natnet-clock-hz", "1000000"});
-  bus::NodeOptions opts;
-  opts.domain = test_domain();
-  ASSERT_TRUE(bus::parse_backend(GetParam(), opts.backend));
-  bus::Node node("natnet-sender", opts);
+  bus::Node node("natnet-sender", test_node_options(GetParam()));
   std::optional<msg::Health> health;
   const bus::Subscription health_sub =
       node.subscribe(bus::topics::health, [&](const msg::Health& h) {

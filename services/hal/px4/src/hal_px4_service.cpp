@@ -358,14 +358,8 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
   OffboardLink::Outbox out;
   std::string reason;
+  link_.set_sensors_fresh(sensors_fresh(now));
   const auto judge = [&](const msg::Command& c, const char*& r) {
-    // A PX4 refused, not yet checked or silent altogether has its own, more telling, reason.
-    if (c.kind == msg::CMD_ARM && link_.phase() != OffboardLink::Phase::kRefused &&
-        link_.phase() != OffboardLink::Phase::kConnecting && link_.link_ok(now) &&
-        !sensors_fresh(now)) {
-      r = "no sensor_combined from PX4: the graph would fly without an imu";
-      return msg::ACK_REJECTED;
-    }
     const std::uint8_t result = link_.on_command(c, now, reason, out);
     r = reason.c_str();
     return result;

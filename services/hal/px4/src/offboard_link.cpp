@@ -285,6 +285,10 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
         reason = "PX4 data not yet checked";
         return msg::ACK_REJECTED;
       }
+      if (!sensors_fresh_) {
+        reason = "no sensor_combined from PX4: the graph would fly without an imu";
+        return msg::ACK_REJECTED;
+      }
       if (pending_) {
         reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
         return msg::ACK_REJECTED;

@@ -85,6 +85,9 @@ class OffboardLink {
   // The data did not decode as PX4 1.16: refuse for good.
   void refuse(const std::string& reason, Outbox& out);
   void plausible() { plausible_ = true; }
+  // Whether PX4's IMU reaches the graph (the caller judges it in real time; always in lockstep).
+  // Without it CMD_ARM is refused: the graph would fly with nothing to estimate from.
+  void set_sensors_fresh(bool fresh) { sensors_fresh_ = fresh; }
 
   // The immediate ack result for a graph command; a command that needs PX4
   // answers ACK_IN_PROGRESS here and its final ack comes through the Outbox.
@@ -127,6 +130,7 @@ class OffboardLink {
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
   bool plausible_ = false;
+  bool sensors_fresh_ = true;
   std::string refusal_;
   std::optional<std::uint64_t> heartbeat_since_ns_;
   std::uint64_t last_heartbeat_ns_ = 0;
