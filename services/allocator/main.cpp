@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   auto ack_pub = svc.node().publish(bus::topics::command_ack);
   runtime::RateLimitedLog reject_log;
   runtime::RateLimitedLog fallback_log;
+  runtime::RateLimitedLog fault_log;
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
     if (out.answer) {
@@ -66,6 +67,11 @@ int main(int argc, char** argv) {
                                    "HAL's failsafe lands)");
     } else {
       svc.health().record_latency_ns(out.status.solve_time_ns);
+    }
+    if (out.faulty_answer) {
+      fault_log.warn("wrench_setpoint seq {}: {}", w.hdr.seq, out.faulty_answer);
+      svc.health().set_state(msg::SERVICE_DEGRADED, out.faulty_answer);
+      svc.health().set_error(out.faulty_answer);
     }
     if (out.fell_back_because) {
       fallback_log.warn("control mode {} on the wire: {}; now {}", w.control_mode,

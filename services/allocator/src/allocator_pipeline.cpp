@@ -33,6 +33,13 @@ AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle, Pipeline
   }
   blend_window_ns_ = static_cast<std::uint64_t>(std::llround(options.blend_window_s * 1e9));
   for (std::string_view name : kAllocatorNames) allocators_.push_back(make_allocator(name, model_));
+  for (const AllocatorMaker& make : options.extra_allocators) {
+    auto extra = make ? make(model_) : nullptr;
+    if (!extra || index_of(extra->name()) >= 0) {
+      throw std::invalid_argument("an extra allocator is missing or takes a name already used");
+    }
+    allocators_.push_back(std::move(extra));
+  }
   active_ = index_of(options.allocator);
   if (active_ < 0) {
     throw std::invalid_argument("unknown allocator '" + options.allocator +
@@ -40,7 +47,9 @@ AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle, Pipeline
   }
   rotors_.rotor_count = model_.rotor_count();
   old_rotors_.rotor_count = model_.rotor_count();
+  model_.enforce_limits(good_rotors_);
   reason_.reserve(256);
+  fault_.reserve(256);
 }
 
 int AllocatorPipeline::index_of(std::string_view name) const {
@@ -110,6 +119,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   if (out_.repeat) return out_;
   out_.rejected_because = nullptr;
   out_.fell_back_because = nullptr;
+  out_.faulty_answer = nullptr;
   out_.answer = true;
   const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
   out_.command.hdr = hdr;
@@ -162,18 +172,47 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
         rotors_.tilt_saturation[k] |= old_rotors_.tilt_saturation[k];
       }
     }
-    model_.enforce_limits(rotors_);
+    if (model_.enforce_limits(rotors_)) {
+      good_rotors_ = rotors_;
+    } else {
+      hold_after_fault();
+    }
     solve_ns = steady_ns() - t0;
   } else {
     if (last_armed_) {
       for (auto& a : allocators_) a->reset();
     }
     blending_ = false;
+    good_rotors_ = RotorSetpoints{};
+    model_.enforce_limits(good_rotors_);
   }
   last_armed_ = armed;
   last_stamp_ns_ = w.hdr.stamp_ns;
   fill_outputs(demand, armed, solve_ns);
   return out_;
+}
+
+void AllocatorPipeline::hold_after_fault() {
+  ++faulty_answers_;
+  fault_.assign(active_allocator());
+  if (blending_) {
+    fault_.append(" (blending from ");
+    fault_.append(allocators_[static_cast<std::size_t>(previous_)]->name());
+    fault_.append(")");
+  }
+  fault_.append(" answered a rotor setpoint that is not finite: the last good command is held");
+  rotors_ = good_rotors_;
+  const int fallback = index_of(kFallbackAllocator);
+  if (active_ != fallback) {
+    previous_ = active_;
+    active_ = fallback;
+    allocators_[static_cast<std::size_t>(active_)]->reset();
+    fault_.append(", and ");
+    fault_.append(kFallbackAllocator);
+    fault_.append(" serves from the next wrench");
+  }
+  blending_ = false;
+  out_.faulty_answer = fault_.c_str();
 }
 
 void AllocatorPipeline::fill_outputs(const model::WrenchVector& demand, bool armed,

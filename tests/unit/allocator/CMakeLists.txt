@@ -1,4 +1,5 @@
-omni_unit_test(test_allocator_pipeline SOURCES allocator_pipeline_test.cpp LIBS omni_allocator)
+omni_unit_test(test_allocator_pipeline SOURCES allocator_pipeline_test.cpp allocator_fault_test.cpp
+  LIBS omni_allocator)
 omni_unit_test(test_allocator_pseudo_inverse SOURCES pseudo_inverse_allocator_test.cpp LIBS omni_allocator)
 omni_unit_test(test_allocator_constrained SOURCES constrained_allocator_test.cpp LIBS omni_allocator)
 omni_unit_test(test_allocator_conventional SOURCES conventional_allocator_test.cpp LIBS omni_allocator)

@@ -21,8 +21,13 @@
 //   motors-safe state.
 // - A wrench whose control mode the active allocator cannot serve makes the pipeline fall back
 //   to pseudo_inverse (blended), because allocating it anyway would drop part of the wrench.
+// - An answer that is not finite breaks the allocator's contract (a fault in it, not in the
+//   wrench): the last good command goes out again for that wrench, and pseudo_inverse serves
+//   from the next one, unblended, since a blend would carry the faulty answer along. Idle thrust
+//   on one rotor in flight would tip the vehicle over; the held command keeps it flying.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -40,9 +45,15 @@
 
 namespace omni::allocator {
 
+// Builds one allocator over the pipeline's model (which it may keep a reference to).
+using AllocatorMaker = std::function<std::unique_ptr<Allocator>(const AllocationModel&)>;
+
 struct PipelineOptions {
   std::string allocator = "pseudo_inverse";
   double blend_window_s = 0.05;
+  // Allocators beside the registry's, swappable by their name like them (a method under
+  // evaluation; the tests' faulty one).
+  std::vector<AllocatorMaker> extra_allocators = {};
 };
 
 class AllocatorPipeline {
@@ -59,6 +70,7 @@ class AllocatorPipeline {
     msg::AllocatorStatus status;
     const char* rejected_because = nullptr;   // set when this wrench was rejected
     const char* fell_back_because = nullptr;  // set when this wrench forced a mode fallback
+    const char* faulty_answer = nullptr;      // set when an allocator's answer was not finite
     bool answer = true;  // false: publish nothing for this wrench (the bound above)
     // The wrench was the one before said again (msg::same_sample, a lockstep step the HAL said
     // again): everything above is the first answer, unchanged, and nothing was run or counted.
@@ -74,6 +86,7 @@ class AllocatorPipeline {
   std::string_view active_allocator() const;
   bool blending() const { return blending_; }
   std::uint64_t rejected() const { return rejected_; }
+  std::uint64_t faulty_answers() const { return faulty_answers_; }
   std::uint64_t repeats() const { return heard_.repeats(); }
   const AllocationModel& model() const { return model_; }
 
@@ -81,6 +94,7 @@ class AllocatorPipeline {
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
   void answer_rejected(const char* reason);
+  void hold_after_fault();
   void fill_outputs(const model::WrenchVector& demand, bool armed, std::uint64_t solve_ns);
 
   AllocationModel model_;
@@ -100,12 +114,15 @@ class AllocatorPipeline {
   bool last_armed_ = false;
   int rejected_in_a_row_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t faulty_answers_ = 0;
   std::uint64_t seq_ = 0;
   msg::RepeatFilter heard_;
 
   RotorSetpoints rotors_;
   RotorSetpoints old_rotors_;
+  RotorSetpoints good_rotors_;  // the last armed answer that was finite
   std::string reason_;
+  std::string fault_;
   Output out_{};
 };
 
