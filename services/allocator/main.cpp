@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   runtime::RateLimitedLog reject_log;
   runtime::RateLimitedLog fallback_log;
   runtime::RateLimitedLog fault_log;
+  bool faulted = false;
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
     if (out.answer) {
@@ -72,6 +73,13 @@ int main(int argc, char** argv) {
       fault_log.warn("wrench_setpoint seq {}: {}", w.hdr.seq, out.faulty_answer);
       svc.health().set_state(msg::SERVICE_DEGRADED, out.faulty_answer);
       svc.health().set_error(out.faulty_answer);
+      faulted = true;
+    } else if (faulted && !out.command.armed) {
+      // Down and disarmed, the next flight starts on an allocator that has not failed it.
+      faulted = false;
+      spdlog::info("disarmed after an allocator fault; allocator {}", pipeline.active_allocator());
+      svc.health().set_state(msg::SERVICE_OK,
+                             std::string("allocator ") + std::string(pipeline.active_allocator()));
     }
     if (out.fell_back_because) {
       fallback_log.warn("control mode {} on the wire: {}; now {}", w.control_mode,

@@ -338,7 +338,17 @@ TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
   refused.link.set_sensors_fresh(false);
   refused.link.refuse("sensor_combined timestamps do not advance: needs PX4 v1.16", refused.out);
   EXPECT_EQ(refused.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
-  EXPECT_NE(reason.find("1.16"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("timestamps do not advance"), std::string::npos) << reason;
+
+  // Not yet judged plausible: still connecting.
+  OffboardLink unchecked{LinkConfig{}};
+  OffboardLink::Outbox out;
+  unchecked.set_sensors_fresh(false);
+  unchecked.heartbeat_sent(0);
+  unchecked.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), 0, out);
+  ASSERT_EQ(unchecked.phase(), OffboardLink::Phase::kConnecting);
+  EXPECT_EQ(unchecked.on_command(graph_command(msg::CMD_ARM), 0, reason, out), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("not yet checked"), std::string::npos) << reason;
 }
 
 TEST(OffboardLink, DisarmIsSentAndAcked) {

@@ -53,6 +53,7 @@ bool AllocationModel::enforce_limits(RotorSetpoints& rotors) const {
     const RotorLimits& lim = limits_[k];
     if (!std::isfinite(rotors.thrust_n[k]) || !std::isfinite(rotors.tilt_rad[k])) {
       finite = false;
+      rotors.met_non_finite = true;
       rotors.thrust_n[k] = lim.thrust_min_n;
       rotors.tilt_rad[k] = 0.0;
     }

@@ -18,6 +18,16 @@ std::uint64_t steady_ns() {
                                         .count());
 }
 
+// An allocator's answer as it gave it: finite, and not made so by its own last clamp.
+bool sound(const RotorSetpoints& r, int rotor_count) {
+  if (r.met_non_finite) return false;
+  for (int i = 0; i < rotor_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!std::isfinite(r.thrust_n[k]) || !std::isfinite(r.tilt_rad[k])) return false;
+  }
+  return true;
+}
+
 model::WrenchVector demand_of(const msg::WrenchSetpoint& w) {
   model::WrenchVector v;
   v << w.torque_frd_nm[0], w.torque_frd_nm[1], w.torque_frd_nm[2], w.force_frd_n[0],
@@ -157,25 +167,21 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   std::uint64_t solve_ns = 0;
   if (armed) {
     const std::uint64_t t0 = steady_ns();
+    rotors_.met_non_finite = false;
     allocators_[static_cast<std::size_t>(active_)]->allocate(demand, rotors_);
+    const bool active_faulty = !sound(rotors_, model_.rotor_count());
+    bool previous_faulty = false;
     if (blending_) {
+      old_rotors_.met_non_finite = false;
       allocators_[static_cast<std::size_t>(previous_)]->allocate(demand, old_rotors_);
-      const double alpha = std::clamp(static_cast<double>(w.hdr.stamp_ns - blend_start_ns_) /
-                                          static_cast<double>(blend_window_ns_),
-                                      0.0, 1.0);
-      if (alpha >= 1.0) blending_ = false;
-      for (int i = 0; i < model_.rotor_count(); ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        rotors_.thrust_n[k] = (1.0 - alpha) * old_rotors_.thrust_n[k] + alpha * rotors_.thrust_n[k];
-        rotors_.tilt_rad[k] = (1.0 - alpha) * old_rotors_.tilt_rad[k] + alpha * rotors_.tilt_rad[k];
-        rotors_.thrust_saturation[k] |= old_rotors_.thrust_saturation[k];
-        rotors_.tilt_saturation[k] |= old_rotors_.tilt_saturation[k];
-      }
+      previous_faulty = !sound(old_rotors_, model_.rotor_count());
     }
-    if (model_.enforce_limits(rotors_)) {
-      good_rotors_ = rotors_;
+    if (active_faulty || previous_faulty) {
+      hold_after_fault(active_faulty);
     } else {
-      hold_after_fault();
+      if (blending_) blend(w.hdr.stamp_ns);
+      model_.enforce_limits(rotors_);
+      good_rotors_ = rotors_;
     }
     solve_ns = steady_ns() - t0;
   } else {
@@ -192,24 +198,41 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   return out_;
 }
 
-void AllocatorPipeline::hold_after_fault() {
-  ++faulty_answers_;
-  fault_.assign(active_allocator());
-  if (blending_) {
-    fault_.append(" (blending from ");
-    fault_.append(allocators_[static_cast<std::size_t>(previous_)]->name());
-    fault_.append(")");
+void AllocatorPipeline::blend(std::uint64_t stamp_ns) {
+  const double alpha = std::clamp(
+      static_cast<double>(stamp_ns - blend_start_ns_) / static_cast<double>(blend_window_ns_), 0.0,
+      1.0);
+  if (alpha >= 1.0) blending_ = false;
+  for (int i = 0; i < model_.rotor_count(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    rotors_.thrust_n[k] = (1.0 - alpha) * old_rotors_.thrust_n[k] + alpha * rotors_.thrust_n[k];
+    rotors_.tilt_rad[k] = (1.0 - alpha) * old_rotors_.tilt_rad[k] + alpha * rotors_.tilt_rad[k];
+    rotors_.thrust_saturation[k] |= old_rotors_.thrust_saturation[k];
+    rotors_.tilt_saturation[k] |= old_rotors_.tilt_saturation[k];
   }
-  fault_.append(" answered a rotor setpoint that is not finite: the last good command is held");
+}
+
+void AllocatorPipeline::hold_after_fault(bool active_faulty) {
+  ++faulty_answers_;
   rotors_ = good_rotors_;
-  const int fallback = index_of(kFallbackAllocator);
-  if (active_ != fallback) {
-    previous_ = active_;
-    active_ = fallback;
-    allocators_[static_cast<std::size_t>(active_)]->reset();
-    fault_.append(", and ");
-    fault_.append(kFallbackAllocator);
-    fault_.append(" serves from the next wrench");
+  if (!active_faulty) {
+    // The allocator being blended out failed: the one the operator chose stays.
+    fault_.assign(allocators_[static_cast<std::size_t>(previous_)]->name());
+    fault_.append(" answered a rotor setpoint that is not finite while blending to ");
+    fault_.append(active_allocator());
+    fault_.append(": the last good command is held, and the blend ends");
+  } else {
+    fault_.assign(active_allocator());
+    fault_.append(" answered a rotor setpoint that is not finite: the last good command is held");
+    const int fallback = index_of(kFallbackAllocator);
+    if (active_ != fallback) {
+      previous_ = active_;
+      active_ = fallback;
+      allocators_[static_cast<std::size_t>(active_)]->reset();
+      fault_.append(", and ");
+      fault_.append(kFallbackAllocator);
+      fault_.append(" serves from the next wrench");
+    }
   }
   blending_ = false;
   out_.faulty_answer = fault_.c_str();

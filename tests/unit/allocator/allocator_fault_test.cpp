@@ -17,29 +17,39 @@ namespace {
 using testing::hover;
 using testing::wrench_msg;
 
-// The pseudo-inverse's answer, with rotor 0's thrust made NaN while `broken` says so.
+// The pseudo-inverse's answer, with rotor 0's thrust made NaN while `broken` says so. With
+// `clamps`, it then ends as the project's allocators do, with the model's clamp, which turns the
+// NaN into idle thrust.
 class FaultyAllocator final : public Allocator {
  public:
-  FaultyAllocator(const AllocationModel& model, const bool& broken)
-      : inner_(make_allocator("pseudo_inverse", model)), broken_(broken) {}
+  FaultyAllocator(const AllocationModel& model, const bool& broken, bool clamps)
+      : model_(model),
+        inner_(make_allocator("pseudo_inverse", model)),
+        broken_(broken),
+        clamps_(clamps) {}
   std::string_view name() const override { return "faulty"; }
   const char* refuses_mode(std::uint8_t) const override { return nullptr; }
   void allocate(const model::WrenchVector& demand, RotorSetpoints& out) override {
     inner_->allocate(demand, out);
     if (broken_) out.thrust_n[0] = std::numeric_limits<double>::quiet_NaN();
+    if (clamps_) model_.enforce_limits(out);
   }
 
  private:
+  const AllocationModel& model_;
   std::unique_ptr<Allocator> inner_;
   const bool& broken_;
+  bool clamps_;
 };
 
-PipelineOptions with_faulty(const bool& broken, std::string active, double blend_window_s) {
+PipelineOptions with_faulty(const bool& broken, std::string active, double blend_window_s,
+                            bool clamps = false) {
   PipelineOptions o;
   o.allocator = std::move(active);
   o.blend_window_s = blend_window_s;
-  o.extra_allocators.push_back(
-      [&broken](const AllocationModel& m) { return std::make_unique<FaultyAllocator>(m, broken); });
+  o.extra_allocators.push_back([&broken, clamps](const AllocationModel& m) {
+    return std::make_unique<FaultyAllocator>(m, broken, clamps);
+  });
   return o;
 }
 
@@ -96,7 +106,7 @@ TEST(AllocatorFault, ANonFiniteAnswerHoldsTheLastGoodCommandThenThePseudoInverse
     EXPECT_NEAR(next.command.thrust_n[i], expected.command.thrust_n[i], 1e-12);
 }
 
-TEST(AllocatorFault, AFaultDuringABlendEndsTheBlendOnTheHeldCommand) {
+TEST(AllocatorFault, AFaultOfTheAllocatorBlendedInEndsTheBlendOnTheHeldCommand) {
   bool broken = false;
   AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "pseudo_inverse", 0.05));
   std::uint64_t k = 0;
@@ -113,7 +123,7 @@ TEST(AllocatorFault, AFaultDuringABlendEndsTheBlendOnTheHeldCommand) {
   broken = true;
   const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
   ASSERT_NE(out.faulty_answer, nullptr);
-  EXPECT_NE(std::string(out.faulty_answer).find("blending from pseudo_inverse"), std::string::npos)
+  EXPECT_NE(std::string(out.faulty_answer).find("faulty answered"), std::string::npos)
       << out.faulty_answer;
   EXPECT_TRUE(finite(out.command));
   for (int i = 0; i < 4; ++i) EXPECT_EQ(out.command.thrust_n[i], last_good.thrust_n[i]) << i;
@@ -123,6 +133,51 @@ TEST(AllocatorFault, AFaultDuringABlendEndsTheBlendOnTheHeldCommand) {
   EXPECT_EQ(next.faulty_answer, nullptr);
   EXPECT_TRUE(finite(next.command));
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(next.command.thrust_n[i], good.thrust_n[i], 1e-12);
+}
+
+TEST(AllocatorFault, AFaultOfTheAllocatorBlendedOutKeepsTheOneChosen) {
+  bool broken = false;
+  AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "faulty", 0.05));
+  std::uint64_t k = 0;
+  for (int n = 0; n < 3; ++n) alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
+  const char* reason = "";
+  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED) << reason;
+  const auto& blended = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
+  ASSERT_TRUE(blended.status.blending);
+  const msg::ActuatorCommand last_good = blended.command;
+
+  broken = true;
+  const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
+  ASSERT_NE(out.faulty_answer, nullptr);
+  EXPECT_NE(std::string(out.faulty_answer).find("faulty answered"), std::string::npos)
+      << out.faulty_answer;
+  EXPECT_NE(std::string(out.faulty_answer).find("while blending to constrained"), std::string::npos)
+      << out.faulty_answer;
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(out.command.thrust_n[i], last_good.thrust_n[i]) << i;
+  EXPECT_FALSE(out.status.blending);
+  EXPECT_EQ(alloc.active_allocator(), "constrained") << "the operator's choice was not at fault";
+
+  AllocatorPipeline reference(testing::x500(), {.allocator = "constrained"});
+  const auto& next = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
+  const auto& expected = reference.on_wrench(wrench_msg(push(alloc.model(), 1.0), 1));
+  EXPECT_EQ(next.faulty_answer, nullptr);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(next.command.thrust_n[i], expected.command.thrust_n[i], 1e-9) << i;
+}
+
+// The registry's allocators end with the model's clamp, which makes a NaN idle thrust: that
+// must not hide the fault.
+TEST(AllocatorFault, AFaultTheAllocatorsOwnClampHidIsStillCaught) {
+  bool broken = false;
+  AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "faulty", 0.0, /*clamps=*/true));
+  std::uint64_t k = 0;
+  const msg::ActuatorCommand good =
+      alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k)).command;
+  broken = true;
+  const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
+  ASSERT_NE(out.faulty_answer, nullptr);
+  EXPECT_EQ(out.command.thrust_n[0], good.thrust_n[0]) << "idle thrust on rotor 0 went out";
+  EXPECT_EQ(alloc.active_allocator(), "pseudo_inverse");
 }
 
 TEST(AllocatorFault, AFaultOnTheFirstArmedWrenchHoldsIdleNotAnEarlierFlight) {

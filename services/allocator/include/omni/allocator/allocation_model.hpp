@@ -40,6 +40,9 @@ struct RotorSetpoints {
   std::array<double, kMaxRotors> tilt_rad{};
   std::array<std::uint8_t, kMaxRotors> thrust_saturation{};
   std::array<std::uint8_t, kMaxRotors> tilt_saturation{};
+  // Set by enforce_limits when it met a value that was not finite, and left set: an allocator's
+  // own last clamp would otherwise hide its fault from the pipeline.
+  bool met_non_finite = false;
 
   void clear_saturation() {
     thrust_saturation.fill(0);
@@ -64,7 +67,8 @@ class AllocationModel {
   // T, beta from u, not clamped.
   void rotors_from_inputs(const InputVector& u, RotorSetpoints& rotors) const;
   // The last line before a command leaves: clamps thrust and tilt into the limits and turns
-  // anything non-finite into idle thrust at zero tilt. Returns false if it met a non-finite.
+  // anything non-finite into idle thrust at zero tilt. Returns false if it met a non-finite
+  // (and sets rotors.met_non_finite).
   bool enforce_limits(RotorSetpoints& rotors) const;
 
  private:

@@ -22,9 +22,11 @@
 // - A wrench whose control mode the active allocator cannot serve makes the pipeline fall back
 //   to pseudo_inverse (blended), because allocating it anyway would drop part of the wrench.
 // - An answer that is not finite breaks the allocator's contract (a fault in it, not in the
-//   wrench): the last good command goes out again for that wrench, and pseudo_inverse serves
-//   from the next one, unblended, since a blend would carry the faulty answer along. Idle thrust
-//   on one rotor in flight would tip the vehicle over; the held command keeps it flying.
+//   wrench), even where the allocator's own last clamp made it idle thrust: that would tip a
+//   flying vehicle over. The last good command goes out again for that wrench. If the active
+//   allocator failed, pseudo_inverse serves from the next wrench; if the one being blended out
+//   did, the blend ends and the active one stays. Neither is blended, since a blend would carry
+//   the faulty answer along.
 
 #include <cstdint>
 #include <functional>
@@ -94,7 +96,9 @@ class AllocatorPipeline {
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
   void answer_rejected(const char* reason);
-  void hold_after_fault();
+  void blend(std::uint64_t stamp_ns);
+  // active_faulty: the active allocator failed (else the one being blended out did).
+  void hold_after_fault(bool active_faulty);
   void fill_outputs(const model::WrenchVector& demand, bool armed, std::uint64_t solve_ns);
 
   AllocationModel model_;
