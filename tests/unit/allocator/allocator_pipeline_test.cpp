@@ -326,8 +326,12 @@ TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
   EXPECT_EQ(alloc.on_wrench(w).rejected_because, nullptr);
 }
 
+// And no allocator of the registry answers anything its own clamp had to make finite: the
+// pipeline would take that for a fault (allocator_fault_test.cpp).
 TEST(AllocatorPipeline, EveryCommandIsWithinLimitsWhateverTheWrench) {
-  for (const char* name : {"pseudo_inverse", "constrained"}) {
+  for (const char* name : {"pseudo_inverse", "constrained", "conventional"}) {
+    const std::uint8_t mode = std::string(name) == "conventional" ? msg::CONTROL_MODE_CONVENTIONAL
+                                                                  : msg::CONTROL_MODE_OMNI;
     AllocatorPipeline alloc(testing::x500(), {.allocator = name});
     std::mt19937 rng(8);
     std::uniform_real_distribution<double> d(-1.0, 1.0);
@@ -336,8 +340,12 @@ TEST(AllocatorPipeline, EveryCommandIsWithinLimitsWhateverTheWrench) {
       model::WrenchVector v;
       for (int a = 0; a < 6; ++a) v(a) = d(rng) * std::pow(10.0, exp10(rng));
       if (k % 97 == 0) v(static_cast<int>(k % 6)) = std::numeric_limits<double>::quiet_NaN();
-      expect_within_limits(alloc, alloc.on_wrench(wrench_msg(v, k)).command);
+      if (k % 101 == 0) v.setZero();  // every rotor at zero thrust: no tilt to be had
+      const auto& out = alloc.on_wrench(wrench_msg(v, k, 4'000'000, mode));
+      expect_within_limits(alloc, out.command);
+      ASSERT_EQ(out.faulty_answer, nullptr) << name << " at wrench " << k;
     }
+    EXPECT_EQ(alloc.active_allocator(), name);
   }
 }
 
