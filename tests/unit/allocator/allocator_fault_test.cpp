@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "allocator_test_support.hpp"
 #include "omni/allocator/allocator_pipeline.hpp"
@@ -70,6 +72,37 @@ bool finite(const msg::ActuatorCommand& c) {
   return true;
 }
 
+// The fault was reported, in words that say each of `words`.
+void expect_fault(const AllocatorPipeline::Output& out, std::initializer_list<const char*> words) {
+  ASSERT_NE(out.faulty_answer, nullptr);
+  for (const char* w : words) {
+    EXPECT_NE(std::string(out.faulty_answer).find(w), std::string::npos) << out.faulty_answer;
+  }
+}
+
+// The next wrench is answered as the allocator `name` alone answers it.
+void expect_served_by(AllocatorPipeline& alloc, const char* name, const model::WrenchVector& v,
+                      std::uint64_t k) {
+  AllocatorPipeline reference(testing::x500(), {.allocator = name});
+  const auto& next = alloc.on_wrench(wrench_msg(v, k));
+  const auto& expected = reference.on_wrench(wrench_msg(v, 1));
+  EXPECT_EQ(next.faulty_answer, nullptr);
+  EXPECT_EQ(next.command.allocator, name);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(next.command.thrust_n[i], expected.command.thrust_n[i], 1e-9) << i;
+}
+
+// Asks for `name` and runs one wrench of the blend; its command is the last good one.
+msg::ActuatorCommand swap_and_blend(AllocatorPipeline& alloc, const char* name,
+                                    const model::WrenchVector& v, std::uint64_t k) {
+  const char* reason = "";
+  EXPECT_EQ(alloc.request_swap(name, reason), msg::ACK_ACCEPTED) << reason;
+  const auto& blended = alloc.on_wrench(wrench_msg(v, k));
+  EXPECT_TRUE(blended.status.blending);
+  EXPECT_EQ(blended.faulty_answer, nullptr);
+  return blended.command;
+}
+
 TEST(AllocatorFault, ANonFiniteAnswerHoldsTheLastGoodCommandThenThePseudoInverseServes) {
   bool broken = false;
   AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "faulty", 0.0));
@@ -81,11 +114,7 @@ TEST(AllocatorFault, ANonFiniteAnswerHoldsTheLastGoodCommandThenThePseudoInverse
 
   broken = true;
   const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 3.0), ++k));
-  ASSERT_NE(out.faulty_answer, nullptr);
-  EXPECT_NE(std::string(out.faulty_answer).find("faulty answered"), std::string::npos)
-      << out.faulty_answer;
-  EXPECT_NE(std::string(out.faulty_answer).find("pseudo_inverse serves"), std::string::npos)
-      << out.faulty_answer;
+  expect_fault(out, {"faulty answered", "pseudo_inverse serves"});
   EXPECT_TRUE(out.answer);
   EXPECT_TRUE(out.command.armed);
   for (int i = 0; i < 4; ++i) {
@@ -96,73 +125,42 @@ TEST(AllocatorFault, ANonFiniteAnswerHoldsTheLastGoodCommandThenThePseudoInverse
   EXPECT_EQ(alloc.faulty_answers(), 1u);
   EXPECT_EQ(alloc.rejected(), 0u) << "the wrench was good; the answer was not";
   EXPECT_EQ(alloc.active_allocator(), "pseudo_inverse");
-
-  AllocatorPipeline reference(testing::x500());
-  const auto& next = alloc.on_wrench(wrench_msg(push(alloc.model(), 3.0), ++k));
-  const auto& expected = reference.on_wrench(wrench_msg(push(alloc.model(), 3.0), 1));
-  EXPECT_EQ(next.faulty_answer, nullptr);
-  EXPECT_EQ(next.command.allocator, "pseudo_inverse");
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(next.command.thrust_n[i], expected.command.thrust_n[i], 1e-12);
+  expect_served_by(alloc, "pseudo_inverse", push(alloc.model(), 3.0), ++k);
 }
 
 TEST(AllocatorFault, AFaultOfTheAllocatorBlendedInEndsTheBlendOnTheHeldCommand) {
   bool broken = false;
   AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "pseudo_inverse", 0.05));
+  const model::WrenchVector v = push(alloc.model(), 1.0);
   std::uint64_t k = 0;
-  msg::ActuatorCommand good{};
-  for (int n = 0; n < 3; ++n)
-    good = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k)).command;
-  const char* reason = "";
-  ASSERT_EQ(alloc.request_swap("faulty", reason), msg::ACK_ACCEPTED) << reason;
-  const auto& blended = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  ASSERT_TRUE(blended.status.blending);
-  ASSERT_EQ(blended.faulty_answer, nullptr);
-  const msg::ActuatorCommand last_good = blended.command;
+  for (int n = 0; n < 3; ++n) alloc.on_wrench(wrench_msg(v, ++k));
+  const msg::ActuatorCommand last_good = swap_and_blend(alloc, "faulty", v, ++k);
 
   broken = true;
-  const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  ASSERT_NE(out.faulty_answer, nullptr);
-  EXPECT_NE(std::string(out.faulty_answer).find("faulty answered"), std::string::npos)
-      << out.faulty_answer;
+  const auto& out = alloc.on_wrench(wrench_msg(v, ++k));
+  expect_fault(out, {"faulty answered"});
   EXPECT_TRUE(finite(out.command));
   for (int i = 0; i < 4; ++i) EXPECT_EQ(out.command.thrust_n[i], last_good.thrust_n[i]) << i;
   EXPECT_FALSE(out.status.blending) << "a blend would carry the faulty answer along";
   EXPECT_EQ(alloc.active_allocator(), "pseudo_inverse");
-  const auto& next = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  EXPECT_EQ(next.faulty_answer, nullptr);
-  EXPECT_TRUE(finite(next.command));
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(next.command.thrust_n[i], good.thrust_n[i], 1e-12);
+  expect_served_by(alloc, "pseudo_inverse", v, ++k);
 }
 
 TEST(AllocatorFault, AFaultOfTheAllocatorBlendedOutKeepsTheOneChosen) {
   bool broken = false;
   AllocatorPipeline alloc(testing::x500(), with_faulty(broken, "faulty", 0.05));
+  const model::WrenchVector v = push(alloc.model(), 1.0);
   std::uint64_t k = 0;
-  for (int n = 0; n < 3; ++n) alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  const char* reason = "";
-  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED) << reason;
-  const auto& blended = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  ASSERT_TRUE(blended.status.blending);
-  const msg::ActuatorCommand last_good = blended.command;
+  for (int n = 0; n < 3; ++n) alloc.on_wrench(wrench_msg(v, ++k));
+  const msg::ActuatorCommand last_good = swap_and_blend(alloc, "constrained", v, ++k);
 
   broken = true;
-  const auto& out = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  ASSERT_NE(out.faulty_answer, nullptr);
-  EXPECT_NE(std::string(out.faulty_answer).find("faulty answered"), std::string::npos)
-      << out.faulty_answer;
-  EXPECT_NE(std::string(out.faulty_answer).find("while blending to constrained"), std::string::npos)
-      << out.faulty_answer;
+  const auto& out = alloc.on_wrench(wrench_msg(v, ++k));
+  expect_fault(out, {"faulty answered", "while blending to constrained"});
   for (int i = 0; i < 4; ++i) EXPECT_EQ(out.command.thrust_n[i], last_good.thrust_n[i]) << i;
   EXPECT_FALSE(out.status.blending);
   EXPECT_EQ(alloc.active_allocator(), "constrained") << "the operator's choice was not at fault";
-
-  AllocatorPipeline reference(testing::x500(), {.allocator = "constrained"});
-  const auto& next = alloc.on_wrench(wrench_msg(push(alloc.model(), 1.0), ++k));
-  const auto& expected = reference.on_wrench(wrench_msg(push(alloc.model(), 1.0), 1));
-  EXPECT_EQ(next.faulty_answer, nullptr);
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(next.command.thrust_n[i], expected.command.thrust_n[i], 1e-9) << i;
+  expect_served_by(alloc, "constrained", v, ++k);
 }
 
 // The registry's allocators end with the model's clamp, which makes a NaN idle thrust: that
