@@ -164,7 +164,12 @@ void ConstrainedAllocator::allocate(const model::WrenchVector& demand_in, RotorS
 
 void ConstrainedAllocator::finish(RotorSetpoints& out) {
   PolytopeLeastSquares& solver = *solver_;
-  if (!solver.x().allFinite()) solver.start(interior_);
+  if (!solver.x().allFinite()) {
+    // The interior point keeps the answer within limits, but it is not an answer to the demand:
+    // marked, so the pipeline holds its last good command instead (allocator_pipeline.hpp).
+    solver.start(interior_);
+    out.met_non_finite = true;
+  }
   inputs_from_unknowns(solver.x(), u_);
   model_.rotors_from_inputs(u_, out);
   out.clear_saturation();

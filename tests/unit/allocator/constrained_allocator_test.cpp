@@ -103,6 +103,7 @@ TEST(Constrained, NeverViolatesALimitWhateverTheDemand) {
     RotorSetpoints r;
     alloc.allocate(v, r);
     ASSERT_TRUE(within_exact_limits(m, r)) << v.transpose();
+    ASSERT_FALSE(r.met_non_finite) << v.transpose();
   }
   RotorSetpoints r;
   model::WrenchVector nan = model::WrenchVector::Constant(std::nan(""));
