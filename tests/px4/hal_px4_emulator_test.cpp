@@ -118,6 +118,10 @@ struct Rig {
         },
         timeout, node);
   }
+  // A wait with nothing to wait for, streaming as every wait does.
+  void spin_for(std::chrono::milliseconds d) {
+    spin_until([] { return false; }, d);
+  }
 
   std::uint64_t send(std::uint8_t kind) {
     msg::Command c{};
@@ -158,7 +162,7 @@ struct Rig {
         return ack;
       std::fprintf(stderr, "arm refused (%s); trying again\n",
                    std::string(ack->reason.view()).c_str());
-      spin_until([] { return false; }, 500ms);
+      spin_for(500ms);
     }
     return ack;
   }
@@ -212,7 +216,7 @@ struct Rig {
         << "hal-px4 never became ready\n"
         << logs();
     // PX4 wants more than 1 s of heartbeat; the HAL has sent it since start-up.
-    spin_until([] { return false; }, 1300ms);
+    spin_for(1300ms);
     streaming = true;
     const auto ack = arm();
     ASSERT_TRUE(ack) << logs();
@@ -274,7 +278,7 @@ void arm_fly_and_fall_back(const std::string& hal_dds) {
   EXPECT_LT(latency_ms, kDeadlineMs + 50.0 + 500.0);
   ASSERT_TRUE(rig.spin_until(
       [&] { return rig.status && rig.status->failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s));
-  rig.spin_until([] { return false; }, 200ms);
+  rig.spin_for(200ms);
   for (const auto& m : rig.motors) {
     if (m.at > *land_at + 20ms) {
       EXPECT_FALSE(m.finite) << "setpoints after the fallback";
@@ -424,9 +428,9 @@ TEST(HalPx4Emulator, ASilentSensorCombinedIsNotReadyAndRefusesTheArm) {
     ready_again = ready_again || (s.hal_kind == msg::HAL_PX4 && s.ready);
   });
   rig.hal->signal(SIGSTOP);
-  rig.spin_until([] { return false; }, 150ms);
+  rig.spin_for(150ms);
   rig.hal->signal(SIGCONT);
-  rig.spin_until([] { return false; }, 300ms);
+  rig.spin_for(300ms);
   EXPECT_FALSE(ready_again) << "a stall of the HAL took the lost IMU for found\n" << rig.logs();
   EXPECT_NE(rig.hal->output().find("hal-px4 stood still: "), std::string::npos)
       << "the stall was not seen\n"
@@ -510,7 +514,7 @@ TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
       px4::OffboardControlMode_ m{};
       m.direct_actuator = true;
       hb.write(m);
-      spin_until([] { return false; }, 50ms, node);
+      spin_for(50ms, node);
     }
   };
   const auto command = [&](std::uint32_t cmd, float p1, float p2) {
@@ -529,7 +533,7 @@ TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
           for (const auto& a : acks) {
             if (a.command == cmd) result = a.result;
           }
-          if (!result) spin_until([] { return false; }, 100ms, node);
+          if (!result) spin_for(100ms, node);
           return result.has_value();
         },
         10s, node);
@@ -551,7 +555,7 @@ TEST(HalPx4Emulator, EmulatorEnforcesPx4OffboardRules) {
 TEST(HalPx4Emulator, RefusesAPx4WhoseLayoutIsNot116) {
   Rig rig({"--garble"});
   ASSERT_TRUE(rig.spin_until([&] { return rig.status.has_value(); }, 30s)) << rig.logs();
-  rig.spin_until([] { return false; }, 2s);
+  rig.spin_for(2s);
   EXPECT_FALSE(rig.status->ready);
   const auto ack = rig.command(msg::CMD_ARM, 10s);
   ASSERT_TRUE(ack) << rig.logs();

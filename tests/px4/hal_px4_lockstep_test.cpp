@@ -86,7 +86,7 @@ TEST_P(HalPx4Lockstep, AnImuNeverHeardIsSaidAgainAndAnAnswerSaidAgainReachesPx4O
   ASSERT_TRUE(spin_until([&] { return p.answered >= kLostSeq + kStepsAfter; }, 60s, p.node))
       << "answered " << p.answered << "\n"
       << logs();
-  spin_until([] { return false; }, 200ms, p.node);
+  spin_for(200ms, p.node);
 
   const std::vector<msg::Imu>& lost = p.imus[kLostSeq];
   RecordProperty("heard_lost_imu", std::to_string(lost.size()));

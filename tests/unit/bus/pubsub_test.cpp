@@ -129,7 +129,7 @@ TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
   ASSERT_TRUE(test::spin_until([&] { return !recorder_got.empty() && recorder_got.back() == 10; },
                                10s, recorder));
   // Long enough for the history to have reached the stage too, had it been sent.
-  test::spin_until([] { return false; }, 500ms, stage);
+  test::spin_for(500ms, stage);
   EXPECT_TRUE(stage_got.empty()) << stage_got.size() << " old samples reached a pipeline stage";
   msg::MocapPose next;
   next.hdr.seq = 11;
