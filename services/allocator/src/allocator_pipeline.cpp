@@ -18,16 +18,6 @@ std::uint64_t steady_ns() {
                                         .count());
 }
 
-// An allocator's answer as it gave it: finite, and not made so by its own last clamp.
-bool sound(const RotorSetpoints& r, int rotor_count) {
-  if (r.met_non_finite) return false;
-  for (int i = 0; i < rotor_count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (!std::isfinite(r.thrust_n[k]) || !std::isfinite(r.tilt_rad[k])) return false;
-  }
-  return true;
-}
-
 model::WrenchVector demand_of(const msg::WrenchSetpoint& w) {
   model::WrenchVector v;
   v << w.torque_frd_nm[0], w.torque_frd_nm[1], w.torque_frd_nm[2], w.force_frd_n[0],
@@ -57,7 +47,7 @@ AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle, Pipeline
   }
   rotors_.rotor_count = model_.rotor_count();
   old_rotors_.rotor_count = model_.rotor_count();
-  model_.enforce_limits(good_rotors_);
+  forget_good_answer();
   reason_.reserve(256);
   fault_.reserve(256);
 }
@@ -167,35 +157,46 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   std::uint64_t solve_ns = 0;
   if (armed) {
     const std::uint64_t t0 = steady_ns();
+    // The model's clamp marks what it had to make finite, in an allocator's own last clamp or
+    // in this one, for an allocator that has none.
     rotors_.met_non_finite = false;
     allocators_[static_cast<std::size_t>(active_)]->allocate(demand, rotors_);
-    const bool active_faulty = !sound(rotors_, model_.rotor_count());
+    model_.enforce_limits(rotors_);
     bool previous_faulty = false;
     if (blending_) {
       old_rotors_.met_non_finite = false;
       allocators_[static_cast<std::size_t>(previous_)]->allocate(demand, old_rotors_);
-      previous_faulty = !sound(old_rotors_, model_.rotor_count());
+      model_.enforce_limits(old_rotors_);
+      previous_faulty = old_rotors_.met_non_finite;
     }
+    const bool active_faulty = rotors_.met_non_finite;
     if (active_faulty || previous_faulty) {
       hold_after_fault(active_faulty);
     } else {
-      if (blending_) blend(w.hdr.stamp_ns);
-      model_.enforce_limits(rotors_);
+      if (blending_) {
+        blend(w.hdr.stamp_ns);
+        model_.enforce_limits(rotors_);  // two clamped answers blended: against rounding only
+      }
       good_rotors_ = rotors_;
     }
     solve_ns = steady_ns() - t0;
   } else {
     if (last_armed_) {
       for (auto& a : allocators_) a->reset();
+      forget_good_answer();
     }
     blending_ = false;
-    good_rotors_ = RotorSetpoints{};
-    model_.enforce_limits(good_rotors_);
   }
   last_armed_ = armed;
   last_stamp_ns_ = w.hdr.stamp_ns;
   fill_outputs(demand, armed, solve_ns);
   return out_;
+}
+
+void AllocatorPipeline::forget_good_answer() {
+  // Idle: a fault on a flight's first armed wrench holds nothing from an earlier flight.
+  good_rotors_ = RotorSetpoints{};
+  model_.enforce_limits(good_rotors_);
 }
 
 void AllocatorPipeline::blend(std::uint64_t stamp_ns) {

@@ -96,6 +96,7 @@ class AllocatorPipeline {
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
   void answer_rejected(const char* reason);
+  void forget_good_answer();
   void blend(std::uint64_t stamp_ns);
   // active_faulty: the active allocator failed (else the one being blended out did).
   void hold_after_fault(bool active_faulty);
