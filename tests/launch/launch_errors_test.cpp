@@ -28,11 +28,34 @@ TEST(LaunchErrors, ABadGraphFileExits2NamingTheField) {
       << r.output;
 }
 
-TEST(LaunchErrors, AMissingBinaryExits2NamingIt) {
-  TempFile graph("graph: g\nservices: [{name: x, binary: omni-no-such-service}]\n");
+// Every missing binary is named, with its service, not only the first one met.
+TEST(LaunchErrors, AMissingBinaryExits2NamingEachServiceWithoutOne) {
+  TempFile graph(
+      "graph: g\n"
+      "services:\n"
+      "  - {name: x, binary: omni-no-such-service}\n"
+      "  - {name: estimator, binary: omni-estimator}\n"
+      "  - {name: y, binary: omni-nor-this-one}\n");
   const RunResult r = launch_once({graph.path()});
   EXPECT_EQ(r.exit_code.value_or(-1), 2) << r.output;
-  EXPECT_NE(r.output.find("omni-no-such-service: not found in"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("service x: omni-no-such-service: not found in"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("service y: omni-nor-this-one: not found in"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("service estimator"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("[estimator]"), std::string::npos) << "nothing may start\n" << r.output;
+
+  // --check shows the gap in its plan, fails that service, and still checks the others.
+  const RunResult c = launch_once({graph.path(), "--check"});
+  EXPECT_EQ(c.exit_code.value_or(-1), 2) << c.output;
+  EXPECT_NE(c.output.find("  x: (not found) omni-no-such-service"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("x fails its check:\nomni-no-such-service: not found in"),
+            std::string::npos)
+      << c.output;
+  EXPECT_NE(c.output.find("y fails its check:\nomni-nor-this-one: not found in"),
+            std::string::npos)
+      << c.output;
+  EXPECT_NE(c.output.find("  estimator: check passed"), std::string::npos) << c.output;
 }
 
 TEST(LaunchErrors, AServiceThatDiesAtStartFailsTheBringUpAndStopsTheRest) {

@@ -20,15 +20,16 @@ namespace {
 constexpr std::chrono::milliseconds kCheckTimeout{10000};
 
 // --check: what would run, without starting anything.
-void print_plan(const omni::launch::GraphSpec& g, const std::vector<std::string>& bin_dirs) {
+void print_plan(const omni::launch::GraphSpec& g,
+                const std::vector<omni::launch::ServiceBinary>& binaries) {
   using namespace omni::launch;
-  const auto dirs = search_dirs(bin_dirs);
-  std::ostringstream plan;  // all binaries resolved before anything is printed
+  std::ostringstream plan;
   plan << "graph " << g.name << " on " << g.dds << " domain " << g.domain << " (" << g.qos_profile
        << " QoS)\n";
   for (const auto i : start_order(g)) {
     const ServiceSpec& s = g.services[i];
-    plan << "  " << s.name << ": " << resolve_binary(s.binary, dirs);
+    plan << "  " << s.name << ": "
+         << (binaries[i].found() ? binaries[i].path : std::string("(not found) ") + s.binary);
     for (const auto& a : s.args) plan << ' ' << a;
     plan << "  [restart " << to_string(s.restart);
     if (!s.dds.empty()) plan << ", dds " << s.dds;
@@ -100,9 +101,10 @@ int main(int argc, char** argv) {
     apply_overrides(graph, o, process_env());
     check_cpus(graph, allowed_cpus());
     if (check) {
-      print_plan(graph, options.bin_dirs);
+      const auto binaries = find_service_binaries(graph, search_dirs(options.bin_dirs));
+      print_plan(graph, binaries);
       int failed = 0;
-      for (const ServiceCheck& c : check_services(graph, options.bin_dirs, kCheckTimeout)) {
+      for (const ServiceCheck& c : check_services(graph, binaries, kCheckTimeout)) {
         if (!c.supported) {
           std::cout << "  " << c.service << ": no --check, not run\n";
         } else if (c.passed) {

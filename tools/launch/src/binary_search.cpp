@@ -20,6 +20,10 @@ void append_path_list(const char* list, std::vector<std::string>& out) {
   }
 }
 
+std::string service_line(const std::string& service, const std::string& error, bool first) {
+  return std::string(first ? "" : "\n") + "service " + service + ": " + error;
+}
+
 bool executable(const std::filesystem::path& p) {
   std::error_code ec;
   return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
@@ -51,6 +55,35 @@ std::string resolve_binary(const std::string& binary, const std::vector<std::str
   for (const auto& d : dirs) tried += (tried.empty() ? "" : ":") + d;
   throw std::runtime_error(binary + ": not found in " + tried +
                            " (give --bin-dir or OMNI_BIN_PATH)");
+}
+
+std::vector<ServiceBinary> find_service_binaries(const GraphSpec& graph,
+                                                 const std::vector<std::string>& dirs) {
+  std::vector<ServiceBinary> out(graph.services.size());
+  for (std::size_t i = 0; i < graph.services.size(); ++i) {
+    const ServiceSpec& spec = graph.services[i];
+    try {
+      out[i].path = resolve_binary(spec.binary, dirs);
+    } catch (const std::runtime_error& e) {
+      out[i].error = e.what();
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> require_service_binaries(const GraphSpec& graph,
+                                                  const std::vector<std::string>& dirs) {
+  std::vector<std::string> paths;
+  std::string missing;
+  auto binaries = find_service_binaries(graph, dirs);
+  for (std::size_t i = 0; i < binaries.size(); ++i) {
+    if (!binaries[i].found()) {
+      missing += service_line(graph.services[i].name, binaries[i].error, missing.empty());
+    }
+    paths.push_back(std::move(binaries[i].path));
+  }
+  if (!missing.empty()) throw std::runtime_error(missing);
+  return paths;
 }
 
 }  // namespace omni::launch

@@ -2,7 +2,6 @@
 
 #include <filesystem>
 
-#include "omni/launch/binary_search.hpp"
 #include "omni/launch/child_process.hpp"
 #include "omni/launch/service_environment.hpp"
 #include "omni/launch/start_order.hpp"
@@ -10,16 +9,21 @@
 namespace omni::launch {
 
 std::vector<ServiceCheck> check_services(const GraphSpec& graph,
-                                         const std::vector<std::string>& bin_dirs,
+                                         const std::vector<ServiceBinary>& binaries,
                                          std::chrono::milliseconds timeout_each) {
-  const auto dirs = search_dirs(bin_dirs);
   std::vector<ServiceCheck> checks;
   for (const auto i : start_order(graph)) {
     const ServiceSpec& spec = graph.services[i];
     ServiceCheck c;
     c.service = spec.name;
+    if (!binaries[i].found()) {
+      c.supported = true;
+      c.output = binaries[i].error + "\n";
+      checks.push_back(std::move(c));
+      continue;
+    }
     SpawnRequest req;
-    req.path = resolve_binary(spec.binary, dirs);
+    req.path = binaries[i].path;
     // Only omnirotor's own binaries are run at all: another (MicroXRCEAgent, a wrapper script)
     // might start for real on --help.
     if (!std::filesystem::path(req.path).filename().string().starts_with("omni-")) {

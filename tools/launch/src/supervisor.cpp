@@ -62,12 +62,12 @@ bus::NodeOptions watch_options(const GraphSpec& g) {
 Supervisor::Supervisor(GraphSpec graph, LaunchOptions options)
     : graph_(std::move(graph)), options_(std::move(options)) {
   order_ = start_order(graph_);
-  const auto dirs = search_dirs(options_.bin_dirs);
+  const auto paths = require_service_binaries(graph_, search_dirs(options_.bin_dirs));
   services_.resize(graph_.services.size());
   for (std::size_t i = 0; i < graph_.services.size(); ++i) {
     Service& s = services_[i];
     s.spec = &graph_.services[i];
-    s.path = resolve_binary(s.spec->binary, dirs);
+    s.path = paths[i];
     s.tracker = RestartTracker(s.spec->restart, s.spec->backoff, s.spec->max_restarts);
     by_name_[s.spec->name] = i;
   }
