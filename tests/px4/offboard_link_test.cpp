@@ -41,8 +41,9 @@ struct Fixture {
   std::uint64_t t = 0;
   OffboardLink::Outbox out;
 
-  explicit Fixture(LinkConfig config = {}) : link(config) {
+  explicit Fixture(LinkConfig config = {}, bool imu_told = true) : link(config) {
     link.plausible();
+    if (imu_told) link.set_sensors_fresh(true);
     advance(0);
     link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
   }
@@ -315,15 +316,25 @@ TEST(OffboardLink, WithoutPx4sImuTheArmIsRefusedAndNothingGoesToPx4) {
   Fixture f;
   f.advance(1200 * kMs);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.not_ready(f.t), "");
   f.link.set_sensors_fresh(false);
   std::string reason;
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
   EXPECT_NE(reason.find("sensor_combined"), std::string::npos) << reason;
+  EXPECT_EQ(f.link.not_ready(f.t), reason) << "hal_status's ready says what the arm says";
   EXPECT_TRUE(f.out.commands.empty());
   EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kReady);
 
   f.link.set_sensors_fresh(true);
   f.arm();
+
+  // A caller that never said whether the IMU is there cannot arm either.
+  Fixture untold(LinkConfig{}, false);
+  untold.advance(1200 * kMs);
+  untold.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), untold.t,
+                                untold.out);
+  EXPECT_EQ(untold.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("sensor_combined"), std::string::npos) << reason;
 }
 
 TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
@@ -343,7 +354,6 @@ TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
   // Not yet judged plausible: still connecting.
   OffboardLink unchecked{LinkConfig{}};
   OffboardLink::Outbox out;
-  unchecked.set_sensors_fresh(false);
   unchecked.heartbeat_sent(0);
   unchecked.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), 0, out);
   ASSERT_EQ(unchecked.phase(), OffboardLink::Phase::kConnecting);

@@ -127,6 +127,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   } else {
     node.executor().add_timer(kStepRepeat / 2, [this] { repeat_unanswered_step(); });
   }
+  link_.set_sensors_fresh(sensors_fresh(now_ns()));
   publish_status(now_ns());
 }
 
@@ -172,6 +173,8 @@ void HalPx4Service::on_tick() {
     }
     stalled_seen_ns_ = link_.stalled_ns();
   }
+  // Every tick, so the link's readiness (hal_status's `ready`) follows the IMU between commands.
+  link_.set_sensors_fresh(sensors_fresh(now));
   if (sensors_fresh(now) != sensors_were_fresh_) {
     sensors_were_fresh_ = !sensors_were_fresh_;
     if (sensors_were_fresh_) {
@@ -483,9 +486,7 @@ msg::HalStatus HalPx4Service::status(std::uint64_t now_ns) const {
   s.hdr.origin_ns = now_ns;
   s.hdr.clock_id = options_.clock_id;
   s.hal_kind = msg::HAL_PX4;
-  s.ready = link_.phase() != OffboardLink::Phase::kConnecting &&
-            link_.phase() != OffboardLink::Phase::kRefused && link_.link_ok(now_ns) &&
-            sensors_fresh(now_ns);
+  s.ready = link_.not_ready(now_ns).empty();
   s.armed = link_.px4_armed();
   s.link_ok = link_.link_ok(now_ns);
   s.lockstep = options_.lockstep;
@@ -508,7 +509,7 @@ void HalPx4Service::publish_status(std::uint64_t now_ns) {
   s.hdr.seq = ++status_seq_;
   status_pub_.write(s);
   last_status_pub_ns_ = now_ns;
-  const bool sensors = sensors_fresh(now_ns);
+  const bool sensors = link_.sensors_fresh();
   const bool degraded = s.failsafe != msg::FAILSAFE_NONE || !s.link_ok || !sensors;
   health_.set_state(link_.phase() == OffboardLink::Phase::kRefused
                         ? msg::SERVICE_ERROR

@@ -269,26 +269,21 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
   }
 }
 
+std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
+  if (phase_ == Phase::kRefused) return refusal_;
+  if (!link_ok(now_ns)) {
+    return "no vehicle_status_v1 from PX4 (is the agent running, and is it PX4 1.16?)";
+  }
+  if (phase_ == Phase::kConnecting) return "PX4 data not yet checked";
+  if (!sensors_fresh_) return "no sensor_combined from PX4: the graph would fly without an imu";
+  return {};
+}
+
 std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now_ns,
                                       std::string& reason, Outbox& out) {
   switch (cmd.kind) {
     case msg::CMD_ARM: {
-      if (phase_ == Phase::kRefused) {
-        reason = refusal_;
-        return msg::ACK_REJECTED;
-      }
-      if (!link_ok(now_ns)) {
-        reason = "no vehicle_status_v1 from PX4 (is the agent running, and is it PX4 1.16?)";
-        return msg::ACK_REJECTED;
-      }
-      if (phase_ == Phase::kConnecting) {
-        reason = "PX4 data not yet checked";
-        return msg::ACK_REJECTED;
-      }
-      if (!sensors_fresh_) {
-        reason = "no sensor_combined from PX4: the graph would fly without an imu";
-        return msg::ACK_REJECTED;
-      }
+      if (reason = not_ready(now_ns); !reason.empty()) return msg::ACK_REJECTED;
       if (pending_) {
         reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
         return msg::ACK_REJECTED;

@@ -86,8 +86,10 @@ class OffboardLink {
   void refuse(const std::string& reason, Outbox& out);
   void plausible() { plausible_ = true; }
   // Whether PX4's IMU reaches the graph (the caller judges it in real time; always in lockstep).
-  // Without it CMD_ARM is refused: the graph would fly with nothing to estimate from.
+  // Without it CMD_ARM is refused: the graph would fly with nothing to estimate from. Until
+  // the caller says so, there is no IMU: a caller that forgets cannot arm.
   void set_sensors_fresh(bool fresh) { sensors_fresh_ = fresh; }
+  bool sensors_fresh() const { return sensors_fresh_; }
 
   // The immediate ack result for a graph command; a command that needs PX4
   // answers ACK_IN_PROGRESS here and its final ack comes through the Outbox.
@@ -105,6 +107,9 @@ class OffboardLink {
   bool link_ok(std::uint64_t now_ns) const;
   std::uint8_t hal_failsafe() const;  // omni::msg::FAILSAFE_*
   const std::string& refusal() const { return refusal_; }
+  // Why CMD_ARM would be refused before anything goes to PX4 (refused for good, silent, still
+  // connecting, no IMU), in that order; empty when the graph may arm. hal_status's `ready`.
+  std::string not_ready(std::uint64_t now_ns) const;
   double heartbeat_age_s(std::uint64_t now_ns) const;
   // Ticks that came late by stall_excused_from_ns or more, and how late they were in all.
   std::uint64_t stalls() const { return stalls_; }
@@ -130,7 +135,7 @@ class OffboardLink {
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
   bool plausible_ = false;
-  bool sensors_fresh_ = true;
+  bool sensors_fresh_ = false;
   std::string refusal_;
   std::optional<std::uint64_t> heartbeat_since_ns_;
   std::uint64_t last_heartbeat_ns_ = 0;
