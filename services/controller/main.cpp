@@ -123,7 +123,11 @@ int main(int argc, char** argv) {
     drain();
   });
   node.subscribe(bus::topics::allocator_status, [&](const msg::AllocatorStatus& a) {
-    if (ctl.check_allocator(a)) gate.on_allocator_status(a);
+    if (ctl.check_allocator(a)) {
+      gate.on_allocator_status(a);
+    } else {
+      gate.on_refused_allocator_status(a.hdr.origin_ns);
+    }
     after_input();
     drain();
   });

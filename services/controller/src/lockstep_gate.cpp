@@ -20,6 +20,11 @@ void LockstepGate::on_allocator_status(const msg::AllocatorStatus& status) {
   have_status_ = true;
 }
 
+void LockstepGate::on_refused_allocator_status(std::uint64_t origin_ns) {
+  refused_origin_ = origin_ns;
+  have_refused_ = true;
+}
+
 const msg::VehicleState* LockstepGate::next(const msg::AllocatorStatus*& paired) {
   paired = nullptr;
   if (count_ == 0) return nullptr;
@@ -29,8 +34,13 @@ const msg::VehicleState* LockstepGate::next(const msg::AllocatorStatus*& paired)
     have_previous_ = false;
   if (lockstep_ && have_previous_) {
     const bool matched = have_status_ && latest_.hdr.origin_ns == previous_origin_;
-    if (!matched && count_ < kCapacity) return nullptr;
-    if (!matched) ++forced_;
+    const bool refused = !matched && have_refused_ && refused_origin_ == previous_origin_;
+    if (!matched && !refused && count_ < kCapacity) return nullptr;
+    if (refused) {
+      ++unpaired_;
+    } else if (!matched) {
+      ++forced_;
+    }
     if (matched) paired = &latest_;
   } else if (!lockstep_ && have_status_) {
     paired = &latest_;

@@ -67,6 +67,39 @@ TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
   EXPECT_EQ(g.forced(), 1u);
 }
 
+// A status the controller refused (not finite, absurd) still answered its step: the state runs
+// at once without it, and the last good status is not paired in its place.
+TEST(LockstepGate, ARefusedStatusReleasesItsStateUnpaired) {
+  LockstepGate g(true);
+  const msg::AllocatorStatus* paired = nullptr;
+  g.push(state(1));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  g.on_allocator_status(status(1000, 1));
+  g.push(state(2));
+  g.sent(g.next(paired)->hdr.origin_ns);
+  ASSERT_NE(paired, nullptr);
+
+  g.push(state(3));
+  g.on_refused_allocator_status(999);  // another step's refusal does not release it
+  EXPECT_EQ(g.next(paired), nullptr);
+  g.on_refused_allocator_status(2000);
+  const auto* s = g.next(paired);
+  ASSERT_NE(s, nullptr);
+  EXPECT_EQ(s->hdr.seq, 3u);
+  EXPECT_EQ(paired, nullptr) << "status 1 answered wrench 1, not wrench 2";
+  EXPECT_EQ(g.unpaired(), 1u);
+  EXPECT_EQ(g.forced(), 0u);
+  g.sent(s->hdr.origin_ns);
+
+  // The next step waits for its own status again.
+  g.push(state(4));
+  EXPECT_EQ(g.next(paired), nullptr);
+  g.on_allocator_status(status(3000, 3));
+  ASSERT_NE(g.next(paired), nullptr);
+  ASSERT_NE(paired, nullptr);
+  EXPECT_EQ(paired->hdr.seq, 3u);
+}
+
 TEST(LockstepGate, ANewClockHasNoPredecessor) {
   LockstepGate g(true);
   const msg::AllocatorStatus* paired = nullptr;

@@ -34,6 +34,10 @@ class LockstepGate {
   };
   Arrival push(const msg::VehicleState& state);
   void on_allocator_status(const msg::AllocatorStatus& status);
+  // A status that failed its checks still answered its step: the state waiting for it runs at
+  // once, without feedback, instead of waiting for the HAL to say the step again. Its content
+  // is never paired.
+  void on_refused_allocator_status(std::uint64_t origin_ns);
 
   // The next state ready to run, with the status it pairs with (nullptr when
   // none applies), or nullptr when nothing is ready. Call sent() with the
@@ -42,7 +46,8 @@ class LockstepGate {
   void sent(std::uint64_t wrench_origin_ns);
 
   std::size_t queued() const { return count_; }
-  std::uint64_t forced() const { return forced_; }  // states run without their status
+  std::uint64_t forced() const { return forced_; }      // states run without their status
+  std::uint64_t unpaired() const { return unpaired_; }  // states whose status was refused
   bool lockstep() const { return lockstep_; }
 
  private:
@@ -52,6 +57,8 @@ class LockstepGate {
   std::size_t count_ = 0;
   msg::AllocatorStatus latest_{};
   bool have_status_ = false;
+  std::uint64_t refused_origin_ = 0;
+  bool have_refused_ = false;
   bool have_previous_ = false;
   std::uint64_t previous_origin_ = 0;
   std::uint32_t clock_id_ = 0;
@@ -59,6 +66,7 @@ class LockstepGate {
   bool popped_ = false;
   msg::RepeatFilter pushed_;
   std::uint64_t forced_ = 0;
+  std::uint64_t unpaired_ = 0;
 };
 
 }  // namespace omni::controller
