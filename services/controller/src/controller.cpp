@@ -532,10 +532,19 @@ msg::ControllerStatus Controller::publish_status() {
 }
 
 bool Controller::on_hal_status(const msg::HalStatus& hal) {
-  if (const char* bad = check_hal_status(hal)) {
+  // An old status arriving late would say the motors are still (or no longer) armed; a new
+  // clock is a new HAL, swapped in while disarmed.
+  if (hal_heard_ && hal.hdr.clock_id != hal_.hdr.clock_id) hal_order_.restart();
+  const char* bad = check_hal_status(hal);
+  if (!bad) {
+    bad = msg::stamp_reason(hal_order_.judge(hal.hdr.stamp_ns),
+                            "stamp before the previous hal_status");
+  }
+  if (bad) {
     refuse_input("hal_status", bad);
     return false;
   }
+  hal_order_.take(hal.hdr.stamp_ns);
   const bool hal_was_armed = hal_heard_ && hal_.armed;
   hal_ = hal;
   hal_heard_ = true;

@@ -361,5 +361,28 @@ TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {
   EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << "a new arm works: " << h.why();
 }
 
+// Stamps are monotonic for hal_status too: an old "disarmed, on the ground" that arrives late
+// must not disarm a flight. A new clock_id is a new HAL and starts over.
+TEST(FlightModes, AnOldHalStatusArrivingLateIsRefused) {
+  Harness h;
+  h.fly_to_hold();
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
+  msg::HalStatus old = h.hal;
+  old.hdr.stamp_ns -= 300'000'000;
+  old.armed = false;
+  old.on_ground = true;
+  EXPECT_FALSE(h.ctl.on_hal_status(old));
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 1);
+  h.step();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_TRUE(h.ctl.on_hal_status(h.hal)) << "the same stamp again is no step back";
+
+  msg::HalStatus swapped = old;
+  swapped.hdr.clock_id = h.hal.hdr.clock_id + 1;
+  EXPECT_TRUE(h.ctl.on_hal_status(swapped));
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED)
+      << "a new HAL that says disarmed is believed";
+}
+
 }  // namespace
 }  // namespace omni::controller::test

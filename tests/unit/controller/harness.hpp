@@ -35,7 +35,10 @@ struct Harness {
       state.hdr.origin_ns = state.hdr.stamp_ns;
       ++state.hdr.seq;
       out = &ctl.on_state(state, nullptr);
-      if (send_hal && state.hdr.stamp_ns % 100'000'000 == 0) ctl.on_hal_status(hal);
+      if (send_hal && state.hdr.stamp_ns % 100'000'000 == 0) {
+        hal.hdr.stamp_ns = state.hdr.stamp_ns;
+        ctl.on_hal_status(hal);
+      }
     }
     return *out;
   }

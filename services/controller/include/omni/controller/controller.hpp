@@ -155,6 +155,7 @@ class Controller {
   // Side inputs.
   bool hal_heard_ = false;
   msg::HalStatus hal_{};
+  msg::StampOrder hal_order_{/*equal_allowed=*/true};  // a paused HAL repeats its stamp
   double hal_heard_s_ = 0.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken
   // back (kHalArmWait_s).
