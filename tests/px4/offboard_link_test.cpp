@@ -12,9 +12,9 @@ namespace AckC = px4_msgs::msg::VehicleCommandAck_Constants;
 namespace Status = px4_msgs::msg::VehicleStatus_Constants;
 constexpr std::uint64_t kMs = 1'000'000;
 
-px4_msgs::msg::dds_::VehicleStatus_ status(bool armed, std::uint8_t nav) {
+px4_msgs::msg::dds_::VehicleStatus_ status(bool armed, std::uint8_t nav, std::uint64_t px4_us = 1) {
   px4_msgs::msg::dds_::VehicleStatus_ s{};
-  s.timestamp = 1;
+  s.timestamp = px4_us;
   s.arming_state = armed ? Status::ARMING_STATE_ARMED : Status::ARMING_STATE_DISARMED;
   s.nav_state = nav;
   return s;
@@ -24,6 +24,9 @@ px4_msgs::msg::dds_::VehicleCommandAck_ ack(std::uint32_t command, std::uint8_t 
   px4_msgs::msg::dds_::VehicleCommandAck_ a{};
   a.command = command;
   a.result = result;
+  // PX4 addresses its ack to the command's source: ours, by LinkConfig's defaults.
+  a.target_system = LinkConfig{}.source_system;
+  a.target_component = LinkConfig{}.source_component;
   return a;
 }
 
@@ -359,6 +362,67 @@ TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
   ASSERT_EQ(unchecked.phase(), OffboardLink::Phase::kConnecting);
   EXPECT_EQ(unchecked.on_command(graph_command(msg::CMD_ARM), 0, reason, out), msg::ACK_REJECTED);
   EXPECT_NE(reason.find("not yet checked"), std::string::npos) << reason;
+}
+
+// PX4's clock orders its statuses: an old "disarmed" that arrives late is refused and the
+// flight goes on; a newer one still disarms. After a silence as long as the link's timeout
+// (PX4 rebooted) any timestamp is taken again.
+TEST(OffboardLink, ALateOldStatusDoesNotTakeTheLinkOutOfOffboard) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  ASSERT_EQ(f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out),
+            nullptr);
+  f.arm();  // its statuses say the same stamp again, which is no step back
+  ASSERT_EQ(f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD, 800'000), f.t,
+                                     f.out),
+            nullptr);
+  const char* late =
+      f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL, 400'000), f.t, f.out);
+  ASSERT_NE(late, nullptr);
+  EXPECT_NE(std::string(late).find("before the previous"), std::string::npos) << late;
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  EXPECT_TRUE(f.link.flying_allowed());
+  EXPECT_TRUE(f.link.px4_armed());
+
+  EXPECT_EQ(f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD, 900'000), f.t,
+                                     f.out),
+            nullptr);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kReady) << "a newer disarm is believed";
+
+  f.advance(f.link.config.status_timeout_ns + 100 * kMs);
+  ASSERT_FALSE(f.link.link_ok(f.t));
+  EXPECT_EQ(
+      f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL, 5'000), f.t, f.out),
+      nullptr)
+      << "a rebooted PX4 starts its clock again";
+  EXPECT_TRUE(f.link.link_ok(f.t));
+  // Statuses come faster than the link's timeout: a gap up to twice it is no jump.
+  EXPECT_EQ(f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL, 1'900'000), f.t,
+                                     f.out),
+            nullptr);
+}
+
+// An ack for another sender's command (a ground station's, same command number) is not ours.
+TEST(OffboardLink, AnAckAddressedToAnotherSenderDoesNotAnswerOurs) {
+  Fixture f;
+  f.advance(1200 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  auto theirs = ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+  theirs.target_system = 255;  // QGroundControl's
+  theirs.target_component = 190;
+  EXPECT_FALSE(f.link.addressed_to_us(theirs));
+  f.link.on_ack(theirs, f.t, f.out);
+  ASSERT_EQ(f.out.commands.size(), 1u) << "no arm before PX4 answered our mode change";
+  auto other_component = ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+  other_component.target_component = 1;
+  f.link.on_ack(other_component, f.t, f.out);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  ASSERT_EQ(f.out.commands.size(), 2u);
+  EXPECT_EQ(f.out.commands[1].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
 }
 
 TEST(OffboardLink, DisarmIsSentAndAcked) {

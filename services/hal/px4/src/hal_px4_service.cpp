@@ -81,6 +81,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
                  [this](const px4::VehicleStatus_& s) { on_vehicle_status(s); });
   if (options_.lockstep) clock_.use_lockstep();
   node.subscribe(topics_.vehicle_command_ack, [this](const px4::VehicleCommandAck_& a) {
+    if (!link_.addressed_to_us(a)) return;
     OffboardLink::Outbox out;
     const std::uint64_t now = now_ns();
     if (actuator_test_ &&
@@ -285,7 +286,7 @@ void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
   if (const auto bad = check_vehicle_status(s)) return reject_input(*bad);
   OffboardLink::Outbox out;
   const auto before = link_.phase();
-  link_.on_vehicle_status(s, now, out);
+  if (const char* late = link_.on_vehicle_status(s, now, out)) return reject_input(late);
   if (link_.phase() != before && link_.phase() != OffboardLink::Phase::kActive) gate_.reset();
   flush(out, now);
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "omni/msg/health.hpp"
 #include "omni/runtime/command_ack.hpp"
 
@@ -193,8 +195,19 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
   }
 }
 
-void OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s,
-                                     std::uint64_t now_ns, Outbox& out) {
+const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s,
+                                            std::uint64_t now_ns, Outbox& out) {
+  if (s.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
+    return "vehicle_status timestamp absurd";
+  }
+  // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it.
+  if (!link_ok(now_ns)) status_order_.restart();
+  const std::uint64_t stamp_ns = s.timestamp * 1000;
+  if (const char* bad = msg::stamp_reason(status_order_.judge(stamp_ns),
+                                          "vehicle_status timestamp before the previous one")) {
+    return bad;
+  }
+  status_order_.take(stamp_ns);
   have_status_ = true;
   last_status_ns_ = now_ns;
   const bool was_armed = armed_;
@@ -224,11 +237,12 @@ void OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& 
     out.events.push_back("PX4 disarmed after " + std::string(to_string(phase_)));
     phase_ = Phase::kReady;
   }
+  return nullptr;
 }
 
 void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
                           Outbox& out) {
-  if (!pending_ || ack.command != pending_->px4_command) return;
+  if (!pending_ || ack.command != pending_->px4_command || !addressed_to_us(ack)) return;
   if (ack.result == Ack::VEHICLE_CMD_RESULT_IN_PROGRESS) return;
   const bool ok = ack.result == Ack::VEHICLE_CMD_RESULT_ACCEPTED;
   const std::string result = px4_result_name(ack.result);

@@ -8,6 +8,7 @@
 
 #include "omni/hal_sim/step_pairing.hpp"
 #include "omni/msg/command.hpp"
+#include "omni/msg/stamp_order.hpp"
 #include "px4_msgs/msg/VehicleCommand.hpp"
 #include "px4_msgs/msg/VehicleCommandAck.hpp"
 #include "px4_msgs/msg/VehicleStatus.hpp"
@@ -77,8 +78,16 @@ class OffboardLink {
   void heartbeat_sent(std::uint64_t now_ns);
   bool heartbeat_due(std::uint64_t now_ns) const;
 
-  void on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s, std::uint64_t now_ns,
-                         Outbox& out);
+  // Why the status was refused, or nullptr once taken. PX4's own clock orders its statuses: a
+  // late old one ("disarmed", another nav_state) would take the link out of offboard in flight.
+  const char* on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s, std::uint64_t now_ns,
+                                Outbox& out);
+  // PX4 addresses an ack to the command's sender; one for another sender's command (a ground
+  // station's arm or disarm, the same command number) must not answer ours.
+  bool addressed_to_us(const px4_msgs::msg::dds_::VehicleCommandAck_& ack) const {
+    return ack.target_system == config.source_system &&
+           ack.target_component == config.source_component;
+  }
   void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
               Outbox& out);
   void on_actuator_command(std::uint64_t now_ns);
@@ -136,6 +145,9 @@ class OffboardLink {
   Phase phase_ = Phase::kConnecting;
   bool plausible_ = false;
   bool sensors_fresh_ = false;
+  // A gap longer than the link's timeout restarts the order anyway (link_ok): the lead is no
+  // tighter, so jitter around that timeout cannot refuse a good status.
+  msg::StampOrder status_order_{/*equal_allowed=*/true, 2 * config.status_timeout_ns};
   std::string refusal_;
   std::optional<std::uint64_t> heartbeat_since_ns_;
   std::uint64_t last_heartbeat_ns_ = 0;
