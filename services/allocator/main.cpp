@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   runtime::RateLimitedLog reject_log;
   runtime::RateLimitedLog fallback_log;
   runtime::RateLimitedLog fault_log;
+  runtime::RateLimitedLog refusal_log;
   bool faulted = false;
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
@@ -94,8 +95,12 @@ int main(int argc, char** argv) {
         });
     if (!ack) return;
     ack_pub.write(*ack);
-    spdlog::info("set allocator '{}': {} ({})", cmd.text.view(),
-                 ack->result == msg::ACK_ACCEPTED ? "accepted" : "rejected", ack->reason.view());
+    // A sender that repeats a refused swap gets its answer every time, the log at a bounded rate.
+    if (ack->result == msg::ACK_ACCEPTED) {
+      spdlog::info("set allocator '{}': accepted ({})", cmd.text.view(), ack->reason.view());
+    } else {
+      refusal_log.warn("set allocator '{}': refused ({})", cmd.text.view(), ack->reason.view());
+    }
   });
   spdlog::info("allocator {} for {} rotors of {}", pipeline.active_allocator(),
                loaded_vehicle->rotors.size(), loaded_vehicle->name);
