@@ -99,7 +99,12 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   });
   node.subscribe(topics_.timesync_status, [this](const px4::TimesyncStatus_& t) {
     if (const auto bad = check_timesync(t)) return reject_input(*bad);
-    clock_.on_timesync(t, realtime_minus_monotonic_ns());
+    if (!clock_.on_timesync(t, realtime_minus_monotonic_ns())) {
+      reject_input(
+          fmt::format("timesync_status offset stepped to {} us: not taken until {} "
+                      "samples agree",
+                      t.estimated_offset, Px4Clock::kConfirmations));
+    }
   });
   node.subscribe(topics_.battery_status, [this](const px4::BatteryStatus_& b) {
     if (!b.connected) return;

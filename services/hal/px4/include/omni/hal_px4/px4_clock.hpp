@@ -34,8 +34,16 @@ class Px4Clock {
     offset_ns_ = 0;
   }
 
-  // realtime_minus_monotonic_ns: this host's CLOCK_REALTIME - CLOCK_MONOTONIC now.
-  void on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
+  // PX4 smooths its offset, so consecutive samples move it by microseconds. A step larger than
+  // kMaxStepNs (PX4 rebooted, the host's realtime clock was set) is taken only once
+  // kConfirmations samples in a row agree on it within kMaxStepNs; one corrupt sample would
+  // otherwise move every imu stamp, and the graph would refuse them as going back.
+  static constexpr std::int64_t kMaxStepNs = 10'000'000;
+  static constexpr int kConfirmations = 3;
+
+  // realtime_minus_monotonic_ns: this host's CLOCK_REALTIME - CLOCK_MONOTONIC now. Returns
+  // false for a sample held back as an unconfirmed step.
+  bool on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
                    std::int64_t realtime_minus_monotonic_ns);
   // Every PX4 sample with its arrival time on the graph clock.
   void on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns);
@@ -50,6 +58,8 @@ class Px4Clock {
  private:
   Method method_ = Method::kNone;
   std::int64_t offset_ns_ = 0;
+  std::int64_t step_ns_ = 0;  // the offset a step would go to
+  int step_votes_ = 0;
 };
 
 }  // namespace omni::hal_px4
