@@ -603,10 +603,20 @@ void Controller::refuse_input(const char* input, const char* why) {
 }
 
 bool Controller::check_allocator(const msg::AllocatorStatus& a) {
-  if (const char* bad = check_allocator_status(a)) {
+  // In real time the newest status is the one used: an old one arriving late would feed the
+  // integrators' anti-windup with a step long gone.
+  if (a.hdr.clock_id != allocator_clock_id_) allocator_order_.restart();
+  const char* bad = check_allocator_status(a);
+  if (!bad) {
+    bad = msg::stamp_reason(allocator_order_.judge(a.hdr.stamp_ns),
+                            "stamp before the previous allocator_status");
+  }
+  if (bad) {
     refuse_input("allocator_status", bad);
     return false;
   }
+  allocator_clock_id_ = a.hdr.clock_id;
+  allocator_order_.take(a.hdr.stamp_ns);
   return true;
 }
 

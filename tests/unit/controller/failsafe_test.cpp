@@ -300,6 +300,17 @@ TEST(Failsafe, BadSideInputsAreRejected) {
   a.unallocated_force_frd_n[1] = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(h.ctl.check_allocator(a));
   EXPECT_EQ(h.ctl.rejected_inputs(), 5u);
+  // An allocator_status older than the last one taken is refused; the same one again is not.
+  a.unallocated_force_frd_n[1] = 0.0;
+  a.hdr = {2'000'000, 2'000'000, 2, 1};
+  EXPECT_TRUE(h.ctl.check_allocator(a));
+  EXPECT_TRUE(h.ctl.check_allocator(a));
+  msg::AllocatorStatus late = a;
+  late.hdr.stamp_ns = 1'000'000;
+  EXPECT_FALSE(h.ctl.check_allocator(late));
+  EXPECT_EQ(h.ctl.rejected_inputs(), 6u);
+  late.hdr.clock_id = 2;  // a new clock (a swapped HAL) starts over
+  EXPECT_TRUE(h.ctl.check_allocator(late));
   msg::Command arm;
   arm.kind = msg::CMD_TAKEOFF;
   arm.param[0] = std::numeric_limits<double>::quiet_NaN();

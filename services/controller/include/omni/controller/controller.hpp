@@ -156,6 +156,9 @@ class Controller {
   bool hal_heard_ = false;
   msg::HalStatus hal_{};
   msg::StampOrder hal_order_{/*equal_allowed=*/true};  // a paused HAL repeats its stamp
+  // A lockstep allocator says a status again when its wrench is said again.
+  msg::StampOrder allocator_order_{/*equal_allowed=*/true};
+  std::uint32_t allocator_clock_id_ = 0;
   double hal_heard_s_ = 0.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken
   // back (kHalArmWait_s).
