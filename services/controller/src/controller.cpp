@@ -625,8 +625,11 @@ void Controller::on_health(const msg::Health& h) {
   const std::string hash(h.schema_hash.view());
   for (auto& e : hashes_) {
     if (e.service == service) {
+      // A late health of the service's old process must not say its schema again.
+      if (h.hdr.stamp_ns < e.stamp_ns) return refuse_input("health", "stamp before the previous");
       e.hash = hash;
       e.heard_s = now_s_;
+      e.stamp_ns = h.hdr.stamp_ns;
       return;
     }
   }
@@ -636,7 +639,7 @@ void Controller::on_health(const msg::Health& h) {
   // keep a real service with another schema out of the check.
   constexpr std::size_t kMaxServices = 64;
   if (hashes_.size() < kMaxServices) {
-    hashes_.push_back({service, hash, now_s_});
+    hashes_.push_back({service, hash, now_s_, h.hdr.stamp_ns});
     return;
   }
   auto room = hashes_.end();
@@ -648,7 +651,7 @@ void Controller::on_health(const msg::Health& h) {
     unchecked_service_s_ = now_s_;
     return;
   }
-  *room = {service, hash, now_s_};
+  *room = {service, hash, now_s_, h.hdr.stamp_ns};
 }
 
 const char* Controller::arming_refusal() {

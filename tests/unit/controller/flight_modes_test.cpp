@@ -211,8 +211,17 @@ TEST(FlightModes, ArmingIsRefusedWithTheReason) {
     h.ctl.on_health(other);
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_REJECTED);
     EXPECT_NE(h.why().find("schema hash mismatch: allocator"), std::string::npos) << h.why();
+    other.hdr.stamp_ns = 2'000'000'000;
     other.schema_hash.assign(msg::schema_hash());
     h.ctl.on_health(other);
+    EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+    ASSERT_EQ(h.command(msg::CMD_DISARM), msg::ACK_ACCEPTED) << h.why();
+    // A late health of its old process, stamped before, does not bring the mismatch back.
+    const std::uint64_t rejected = h.ctl.rejected_inputs();
+    other.hdr.stamp_ns = 1'000'000'000;
+    other.schema_hash.assign("deadbeef");
+    h.ctl.on_health(other);
+    EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 1);
     EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
   }
   {

@@ -171,6 +171,7 @@ class Controller {
     std::string service;
     std::string hash;
     double heard_s = 0.0;
+    std::uint64_t stamp_ns = 0;  // the health's own (CLOCK_MONOTONIC on this computer)
   };
   std::vector<HashEntry> hashes_;
   double unchecked_service_s_ = -1.0;  // when a service last found the table full of needed ones
