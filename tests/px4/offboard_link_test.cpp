@@ -59,6 +59,11 @@ struct Fixture {
     } while (t <= end);
     t = end;
   }
+  // Past the heartbeat's warm-up, with PX4 disarmed in position mode: an arm may start.
+  void ready() {
+    advance(1200 * kMs);
+    link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
+  }
   // One tick of the caller's timer at `at`, however late it comes.
   void tick_at(std::uint64_t at) {
     t = at;
@@ -92,8 +97,7 @@ TEST(OffboardLink, ArmBeforeOneSecondOfHeartbeatIsRefused) {
 
 TEST(OffboardLink, HandshakeSendsOffboardThenArmWithPx4Fields) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
   ASSERT_EQ(f.out.commands.size(), 1u);
@@ -124,8 +128,7 @@ TEST(OffboardLink, HandshakeSendsOffboardThenArmWithPx4Fields) {
 
 TEST(OffboardLink, Px4RefusalBecomesARejectedAckNamingTheResult) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS);
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
@@ -139,8 +142,7 @@ TEST(OffboardLink, Px4RefusalBecomesARejectedAckNamingTheResult) {
 
 TEST(OffboardLink, MissingAckFailsAfterTheTimeout) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t + 500 * kMs, f.out);
@@ -151,8 +153,7 @@ TEST(OffboardLink, MissingAckFailsAfterTheTimeout) {
 
 TEST(OffboardLink, StaleCommandsStopSetpointsAndCommandLandWithinTheDeadline) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.arm();
   f.out.commands.clear();
   for (int i = 0; i < 20; ++i) {
@@ -181,8 +182,7 @@ LinkConfig ticked_every_5ms() {
 
 // Armed and flying, with the graph answering every 5 ms up to `f.t`; returns when it last did.
 std::uint64_t fly_with_commands(Fixture& f) {
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.arm();
   for (int i = 0; i < 20; ++i) {
     f.link.on_actuator_command(f.t);
@@ -272,8 +272,7 @@ TEST(OffboardLink, HoldFallbackCommandsLoiter) {
   LinkConfig hold;
   hold.fallback = StaleFallback::kHold;
   Fixture f(hold);
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.arm();
   f.out.commands.clear();
   f.advance(100 * kMs);
@@ -285,8 +284,7 @@ TEST(OffboardLink, HoldFallbackCommandsLoiter) {
 
 TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.arm();
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
   EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
@@ -306,8 +304,7 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
 
 TEST(OffboardLink, RefusedLinkNeverArms) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.link.refuse("sensor_combined timestamps do not advance: needs PX4 v1.16", f.out);
   std::string reason;
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
@@ -317,8 +314,7 @@ TEST(OffboardLink, RefusedLinkNeverArms) {
 
 TEST(OffboardLink, WithoutPx4sImuTheArmIsRefusedAndNothingGoesToPx4) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   EXPECT_EQ(f.link.not_ready(f.t), "");
   f.link.set_sensors_fresh(false);
   std::string reason;
@@ -405,8 +401,7 @@ TEST(OffboardLink, ALateOldStatusDoesNotTakeTheLinkOutOfOffboard) {
 // An ack for another sender's command (a ground station's, same command number) is not ours.
 TEST(OffboardLink, AnAckAddressedToAnotherSenderDoesNotAnswerOurs) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
   auto theirs = ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
@@ -427,8 +422,7 @@ TEST(OffboardLink, AnAckAddressedToAnotherSenderDoesNotAnswerOurs) {
 
 TEST(OffboardLink, DisarmIsSentAndAcked) {
   Fixture f;
-  f.advance(1200 * kMs);
-  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.ready();
   f.arm();
   f.out = {};
   std::string reason;

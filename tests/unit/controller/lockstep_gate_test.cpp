@@ -18,6 +18,16 @@ msg::AllocatorStatus status(std::uint64_t origin, std::uint64_t seq) {
   return a;
 }
 
+// A lockstep gate past its first state, which had no predecessor, and that state's wrench.
+struct FirstStepRun {
+  LockstepGate g{true};
+  const msg::AllocatorStatus* paired = nullptr;
+  FirstStepRun() {
+    g.push(state(1));
+    g.sent(g.next(paired)->hdr.origin_ns);
+  }
+};
+
 TEST(LockstepGate, FirstStateRunsAtOnceThenEachWaitsForItsPredecessorsStatus) {
   LockstepGate g(true);
   const msg::AllocatorStatus* paired = nullptr;
@@ -41,10 +51,9 @@ TEST(LockstepGate, FirstStateRunsAtOnceThenEachWaitsForItsPredecessorsStatus) {
 }
 
 TEST(LockstepGate, StatusArrivingFirstIsUsedAtOnce) {
-  LockstepGate g(true);
-  const msg::AllocatorStatus* paired = nullptr;
-  g.push(state(1));
-  g.sent(g.next(paired)->hdr.origin_ns);
+  FirstStepRun run;
+  LockstepGate& g = run.g;
+  const msg::AllocatorStatus*& paired = run.paired;
   g.on_allocator_status(status(1000, 5));
   g.push(state(2));
   const auto* s = g.next(paired);
@@ -53,10 +62,9 @@ TEST(LockstepGate, StatusArrivingFirstIsUsedAtOnce) {
 }
 
 TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
-  LockstepGate g(true);
-  const msg::AllocatorStatus* paired = nullptr;
-  g.push(state(1));
-  g.sent(g.next(paired)->hdr.origin_ns);
+  FirstStepRun run;
+  LockstepGate& g = run.g;
+  const msg::AllocatorStatus*& paired = run.paired;
   g.push(state(2));
   EXPECT_EQ(g.next(paired), nullptr);
   g.push(state(3));  // the HAL stepped on without our command: its status is gone
@@ -70,10 +78,9 @@ TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
 // A status the controller refused (not finite, absurd) still answered its step: the state runs
 // at once without it, and the last good status is not paired in its place.
 TEST(LockstepGate, ARefusedStatusReleasesItsStateUnpaired) {
-  LockstepGate g(true);
-  const msg::AllocatorStatus* paired = nullptr;
-  g.push(state(1));
-  g.sent(g.next(paired)->hdr.origin_ns);
+  FirstStepRun run;
+  LockstepGate& g = run.g;
+  const msg::AllocatorStatus*& paired = run.paired;
   g.on_allocator_status(status(1000, 1));
   g.push(state(2));
   g.sent(g.next(paired)->hdr.origin_ns);
@@ -101,10 +108,9 @@ TEST(LockstepGate, ARefusedStatusReleasesItsStateUnpaired) {
 }
 
 TEST(LockstepGate, ANewClockHasNoPredecessor) {
-  LockstepGate g(true);
-  const msg::AllocatorStatus* paired = nullptr;
-  g.push(state(1));
-  g.sent(g.next(paired)->hdr.origin_ns);
+  FirstStepRun run;
+  LockstepGate& g = run.g;
+  const msg::AllocatorStatus*& paired = run.paired;
   g.push(state(1, 2));
   EXPECT_NE(g.next(paired), nullptr);
 }
