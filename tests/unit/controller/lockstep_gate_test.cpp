@@ -19,13 +19,14 @@ msg::AllocatorStatus status(std::uint64_t origin, std::uint64_t seq) {
 }
 
 // A lockstep gate past its first state, which had no predecessor, and that state's wrench.
-struct FirstStepRun {
-  LockstepGate g{true};
-  const msg::AllocatorStatus* paired = nullptr;
-  FirstStepRun() {
+class LockstepGateAfterFirstStep : public ::testing::Test {
+ protected:
+  LockstepGateAfterFirstStep() {
     g.push(state(1));
     g.sent(g.next(paired)->hdr.origin_ns);
   }
+  LockstepGate g{true};
+  const msg::AllocatorStatus* paired = nullptr;
 };
 
 TEST(LockstepGate, FirstStateRunsAtOnceThenEachWaitsForItsPredecessorsStatus) {
@@ -50,10 +51,7 @@ TEST(LockstepGate, FirstStateRunsAtOnceThenEachWaitsForItsPredecessorsStatus) {
   g.sent(s->hdr.origin_ns);
 }
 
-TEST(LockstepGate, StatusArrivingFirstIsUsedAtOnce) {
-  FirstStepRun run;
-  LockstepGate& g = run.g;
-  const msg::AllocatorStatus*& paired = run.paired;
+TEST_F(LockstepGateAfterFirstStep, StatusArrivingFirstIsUsedAtOnce) {
   g.on_allocator_status(status(1000, 5));
   g.push(state(2));
   const auto* s = g.next(paired);
@@ -61,10 +59,7 @@ TEST(LockstepGate, StatusArrivingFirstIsUsedAtOnce) {
   EXPECT_EQ(paired->hdr.seq, 5u);
 }
 
-TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
-  FirstStepRun run;
-  LockstepGate& g = run.g;
-  const msg::AllocatorStatus*& paired = run.paired;
+TEST_F(LockstepGateAfterFirstStep, ALostStatusCannotStallTheLoop) {
   g.push(state(2));
   EXPECT_EQ(g.next(paired), nullptr);
   g.push(state(3));  // the HAL stepped on without our command: its status is gone
@@ -77,10 +72,7 @@ TEST(LockstepGate, ALostStatusCannotStallTheLoop) {
 
 // A status the controller refused (not finite, absurd) still answered its step: the state runs
 // at once without it, and the last good status is not paired in its place.
-TEST(LockstepGate, ARefusedStatusReleasesItsStateUnpaired) {
-  FirstStepRun run;
-  LockstepGate& g = run.g;
-  const msg::AllocatorStatus*& paired = run.paired;
+TEST_F(LockstepGateAfterFirstStep, ARefusedStatusReleasesItsStateUnpaired) {
   g.on_allocator_status(status(1000, 1));
   g.push(state(2));
   g.sent(g.next(paired)->hdr.origin_ns);
@@ -107,10 +99,7 @@ TEST(LockstepGate, ARefusedStatusReleasesItsStateUnpaired) {
   EXPECT_EQ(paired->hdr.seq, 3u);
 }
 
-TEST(LockstepGate, ANewClockHasNoPredecessor) {
-  FirstStepRun run;
-  LockstepGate& g = run.g;
-  const msg::AllocatorStatus*& paired = run.paired;
+TEST_F(LockstepGateAfterFirstStep, ANewClockHasNoPredecessor) {
   g.push(state(1, 2));
   EXPECT_NE(g.next(paired), nullptr);
 }
