@@ -420,6 +420,35 @@ TEST(OffboardLink, AnAckAddressedToAnotherSenderDoesNotAnswerOurs) {
   EXPECT_EQ(f.out.commands[1].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
 }
 
+// A disarm whose ack timed out, then an arm: the disarm's late ACCEPTED (the same command
+// number) is stamped before the arm went out, and does not answer it.
+TEST(OffboardLink, ALateAckOfAnEarlierCommandDoesNotAnswerTheNextOne) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  const std::uint64_t disarm_sent = f.t;
+  f.advance(f.link.config.ack_timeout_ns + 100 * kMs);  // no answer: the disarm failed
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kReady) << "PX4 did disarm, only its ack was lost";
+
+  f.out = {};
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out,
+                f.t);
+  ASSERT_EQ(f.out.commands.size(), 2u);
+  const auto late = ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+  f.link.on_ack(late, f.t, f.out, disarm_sent + kMs);
+  EXPECT_TRUE(f.out.acks.empty()) << "the disarm's ack answered the arm";
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kStarting);
+  f.link.on_ack(late, f.t, f.out, f.t);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
+}
+
 TEST(OffboardLink, DisarmIsSentAndAcked) {
   Fixture f;
   f.ready();

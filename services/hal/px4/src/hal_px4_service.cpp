@@ -94,7 +94,10 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       actuator_test_.reset();
       return flush(out, now);
     }
-    link_.on_ack(a, now, out);
+    link_.on_ack(a, now, out,
+                 clock_.valid() && a.timestamp != 0
+                     ? std::optional<std::uint64_t>(clock_.to_graph_ns(a.timestamp))
+                     : std::nullopt);
     flush(out, now);
   });
   node.subscribe(topics_.timesync_status, [this](const px4::TimesyncStatus_& t) {

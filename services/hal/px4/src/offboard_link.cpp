@@ -241,8 +241,9 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
 }
 
 void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
-                          Outbox& out) {
+                          Outbox& out, std::optional<std::uint64_t> ack_graph_ns) {
   if (!pending_ || ack.command != pending_->px4_command || !addressed_to_us(ack)) return;
+  if (ack_graph_ns && *ack_graph_ns + kAckClockSlackNs < pending_->sent_ns) return;
   if (ack.result == Ack::VEHICLE_CMD_RESULT_IN_PROGRESS) return;
   const bool ok = ack.result == Ack::VEHICLE_CMD_RESULT_ACCEPTED;
   const std::string result = px4_result_name(ack.result);

@@ -88,8 +88,12 @@ class OffboardLink {
     return ack.target_system == config.source_system &&
            ack.target_component == config.source_component;
   }
-  void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
-              Outbox& out);
+  // `ack_graph_ns`: the ack's PX4 timestamp on the graph clock, once the clock is known. An ack
+  // stamped before the pending command went out (by more than kAckClockSlackNs, the clock's
+  // error) answers an earlier one: a disarm that timed out shares the arm's command number.
+  static constexpr std::uint64_t kAckClockSlackNs = 10'000'000;
+  void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns, Outbox& out,
+              std::optional<std::uint64_t> ack_graph_ns = std::nullopt);
   void on_actuator_command(std::uint64_t now_ns);
   // The data did not decode as PX4 1.16: refuse for good.
   void refuse(const std::string& reason, Outbox& out);
