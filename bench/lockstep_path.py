@@ -2,7 +2,7 @@
 """Where one lockstep step's time goes, stage by stage and hop by hop.
 
 Runs `omni-bench-graph lockstep` and, once the vehicle hovers, records the
-kernel's syscall and scheduler tracepoints for a short window (`perf record -a`;
+exits of the services' send and receive syscalls for a short window (`perf record -a`;
 needs root or perf_event_paranoid <= -1). Then, from the trace:
 
 - a stage is one service's receive (the return of `recvfrom`/`recvmsg` in
@@ -64,7 +64,8 @@ def summarise(samples):
     return {"n": len(s), "p50_us": statistics.median(s), "p90_us": s[int(0.9 * (len(s) - 1))]}
 
 
-def analyse(events, min_count=30):
+def analyse(events, min_count=300):
+    """Stages and hops; a route seen fewer than min_count times in the window is left out."""
     last_receive = {}  # tid -> time of its last recvfrom return
     pending = {}  # datagram length -> (time, comm, cpu) of its sendto
     stages, hops = {}, {}

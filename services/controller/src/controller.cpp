@@ -531,20 +531,33 @@ msg::ControllerStatus Controller::publish_status() {
   return st;
 }
 
+const char* Controller::judge_side_stamp(msg::StampOrder& order, const msg::StampHeader& hdr,
+                                         bool new_clock, const char* not_after) const {
+  if (new_clock) return nullptr;
+  auto verdict = order.judge(hdr.stamp_ns);
+  if (verdict == msg::StampOrder::Verdict::kJumpedAhead && have_state_ &&
+      hdr.clock_id == last_hdr_.clock_id && hdr.stamp_ns <= last_hdr_.stamp_ns + kSideStampLeadNs)
+    verdict = msg::StampOrder::Verdict::kInOrder;
+  return msg::stamp_reason(verdict, not_after);
+}
+
+void Controller::take_side_stamp(msg::StampOrder& order, const msg::StampHeader& hdr,
+                                 bool new_clock) {
+  if (new_clock) order.restart();
+  if (hdr.stamp_ns != 0) order.take(hdr.stamp_ns);
+}
+
 bool Controller::on_hal_status(const msg::HalStatus& hal) {
   // An old status arriving late would say the motors are still (or no longer) armed; a new
   // clock is a new HAL, swapped in while disarmed.
-  if (hal_heard_ && hal.hdr.clock_id != hal_.hdr.clock_id) hal_order_.restart();
+  const bool new_clock = hal_heard_ && hal.hdr.clock_id != hal_.hdr.clock_id;
   const char* bad = check_hal_status(hal);
-  if (!bad) {
-    bad = msg::stamp_reason(hal_order_.judge(hal.hdr.stamp_ns),
-                            "stamp before the previous hal_status");
-  }
+  if (!bad) bad = judge_side_stamp(hal_order_, hal.hdr, new_clock, "stamp before the previous");
   if (bad) {
     refuse_input("hal_status", bad);
     return false;
   }
-  hal_order_.take(hal.hdr.stamp_ns);
+  take_side_stamp(hal_order_, hal.hdr, new_clock);
   const bool hal_was_armed = hal_heard_ && hal_.armed;
   hal_ = hal;
   hal_heard_ = true;
@@ -605,18 +618,15 @@ void Controller::refuse_input(const char* input, const char* why) {
 bool Controller::check_allocator(const msg::AllocatorStatus& a) {
   // In real time the newest status is the one used: an old one arriving late would feed the
   // integrators' anti-windup with a step long gone.
-  if (a.hdr.clock_id != allocator_clock_id_) allocator_order_.restart();
+  const bool new_clock = a.hdr.clock_id != allocator_clock_id_;
   const char* bad = check_allocator_status(a);
-  if (!bad) {
-    bad = msg::stamp_reason(allocator_order_.judge(a.hdr.stamp_ns),
-                            "stamp before the previous allocator_status");
-  }
+  if (!bad) bad = judge_side_stamp(allocator_order_, a.hdr, new_clock, "stamp before the previous");
   if (bad) {
     refuse_input("allocator_status", bad);
     return false;
   }
   allocator_clock_id_ = a.hdr.clock_id;
-  allocator_order_.take(a.hdr.stamp_ns);
+  take_side_stamp(allocator_order_, a.hdr, new_clock);
   return true;
 }
 

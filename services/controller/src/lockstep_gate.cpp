@@ -30,14 +30,17 @@ const msg::VehicleState* LockstepGate::next(const msg::AllocatorStatus*& paired)
   if (count_ == 0) return nullptr;
   const msg::VehicleState& s = queue_[head_];
   // A new clock or a re-initialised estimate starts a new stream.
-  if (popped_ && (s.hdr.clock_id != clock_id_ || s.reset_count != reset_count_))
+  if (popped_ && (s.hdr.clock_id != clock_id_ || s.reset_count != reset_count_)) {
     have_previous_ = false;
+    have_refused_ = false;  // origins of the old stream say nothing of the new one's
+  }
   if (lockstep_ && have_previous_) {
     const bool matched = have_status_ && latest_.hdr.origin_ns == previous_origin_;
     const bool refused = !matched && have_refused_ && refused_origin_ == previous_origin_;
     if (!matched && !refused && count_ < kCapacity) return nullptr;
     if (refused) {
       ++unpaired_;
+      have_refused_ = false;
     } else if (!matched) {
       ++forced_;
     }

@@ -283,6 +283,44 @@ TEST(Failsafe, ARefusedMissionNamesItsFieldWhateverItsDirectory) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
 }
 
+// A side input whose sender restarted after a gap (a crash-restarted allocator) comes back far
+// ahead of its last stamp: taken at once, since the states are there too. One far ahead of the
+// states as well is refused. A new clock that fails its checks does not start the order over.
+TEST(Failsafe, ASideInputBackFromAGapIsTakenWhereTheStatesAre) {
+  Harness h;
+  msg::AllocatorStatus a;
+  a.hdr = h.state.hdr;
+  ASSERT_TRUE(h.ctl.check_allocator(a));
+  h.seconds(3.0);  // the allocator silent while it restarts; the states go on
+  a.hdr = h.state.hdr;
+  EXPECT_TRUE(h.ctl.check_allocator(a)) << "3 s after its last, where the states are";
+  msg::AllocatorStatus ahead = a;
+  ahead.hdr.stamp_ns += 5'000'000'000;
+  EXPECT_FALSE(h.ctl.check_allocator(ahead)) << "5 s ahead of the states too";
+
+  msg::AllocatorStatus bad_new_clock = a;
+  bad_new_clock.hdr.clock_id = 99;
+  bad_new_clock.unallocated_force_frd_n[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(h.ctl.check_allocator(bad_new_clock));
+  msg::AllocatorStatus late = a;
+  late.hdr.stamp_ns -= 500'000'000;
+  EXPECT_FALSE(h.ctl.check_allocator(late)) << "the refused new clock restarted nothing";
+}
+
+// hal-px4 in lockstep says its first status before PX4's first sample, stamped 0 ("no stamp"):
+// that is not the stream's last, so the first real stamp, seconds later, is no jump.
+TEST(Failsafe, AHalStatusWithoutAStampIsNotTheStreamsLast) {
+  Harness h;
+  msg::HalStatus hal = h.hal;
+  hal.hdr.clock_id = 42;  // a HAL that has just started
+  hal.hdr.stamp_ns = 0;
+  ASSERT_TRUE(h.ctl.on_hal_status(hal));
+  hal.hdr.stamp_ns = 5'000'000'000;  // before any state on its clock
+  EXPECT_TRUE(h.ctl.on_hal_status(hal));
+  hal.hdr.stamp_ns = 0;
+  EXPECT_FALSE(h.ctl.on_hal_status(hal)) << "once stamped, 0 is a step back";
+}
+
 TEST(Failsafe, BadSideInputsAreRejected) {
   Harness h;
   msg::TrajectorySetpoint sp;

@@ -23,6 +23,7 @@ struct Harness {
     state.status = msg::ESTIMATE_OK;
     state.attitude_wxyz[0] = 1.0;
     state.hdr.clock_id = 7;
+    hal.hdr.clock_id = 7;  // the HAL's clock, which the states are on
     step();
     ctl.on_hal_status(hal);
   }

@@ -94,8 +94,12 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       actuator_test_.reset();
       return flush(out, now);
     }
+    // Only a synchronised clock dates an ack: the arrival method's offset is the least delay
+    // ever seen, and a PX4 crystal slower than the host's walks its mapped times back from there.
+    const bool synced = clock_.method() == Px4Clock::Method::kTimesync ||
+                        clock_.method() == Px4Clock::Method::kLockstep;
     link_.on_ack(a, now, out,
-                 clock_.valid() && a.timestamp != 0
+                 synced && a.timestamp != 0
                      ? std::optional<std::uint64_t>(clock_.to_graph_ns(a.timestamp))
                      : std::nullopt);
     flush(out, now);

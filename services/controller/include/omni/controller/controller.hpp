@@ -123,6 +123,16 @@ class Controller {
   void shift_times(double d);
   // A hal_status heard within failsafe.hal_timeout_s (or ever, with the timeout off).
   bool hal_fresh() const;
+  // The order of a side input on the HAL's clock (hal_status, allocator_status). A stamp far
+  // ahead of its stream's last (its sender restarted after a gap) is taken at once when the
+  // states have got there too, which StampOrder alone cannot know. Nothing is judged on a new
+  // clock, which starts over once its sample is taken.
+  const char* judge_side_stamp(msg::StampOrder& order, const msg::StampHeader& hdr, bool new_clock,
+                               const char* not_after) const;
+  // Stamp 0 is "no stamp" (hal-px4 in lockstep before PX4's first sample): judged, never the
+  // stream's last.
+  static void take_side_stamp(msg::StampOrder& order, const msg::StampHeader& hdr, bool new_clock);
+  static constexpr std::uint64_t kSideStampLeadNs = 100'000'000;
   bool hal_failsafe_condition() const;
 
   ControllerConfig config_;
@@ -158,7 +168,7 @@ class Controller {
   msg::StampOrder hal_order_{/*equal_allowed=*/true};  // a paused HAL repeats its stamp
   // A lockstep allocator says a status again when its wrench is said again.
   msg::StampOrder allocator_order_{/*equal_allowed=*/true};
-  std::uint32_t allocator_clock_id_ = 0;
+  std::uint32_t allocator_clock_id_ = 0;  // 0: none heard
   double hal_heard_s_ = 0.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken
   // back (kHalArmWait_s).
