@@ -52,8 +52,7 @@ TEST(LaunchErrors, AMissingBinaryExits2NamingEachServiceWithoutOne) {
   EXPECT_NE(c.output.find("x fails its check:\nomni-no-such-service: not found in"),
             std::string::npos)
       << c.output;
-  EXPECT_NE(c.output.find("y fails its check:\nomni-nor-this-one: not found in"),
-            std::string::npos)
+  EXPECT_NE(c.output.find("y fails its check:\nomni-nor-this-one: not found in"), std::string::npos)
       << c.output;
   EXPECT_NE(c.output.find("  estimator: check passed"), std::string::npos) << c.output;
 }
