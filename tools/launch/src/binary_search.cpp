@@ -20,10 +20,6 @@ void append_path_list(const char* list, std::vector<std::string>& out) {
   }
 }
 
-std::string service_line(const std::string& service, const std::string& error, bool first) {
-  return std::string(first ? "" : "\n") + "service " + service + ": " + error;
-}
-
 bool executable(const std::filesystem::path& p) {
   std::error_code ec;
   return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
@@ -78,7 +74,9 @@ std::vector<std::string> require_service_binaries(const GraphSpec& graph,
   auto binaries = find_service_binaries(graph, dirs);
   for (std::size_t i = 0; i < binaries.size(); ++i) {
     if (!binaries[i].found()) {
-      missing += service_line(graph.services[i].name, binaries[i].error, missing.empty());
+      if (!missing.empty()) missing += '\n';
+      missing += "service ";
+      missing += graph.services[i].name + ": " + binaries[i].error;
     }
     paths.push_back(std::move(binaries[i].path));
   }

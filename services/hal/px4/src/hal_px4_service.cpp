@@ -81,10 +81,10 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
                  [this](const px4::VehicleStatus_& s) { on_vehicle_status(s); });
   if (options_.lockstep) clock_.use_lockstep();
   node.subscribe(topics_.vehicle_command_ack, [this](const px4::VehicleCommandAck_& a) {
-    if (!link_.addressed_to_us(a)) return;
     OffboardLink::Outbox out;
     const std::uint64_t now = now_ns();
-    if (actuator_test_ &&
+    // The link judges its own acks' addressee; the actuator test's is judged here, as its own.
+    if (actuator_test_ && link_.addressed_to_us(a) &&
         a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST) {
       const bool ok =
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
@@ -94,12 +94,8 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       actuator_test_.reset();
       return flush(out, now);
     }
-    // Only a synchronised clock dates an ack: the arrival method's offset is the least delay
-    // ever seen, and a PX4 crystal slower than the host's walks its mapped times back from there.
-    const bool synced = clock_.method() == Px4Clock::Method::kTimesync ||
-                        clock_.method() == Px4Clock::Method::kLockstep;
     link_.on_ack(a, now, out,
-                 synced && a.timestamp != 0
+                 clock_.synchronised() && a.timestamp != 0
                      ? std::optional<std::uint64_t>(clock_.to_graph_ns(a.timestamp))
                      : std::nullopt);
     flush(out, now);
@@ -187,8 +183,9 @@ void HalPx4Service::on_tick() {
     stalled_seen_ns_ = link_.stalled_ns();
   }
   // Every tick, so the link's readiness (hal_status's `ready`) follows the IMU between commands.
-  link_.set_sensors_fresh(sensors_fresh(now));
-  if (sensors_fresh(now) != sensors_were_fresh_) {
+  const bool fresh = sensors_fresh(now);
+  link_.set_sensors_fresh(fresh);
+  if (fresh != sensors_were_fresh_) {
     sensors_were_fresh_ = !sensors_were_fresh_;
     if (sensors_were_fresh_) {
       spdlog::info("sensor_combined flows: the graph has its imu");

@@ -50,6 +50,10 @@ class Px4Clock {
 
   Method method() const { return method_; }
   bool valid() const { return method_ != Method::kNone; }
+  // Whether a PX4 stamp maps to the graph clock within milliseconds for as long as the link
+  // runs. Not by arrival: that offset is the least delay ever seen, and a PX4 crystal slower
+  // than the host's walks the mapped times back from there.
+  bool synchronised() const { return method_ == Method::kTimesync || method_ == Method::kLockstep; }
   std::uint64_t to_graph_ns(std::uint64_t px4_us) const;
   std::uint64_t to_px4_us(std::uint64_t graph_ns) const;
   // graph_ns - px4_ns.
