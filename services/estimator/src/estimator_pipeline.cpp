@@ -21,6 +21,20 @@ std::uint8_t wire_status(EstimateStatus s) {
   return msg::ESTIMATE_UNINITIALISED;
 }
 
+constexpr const char* kPoseTooFarAhead = "stamp too far ahead of the imu";
+
+PoseInput pose_input(const msg::MocapPose& pose) {
+  PoseInput in;
+  in.stamp_ns = pose.hdr.stamp_ns;
+  in.seq = pose.hdr.seq;
+  in.position_ned_m =
+      Eigen::Vector3d(pose.position_ned_m[0], pose.position_ned_m[1], pose.position_ned_m[2]);
+  in.attitude = Eigen::Quaterniond(pose.attitude_wxyz[0], pose.attitude_wxyz[1],
+                                   pose.attitude_wxyz[2], pose.attitude_wxyz[3])
+                    .normalized();
+  return in;
+}
+
 void put3(std::array<double, 3>& out, const Eigen::Vector3d& v) {
   out[0] = v.x();
   out[1] = v.y();
@@ -53,6 +67,11 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   clock_id_ = clock_id;
   filter_.restart();
   imu_order_.restart();
+  if (pose_before_imu_) {
+    pose_before_imu_.reset();
+    ++counters_.mocap_rejected;
+    sink.rejected("mocap_pose", "clock_id is not the imu's");
+  }
   newest_mocap_seq_ = 0;
   status_due_ = true;
   if (has_early_pose_) {
@@ -104,6 +123,16 @@ void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
     return;
   }
   imu_order_.take(imu.hdr.stamp_ns);
+  if (pose_before_imu_) {
+    const PoseInput early = *pose_before_imu_;
+    pose_before_imu_.reset();
+    if (early.stamp_ns > pose_lead_limit_ns()) {
+      ++counters_.mocap_rejected;
+      sink.rejected("mocap_pose", kPoseTooFarAhead);
+    } else {
+      queue_pose(early, sink);
+    }
+  }
   ImuInput in;
   in.stamp_ns = imu.hdr.stamp_ns;
   in.gyro_frd_rad_s =
@@ -143,28 +172,31 @@ void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sin
     return;
   }
   const char* reason = check_mocap(pose, config_.limits);
-  if (reason == nullptr && imu_order_.started() &&
-      pose.hdr.stamp_ns > imu_order_.last_ns() + config_.max_pose_lead_ns) {
-    reason = "stamp too far ahead of the imu";
+  if (reason == nullptr && imu_order_.started() && pose.hdr.stamp_ns > pose_lead_limit_ns()) {
+    reason = kPoseTooFarAhead;
   }
   if (reason != nullptr) {
     ++counters_.mocap_rejected;
     sink.rejected("mocap_pose", reason);
+  } else if (!imu_order_.started()) {
+    // Before the first imu nothing tells a wrong clock's pose from a good one, and the filter
+    // would hold every later pose to it: the newest waits for that imu to be judged.
+    pose_before_imu_ = pose_input(pose);
   } else {
-    PoseInput in;
-    in.stamp_ns = pose.hdr.stamp_ns;
-    in.seq = pose.hdr.seq;
-    in.position_ned_m =
-        Eigen::Vector3d(pose.position_ned_m[0], pose.position_ned_m[1], pose.position_ned_m[2]);
-    in.attitude = Eigen::Quaterniond(pose.attitude_wxyz[0], pose.attitude_wxyz[1],
-                                     pose.attitude_wxyz[2], pose.attitude_wxyz[3])
-                      .normalized();
-    if (filter_.add_pose(in) != PoseVerdict::kQueued) {
-      ++counters_.mocap_rejected;
-      sink.rejected("mocap_pose", "stamp not after the previous pose");
-    }
+    queue_pose(pose_input(pose), sink);
   }
   if (lockstep_) release_held(sink);
+}
+
+void EstimatorPipeline::queue_pose(const PoseInput& pose, PipelineSink& sink) {
+  if (filter_.add_pose(pose) != PoseVerdict::kQueued) {
+    ++counters_.mocap_rejected;
+    sink.rejected("mocap_pose", "stamp not after the previous pose");
+  }
+}
+
+std::uint64_t EstimatorPipeline::pose_lead_limit_ns() const {
+  return imu_order_.last_ns() + config_.max_pose_lead_ns;
 }
 
 void EstimatorPipeline::release_held(PipelineSink& sink) {

@@ -184,6 +184,53 @@ TEST(EstimatorPipeline, OneImuFromTheFarFutureIsRefusedAndTheNextOnesFused) {
                            dirty_sink.states.back().attitude_wxyz.data(), sizeof(double) * 4));
 }
 
+// A pose before the first imu has no imu to be held to. One from a wrong clock, far in the
+// future, is refused when the first imu comes, and the poses after it are fused as if it had
+// never come; taken, it would make every later pose look old.
+TEST(EstimatorPipeline, AFarFuturePoseBeforeTheFirstImuIsRefusedWhenTheImuComes) {
+  EstimatorPipeline clean, dirty;
+  Collect clean_sink, dirty_sink;
+  dirty.on_mocap(pose_at(3'600'000 * kMs, 1), dirty_sink);  // an hour ahead
+  EXPECT_TRUE(dirty_sink.rejections.empty()) << "judged only once an imu gives the time";
+  std::uint64_t ci = 0, cp = 1, di = 0, dp = 1;
+  feed(clean, clean_sink, 1, 200, ci, cp);
+  feed(dirty, dirty_sink, 1, 200, di, dp);
+  EXPECT_EQ(dirty.counters().mocap_rejected, 1u);
+  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
+  EXPECT_EQ(dirty_sink.rejections[0], "mocap_pose: stamp too far ahead of the imu");
+  EXPECT_EQ(dirty.filter().counters().not_monotonic, 0u);
+  ASSERT_EQ(dirty_sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
+                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+}
+
+// A pose before the first imu within the lead is kept and helps initialise, as before.
+TEST(EstimatorPipeline, APoseBeforeTheFirstImuWithinTheLeadIsKept) {
+  EstimatorPipeline est;
+  Collect sink;
+  est.on_mocap(pose_at(0, 1), sink);
+  std::uint64_t i = 0, p = 1;
+  feed(est, sink, 1, 200, i, p);
+  EXPECT_TRUE(sink.rejections.empty());
+  EXPECT_EQ(est.counters().mocap_rejected, 0u);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+}
+
+// The first sample of all names the clock; a pose that waits for its imu on a clock the imu then
+// does not name belonged to another time base and is refused, counted, not fused.
+TEST(EstimatorPipeline, APoseWaitingForAnImuOnAnotherClockIsRefused) {
+  EstimatorPipeline est;
+  Collect sink;
+  est.on_mocap(pose_at(0, 1, 0.0, kClock + 1), sink);
+  std::uint64_t i = 0, p = 0;
+  feed(est, sink, 1, 200, i, p);
+  EXPECT_EQ(est.counters().mocap_rejected, 1u);
+  ASSERT_EQ(sink.rejections.size(), 1u);
+  EXPECT_EQ(sink.rejections[0], "mocap_pose: clock_id is not the imu's");
+  EXPECT_EQ(est.clock_id(), kClock);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+}
+
 TEST(EstimatorPipeline, TrackingInvalidPosesAreNotFusedNorCountedAsErrors) {
   EstimatorPipeline est;
   Collect sink;
