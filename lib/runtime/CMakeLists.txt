@@ -1,5 +1,6 @@
 # What every omnirotor process shares: common flags, logging, health.
 add_library(omni_runtime STATIC
+  src/command_intake.cpp
   src/common_flags.cpp
   src/data_path.cpp
   src/health_reporter.cpp

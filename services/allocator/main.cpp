@@ -8,7 +8,7 @@
 #include "omni/allocator/allocator_registry.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/model/vehicle.hpp"
-#include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"
 
@@ -87,9 +87,10 @@ int main(int argc, char** argv) {
                         out.fell_back_because, pipeline.active_allocator());
     }
   });
+  runtime::CommandIntake commands(svc.name(), &svc.health());
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    const auto ack = runtime::answer_command(
-        cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
+    const auto ack =
+        commands.answer(cmd, [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
           if (c.kind != msg::CMD_SET_ALLOCATOR) return msg::ACK_UNSUPPORTED;
           return pipeline.request_swap(c.text.view(), reason);
         });

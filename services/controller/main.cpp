@@ -7,7 +7,7 @@
 #include "omni/controller/lockstep_gate.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/schema.hpp"
-#include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/data_path.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
@@ -146,13 +146,14 @@ int main(int argc, char** argv) {
   // one gets the same answer again, not a second action.
   std::optional<msg::CommandAck> last_ack;
   runtime::RateLimitedLog refusal_log;
+  runtime::CommandIntake commands(svc.name(), &svc.health());
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     if (last_ack && cmd.command_id == last_ack->command_id && cmd.kind == last_ack->kind) {
       ack_pub.write(*last_ack);
       return;
     }
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
-    const auto ack = runtime::answer_command(cmd, svc.name(), judge);
+    const auto ack = commands.answer(cmd, judge);
     // Likewise what a command changed goes out before its ack.
     if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
     if (ack) {

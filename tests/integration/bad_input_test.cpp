@@ -160,6 +160,16 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
 
   void pause(std::chrono::milliseconds d) { spin_for(d, node_); }
 
+  // Writes a command for `service` of `kind` with a parameter that is not finite, each time
+  // under a new id (a repeat of one id gets its first answer again, uncounted).
+  std::function<void()> malformed_command(const char* service, std::uint8_t kind) {
+    return [this, service, kind] {
+      msg::Command c = runtime::make_command(++bad_command_id_, "bad-input-test", service, kind);
+      c.param[1] = kNan;
+      command_pub_.write(c);
+    };
+  }
+
   template <class T, class F>
   void tap(const bus::Topic<T>& topic, F f) {
     subs_.push_back(node_.subscribe(topic, std::move(f)));
@@ -181,6 +191,7 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
   std::set<std::uint64_t> ours_;            // stamps of the samples this test wrote
   std::map<std::uint64_t, bool> answered_;  // of those, the ones a wrench answered: armed?
   int feedback_seen_ = 0, bad_feedback_ = 0, commands_seen_ = 0, bad_commands_ = 0;
+  std::uint64_t bad_command_id_ = 1'000'000;
   bus::Publisher<msg::Command> command_pub_ = node_.publish(bus::topics::command);
   bus::Publisher<msg::Imu> imu_pub_ = node_.publish(bus::topics::imu);
   bus::Publisher<msg::MocapPose> pose_pub_ = node_.publish(bus::topics::mocap_pose);
@@ -244,6 +255,13 @@ TEST_P(GraphBadInput, EveryServiceRefusesCountsAndSaysWhatWasWrongAndGoesOn) {
       {"imu beyond the accelerometer's full scale", "estimator",
        "rejected imu: accel beyond full scale",
        spoiled(latest_.imu, imu_pub_, [](auto& m) { m.accel_frd_m_s2[2] = 1e4; })},
+      // Judged, the disarm and the land would end the flight the test goes on to check.
+      {"a disarm with a NaN parameter", "hal-sim", "refused: a parameter is not finite",
+       malformed_command("hal-sim", msg::CMD_DISARM)},
+      {"a land with a NaN parameter", "controller", "refused: a parameter is not finite",
+       malformed_command("controller", msg::CMD_LAND)},
+      {"an allocator swap with a NaN parameter", "allocator", "refused: a parameter is not finite",
+       malformed_command("allocator", msg::CMD_SET_ALLOCATOR)},
       {"mocap_pose with a NaN position", "estimator", "rejected mocap_pose: position not finite",
        spoiled(latest_.pose, pose_pub_, [](auto& m) { m.position_ned_m[0] = kNan; })},
       {"mocap_pose with a quaternion of norm 2", "estimator",

@@ -8,6 +8,7 @@
 
 #include "omni/controller/attitude_control.hpp"
 #include "omni/controller/input_checks.hpp"
+#include "omni/msg/command_check.hpp"
 #include "omni/msg/stamp_rules.hpp"
 
 namespace omni::controller {
@@ -66,12 +67,6 @@ model::Geofence intersect(const model::Geofence& a, const model::Geofence& b) {
   g.min_ned_m = a.min_ned_m.cwiseMax(b.min_ned_m);
   g.max_ned_m = a.max_ned_m.cwiseMin(b.max_ned_m);
   return g;
-}
-
-bool finite_params(const msg::Command& c) {
-  for (double p : c.param)
-    if (!std::isfinite(p)) return false;
-  return true;
 }
 
 }  // namespace
@@ -732,7 +727,7 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
 
 std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
   reason = "";
-  if (!finite_params(cmd)) return reject("a parameter is not finite", reason);
+  if (const char* bad = msg::command_defect(cmd)) return reject(bad, reason);
   const bool latched = failsafe_ != msg::CONTROLLER_FAILSAFE_NONE;
   switch (cmd.kind) {
     case msg::CMD_ARM: {

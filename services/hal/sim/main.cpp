@@ -12,7 +12,7 @@
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/clock_id.hpp"
-#include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
         stamp_ns < 0.0 ? -1.0 : (stamp_ns - static_cast<double>(options.epoch_ns)) * 1e-9;
     return driver.run_until(t_s, std::chrono::steady_clock::now(), reason);
   };
+  runtime::CommandIntake commands(svc.name(), &svc.health());
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     std::string reason;
     const auto judge = [&](const msg::Command& c, const char*& r) {
@@ -193,7 +194,7 @@ int main(int argc, char** argv) {
       r = reason.c_str();
       return result;
     };
-    if (auto ack = runtime::answer_command(cmd, svc.name(), judge)) ack_pub.write(*ack);
+    if (auto ack = commands.answer(cmd, judge)) ack_pub.write(*ack);
     report_events();
   });
   std::uint64_t repeats_said = 0;

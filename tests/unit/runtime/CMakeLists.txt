@@ -1,3 +1,4 @@
 omni_unit_test(test_runtime SOURCES latency_stats_test.cpp common_flags_test.cpp command_ack_test.cpp
+  command_intake_test.cpp
   stall_report_test.cpp
   LIBS omni_runtime)

@@ -74,7 +74,8 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       imu_pub_(node.publish(bus::topics::imu)),
       feedback_pub_(node.publish(bus::topics::actuator_feedback)),
       status_pub_(node.publish(bus::topics::hal_status)),
-      ack_pub_(node.publish(bus::topics::command_ack)) {
+      ack_pub_(node.publish(bus::topics::command_ack)),
+      commands_("hal-px4", &health) {
   node.subscribe(topics_.sensor_combined,
                  [this](const px4::SensorCombined_& s) { on_sensor_combined(s); });
   node.subscribe(topics_.vehicle_status,
@@ -368,6 +369,10 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
 
 void HalPx4Service::on_command(const msg::Command& cmd) {
   const std::uint64_t now = now_ns();
+  if (std::optional<msg::CommandAck> refusal; commands_.refuses(cmd, refusal)) {
+    if (refusal) ack_pub_.write(*refusal);
+    return;
+  }
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
   OffboardLink::Outbox out;
   std::string reason;

@@ -18,6 +18,7 @@
 #include "omni/msg/mocap_pose_check.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/stamp_order.hpp"
+#include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/health_reporter.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/stall_report.hpp"
@@ -89,6 +90,7 @@ class HalPx4Service {
   bus::Publisher<msg::ActuatorFeedback> feedback_pub_;
   bus::Publisher<msg::HalStatus> status_pub_;
   bus::Publisher<msg::CommandAck> ack_pub_;
+  runtime::CommandIntake commands_;
 
   // The PX4 stamp of each recent imu, so ActuatorMotors.timestamp_sample can
   // name the SensorCombined its command answers (PX4's lockstep pairing).

@@ -1,0 +1,26 @@
+#ifndef OMNI_MSG_COMMAND_CHECK_HPP
+#define OMNI_MSG_COMMAND_CHECK_HPP
+
+#include <cmath>
+#include <cstdint>
+
+#include "omni/msg/command.hpp"
+
+namespace omni::msg {
+
+inline bool known_command_kind(std::uint8_t kind) {
+  return kind >= CMD_ARM && kind <= CMD_SIM_RUN_UNTIL;
+}
+
+// Why a command is unusable as a message, whatever it asks, or nullptr. Every service that takes
+// commands holds them to this before it judges what they ask.
+inline const char* command_defect(const Command& cmd) {
+  for (double p : cmd.param)
+    if (!std::isfinite(p)) return "a parameter is not finite";
+  if (!known_command_kind(cmd.kind)) return "unknown command kind";
+  return nullptr;
+}
+
+}  // namespace omni::msg
+
+#endif  // OMNI_MSG_COMMAND_CHECK_HPP

@@ -1,0 +1,49 @@
+#ifndef OMNI_RUNTIME_COMMAND_INTAKE_HPP
+#define OMNI_RUNTIME_COMMAND_INTAKE_HPP
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "omni/msg/command.hpp"
+#include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/logging.hpp"
+
+namespace omni::runtime {
+
+class HealthReporter;
+
+// A service's door for `command`. A malformed command (msg::command_defect) addressed to it is
+// refused before the service judges it, counted as a rejected input in its health and logged at
+// a bounded rate, as every other input is; the sender still gets its ack. The service then
+// judges only what the command asks.
+class CommandIntake {
+ public:
+  // `health` may be null (tests); the count is kept here as well.
+  CommandIntake(std::string_view service, HealthReporter* health);
+
+  // The ack this service owes `cmd`, if any, as runtime::answer_command gives it.
+  template <class Judge>
+  std::optional<msg::CommandAck> answer(const msg::Command& cmd, Judge&& judge) {
+    std::optional<msg::CommandAck> ack;
+    if (refuses(cmd, ack)) return ack;
+    return answer_command(cmd, service_, judge);
+  }
+
+  // True when `cmd` is addressed here and malformed (then counted and logged); `ack` is then the
+  // sender's answer, if it is owed one. For a service that answers some commands its own way.
+  bool refuses(const msg::Command& cmd, std::optional<msg::CommandAck>& ack);
+
+  std::uint64_t malformed() const { return malformed_; }
+
+ private:
+  std::string service_;
+  HealthReporter* health_;
+  std::uint64_t malformed_ = 0;
+  RateLimitedLog log_;
+};
+
+}  // namespace omni::runtime
+
+#endif

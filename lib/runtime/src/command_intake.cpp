@@ -1,0 +1,30 @@
+#include "omni/runtime/command_intake.hpp"
+
+#include "omni/msg/command_check.hpp"
+#include "omni/runtime/health_reporter.hpp"
+
+namespace omni::runtime {
+
+CommandIntake::CommandIntake(std::string_view service, HealthReporter* health)
+    : service_(service), health_(health) {}
+
+bool CommandIntake::refuses(const msg::Command& cmd, std::optional<msg::CommandAck>& ack) {
+  ack.reset();
+  if (!addressed_to(cmd, service_)) return false;
+  const char* why = msg::command_defect(cmd);
+  if (why == nullptr) return false;
+  ++malformed_;
+  if (health_ != nullptr) health_->count_rejected();
+  log_.warn("command {} (kind {}) from '{}' refused: {}", cmd.command_id, cmd.kind,
+            cmd.sender.view(), why);
+  // An unknown kind is answered only when it named this service, as a known kind the service
+  // does not handle is, so that a broadcast of one is not answered by every service at once.
+  if (msg::known_command_kind(cmd.kind)) {
+    ack = make_ack(cmd, service_, msg::ACK_REJECTED, why);
+  } else if (cmd.target.view() == service_) {
+    ack = make_ack(cmd, service_, msg::ACK_UNSUPPORTED, why);
+  }
+  return true;
+}
+
+}  // namespace omni::runtime
