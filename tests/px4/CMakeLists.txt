@@ -4,7 +4,8 @@
 omni_unit_test(test_px4_idl_conformance SOURCES px4_idl_conformance_test.cpp)
 omni_unit_test(test_px4_foreign_interop SOURCES foreign_interop_test.cpp
   LIBS omni_px4_msgs omni_ros2_msgs omni_test_support LABEL interop)
-omni_unit_test(test_hal_px4_logic SOURCES actuator_mapping_test.cpp offboard_link_test.cpp px4_clock_test.cpp
+omni_unit_test(test_hal_px4_logic SOURCES actuator_mapping_test.cpp battery_monitor_test.cpp
+  offboard_link_test.cpp px4_clock_test.cpp
   px4_input_checks_test.cpp
   LIBS omni_hal_px4)
 

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -123,10 +124,11 @@ struct Rig {
     spin_until([] { return false; }, d);
   }
 
-  std::uint64_t send(std::uint8_t kind) {
+  std::uint64_t send(std::uint8_t kind, double param1 = 0.0) {
     msg::Command c{};
     c.command_id = next_id++;
     c.kind = kind;
+    c.param[1] = param1;
     c.sender.assign("px4-test");
     c.target.assign("hal-px4");
     command_pub.write(c);
@@ -134,10 +136,11 @@ struct Rig {
   }
 
   // Said again, under a new id, until the HAL answers it at all; returns the final answer.
-  std::optional<msg::CommandAck> command(std::uint8_t kind, std::chrono::milliseconds timeout) {
+  std::optional<msg::CommandAck> command(std::uint8_t kind, std::chrono::milliseconds timeout,
+                                         double param1 = 0.0) {
     std::uint64_t id = 0;
     const bool heard = say_until_answered(
-        [&] { id = send(kind); },
+        [&] { id = send(kind, param1); },
         [&] {
           return std::any_of(acks.begin(), acks.end(),
                              [&](const msg::CommandAck& a) { return a.command_id == id; });
@@ -405,6 +408,30 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
   EXPECT_GE(Clock::now() - known, 3s) << "unknown before the silence had lasted";
   EXPECT_EQ(rig.status->battery_v, 0.0);
   EXPECT_NE(rig.hal->output().find("battery_status silent"), std::string::npos) << rig.logs();
+}
+
+// A malformed command is refused at the HAL's door and counted as a rejected input; judged, this
+// arm would have gone on to PX4.
+TEST(HalPx4Emulator, AMalformedCommandIsRefusedCountedAndNotSentToPx4) {
+  Rig rig;
+  std::optional<msg::Health> health;
+  auto health_sub = rig.node.subscribe(bus::topics::health, [&](const msg::Health& h) {
+    if (h.service.view() == "hal-px4") health = h;
+  });
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready && health; }, 40s))
+      << rig.logs();
+  const std::uint64_t rejected_before = health->rejected_inputs;
+  const std::size_t sent_before = rig.commands.size();
+  const auto ack = rig.command(msg::CMD_ARM, 20s, std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(ack.has_value()) << rig.logs();
+  EXPECT_EQ(ack->result, msg::ACK_REJECTED);
+  EXPECT_EQ(ack->reason.view(), "a parameter is not finite");
+  EXPECT_TRUE(rig.spin_until([&] { return health->rejected_inputs > rejected_before; }, 5s))
+      << rig.logs();
+  EXPECT_EQ(rig.commands.size(), sent_before) << "a vehicle_command went to PX4";
+  EXPECT_FALSE(rig.status->armed);
+  EXPECT_NE(rig.hal->output().find("refused: a parameter is not finite"), std::string::npos)
+      << rig.logs();
 }
 
 // An IMU that goes silent while PX4 still reports its status: the graph has no imu, so the HAL

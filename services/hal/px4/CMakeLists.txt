@@ -1,5 +1,6 @@
 add_library(omni_hal_px4 STATIC
   src/actuator_mapping.cpp
+  src/battery_monitor.cpp
   src/hal_px4_service.cpp
   src/offboard_link.cpp
   src/px4_input_checks.cpp

@@ -111,16 +111,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
     }
   });
   node.subscribe(topics_.battery_status, [this](const px4::BatteryStatus_& b) {
-    if (!b.connected) return;
-    if (!std::isfinite(b.voltage_v) || b.voltage_v < 0.f || b.voltage_v > 100.f) {
-      return reject_input("battery_status voltage_v " + std::to_string(b.voltage_v));
-    }
-    battery_v_ = b.voltage_v;
-    battery_remaining_ =
-        std::isfinite(b.remaining) && b.remaining >= 0.f && b.remaining <= 1.f ? b.remaining : -1.0;
-    battery_scale_ = ActuatorMapping::usable_battery_scale(b.scale);
-    battery_heard_ns_ = now_ns();
-    battery_known_ = true;
+    if (const auto bad = battery_.on_status(b, now_ns())) reject_input(*bad);
   });
   node.subscribe(topics_.vehicle_odometry,
                  [this](const px4::VehicleOdometry_& o) { plausibility_.on_vehicle_odometry(o); });
@@ -197,15 +188,11 @@ void HalPx4Service::on_tick() {
     }
     publish_status(now);
   }
-  if (battery_known_ && now > battery_heard_ns_ + kBatterySilence_ns) {
+  if (battery_.fell_silent(now)) {
     // The graph's low-battery failsafe then no longer acts on an old charge; PX4's own still
     // reads its monitor. No sag compensation without a scale.
-    battery_known_ = false;
-    battery_v_ = 0.0;
-    battery_remaining_ = -1.0;
-    battery_scale_ = 1.0;
     spdlog::warn("battery_status silent for {} s: the battery is reported unknown",
-                 kBatterySilence_ns / 1'000'000'000);
+                 BatteryMonitor::kSilenceNs / 1'000'000'000);
   }
   // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
   // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
@@ -341,7 +328,7 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
   if (!link_.flying_allowed()) return;
   px4::ActuatorMotors_ motors{};
   px4::ActuatorServos_ servos{};
-  mapping_.map(gate_.in_force(), true, battery_scale_, motors, servos);
+  mapping_.map(gate_.in_force(), true, battery_.scale(), motors, servos);
   motors.timestamp_sample = px4_sample_for(cmd.hdr.origin_ns);
   if (options_.lockstep) {
     if (motors.timestamp_sample == awaiting_answer_us_) awaiting_answer_us_ = 0;
@@ -360,7 +347,7 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
   fb.rotor_count = static_cast<std::uint8_t>(mapping_.rotor_count());
   for (std::size_t i = 0; i < mapping_.rotor_count(); ++i) {
     fb.thrust_n[i] = mapping_.thrust_from_motor_control(i, motors.control[mapping_.motor_output(i)],
-                                                        battery_scale_);
+                                                        battery_.scale());
     fb.tilt_rad[i] = mapping_.tilt_from_servo_control(i, servos.control[mapping_.servo_output(i)]);
   }
   fb.measured = false;
@@ -512,8 +499,8 @@ msg::HalStatus HalPx4Service::status(std::uint64_t now_ns) const {
       !s.link_ok) {
     s.failsafe = msg::FAILSAFE_LINK_LOST;
   }
-  s.battery_v = battery_v_;
-  s.battery_remaining = battery_remaining_;
+  s.battery_v = battery_.voltage_v();
+  s.battery_remaining = battery_.remaining();
   s.rejected_commands = rejected_commands_;
   s.rotor_count = static_cast<std::uint8_t>(mapping_.rotor_count());
   return s;

@@ -8,6 +8,7 @@
 
 #include "omni/bus/node.hpp"
 #include "omni/hal_px4/actuator_mapping.hpp"
+#include "omni/hal_px4/battery_monitor.hpp"
 #include "omni/hal_px4/offboard_link.hpp"
 #include "omni/hal_px4/px4_clock.hpp"
 #include "omni/hal_px4/px4_plausibility.hpp"
@@ -108,19 +109,13 @@ class HalPx4Service {
   std::uint64_t last_setpoint_ns_ = 0;
   std::uint64_t last_status_pub_ns_ = 0;
   std::uint64_t rejected_commands_ = 0;
-  // A battery_status older than this says nothing of the battery now: it is reported unknown.
-  static constexpr std::uint64_t kBatterySilence_ns = 5'000'000'000;
-  std::uint64_t battery_heard_ns_ = 0;
-  bool battery_known_ = false;
+  BatteryMonitor battery_;
   // In real time, a gap this long in sensor_combined (a few samples at any IMU_INTEG_RATE)
   // means the graph has no imu: the HAL is not ready, and says so, until it flows again.
   static constexpr std::uint64_t kSensorSilence_ns = 100'000'000;
   std::uint64_t sensor_heard_ns_ = 0;
   bool sensors_were_fresh_ = false;
   std::uint64_t stalled_seen_ns_ = 0;
-  double battery_v_ = 0.0;
-  double battery_remaining_ = -1.0;
-  double battery_scale_ = 1.0;
   Px4Clock::Method logged_method_ = Px4Clock::Method::kNone;
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
