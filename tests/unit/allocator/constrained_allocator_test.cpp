@@ -111,6 +111,26 @@ TEST(Constrained, NeverViolatesALimitWhateverTheDemand) {
   EXPECT_TRUE(within_exact_limits(m, r));
 }
 
+// A finite demand whose products overflow (the pipeline's wrench check stops such a wrench long
+// before; this is the solver's own last line) leaves the solver with no finite answer: the
+// setpoints are then its interior point, within limits, and marked, so that the pipeline holds
+// its last good command instead of flying this one.
+TEST(Constrained, ASolverWithoutAFiniteAnswerMarksItsSetpoints) {
+  const AllocationModel m(testing::x500());
+  ConstrainedAllocator alloc(m, ConstrainedAllocator::Tilt::kFree);
+  RotorSetpoints r;
+  alloc.allocate(model::WrenchVector::Constant(1.7e308), r);
+  EXPECT_TRUE(r.met_non_finite);
+  EXPECT_TRUE(within_exact_limits(m, r));
+  // The next ordinary demand is answered, unmarked: nothing of the failed one is kept. (The mark
+  // is the caller's to clear, as the pipeline does before each wrench.)
+  RotorSetpoints next;
+  alloc.allocate(hover(m), next);
+  EXPECT_FALSE(next.met_non_finite);
+  EXPECT_TRUE(within_exact_limits(m, next));
+  EXPECT_LT(max_abs(m.wrench(next) - hover(m)), 1e-6);
+}
+
 // Priorities, checked with witnesses: the leading axes of v come from an attainable wrench,
 // the trailing ones are pushed far out of reach. Every leading axis must then be met exactly.
 void expect_priority_prefix_met(int prefix_stages, unsigned seed) {
