@@ -1,6 +1,7 @@
 // omni-allocator: wrench_setpoint -> rotor thrusts and tilts, with live allocator swaps.
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <string>
 
 #include "omni/allocator/allocator_config.hpp"
@@ -89,8 +90,13 @@ int main(int argc, char** argv) {
   });
   runtime::CommandIntake commands(svc.name(), &svc.health());
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    const auto ack =
-        commands.answer(cmd, [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
+    // Refused at the door, a command was logged there, and may not be a swap at all.
+    if (std::optional<msg::CommandAck> refusal; commands.refuses(cmd, refusal)) {
+      if (refusal) ack_pub.write(*refusal);
+      return;
+    }
+    const auto ack = runtime::answer_command(
+        cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
           if (c.kind != msg::CMD_SET_ALLOCATOR) return msg::ACK_UNSUPPORTED;
           return pipeline.request_swap(c.text.view(), reason);
         });

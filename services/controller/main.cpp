@@ -152,8 +152,13 @@ int main(int argc, char** argv) {
       ack_pub.write(*last_ack);
       return;
     }
+    // Refused at the door, a command was logged there and changed nothing.
+    if (std::optional<msg::CommandAck> refusal; commands.refuses(cmd, refusal)) {
+      if (refusal) ack_pub.write(*refusal);
+      return;
+    }
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
-    const auto ack = commands.answer(cmd, judge);
+    const auto ack = runtime::answer_command(cmd, svc.name(), judge);
     // Likewise what a command changed goes out before its ack.
     if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
     if (ack) {

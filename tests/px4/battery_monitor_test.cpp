@@ -41,6 +41,11 @@ TEST(BatteryMonitor, ASampleOlderThanTheLastIsRefusedAndTheLastKept) {
   EXPECT_TRUE(m.on_status(battery(2'000'000, 0.2f), 1 * kS + 2).has_value()) << "the same stamp";
   EXPECT_FALSE(m.on_status(battery(3'000'000, 0.29f), 2 * kS).has_value());
   EXPECT_FLOAT_EQ(m.remaining(), 0.29f);
+  // One sample from far ahead (a corrupt stamp) is not taken at its word either.
+  const auto jump = m.on_status(battery(3'000'000 + 60'000'000, 0.0f), 2 * kS + 1);
+  ASSERT_TRUE(jump.has_value());
+  EXPECT_EQ(*jump, "battery_status stamp jumped too far ahead of the one before");
+  EXPECT_FLOAT_EQ(m.remaining(), 0.29f);
 }
 
 TEST(BatteryMonitor, AnAbsurdVoltageOrTimestampIsRefused) {

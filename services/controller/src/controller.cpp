@@ -727,7 +727,7 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
 
 std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
   reason = "";
-  if (const char* bad = msg::command_defect(cmd)) return reject(bad, reason);
+  if (!msg::finite_parameters(cmd)) return reject("a parameter is not finite", reason);
   const bool latched = failsafe_ != msg::CONTROLLER_FAILSAFE_NONE;
   switch (cmd.kind) {
     case msg::CMD_ARM: {

@@ -1,5 +1,6 @@
 #include "omni/estimator/estimator_pipeline.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "omni/msg/stamp_rules.hpp"
@@ -44,7 +45,9 @@ void put3(std::array<double, 3>& out, const Eigen::Vector3d& v) {
 }  // namespace
 
 EstimatorPipeline::EstimatorPipeline(const PipelineConfig& config, bool lockstep)
-    : config_(config), lockstep_(lockstep), filter_(config.filter) {}
+    : config_(config), lockstep_(lockstep), filter_(config.filter) {
+  poses_before_imu_.reserve(config.filter.pending_poses);
+}
 
 std::uint64_t EstimatorPipeline::rejected_total() const {
   return counters_.imu_rejected + counters_.mocap_rejected + filter_.counters().gated;
@@ -67,11 +70,10 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   clock_id_ = clock_id;
   filter_.restart();
   imu_order_.restart();
-  if (pose_before_imu_) {
-    pose_before_imu_.reset();
-    ++counters_.mocap_rejected;
-    sink.rejected("mocap_pose", "clock_id is not the imu's");
+  for (std::size_t n = poses_before_imu_.size(); n > 0; --n) {
+    refuse_pose("clock_id is not the imu's", sink);
   }
+  poses_before_imu_.clear();
   newest_mocap_seq_ = 0;
   status_due_ = true;
   if (has_early_pose_) {
@@ -79,8 +81,7 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
     if (early_pose_.hdr.clock_id == clock_id) {
       take_mocap(early_pose_, sink);
     } else {
-      ++counters_.mocap_rejected;
-      sink.rejected("mocap_pose", "clock_id is not the imu's");
+      refuse_pose("clock_id is not the imu's", sink);
     }
   }
   return true;
@@ -123,16 +124,14 @@ void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
     return;
   }
   imu_order_.take(imu.hdr.stamp_ns);
-  if (pose_before_imu_) {
-    const PoseInput early = *pose_before_imu_;
-    pose_before_imu_.reset();
+  for (const PoseInput& early : poses_before_imu_) {
     if (early.stamp_ns > pose_lead_limit_ns()) {
-      ++counters_.mocap_rejected;
-      sink.rejected("mocap_pose", kPoseTooFarAhead);
+      refuse_pose(kPoseTooFarAhead, sink);
     } else {
       queue_pose(early, sink);
     }
   }
+  poses_before_imu_.clear();
   ImuInput in;
   in.stamp_ns = imu.hdr.stamp_ns;
   in.gyro_frd_rad_s =
@@ -150,8 +149,7 @@ void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink)
   }
   if (have_clock_ && pose.hdr.clock_id != clock_id_) {
     if (has_early_pose_) {
-      ++counters_.mocap_rejected;
-      sink.rejected("mocap_pose", "clock_id is not the imu's");
+      refuse_pose("clock_id is not the imu's", sink);
     }
     early_pose_ = pose;
     has_early_pose_ = true;
@@ -176,22 +174,29 @@ void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sin
     reason = kPoseTooFarAhead;
   }
   if (reason != nullptr) {
-    ++counters_.mocap_rejected;
-    sink.rejected("mocap_pose", reason);
+    refuse_pose(reason, sink);
   } else if (!imu_order_.started()) {
     // Before the first imu nothing tells a wrong clock's pose from a good one, and the filter
-    // would hold every later pose to it: the newest waits for that imu to be judged.
-    pose_before_imu_ = pose_input(pose);
+    // would hold every later pose to it: they wait, in arrival order, to be judged by that imu.
+    // As many wait as the filter queues, and as in its queue the oldest goes first.
+    if (poses_before_imu_.size() >= std::max<std::size_t>(config_.filter.pending_poses, 1)) {
+      poses_before_imu_.erase(poses_before_imu_.begin());
+    }
+    poses_before_imu_.push_back(pose_input(pose));
   } else {
     queue_pose(pose_input(pose), sink);
   }
   if (lockstep_) release_held(sink);
 }
 
+void EstimatorPipeline::refuse_pose(const char* reason, PipelineSink& sink) {
+  ++counters_.mocap_rejected;
+  sink.rejected("mocap_pose", reason);
+}
+
 void EstimatorPipeline::queue_pose(const PoseInput& pose, PipelineSink& sink) {
   if (filter_.add_pose(pose) != PoseVerdict::kQueued) {
-    ++counters_.mocap_rejected;
-    sink.rejected("mocap_pose", "stamp not after the previous pose");
+    refuse_pose("stamp not after the previous pose", sink);
   }
 }
 

@@ -122,8 +122,16 @@ TEST(Constrained, ASolverWithoutAFiniteAnswerMarksItsSetpoints) {
   alloc.allocate(model::WrenchVector::Constant(1.7e308), r);
   EXPECT_TRUE(r.met_non_finite);
   EXPECT_TRUE(within_exact_limits(m, r));
-  // The next ordinary demand is answered, unmarked: nothing of the failed one is kept. (The mark
-  // is the caller's to clear, as the pipeline does before each wrench.)
+  // The interior point (upright, mid thrust), not the model's last clamp of a NaN (minimum
+  // thrust): the solver's own mark, not the clamp's.
+  for (int i = 0; i < m.rotor_count(); ++i) {
+    const RotorLimits& lim = m.limits(i);
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_GT(r.thrust_n[k], lim.thrust_min_n + 0.25 * (lim.thrust_max_n - lim.thrust_min_n)) << i;
+    EXPECT_NEAR(r.tilt_rad[k], 0.0, 1e-9) << i;
+  }
+  // The next ordinary demand is answered, unmarked. (The mark is the caller's to clear, as the
+  // pipeline does before each wrench.)
   RotorSetpoints next;
   alloc.allocate(hover(m), next);
   EXPECT_FALSE(next.met_non_finite);

@@ -204,16 +204,17 @@ TEST(EstimatorPipeline, AFarFuturePoseBeforeTheFirstImuIsRefusedWhenTheImuComes)
                            dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
 }
 
-// A pose before the first imu within the lead is kept and helps initialise, as before.
-TEST(EstimatorPipeline, APoseBeforeTheFirstImuWithinTheLeadIsKept) {
+// The poses before the first imu, within the lead, all count: three agreeing ones initialise the
+// filter on that very imu, as they did when they went straight to the filter.
+TEST(EstimatorPipeline, PosesBeforeTheFirstImuInitialiseOnIt) {
   EstimatorPipeline est;
   Collect sink;
-  est.on_mocap(pose_at(0, 1), sink);
-  std::uint64_t i = 0, p = 1;
-  feed(est, sink, 1, 200, i, p);
+  for (std::uint64_t k = 1; k <= 3; ++k) est.on_mocap(pose_at(k * kMs, k), sink);
+  est.on_imu(imu_at(4 * kMs, 1, 3), sink);
   EXPECT_TRUE(sink.rejections.empty());
-  EXPECT_EQ(est.counters().mocap_rejected, 0u);
-  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  ASSERT_EQ(sink.states.size(), 1u);
+  EXPECT_EQ(sink.states[0].status, msg::ESTIMATE_OK);
+  EXPECT_NEAR(sink.states[0].position_ned_m[2], -1.0, 1e-9);
 }
 
 // The first sample of all names the clock; a pose that waits for its imu on a clock the imu then
@@ -419,6 +420,56 @@ TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
   const auto b = run(shuffled);
   ASSERT_EQ(a.size(), 400u);
   ASSERT_EQ(b.size(), 400u);
+  EXPECT_EQ(a.back().status, msg::ESTIMATE_OK);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;
+  }
+}
+
+// A new HAL's poses may overtake its first imus: however many arrive before the first imu, the
+// result is the one of publish order, to the bit.
+TEST(EstimatorPipelineLockstep, PosesOvertakingTheFirstImuChangeNotOneBit) {
+  struct Event {
+    bool is_pose;
+    msg::Imu imu;
+    msg::MocapPose pose;
+  };
+  std::vector<Event> ordered;
+  std::uint64_t pose_seq = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    if (k % 8 == 0) {
+      ++pose_seq;
+      ordered.push_back({true, {}, pose_at(k * kMs, pose_seq, 0.0005 * static_cast<double>(k))});
+    }
+    ordered.push_back({false, imu_at(k * kMs, k + 1, pose_seq), {}});
+  }
+  // The first four poses, all published before imu 25, arrive before imu 0.
+  std::vector<Event> overtaken;
+  for (const Event& e : ordered)
+    if (e.is_pose && e.pose.hdr.seq <= 4) overtaken.push_back(e);
+  for (const Event& e : ordered)
+    if (!e.is_pose || e.pose.hdr.seq > 4) overtaken.push_back(e);
+
+  auto run = [](const std::vector<Event>& events, std::vector<std::string>& rejections) {
+    EstimatorPipeline est({}, true);
+    Collect sink;
+    for (const Event& e : events) {
+      if (e.is_pose) {
+        est.on_mocap(e.pose, sink);
+      } else {
+        est.on_imu(e.imu, sink);
+      }
+    }
+    rejections = sink.rejections;
+    return sink.states;
+  };
+  std::vector<std::string> ra, rb;
+  const auto a = run(ordered, ra);
+  const auto b = run(overtaken, rb);
+  EXPECT_TRUE(ra.empty());
+  EXPECT_TRUE(rb.empty()) << rb.front();
+  ASSERT_EQ(a.size(), 200u);
+  ASSERT_EQ(b.size(), 200u);
   EXPECT_EQ(a.back().status, msg::ESTIMATE_OK);
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;

@@ -18,9 +18,9 @@ std::optional<std::string> BatteryMonitor::on_status(const px4_msgs::msg::dds_::
   }
   if (!known_) order_.restart();
   const std::uint64_t stamp_ns = b.timestamp * 1000;
-  if (const char* bad = msg::stamp_reason(order_.judge(stamp_ns),
-                                          "battery_status timestamp not after the previous one")) {
-    return std::string(bad);
+  if (const char* bad =
+          msg::stamp_reason(order_.judge(stamp_ns), "timestamp not after the previous one")) {
+    return std::string("battery_status ") + bad;
   }
   order_.take(stamp_ns);
   voltage_v_ = b.voltage_v;

@@ -12,12 +12,18 @@ inline bool known_command_kind(std::uint8_t kind) {
   return kind >= CMD_ARM && kind <= CMD_SIM_RUN_UNTIL;
 }
 
+// No command kind gives meaning to a NaN or an infinity.
+inline bool finite_parameters(const Command& cmd) {
+  for (double p : cmd.param)
+    if (!std::isfinite(p)) return false;
+  return true;
+}
+
 // Why a command is unusable as a message, whatever it asks, or nullptr. Every service that takes
 // commands holds them to this before it judges what they ask.
 inline const char* command_defect(const Command& cmd) {
-  for (double p : cmd.param)
-    if (!std::isfinite(p)) return "a parameter is not finite";
   if (!known_command_kind(cmd.kind)) return "unknown command kind";
+  if (!finite_parameters(cmd)) return "a parameter is not finite";
   return nullptr;
 }
 

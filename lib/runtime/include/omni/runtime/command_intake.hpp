@@ -17,7 +17,9 @@ class HealthReporter;
 // A service's door for `command`. A malformed command (msg::command_defect) addressed to it is
 // refused before the service judges it, counted as a rejected input in its health and logged at
 // a bounded rate, as every other input is; the sender still gets its ack. The service then
-// judges only what the command asks.
+// judges only what the command asks. A malformed broadcast of a known kind is refused by every
+// service it reaches, whether or not that service handles the kind: what it asks cannot be read,
+// so no service can say it is not its own.
 class CommandIntake {
  public:
   // `health` may be null (tests); the count is kept here as well.

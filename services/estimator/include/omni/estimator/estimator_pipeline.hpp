@@ -21,7 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <optional>
+#include <vector>
 
 #include "omni/estimator/filter_config.hpp"
 #include "omni/estimator/input_checks.hpp"
@@ -83,6 +83,7 @@ class EstimatorPipeline {
   void take_mocap(const msg::MocapPose& pose, PipelineSink& sink);
   void process_imu(const msg::Imu& imu, PipelineSink& sink);
   void queue_pose(const PoseInput& pose, PipelineSink& sink);
+  void refuse_pose(const char* reason, PipelineSink& sink);
   void release_held(PipelineSink& sink);
   std::uint64_t pose_lead_limit_ns() const;
   void answer(const msg::Imu& imu, PipelineSink& sink);
@@ -97,8 +98,8 @@ class EstimatorPipeline {
   // before its first imu, and is taken once that imu switches the clock.
   bool has_early_pose_ = false;
   msg::MocapPose early_pose_{};
-  // The newest good pose on the imu's clock before its first imu, judged against that imu.
-  std::optional<PoseInput> pose_before_imu_;
+  // The good poses on the imu's clock before its first imu, judged against that imu.
+  std::vector<PoseInput> poses_before_imu_;
   // The newest imu and pose heard, and the answer to the newest imu run, for repeats.
   msg::RepeatFilter imu_heard_;
   msg::RepeatFilter pose_heard_;

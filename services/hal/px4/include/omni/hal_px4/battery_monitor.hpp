@@ -31,7 +31,8 @@ class BatteryMonitor {
   double scale() const { return scale_; }          // >= 1; 1 without a usable one
 
  private:
-  // Twice the silence, so that a monitor's jitter about its period cannot refuse a good sample.
+  // A gap shorter than the silence does not start a new order, so the sample after it may lead
+  // the last one by up to the silence and a period: twice the silence takes it at once.
   msg::StampOrder order_{/*equal_allowed=*/false, 2 * kSilenceNs};
   bool known_ = false;
   std::uint64_t heard_ns_ = 0;
