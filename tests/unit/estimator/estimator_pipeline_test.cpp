@@ -365,15 +365,41 @@ TEST(EstimatorPipelineLockstep, ARepeatedSampleIsAnsweredAgainNotRejected) {
   EXPECT_EQ(f.est.counters().imu_rejected, 1u);
 }
 
+// One sample of a lockstep stream, in the order a run delivers it.
+struct Event {
+  bool is_pose;
+  msg::Imu imu;
+  msg::MocapPose pose;
+};
+
+// A lockstep pipeline's answers to `events`, and its refusals.
+std::vector<msg::VehicleState> run_lockstep(const std::vector<Event>& events,
+                                            std::vector<std::string>* rejections = nullptr) {
+  EstimatorPipeline est({}, true);
+  Collect sink;
+  for (const Event& e : events) {
+    if (e.is_pose) {
+      est.on_mocap(e.pose, sink);
+    } else {
+      est.on_imu(e.imu, sink);
+    }
+  }
+  if (rejections != nullptr) *rejections = sink.rejections;
+  return sink.states;
+}
+
+void expect_same_bits(const std::vector<msg::VehicleState>& a,
+                      const std::vector<msg::VehicleState>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;
+  }
+}
+
 TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
   // The same stream twice: once in publish order, once with every pose arriving late (after
   // the imu that names it, and after the next pose's imu too). Lockstep pairing must make
   // both runs produce identical bytes.
-  struct Event {
-    bool is_pose;
-    msg::Imu imu;
-    msg::MocapPose pose;
-  };
   std::vector<Event> ordered;
   std::uint64_t pose_seq = 0;
   for (std::uint64_t k = 0; k < 400; ++k) {
@@ -404,36 +430,15 @@ TEST(EstimatorPipelineLockstep, ArrivalOrderDoesNotChangeOneBit) {
   }
   for (const Event& e : late) shuffled.push_back(e);
 
-  auto run = [](const std::vector<Event>& events) {
-    EstimatorPipeline est({}, true);
-    Collect sink;
-    for (const Event& e : events) {
-      if (e.is_pose) {
-        est.on_mocap(e.pose, sink);
-      } else {
-        est.on_imu(e.imu, sink);
-      }
-    }
-    return sink.states;
-  };
-  const auto a = run(ordered);
-  const auto b = run(shuffled);
+  const auto a = run_lockstep(ordered);
   ASSERT_EQ(a.size(), 400u);
-  ASSERT_EQ(b.size(), 400u);
   EXPECT_EQ(a.back().status, msg::ESTIMATE_OK);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;
-  }
+  expect_same_bits(a, run_lockstep(shuffled));
 }
 
 // A new HAL's poses may overtake its first imus: however many arrive before the first imu, the
 // result is the one of publish order, to the bit.
 TEST(EstimatorPipelineLockstep, PosesOvertakingTheFirstImuChangeNotOneBit) {
-  struct Event {
-    bool is_pose;
-    msg::Imu imu;
-    msg::MocapPose pose;
-  };
   std::vector<Event> ordered;
   std::uint64_t pose_seq = 0;
   for (std::uint64_t k = 0; k < 200; ++k) {
@@ -450,30 +455,14 @@ TEST(EstimatorPipelineLockstep, PosesOvertakingTheFirstImuChangeNotOneBit) {
   for (const Event& e : ordered)
     if (!e.is_pose || e.pose.hdr.seq > 4) overtaken.push_back(e);
 
-  auto run = [](const std::vector<Event>& events, std::vector<std::string>& rejections) {
-    EstimatorPipeline est({}, true);
-    Collect sink;
-    for (const Event& e : events) {
-      if (e.is_pose) {
-        est.on_mocap(e.pose, sink);
-      } else {
-        est.on_imu(e.imu, sink);
-      }
-    }
-    rejections = sink.rejections;
-    return sink.states;
-  };
   std::vector<std::string> ra, rb;
-  const auto a = run(ordered, ra);
-  const auto b = run(overtaken, rb);
+  const auto a = run_lockstep(ordered, &ra);
+  const auto b = run_lockstep(overtaken, &rb);
   EXPECT_TRUE(ra.empty());
   EXPECT_TRUE(rb.empty()) << rb.front();
   ASSERT_EQ(a.size(), 200u);
-  ASSERT_EQ(b.size(), 200u);
   EXPECT_EQ(a.back().status, msg::ESTIMATE_OK);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(0, std::memcmp(&a[i], &b[i], sizeof(msg::VehicleState))) << "state " << i;
-  }
+  expect_same_bits(a, b);
 }
 
 TEST(EstimatorPipelineLockstep, FusesOnlyThePosesUpToTheImusSeq) {
