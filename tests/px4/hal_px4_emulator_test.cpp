@@ -24,6 +24,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
 #include "stand_in_node.hpp"
 #include "wait.hpp"
@@ -99,6 +100,17 @@ struct Rig {
 
   std::string logs() const {
     return "---- emulator\n" + emulator->output() + "---- hal-px4\n" + hal->output();
+  }
+
+  // PX4 rebooted: the emulator stops, nothing comes for `down`, and a new one starts, its clock
+  // read from its own boot.
+  void reboot_emulator(std::chrono::milliseconds down, const std::vector<std::string>& extra = {}) {
+    emulator->signal(SIGTERM);
+    ASSERT_TRUE(emulator->wait(10s).has_value()) << logs();
+    spin_for(down);
+    auto em = base_args(OMNI_BIN_PX4_EMULATOR);
+    em.insert(em.end(), extra.begin(), extra.end());
+    emulator = std::make_unique<Process>(em);
   }
 
   // Like the allocator, which answers every imu whether armed or not: while
@@ -408,6 +420,35 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
   EXPECT_GE(Clock::now() - known, 3s) << "unknown before the silence had lasted";
   EXPECT_EQ(rig.status->battery_v, 0.0);
   EXPECT_NE(rig.hal->output().find("battery_status silent"), std::string::npos) << rig.logs();
+}
+
+// PX4 rebooted from the ground station (after a parameter change), its clock from zero again:
+// the HAL hears it again, ready and with its imu on the graph clock, without a restart of its
+// own. Before, it refused every SensorCombined after the reboot as older than the last one.
+TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
+  Rig rig({"--booted-s", "600"});
+  // The graph refuses an imu older than the last: none may go back by more than the switch from
+  // arrival to time sync moves a stamp (the link's latency).
+  std::uint64_t newest = 0;
+  int went_back = 0;
+  auto order_sub = rig.node.subscribe(bus::topics::imu, [&](const msg::Imu& m) {
+    if (m.hdr.stamp_ns + 10'000'000 < newest) ++went_back;
+    newest = std::max(newest, m.hdr.stamp_ns);
+  });
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready && rig.imu; }, 40s))
+      << rig.logs();
+  const std::uint64_t before = rig.imu->hdr.stamp_ns;
+  ASSERT_NO_FATAL_FAILURE(rig.reboot_emulator(1500ms));  // up 5 s after its boot
+  const std::uint64_t rebooted_at = runtime::monotonic_ns();
+  ASSERT_GT(rebooted_at, before);
+  EXPECT_TRUE(
+      rig.spin_until([&] { return rig.imu->hdr.stamp_ns > rebooted_at && rig.status->ready; }, 20s))
+      << rig.logs();
+  // On the graph clock: within a second of now, not 600 s in the past, from the first on.
+  EXPECT_LT(runtime::monotonic_ns() - rig.imu->hdr.stamp_ns, 1'000'000'000u);
+  EXPECT_EQ(went_back, 0) << "imu stamps mapped with the clock PX4 had before its reboot";
+  EXPECT_NE(rig.hal->output().find("PX4 restarted, its clock is learnt again"), std::string::npos)
+      << rig.logs();
 }
 
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this

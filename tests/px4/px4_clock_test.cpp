@@ -61,5 +61,29 @@ TEST(Px4Clock, LockstepIgnoresTimesync) {
   EXPECT_EQ(c.to_graph_ns(42), 42'000u);
 }
 
+// PX4 rebooted (the HAL saw its stamps go back after a silence): the offset learnt before says
+// nothing of the new clock. The next arrival maps it at once, and time sync's next sample is
+// taken as it comes, not held back as a step to confirm.
+TEST(Px4Clock, AfterAPx4RestartTheClockIsLearntAgainAtOnce) {
+  Px4Clock c;
+  const std::int64_t base = 1'700'000'000'000'000;
+  ASSERT_TRUE(c.on_timesync(sync(base + 600'000'000), kRealtimeMinusMonotonicNs));
+  c.on_px4_restart();
+  EXPECT_FALSE(c.valid());
+  c.on_arrival(5'000'000, 700'000'000'000);  // 5 s after its boot, at 700 s on the graph clock
+  EXPECT_EQ(c.method(), Px4Clock::Method::kArrival);
+  EXPECT_EQ(c.to_graph_ns(5'000'000), 700'000'000'000u);
+  EXPECT_TRUE(c.on_timesync(sync(base), kRealtimeMinusMonotonicNs)) << "taken, not confirmed";
+  EXPECT_EQ(c.method(), Px4Clock::Method::kTimesync);
+  EXPECT_EQ(c.offset_ns(), base * 1000 - kRealtimeMinusMonotonicNs);
+}
+
+TEST(Px4Clock, ALockstepClockIsNotRestarted) {
+  Px4Clock c;
+  c.use_lockstep();
+  c.on_px4_restart();
+  EXPECT_EQ(c.method(), Px4Clock::Method::kLockstep);
+}
+
 }  // namespace
 }  // namespace omni::hal_px4

@@ -125,6 +125,7 @@ struct Options {
   bool arm_only_in_offboard = true;
   double land_time_s = 1.0;
   double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
+  double booted_s = 5.0;        // real time: how long ago PX4 booted (its clock's reading)
   bool garble = false;
   bool lockstep = false;
   double step_timeout_ms = 200.0;
@@ -157,8 +158,10 @@ class Emulator {
         command_(core_.make_command()),
         last_step_ns_(runtime::monotonic_ns()),
         topics_(o_.ns),
-        // Real time: PX4 booted 5 s ago. Lockstep: PX4's clock is the sim clock.
-        boot_ns_(o_.lockstep ? 0 : runtime::monotonic_ns() - 5'000'000'000ULL),
+        // Lockstep: PX4's clock is the sim clock.
+        boot_ns_(o_.lockstep ? 0
+                             : runtime::monotonic_ns() -
+                                   static_cast<std::uint64_t>(std::llround(o_.booted_s * 1e9))),
         sensor_pub_(node.publish(topics_.sensor_combined)),
         status_pub_(node.publish(topics_.vehicle_status)),
         ack_pub_(node.publish(topics_.vehicle_command_ack)),
@@ -671,6 +674,9 @@ int main(int argc, char** argv) {
                      "Accept ARM in any mode");
   svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  svc.app()
+      .add_option("--booted-s", o.booted_s, "real time: PX4's uptime at start, s")
+      ->check(CLI::Range(0.0, 1e6));
   svc.app().add_option("--battery-for-s", o.battery_for_s,
                        "Stop battery_status after this long (a battery monitor lost)");
   auto* mode = svc.app().add_option_group("stepping", "How the emulated vehicle steps");

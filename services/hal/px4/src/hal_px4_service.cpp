@@ -233,6 +233,21 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   plausibility_.on_sensor_combined(s);
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kImplausible) return;
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
+  // After a silence as long as the link's timeout PX4 may have rebooted (from the ground station,
+  // after a parameter change), its clock with it: the next sample starts the order again, and a
+  // clock that went back is learnt again, where before every later sample was refused as old.
+  if (!options_.lockstep && sensor_heard_ns_ != 0 &&
+      now > sensor_heard_ns_ + options_.link.status_timeout_ns) {
+    if (s.timestamp != 0 && s.timestamp < last_sensor_us_) {
+      clock_.on_px4_restart();
+      spdlog::warn(
+          "sensor_combined timestamp went back {:.1f} s after {} ms of silence: PX4 "
+          "restarted, its clock is learnt again",
+          static_cast<double>(last_sensor_us_ - s.timestamp) * 1e-6,
+          (now - sensor_heard_ns_) / 1'000'000);
+    }
+    last_sensor_us_ = 0;
+  }
   if (const auto bad = check_sensor_combined(s, last_sensor_us_)) return reject_input(*bad);
   last_sensor_us_ = s.timestamp;
   sensor_heard_ns_ = now;

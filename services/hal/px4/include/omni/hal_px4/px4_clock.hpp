@@ -47,6 +47,12 @@ class Px4Clock {
                    std::int64_t realtime_minus_monotonic_ns);
   // Every PX4 sample with its arrival time on the graph clock.
   void on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns);
+  // PX4 rebooted: its clock started again, and no offset learnt before says anything of it. The
+  // next sample's arrival maps it until time sync answers again, which is then taken at once.
+  void on_px4_restart() {
+    method_ = method_ == Method::kLockstep ? method_ : Method::kNone;
+    step_votes_ = 0;
+  }
 
   Method method() const { return method_; }
   bool valid() const { return method_ != Method::kNone; }
