@@ -76,6 +76,19 @@ TEST(BatteryMonitor, AfterASilenceTheBatteryIsUnknownAndAnyStampStartsOver) {
   EXPECT_TRUE(m.known());
 }
 
+// A PX4 reboot seen on another stream starts the order again at once, without waiting for the
+// silence; the charge heard before stands until the new boot's first sample.
+TEST(BatteryMonitor, APx4RestartStartsTheOrderAgain) {
+  BatteryMonitor m;
+  ASSERT_FALSE(m.on_status(battery(600'000'000, 0.5f), 1 * kS).has_value());
+  m.on_px4_restart();
+  EXPECT_TRUE(m.known());
+  EXPECT_FLOAT_EQ(m.remaining(), 0.5f);
+  EXPECT_FALSE(m.on_status(battery(5'000'000, 0.45f), 3 * kS).has_value());
+  EXPECT_FLOAT_EQ(m.remaining(), 0.45f);
+  EXPECT_TRUE(m.on_status(battery(4'000'000, 0.4f), 3 * kS + 1).has_value()) << "ordered again";
+}
+
 TEST(BatteryMonitor, ADisconnectedBatteryIsIgnoredNotRefused) {
   BatteryMonitor m;
   auto b = battery(1'000'000, 0.8f);

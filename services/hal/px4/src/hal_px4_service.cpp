@@ -240,6 +240,7 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
       now > sensor_heard_ns_ + options_.link.status_timeout_ns) {
     if (s.timestamp != 0 && s.timestamp < last_sensor_us_) {
       clock_.on_px4_restart();
+      battery_.on_px4_restart();
       spdlog::warn(
           "sensor_combined timestamp went back {:.1f} s after {} ms of silence: PX4 "
           "restarted, its clock is learnt again",

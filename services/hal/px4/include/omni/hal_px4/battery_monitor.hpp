@@ -24,6 +24,8 @@ class BatteryMonitor {
                                        std::uint64_t now_ns);
   // True once, when the battery has just been silent for kSilenceNs.
   bool fell_silent(std::uint64_t now_ns);
+  // PX4 rebooted, its clock with it: the next sample starts a new order, the charge kept till then.
+  void on_px4_restart() { order_.restart(); }
 
   bool known() const { return known_; }
   double voltage_v() const { return voltage_v_; }
