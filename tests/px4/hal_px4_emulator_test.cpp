@@ -427,12 +427,13 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
 // own. Before, it refused every SensorCombined after the reboot as older than the last one.
 TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   Rig rig({"--booted-s", "600"});
-  // The graph refuses an imu older than the last: none may go back by more than the switch from
-  // arrival to time sync moves a stamp (the link's latency).
+  // Mapped with the clock PX4 had before its reboot, an imu would go back by the lost uptime;
+  // the switch from arrival to time sync moves a stamp back only by the link's delay, which a
+  // loaded machine may make tens of ms.
   std::uint64_t newest = 0;
   int went_back = 0;
   auto order_sub = rig.node.subscribe(bus::topics::imu, [&](const msg::Imu& m) {
-    if (m.hdr.stamp_ns + 10'000'000 < newest) ++went_back;
+    if (m.hdr.stamp_ns + 500'000'000 < newest) ++went_back;
     newest = std::max(newest, m.hdr.stamp_ns);
   });
   ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready && rig.imu; }, 40s))
@@ -444,6 +445,17 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   EXPECT_TRUE(
       rig.spin_until([&] { return rig.imu->hdr.stamp_ns > rebooted_at && rig.status->ready; }, 20s))
       << rig.logs();
+  // Time sync taken again after the arrival's first mapping, so both were seen.
+  const auto timesync_lines = [&] {
+    const std::string out = rig.hal->output();
+    int n = 0;
+    for (auto at = out.find("by PX4 TimesyncStatus"); at != std::string::npos;
+         at = out.find("by PX4 TimesyncStatus", at + 1))
+      ++n;
+    return n;
+  };
+  EXPECT_TRUE(rig.spin_until([&] { return timesync_lines() >= 2; }, 10s)) << rig.logs();
+  rig.spin_for(200ms);
   // On the graph clock: within a second of now, not 600 s in the past, from the first on.
   EXPECT_LT(runtime::monotonic_ns() - rig.imu->hdr.stamp_ns, 1'000'000'000u);
   EXPECT_EQ(went_back, 0) << "imu stamps mapped with the clock PX4 had before its reboot";

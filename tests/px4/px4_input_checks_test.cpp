@@ -32,15 +32,29 @@ px4_msgs::msg::dds_::VehicleStatus_ status(std::uint64_t t_us) {
 }
 
 TEST(Px4InputChecks, SensorCombinedRejectsBadSamples) {
-  EXPECT_FALSE(check_sensor_combined(resting(2000), 1000));
-  EXPECT_TRUE(check_sensor_combined(resting(1000), 1000)) << "stamp must advance";
-  EXPECT_TRUE(check_sensor_combined(resting(0), 0));
+  msg::StampOrder order(false);
+  order.take(1000 * 1000);  // a sample at 1000 us taken
+  EXPECT_FALSE(check_sensor_combined(resting(2000), order));
+  EXPECT_TRUE(check_sensor_combined(resting(1000), order)) << "stamp must advance";
+  EXPECT_TRUE(check_sensor_combined(resting(0), order));
+  EXPECT_TRUE(check_sensor_combined(resting(std::numeric_limits<std::uint64_t>::max()), order));
   auto s = resting(2000);
   s.gyro_rad[1] = std::nanf("");
-  EXPECT_TRUE(check_sensor_combined(s, 1000));
+  EXPECT_TRUE(check_sensor_combined(s, order));
   s = resting(2000);
   s.accelerometer_m_s2[2] = 1e4f;
-  EXPECT_TRUE(check_sensor_combined(s, 1000));
+  EXPECT_TRUE(check_sensor_combined(s, order));
+}
+
+// One corrupt timestamp from the far future is refused; taken, it would have made every later
+// sample look old.
+TEST(Px4InputChecks, ASensorCombinedFromTheFarFutureIsRefused) {
+  msg::StampOrder order(false);
+  order.take(1000 * 1000);
+  const auto far = check_sensor_combined(resting(1000 + 60'000'000), order);
+  ASSERT_TRUE(far.has_value());
+  EXPECT_NE(far->find("jumped too far ahead of 1000"), std::string::npos) << *far;
+  EXPECT_FALSE(check_sensor_combined(resting(6000), order));
 }
 
 // The pose forwarded to EKF2: a NaN residual would become a NaN position variance, and its

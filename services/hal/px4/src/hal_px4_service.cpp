@@ -238,19 +238,19 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   // clock that went back is learnt again, where before every later sample was refused as old.
   if (!options_.lockstep && sensor_heard_ns_ != 0 &&
       now > sensor_heard_ns_ + options_.link.status_timeout_ns) {
-    if (s.timestamp != 0 && s.timestamp < last_sensor_us_) {
+    const std::uint64_t last_us = sensor_order_.last_ns() / 1000;
+    if (s.timestamp != 0 && s.timestamp < last_us) {
       clock_.on_px4_restart();
       battery_.on_px4_restart();
       spdlog::warn(
           "sensor_combined timestamp went back {:.1f} s after {} ms of silence: PX4 "
           "restarted, its clock is learnt again",
-          static_cast<double>(last_sensor_us_ - s.timestamp) * 1e-6,
-          (now - sensor_heard_ns_) / 1'000'000);
+          static_cast<double>(last_us - s.timestamp) * 1e-6, (now - sensor_heard_ns_) / 1'000'000);
     }
-    last_sensor_us_ = 0;
+    sensor_order_.restart();
   }
-  if (const auto bad = check_sensor_combined(s, last_sensor_us_)) return reject_input(*bad);
-  last_sensor_us_ = s.timestamp;
+  if (const auto bad = check_sensor_combined(s, sensor_order_)) return reject_input(*bad);
+  sensor_order_.take(s.timestamp * 1000);
   sensor_heard_ns_ = now;
   clock_.on_arrival(s.timestamp, now);
   if (options_.lockstep) {

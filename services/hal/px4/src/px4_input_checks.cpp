@@ -1,6 +1,7 @@
 #include "omni/hal_px4/px4_input_checks.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "float_triad.hpp"
 #include "omni/msg/mocap_pose_check.hpp"
@@ -12,11 +13,20 @@ namespace Status = px4_msgs::msg::VehicleStatus_Constants;
 }  // namespace
 
 std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
-                                                 std::uint64_t last_timestamp_us) {
+                                                 msg::StampOrder& order) {
   if (s.timestamp == 0) return "sensor_combined timestamp is 0";
-  if (s.timestamp <= last_timestamp_us) {
-    return "sensor_combined timestamp " + std::to_string(s.timestamp) + " does not advance past " +
-           std::to_string(last_timestamp_us);
+  if (s.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
+    return "sensor_combined timestamp " + std::to_string(s.timestamp) + " is absurd";
+  }
+  switch (order.judge(s.timestamp * 1000)) {
+    case msg::StampOrder::Verdict::kInOrder:
+      break;
+    case msg::StampOrder::Verdict::kNotAfter:
+      return "sensor_combined timestamp " + std::to_string(s.timestamp) +
+             " does not advance past " + std::to_string(order.last_ns() / 1000);
+    case msg::StampOrder::Verdict::kJumpedAhead:
+      return "sensor_combined timestamp " + std::to_string(s.timestamp) +
+             " jumped too far ahead of " + std::to_string(order.last_ns() / 1000);
   }
   if (!finite3(s.gyro_rad)) return "sensor_combined gyro_rad is not finite";
   if (!finite3(s.accelerometer_m_s2)) return "sensor_combined accelerometer_m_s2 is not finite";

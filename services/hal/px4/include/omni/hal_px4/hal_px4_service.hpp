@@ -120,7 +120,7 @@ class HalPx4Service {
   runtime::RateLimitedLog reject_log_;
   runtime::RateLimitedLog input_log_;
   runtime::StallReport stall_report_{"hal-px4", "the graph by the command deadline"};
-  std::uint64_t last_sensor_us_ = 0;
+  msg::StampOrder sensor_order_{/*equal_allowed=*/false};
   // Lockstep bookkeeping.
   std::uint64_t data_now_ns_ = 0;
   std::uint64_t last_mocap_seq_ = 0;
