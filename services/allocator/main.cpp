@@ -9,6 +9,7 @@
 #include "omni/allocator/allocator_registry.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"

@@ -7,6 +7,7 @@
 #include "omni/controller/lockstep_gate.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/schema.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/data_path.hpp"
 #include "omni/runtime/logging.hpp"

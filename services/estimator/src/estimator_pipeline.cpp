@@ -1,6 +1,5 @@
 #include "omni/estimator/estimator_pipeline.hpp"
 
-#include <algorithm>
 #include <array>
 
 #include "omni/msg/stamp_rules.hpp"
@@ -178,8 +177,9 @@ void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sin
   } else if (!imu_order_.started()) {
     // Before the first imu nothing tells a wrong clock's pose from a good one, and the filter
     // would hold every later pose to it: they wait, in arrival order, to be judged by that imu.
-    // As many wait as the filter queues, and as in its queue the oldest goes first.
-    if (poses_before_imu_.size() >= std::max<std::size_t>(config_.filter.pending_poses, 1)) {
+    // As many wait as the filter queues (at least one, by its config), and as in its queue the
+    // oldest goes first: not a bad pose, only one too many to wait, so not counted as refused.
+    if (poses_before_imu_.size() >= config_.filter.pending_poses) {
       poses_before_imu_.erase(poses_before_imu_.begin());
     }
     poses_before_imu_.push_back(pose_input(pose));

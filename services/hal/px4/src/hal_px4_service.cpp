@@ -233,21 +233,22 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   plausibility_.on_sensor_combined(s);
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kImplausible) return;
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
-  // After a silence as long as the link's timeout PX4 may have rebooted (from the ground station,
-  // after a parameter change), its clock with it: the next sample starts the order again, and a
-  // clock that went back is learnt again, where before every later sample was refused as old.
+  // A clock gone back after a silence as long as the link's timeout is PX4 rebooted (from the
+  // ground station, after a parameter change): the order starts again and PX4's clock is learnt
+  // again, where before every later sample was refused as old. A stamp gone forward keeps the
+  // order, so one from the far future still needs the samples after it to agree.
   if (!options_.lockstep && sensor_heard_ns_ != 0 &&
       now > sensor_heard_ns_ + options_.link.status_timeout_ns) {
     const std::uint64_t last_us = sensor_order_.last_ns() / 1000;
     if (s.timestamp != 0 && s.timestamp < last_us) {
       clock_.on_px4_restart();
       battery_.on_px4_restart();
+      sensor_order_.restart();
       spdlog::warn(
-          "sensor_combined timestamp went back {:.1f} s after {} ms of silence: PX4 "
+          "sensor_combined timestamp went back {:.1f} s after {} ms without a sample taken: PX4 "
           "restarted, its clock is learnt again",
           static_cast<double>(last_us - s.timestamp) * 1e-6, (now - sensor_heard_ns_) / 1'000'000);
     }
-    sensor_order_.restart();
   }
   if (const auto bad = check_sensor_combined(s, sensor_order_)) return reject_input(*bad);
   sensor_order_.take(s.timestamp * 1000);

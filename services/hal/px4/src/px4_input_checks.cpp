@@ -18,6 +18,14 @@ std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::Sens
   if (s.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
     return "sensor_combined timestamp " + std::to_string(s.timestamp) + " is absurd";
   }
+  if (!finite3(s.gyro_rad)) return "sensor_combined gyro_rad is not finite";
+  if (!finite3(s.accelerometer_m_s2)) return "sensor_combined accelerometer_m_s2 is not finite";
+  // +-2000 deg/s and +-16 g bound every IMU PX4 supports.
+  if (norm3(s.gyro_rad) > 60.0) return "sensor_combined gyro_rad beyond any IMU's range";
+  if (norm3(s.accelerometer_m_s2) > 400.0) {
+    return "sensor_combined accelerometer_m_s2 beyond any IMU's range";
+  }
+  // Last, so that a sample bad in its values is no vote for a jump its stamp makes.
   switch (order.judge(s.timestamp * 1000)) {
     case msg::StampOrder::Verdict::kInOrder:
       break;
@@ -27,13 +35,6 @@ std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::Sens
     case msg::StampOrder::Verdict::kJumpedAhead:
       return "sensor_combined timestamp " + std::to_string(s.timestamp) +
              " jumped too far ahead of " + std::to_string(order.last_ns() / 1000);
-  }
-  if (!finite3(s.gyro_rad)) return "sensor_combined gyro_rad is not finite";
-  if (!finite3(s.accelerometer_m_s2)) return "sensor_combined accelerometer_m_s2 is not finite";
-  // +-2000 deg/s and +-16 g bound every IMU PX4 supports.
-  if (norm3(s.gyro_rad) > 60.0) return "sensor_combined gyro_rad beyond any IMU's range";
-  if (norm3(s.accelerometer_m_s2) > 400.0) {
-    return "sensor_combined accelerometer_m_s2 beyond any IMU's range";
   }
   return std::nullopt;
 }

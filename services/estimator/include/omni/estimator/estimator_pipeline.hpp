@@ -13,7 +13,9 @@
 // Only the imu, the HAL's own stream, moves the pipeline to a new clock_id (DESIGN.md §2): a
 // pose on another clock (a second mocap source, a process left from another run) is refused,
 // not taken as a new time base that would restart the filter in flight. The newest such pose
-// is kept, for a new HAL whose first pose overtakes its first imu.
+// is kept, for a new HAL whose first pose overtakes its first imu. Poses on the imu's clock that
+// come before its first imu wait for it (as many as the filter queues), and that imu judges
+// them: nothing before it could tell a wrong clock's pose from a good one.
 //
 // estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
 // in lockstep and costs nothing per sample.

@@ -17,8 +17,9 @@ namespace omni::hal_px4 {
 // Per-sample checks of what PX4 sends, after the connect-time plausibility
 // verdict: a bad sample is rejected (counted, logged at a limited rate) and
 // never reaches the graph. Each returns why a sample is bad, or nothing.
-// `order` holds the timestamps taken so far (PX4's us as ns); it is judged here, not moved, so
-// one timestamp from the far future (corrupt) is refused instead of making every later one old.
+// `order` holds the timestamps taken so far (PX4's us as ns). It is judged here, which counts a
+// jump towards its confirmation, and never taken: the caller takes what it accepts. So one
+// timestamp from the far future (corrupt) is refused instead of making every later one old.
 std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
                                                  msg::StampOrder& order);
 std::optional<std::string> check_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s);
