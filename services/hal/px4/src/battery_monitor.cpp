@@ -1,9 +1,9 @@
 #include "omni/hal_px4/battery_monitor.hpp"
 
 #include <cmath>
-#include <limits>
 
 #include "omni/hal_px4/actuator_mapping.hpp"
+#include "omni/hal_px4/px4_clock.hpp"
 
 namespace omni::hal_px4 {
 
@@ -13,16 +13,14 @@ std::optional<std::string> BatteryMonitor::on_status(const px4_msgs::msg::dds_::
   if (!std::isfinite(b.voltage_v) || b.voltage_v < 0.f || b.voltage_v > 100.f) {
     return "battery_status voltage_v " + std::to_string(b.voltage_v);
   }
-  if (b.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
-    return std::string("battery_status timestamp absurd");
-  }
+  const auto stamp_ns = px4_stamp_ns(b.timestamp);
+  if (!stamp_ns) return std::string("battery_status timestamp absurd");
   if (!known_) order_.restart();
-  const std::uint64_t stamp_ns = b.timestamp * 1000;
   if (const char* bad =
-          msg::stamp_reason(order_.judge(stamp_ns), "timestamp not after the previous one")) {
+          msg::stamp_reason(order_.judge(*stamp_ns), "timestamp not after the previous one")) {
     return std::string("battery_status ") + bad;
   }
-  order_.take(stamp_ns);
+  order_.take(*stamp_ns);
   voltage_v_ = b.voltage_v;
   remaining_ =
       std::isfinite(b.remaining) && b.remaining >= 0.f && b.remaining <= 1.f ? b.remaining : -1.0;

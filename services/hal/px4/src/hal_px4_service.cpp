@@ -251,7 +251,7 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
     }
   }
   if (const auto bad = check_sensor_combined(s, sensor_order_)) return reject_input(*bad);
-  sensor_order_.take(s.timestamp * 1000);
+  sensor_order_.take(*px4_stamp_ns(s.timestamp));  // checked above
   sensor_heard_ns_ = now;
   clock_.on_arrival(s.timestamp, now);
   if (options_.lockstep) {

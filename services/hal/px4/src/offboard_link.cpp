@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <limits>
-
+#include "omni/hal_px4/px4_clock.hpp"
 #include "omni/msg/health.hpp"
 #include "omni/runtime/command_ack.hpp"
 
@@ -197,17 +196,15 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
 
 const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s,
                                             std::uint64_t now_ns, Outbox& out) {
-  if (s.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
-    return "vehicle_status timestamp absurd";
-  }
+  const auto stamp_ns = px4_stamp_ns(s.timestamp);
+  if (!stamp_ns) return "vehicle_status timestamp absurd";
   // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it.
   if (!link_ok(now_ns)) status_order_.restart();
-  const std::uint64_t stamp_ns = s.timestamp * 1000;
-  if (const char* bad = msg::stamp_reason(status_order_.judge(stamp_ns),
+  if (const char* bad = msg::stamp_reason(status_order_.judge(*stamp_ns),
                                           "vehicle_status timestamp before the previous one")) {
     return bad;
   }
-  status_order_.take(stamp_ns);
+  status_order_.take(*stamp_ns);
   have_status_ = true;
   last_status_ns_ = now_ns;
   const bool was_armed = armed_;

@@ -1,9 +1,9 @@
 #include "omni/hal_px4/px4_input_checks.hpp"
 
 #include <cmath>
-#include <limits>
 
 #include "float_triad.hpp"
+#include "omni/hal_px4/px4_clock.hpp"
 #include "omni/msg/mocap_pose_check.hpp"
 
 namespace omni::hal_px4 {
@@ -15,9 +15,8 @@ namespace Status = px4_msgs::msg::VehicleStatus_Constants;
 std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
                                                  msg::StampOrder& order) {
   if (s.timestamp == 0) return "sensor_combined timestamp is 0";
-  if (s.timestamp > std::numeric_limits<std::uint64_t>::max() / 1000) {
-    return "sensor_combined timestamp " + std::to_string(s.timestamp) + " is absurd";
-  }
+  const auto stamp_ns = px4_stamp_ns(s.timestamp);
+  if (!stamp_ns) return "sensor_combined timestamp " + std::to_string(s.timestamp) + " is absurd";
   if (!finite3(s.gyro_rad)) return "sensor_combined gyro_rad is not finite";
   if (!finite3(s.accelerometer_m_s2)) return "sensor_combined accelerometer_m_s2 is not finite";
   // +-2000 deg/s and +-16 g bound every IMU PX4 supports.
@@ -26,7 +25,7 @@ std::optional<std::string> check_sensor_combined(const px4_msgs::msg::dds_::Sens
     return "sensor_combined accelerometer_m_s2 beyond any IMU's range";
   }
   // Last, so that a sample bad in its values is no vote for a jump its stamp makes.
-  switch (order.judge(s.timestamp * 1000)) {
+  switch (order.judge(*stamp_ns)) {
     case msg::StampOrder::Verdict::kInOrder:
       break;
     case msg::StampOrder::Verdict::kNotAfter:

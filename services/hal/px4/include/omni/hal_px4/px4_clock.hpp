@@ -2,10 +2,19 @@
 #define OMNI_HAL_PX4_PX4_CLOCK_HPP
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 
 #include "px4_msgs/msg/TimesyncStatus.hpp"
 
 namespace omni::hal_px4 {
+
+// A PX4 stamp (us since its boot) in ns, as the graph's stamp rules take it, or nothing when no
+// clock could read it (it would overflow).
+inline std::optional<std::uint64_t> px4_stamp_ns(std::uint64_t px4_us) {
+  if (px4_us > std::numeric_limits<std::uint64_t>::max() / 1000) return std::nullopt;
+  return px4_us * 1000;
+}
 
 // PX4 stamps in microseconds since its boot (hrt_absolute_time); the graph
 // runs on CLOCK_MONOTONIC ns (DESIGN.md §2). Two ways to relate them:
