@@ -13,7 +13,7 @@ add_library(omni_estimator STATIC
   src/natnet/natnet_decoder.cpp
   src/natnet/natnet_packets.cpp)
 target_include_directories(omni_estimator PUBLIC include)
-target_link_libraries(omni_estimator PUBLIC omni_msg Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)
+target_link_libraries(omni_estimator PUBLIC omni_msg Eigen3::Eigen Threads::Threads PRIVATE omni_model yaml-cpp)
 
 add_executable(omni-estimator main.cpp)
 target_link_libraries(omni-estimator PRIVATE omni_estimator omni_runtime omni_ros2_msgs)

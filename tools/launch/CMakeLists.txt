@@ -9,7 +9,7 @@ add_library(omni_launch_spec STATIC
   src/overrides.cpp
   src/binary_search.cpp)
 target_include_directories(omni_launch_spec PUBLIC include)
-target_link_libraries(omni_launch_spec PUBLIC yaml-cpp)
+target_link_libraries(omni_launch_spec PUBLIC yaml-cpp PRIVATE omni_model)
 
 # The build tree's service directories, so a build runs its graphs without
 # installing; an installed omni-launch finds its siblings first.

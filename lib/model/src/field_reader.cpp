@@ -92,6 +92,25 @@ bool is_quoted_string(const YAML::Node& node) {
   return node.Tag() == "!" || node.Tag() == "tag:yaml.org,2002:str";
 }
 
+std::optional<double> plain_number(const YAML::Node& node) {
+  double value = 0.0;
+  if (!node.IsScalar() || is_quoted_string(node) || !YAML::convert<double>::decode(node, value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+std::optional<long long> plain_integer(const YAML::Node& node) {
+  if (!node.IsScalar() || is_quoted_string(node) || !is_integer_text(node.Scalar())) {
+    return std::nullopt;
+  }
+  try {
+    return std::stoll(node.Scalar());
+  } catch (const std::out_of_range&) {
+    return std::nullopt;
+  }
+}
+
 std::string format_vector(const Eigen::Vector3d& value) {
   std::string out = "[";
   out += format_number(value.x());
@@ -181,12 +200,10 @@ YAML::Node FieldReader::required(const YAML::Node& map, std::string_view key,
 }
 
 double FieldReader::number(const YAML::Node& node, const std::string& field) const {
-  double value = 0.0;
-  if (!node.IsScalar() || is_quoted_string(node) || !YAML::convert<double>::decode(node, value)) {
-    fail(field, "must be a number, got " + describe_node(node));
-  }
-  if (!std::isfinite(value)) fail(field, "must be a finite number, got " + node.Scalar());
-  return value;
+  const std::optional<double> value = plain_number(node);
+  if (!value) fail(field, "must be a number, got " + describe_node(node));
+  if (!std::isfinite(*value)) fail(field, "must be a finite number, got " + node.Scalar());
+  return *value;
 }
 
 double FieldReader::number_in(const YAML::Node& node, const std::string& field,
@@ -199,14 +216,12 @@ double FieldReader::number_in(const YAML::Node& node, const std::string& field,
 }
 
 long long FieldReader::integer(const YAML::Node& node, const std::string& field) const {
-  if (!node.IsScalar() || is_quoted_string(node) || !is_integer_text(node.Scalar())) {
-    fail(field, "must be an integer, got " + describe_node(node));
-  }
-  try {
-    return std::stoll(node.Scalar());
-  } catch (const std::out_of_range&) {
+  const std::optional<long long> value = plain_integer(node);
+  if (value) return *value;
+  if (node.IsScalar() && !is_quoted_string(node) && is_integer_text(node.Scalar())) {
     fail(field, "integer out of range, got " + node.Scalar());
   }
+  fail(field, "must be an integer, got " + describe_node(node));
 }
 
 long long FieldReader::integer_in(const YAML::Node& node, const std::string& field, long long lo,

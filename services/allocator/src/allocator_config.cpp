@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "omni/allocator/allocator_registry.hpp"
+#include "omni/model/field_reader.hpp"
 
 namespace omni::allocator {
 
@@ -45,14 +47,10 @@ PipelineOptions parse_allocator_config(const std::string& yaml_text, const std::
       }
       options.allocator = name;
     } else if (key == "blend_window_s") {
-      double s = 0.0;
-      try {
-        s = value.as<double>();
-      } catch (const YAML::Exception&) {
-        fail(origin, key, "expected a number of seconds");
-      }
-      if (!(s >= 0.0 && s <= 1.0)) fail(origin, key, "must be within [0, 1] s");
-      options.blend_window_s = s;
+      const std::optional<double> s = model::detail::plain_number(value);
+      if (!s) fail(origin, key, "expected a number of seconds");
+      if (!(*s >= 0.0 && *s <= 1.0)) fail(origin, key, "must be within [0, 1] s");
+      options.blend_window_s = *s;
     } else {
       fail(origin, key, "unknown key (known: allocator, blend_window_s)");
     }

@@ -5,9 +5,11 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "omni/model/field_reader.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
 namespace omni::controller {
@@ -121,17 +123,15 @@ void walk(const YAML::Node& node, const std::string& prefix, ControllerConfig& c
       }
       continue;
     }
-    double value = 0.0;
-    try {
-      value = kv.second.as<double>();
-    } catch (const YAML::Exception&) {
-      throw ConfigError(origin + ": " + key + ": expected a number, got '" +
-                        kv.second.as<std::string>() + "'");
+    const std::optional<double> value = model::detail::plain_number(kv.second);
+    if (!value) {
+      throw ConfigError(origin + ": " + key + ": expected a number, got " +
+                        model::detail::describe_node(kv.second));
     }
     try {
       // The relations between parameters are checked once the whole file is read: checked as
       // each key is read, they would depend on the order of the keys.
-      assign_param(config, key, value);
+      assign_param(config, key, *value);
     } catch (const ConfigError& e) {
       throw ConfigError(origin + ": " + e.what());
     }

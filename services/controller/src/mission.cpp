@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "omni/model/field_reader.hpp"
 #include "omni/msg/trajectory_setpoint.hpp"
 
 namespace omni::controller {
@@ -34,12 +36,9 @@ struct Reader {
     }
   }
   double number(const YAML::Node& n, const std::string& field, double lo, double hi) const {
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, "expected a number");
-    }
+    const std::optional<double> read = model::detail::plain_number(n);
+    if (!read) fail(field, "expected a number");
+    const double v = *read;
     if (!std::isfinite(v)) fail(field, "must be finite");
     if (v < lo || v > hi) {
       std::ostringstream s;

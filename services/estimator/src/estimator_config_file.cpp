@@ -8,9 +8,12 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "omni/model/field_reader.hpp"
 
 namespace omni::estimator {
 namespace {
@@ -48,9 +51,15 @@ void read_section(const YAML::Node& root, const std::string& section, const Sett
 
 // Every real-valued setting is a positive quantity; `max` keeps the derived nanosecond figures
 // within 64 bits.
+double number(const YAML::Node& n) {
+  const std::optional<double> v = model::detail::plain_number(n);
+  if (!v) throw std::domain_error("must be a number, got " + model::detail::describe_node(n));
+  return *v;
+}
+
 auto real(double& out, double scale = 1.0, double max = 1e12) {
   return [&out, scale, max](const YAML::Node& n) {
-    const double v = n.as<double>();
+    const double v = number(n);
     if (!(std::isfinite(v) && v > 0.0 && v <= max)) {
       std::ostringstream why;
       why << "must be finite, > 0 and <= " << max << " (got " << v << ")";
@@ -61,7 +70,7 @@ auto real(double& out, double scale = 1.0, double max = 1e12) {
 }
 auto bounded(double& out, double lo, double hi) {
   return [&out, lo, hi](const YAML::Node& n) {
-    const double v = n.as<double>();
+    const double v = number(n);
     if (!(std::isfinite(v) && v >= lo && v <= hi)) {
       std::ostringstream why;
       why << "must be within [" << lo << ", " << hi << "] (got " << v << ")";
@@ -73,7 +82,11 @@ auto bounded(double& out, double lo, double hi) {
 template <class T>
 auto whole(T& out) {
   return [&out](const YAML::Node& n) {
-    const auto v = n.as<long long>();
+    const std::optional<long long> read = model::detail::plain_integer(n);
+    if (!read) {
+      throw std::domain_error("must be a whole number, got " + model::detail::describe_node(n));
+    }
+    const long long v = *read;
     if (v < 0) throw std::domain_error("must not be negative (got " + std::to_string(v) + ")");
     if (static_cast<unsigned long long>(v) > std::numeric_limits<T>::max()) {
       throw std::domain_error("too large (got " + std::to_string(v) + ")");

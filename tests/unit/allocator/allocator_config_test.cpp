@@ -39,6 +39,9 @@ TEST(AllocatorConfig, ErrorsNameTheField) {
             std::string::npos);
   EXPECT_NE(error_of("blend_window_s: 3\n").find("blend_window_s"), std::string::npos);
   EXPECT_NE(error_of("blend_window_s: soon\n").find("blend_window_s"), std::string::npos);
+  // YAML says a quoted number is text.
+  EXPECT_NE(error_of("blend_window_s: \"0.1\"\n").find("blend_window_s: expected a number"),
+            std::string::npos);
   EXPECT_NE(error_of("alocator: constrained\n").find("alocator: unknown key"), std::string::npos);
   EXPECT_NE(error_of("allocator: constrained\nallocator: conventional\n")
                 .find("allocator: duplicate key"),

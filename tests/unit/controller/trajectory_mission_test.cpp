@@ -151,6 +151,13 @@ TEST(Mission, BadFilesAreRejectedNamingTheField) {
   expect_mission_error("frame: takeoff\nspeed_max_m_s: inf\naccel_max_m_s2: 1\nwaypoints: []\n",
                        "speed_max_m_s");
   expect_mission_error("frame: nowhere\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n", "frame: expected");
+  // YAML says a quoted number is text.
+  expect_mission_error(head + "waypoints:\n  - {position_ned_m: [1, \"0\", -1]}\n",
+                       "waypoints[0].position_ned_m: expected a number");
+  expect_mission_error(
+      "frame: takeoff\nspeed_max_m_s: '1'\naccel_max_m_s2: 1\nwaypoints:\n"
+      "  - {position_ned_m: [1, 0, -1]}\n",
+      "speed_max_m_s: expected a number");
   expect_mission_error("{{{", "not valid YAML");
   // A list or a map where a word goes names the field, not only yaml-cpp's line and column.
   const std::string limits = "speed_max_m_s: 1\naccel_max_m_s2: 1\n";
@@ -216,6 +223,8 @@ TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
   expect_config_error("velocity: {xy_p: -2}", "velocity.xy_p: must be within");
   expect_config_error("velocity: {xy_q: 1}", "velocity.xy_q: unknown parameter");
   expect_config_error("rate: {roll: {p: fast}}", "rate.roll.p: expected a number");
+  expect_config_error("rate: {roll: {p: \"0.15\"}}",
+                      "rate.roll.p: expected a number, got the string \"0.15\"");
   expect_config_error("control_mode: sideways", "control_mode: expected omni or conventional");
   expect_config_error("failsafe: {degraded_hold_after_s: 3, degraded_land_after_s: 1}",
                       "degraded_land_after_s");

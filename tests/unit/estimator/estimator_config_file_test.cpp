@@ -94,5 +94,20 @@ TEST(EstimatorConfigFile, ErrorsNameTheFilesOwnKeyAndNothingWraps) {
   EXPECT_NE(lead.find("status.max_pose_lead_s"), std::string::npos) << lead;
 }
 
+// YAML says a quoted "2.5" is text; a file that quotes a number has most likely put a string
+// where it meant something else, and is told so rather than read.
+TEST(EstimatorConfigFile, AQuotedNumberIsRefusedAsText) {
+  const std::string real = error_of("filter:\n  lost_after_s: \"2.5\"\n");
+  EXPECT_NE(real.find("filter.lost_after_s: must be a number, got the string \"2.5\""),
+            std::string::npos)
+      << real;
+  const std::string whole = error_of("filter:\n  history_length: '64'\n");
+  EXPECT_NE(whole.find("filter.history_length: must be a whole number, got the string \"64\""),
+            std::string::npos)
+      << whole;
+  const std::string rate = error_of("status:\n  rate_hz: \"20\"\n");
+  EXPECT_NE(rate.find("status.rate_hz: must be a number"), std::string::npos) << rate;
+}
+
 }  // namespace
 }  // namespace omni::estimator

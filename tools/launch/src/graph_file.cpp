@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "omni/launch/cpu_list.hpp"
 #include "omni/launch/start_order.hpp"
+#include "omni/model/field_reader.hpp"
 
 namespace omni::launch {
 
@@ -114,10 +116,11 @@ class Fields {
   void number(const std::string& key, double& out, double lo, double hi) {
     const YAML::Node n = get(key);
     if (!n) return;
-    double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
-      throw error(key, "expected a number, got '" + scalar_text(n) + "'");
+    const std::optional<double> read = model::detail::plain_number(n);
+    if (!read || !std::isfinite(*read)) {
+      throw error(key, "expected a number, got " + model::detail::describe_node(n));
     }
+    const double v = *read;
     if (v < lo || v > hi) {
       std::ostringstream s;
       s << "must be in [" << lo << ", " << hi << "], got " << v;
@@ -128,21 +131,20 @@ class Fields {
   void integer(const std::string& key, int& out, int lo, int hi) {
     const YAML::Node n = get(key);
     if (!n) return;
-    int v = 0;
-    if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
-      throw error(key, "expected an integer, got '" + scalar_text(n) + "'");
-    }
-    if (v < lo || v > hi) {
+    const std::optional<long long> v = model::detail::plain_integer(n);
+    if (!v) throw error(key, "expected an integer, got " + model::detail::describe_node(n));
+    if (*v < lo || *v > hi) {
       throw error(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                           std::to_string(v));
+                           std::to_string(*v));
     }
-    out = v;
+    out = static_cast<int>(*v);
   }
   void boolean(const std::string& key, bool& out) {
     const YAML::Node n = get(key);
     if (!n) return;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, out)) {
-      throw error(key, "expected true or false, got '" + scalar_text(n) + "'");
+    if (!n.IsScalar() || model::detail::is_quoted_string(n) ||
+        !YAML::convert<bool>::decode(n, out)) {
+      throw error(key, "expected true or false, got " + model::detail::describe_node(n));
     }
   }
   void one_of(const std::string& key, std::string& out, const std::set<std::string>& allowed) {
@@ -198,9 +200,6 @@ class Fields {
   const EnvLookup& env() const { return env_; }
 
  private:
-  static std::string scalar_text(const YAML::Node& n) {
-    return n.IsScalar() ? n.Scalar() : std::string("(not a scalar)");
-  }
   YAML::Node node_;
   std::string path_;
   const EnvLookup& env_;

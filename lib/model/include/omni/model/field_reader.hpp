@@ -5,6 +5,7 @@
 // (vehicle, scenario, ...) uses it, so all of them report "<file>: <field>: <reason>".
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -25,6 +26,11 @@ std::string format_vector(const Eigen::Vector3d& value);  // "[x, y, z]"
 std::string lowercase(std::string_view text);
 // A quoted or !!str scalar: YAML says it is text, even when it looks like a number.
 bool is_quoted_string(const YAML::Node& node);
+// The number a plain scalar holds, or nothing. yaml-cpp's own as<double>() also reads a quoted
+// "1.5", which YAML says is text; every config file reads its numbers here so that none takes it.
+std::optional<double> plain_number(const YAML::Node& node);
+// The integer a plain scalar holds, or nothing (other text, or past 64 bits).
+std::optional<long long> plain_integer(const YAML::Node& node);
 
 // An interval of accepted values; either end may be open or infinite.
 struct Range {
