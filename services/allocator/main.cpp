@@ -96,17 +96,21 @@ int main(int argc, char** argv) {
       if (refusal) ack_pub.write(*refusal);
       return;
     }
+    bool bad_request = false;
     const auto ack = runtime::answer_command(
         cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
           if (c.kind != msg::CMD_SET_ALLOCATOR) return msg::ACK_UNSUPPORTED;
-          return pipeline.request_swap(c.text.view(), reason);
+          const std::uint8_t result = pipeline.request_swap(c.text.view(), reason);
+          bad_request = !pipeline.has_allocator(c.text.view());
+          if (bad_request) commands.count_bad_request(c, reason);
+          return result;
         });
     if (!ack) return;
     ack_pub.write(*ack);
     // A sender that repeats a refused swap gets its answer every time, the log at a bounded rate.
     if (ack->result == msg::ACK_ACCEPTED) {
       spdlog::info("set allocator '{}': accepted ({})", cmd.text.view(), ack->reason.view());
-    } else {
+    } else if (!bad_request) {  // logged where it was counted
       refusal_log.warn("set allocator '{}': refused ({})", cmd.text.view(), ack->reason.view());
     }
   });

@@ -159,15 +159,18 @@ int main(int argc, char** argv) {
       return;
     }
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
+    const std::uint64_t rejected_before = ctl.rejected_inputs();
     const auto ack = runtime::answer_command(cmd, svc.name(), judge);
     // Likewise what a command changed goes out before its ack.
     if (ctl.status_dirty()) status_pub.write(ctl.publish_status());
+    // A bad request is counted and logged as a rejected input (after_input), not again here.
+    const bool bad_request = ctl.rejected_inputs() != rejected_before;
     if (ack) {
       ack_pub.write(*ack);
       last_ack = ack;
       // The ack carries the reason to the sender; the log keeps it for the flight's record, at
       // a bounded rate, so a sender that repeats a refused command cannot flood it.
-      if (ack->result == msg::ACK_REJECTED) {
+      if (ack->result == msg::ACK_REJECTED && !bad_request) {
         refusal_log.warn("command (kind {}) refused in {}: {}", cmd.kind, ctl.describe(),
                          ack->reason.view());
       }

@@ -170,6 +170,17 @@ class GraphBadInput : public ::testing::TestWithParam<const char*> {
     };
   }
 
+  // Well formed, but asking for what cannot be.
+  std::function<void()> bad_request(const char* service, std::uint8_t kind, double param,
+                                    const char* text) {
+    return [this, service, kind, param, text] {
+      msg::Command c = runtime::make_command(++bad_command_id_, "bad-input-test", service, kind);
+      c.param[0] = param;
+      c.text.assign(text);
+      command_pub_.write(c);
+    };
+  }
+
   template <class T, class F>
   void tap(const bus::Topic<T>& topic, F f) {
     subs_.push_back(node_.subscribe(topic, std::move(f)));
@@ -262,6 +273,14 @@ TEST_P(GraphBadInput, EveryServiceRefusesCountsAndSaysWhatWasWrongAndGoesOn) {
        malformed_command("controller", msg::CMD_LAND)},
       {"an allocator swap with a NaN parameter", "allocator", "refused: a parameter is not finite",
        malformed_command("allocator", msg::CMD_SET_ALLOCATOR)},
+      {"a gain set below its range", "controller",
+       "rejected command: velocity.xy_p: must be within",
+       bad_request("controller", msg::CMD_SET_PARAM, -5.0, "velocity.xy_p")},
+      {"a swap to an allocator there is not", "allocator", "refused: unknown allocator 'magic'",
+       bad_request("allocator", msg::CMD_SET_ALLOCATOR, 0.0, "magic")},
+      {"a run-until stamp before the simulation began", "hal-sim",
+       "refused: run-until stamp is before the simulation's start",
+       bad_request("hal-sim", msg::CMD_SIM_RUN_UNTIL, 1.0, "")},
       {"mocap_pose with a NaN position", "estimator", "rejected mocap_pose: position not finite",
        spoiled(latest_.pose, pose_pub_, [](auto& m) { m.position_ned_m[0] = kNan; })},
       {"mocap_pose with a quaternion of norm 2", "estimator",

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "graph_fixture.hpp"
@@ -333,7 +334,11 @@ TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
     max_offset_m = std::max(
         max_offset_m, std::hypot(t.position_ned_m[0], t.position_ned_m[1], t.position_ned_m[2]));
   });
-  ASSERT_TRUE(spin_until([&] { return heard; }, 20s, node)) << g.logs();
+  std::optional<msg::Health> health;
+  node.subscribe(bus::topics::health, [&](const msg::Health& h) {
+    if (h.service.view() == "hal-sim") health = h;
+  });
+  ASSERT_TRUE(spin_until([&] { return heard && health; }, 20s, node)) << g.logs();
   const auto omnictl = [&](std::vector<std::string> a) {
     std::vector<std::string> argv{kOmnictl, "--domain", std::to_string(test_domain()),
                                   "actuator-test", "--props-off"};
@@ -372,9 +377,14 @@ TEST(HalSimRealtime, OmnictlActuatorTestMovesOneActuatorWithThePropsOff) {
   for (std::size_t i : {0u, 2u, 3u}) EXPECT_EQ(max_tilt[i], 0.0) << "servo " << i;
   EXPECT_EQ(max_offset_m, 0.0) << "props off: nothing pushed the vehicle";
 
+  // Asking for what cannot be is a bad input: counted in the HAL's health and logged there.
+  const std::uint64_t rejected_before = health->rejected_inputs;
   const auto beyond = omnictl({"servo", "1", "60", "--timeout", "5"});
   EXPECT_EQ(beyond.first, 1) << beyond.second;
   EXPECT_NE(beyond.second.find("servo range"), std::string::npos) << beyond.second;
+  EXPECT_TRUE(spin_until([&] { return health->rejected_inputs > rejected_before; }, 5s, node))
+      << g.logs();
+  EXPECT_NE(g.logs().find("refused: tilt beyond the servo range"), std::string::npos) << g.logs();
 }
 
 TEST(HalSimFlags, BadSettingsStopItWithTheReason) {

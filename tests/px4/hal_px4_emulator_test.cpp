@@ -442,8 +442,14 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   ASSERT_NO_FATAL_FAILURE(rig.reboot_emulator(1500ms));  // up 5 s after its boot
   const std::uint64_t rebooted_at = runtime::monotonic_ns();
   ASSERT_GT(rebooted_at, before);
-  EXPECT_TRUE(
-      rig.spin_until([&] { return rig.imu->hdr.stamp_ns > rebooted_at && rig.status->ready; }, 20s))
+  // The rebooted PX4 heard none of the heartbeat sent before it, so the HAL says it is not ready
+  // until PX4 has heard a second of it: an arm before would go to PX4 and be refused there.
+  ASSERT_TRUE(rig.spin_until([&] { return rig.imu->hdr.stamp_ns > rebooted_at; }, 20s))
+      << rig.logs();
+  const auto imu_again = std::chrono::steady_clock::now();
+  EXPECT_TRUE(rig.spin_until([&] { return rig.status->ready; }, 20s)) << rig.logs();
+  EXPECT_GE(std::chrono::steady_clock::now() - imu_again, 800ms)
+      << "ready before the rebooted PX4 heard a second of heartbeat\n"
       << rig.logs();
   // Time sync taken again after the arrival's first mapping, so both were seen.
   const auto timesync_lines = [&] {
@@ -461,6 +467,7 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   EXPECT_EQ(went_back, 0) << "imu stamps mapped with the clock PX4 had before its reboot";
   EXPECT_NE(rig.hal->output().find("PX4 restarted, its clock is learnt again"), std::string::npos)
       << rig.logs();
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
 }
 
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this
@@ -485,6 +492,17 @@ TEST(HalPx4Emulator, AMalformedCommandIsRefusedCountedAndNotSentToPx4) {
   EXPECT_FALSE(rig.status->armed);
   EXPECT_NE(rig.hal->output().find("refused: a parameter is not finite"), std::string::npos)
       << rig.logs();
+
+  // Well formed, but asking for what cannot be (an actuator test of no duration): as bad an
+  // input, counted the same way, and nothing goes to PX4.
+  const std::uint64_t rejected_then = health->rejected_inputs;
+  const auto test_ack = rig.command(msg::CMD_ACTUATOR_TEST, 20s, 0.5);
+  ASSERT_TRUE(test_ack.has_value()) << rig.logs();
+  EXPECT_EQ(test_ack->result, msg::ACK_REJECTED);
+  EXPECT_EQ(test_ack->reason.view(), "duration must be in (0, 10] s");
+  EXPECT_TRUE(rig.spin_until([&] { return health->rejected_inputs > rejected_then; }, 5s))
+      << rig.logs();
+  EXPECT_EQ(rig.commands.size(), sent_before) << "a vehicle_command went to PX4";
 }
 
 // An IMU that goes silent while PX4 still reports its status: the graph has no imu, so the HAL

@@ -61,7 +61,9 @@ struct Fixture {
   }
   // Past the heartbeat's warm-up, with PX4 disarmed in position mode: an arm may start.
   void ready() {
-    advance(1200 * kMs);
+    advance(600 * kMs);
+    link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
+    advance(600 * kMs);
     link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
   }
   // One tick of the caller's timer at `at`, however late it comes.
@@ -92,7 +94,45 @@ TEST(OffboardLink, ArmBeforeOneSecondOfHeartbeatIsRefused) {
   std::string reason;
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
   EXPECT_NE(reason.find("more than 1 s"), std::string::npos) << reason;
+  EXPECT_EQ(f.link.not_ready(f.t), reason) << "hal_status's ready says what the arm says";
   EXPECT_TRUE(f.out.commands.empty());
+}
+
+// A rebooted PX4 heard none of the heartbeat sent before: an arm then would go to PX4 and be
+// refused there (TEMPORARILY_REJECTED). The HAL is not ready until PX4 has heard it long enough.
+TEST(OffboardLink, APx4RebootRunsTheHeartbeatWarmUpAgain) {
+  Fixture f;
+  for (int i = 0; i < 20; ++i) f.ready();
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+  f.link.on_px4_restart(f.t);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.advance(500 * kMs);
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("heartbeat has run 0.50 s"), std::string::npos) << reason;
+  EXPECT_EQ(f.link.not_ready(f.t), reason);
+  EXPECT_TRUE(f.out.commands.empty()) << "an arm went to a PX4 that would refuse it";
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.advance(700 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+  f.arm();
+}
+
+// Cut off for as long as the link's timeout (the agent or the serial link down), PX4 heard none
+// of the heartbeat either, and wants a second of it again before offboard.
+TEST(OffboardLink, ALinkLostForItsTimeoutRunsTheHeartbeatWarmUpAgain) {
+  Fixture f;
+  f.ready();
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+  f.advance(f.link.config.status_timeout_ns + 100 * kMs);
+  EXPECT_NE(f.link.not_ready(f.t).find("no vehicle_status"), std::string::npos);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_NE(f.link.not_ready(f.t).find("heartbeat has run 0.00 s"), std::string::npos)
+      << f.link.not_ready(f.t);
+  f.ready();
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+  f.arm();
 }
 
 TEST(OffboardLink, HandshakeSendsOffboardThenArmWithPx4Fields) {
@@ -365,7 +405,7 @@ TEST(OffboardLink, ARefusedOrSilentPx4GivesItsOwnReasonBeforeTheMissingImu) {
 // (PX4 rebooted) any timestamp is taken again.
 TEST(OffboardLink, ALateOldStatusDoesNotTakeTheLinkOutOfOffboard) {
   Fixture f;
-  f.advance(1200 * kMs);
+  f.ready();
   ASSERT_EQ(f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out),
             nullptr);
   f.arm();  // its statuses say the same stamp again, which is no step back
@@ -429,7 +469,10 @@ TEST(OffboardLink, ALateAckOfAnEarlierCommandDoesNotAnswerTheNextOne) {
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
   const std::uint64_t disarm_sent = f.t;
-  f.advance(f.link.config.ack_timeout_ns + 100 * kMs);  // no answer: the disarm failed
+  // No answer: the disarm failed. PX4's statuses flow meanwhile, still armed.
+  f.advance(500 * kMs);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.advance(f.link.config.ack_timeout_ns - 400 * kMs);
   ASSERT_FALSE(f.out.acks.empty());
   EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);

@@ -129,20 +129,53 @@ TEST(Px4InputChecks, VehicleStatusAndTimesync) {
 TEST(Px4Plausibility, A116StreamIsPlausible) {
   Px4Plausibility p;
   for (int i = 0; i < Px4Plausibility::kSensorSamples; ++i) {
-    p.on_sensor_combined(resting(1'000'000 + 5000 * static_cast<std::uint64_t>(i)));
+    const std::uint64_t at_us = 1'000'000 + 5000 * static_cast<std::uint64_t>(i);
+    p.on_sensor_combined(resting(at_us), at_us * 1000);
     EXPECT_NE(p.verdict(), Px4Plausibility::Verdict::kImplausible) << p.reason();
   }
   EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPending) << "status still missing";
-  p.on_vehicle_status(status(1'000'000));
-  p.on_vehicle_status(status(1'100'000));
+  p.on_vehicle_status(status(1'000'000), 1'000'000'000);
+  p.on_vehicle_status(status(1'100'000), 1'100'000'000);
   EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPlausible);
+}
+
+// PX4 rebooted while the first samples were judged (a parameter change from the ground station
+// just as the HAL started): its clock starts again after a silence, which is no sign of another
+// layout. The check starts over on the rebooted PX4's data; at once, the same stamps are garbage.
+TEST(Px4Plausibility, APx4RebootWhileJudgedStartsTheCheckOver) {
+  constexpr std::uint64_t kUptimeUs = 600'000'000;
+  for (const bool silent : {true, false}) {
+    Px4Plausibility p;
+    std::uint64_t arrival_ns = 1'000'000'000;
+    for (int i = 0; i < Px4Plausibility::kSensorSamples / 2; ++i, arrival_ns += 5'000'000) {
+      p.on_sensor_combined(resting(kUptimeUs + 5000 * static_cast<std::uint64_t>(i)), arrival_ns);
+    }
+    p.on_vehicle_status(status(kUptimeUs), arrival_ns);
+    if (silent) arrival_ns += Px4Plausibility::kRestartSilenceNs;
+    // Booted 2 s ago: status and sensors both from the new clock.
+    p.on_vehicle_status(status(2'000'000), arrival_ns);
+    if (!silent) {
+      EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
+      continue;
+    }
+    for (int i = 0; i < Px4Plausibility::kSensorSamples; ++i, arrival_ns += 5'000'000) {
+      EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPending) << i << ": " << p.reason();
+      p.on_sensor_combined(resting(2'000'000 + 5000 * static_cast<std::uint64_t>(i)), arrival_ns);
+      EXPECT_NE(p.verdict(), Px4Plausibility::Verdict::kImplausible) << p.reason();
+    }
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPending)
+        << "the rebooted PX4 has sent one status only";
+    p.on_vehicle_status(status(2'500'000), arrival_ns);
+    EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kPlausible) << p.reason();
+    EXPECT_EQ(p.restarts(), 1);
+  }
 }
 
 TEST(Px4Plausibility, ShiftedLayoutsAreRefusedNamingPx4_116) {
   {
     Px4Plausibility p;
-    p.on_sensor_combined(resting(1'000'000));
-    p.on_sensor_combined(resting(900'000));
+    p.on_sensor_combined(resting(1'000'000), 1'000'000'000);
+    p.on_sensor_combined(resting(900'000), 1'005'000'000);
     EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
     EXPECT_NE(p.reason().find("PX4 v1.16"), std::string::npos) << p.reason();
   }
@@ -150,7 +183,7 @@ TEST(Px4Plausibility, ShiftedLayoutsAreRefusedNamingPx4_116) {
     Px4Plausibility p;
     auto s = status(1);
     s.arming_state = 77;
-    p.on_vehicle_status(s);
+    p.on_vehicle_status(s, 1'000'000'000);
     EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
   }
   {
@@ -164,7 +197,7 @@ TEST(Px4Plausibility, ShiftedLayoutsAreRefusedNamingPx4_116) {
     Px4Plausibility p;
     auto s = resting(1'000'000);
     s.gyro_integral_dt = 0;
-    p.on_sensor_combined(s);
+    p.on_sensor_combined(s, 1'000'000'000);
     EXPECT_EQ(p.verdict(), Px4Plausibility::Verdict::kImplausible);
   }
 }

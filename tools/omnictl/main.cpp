@@ -180,6 +180,11 @@ int run_actuator_test(const omni::bus::NodeOptions& options, const omni::ctl::Ac
   const auto settle = std::min(deadline, Clock::now() + std::chrono::milliseconds(200));
   while (Clock::now() < settle && node.spin_once(std::chrono::milliseconds(20))) {
   }
+  // A HAL still coming up is given until the timeout: hal-px4 is ready only once PX4 has heard a
+  // second of its heartbeat, after its start or a PX4 reboot.
+  while (Clock::now() < deadline && !hal->armed && !hal->ready &&
+         node.spin_once(std::chrono::milliseconds(20))) {
+  }
   if (const auto why = ctl::actuator_test_refusal(*hal)) {
     std::cout << "refused: " << *why << "\n";
     return ctl::kRefused;

@@ -14,9 +14,7 @@ bool CommandIntake::refuses(const msg::Command& cmd, std::optional<msg::CommandA
   const char* why = msg::command_defect(cmd);
   if (why == nullptr) return false;
   ++malformed_;
-  if (health_ != nullptr) health_->count_rejected();
-  log_.warn("command {} (kind {}) from '{}' refused: {}", cmd.command_id, cmd.kind,
-            cmd.sender.view(), why);
+  count(cmd, why);
   // An unknown kind is answered only when it named this service, as a known kind the service
   // does not handle is, so that a broadcast of one is not answered by every service at once.
   if (msg::known_command_kind(cmd.kind)) {
@@ -25,6 +23,17 @@ bool CommandIntake::refuses(const msg::Command& cmd, std::optional<msg::CommandA
     ack = make_ack(cmd, service_, msg::ACK_UNSUPPORTED, why);
   }
   return true;
+}
+
+void CommandIntake::count_bad_request(const msg::Command& cmd, std::string_view why) {
+  ++bad_requests_;
+  count(cmd, why);
+}
+
+void CommandIntake::count(const msg::Command& cmd, std::string_view why) {
+  if (health_ != nullptr) health_->count_rejected();
+  log_.warn("command {} (kind {}) from '{}' refused: {}", cmd.command_id, cmd.kind,
+            cmd.sender.view(), why);
 }
 
 }  // namespace omni::runtime

@@ -691,6 +691,13 @@ std::uint8_t Controller::reject(const char* why, const char*& reason) {
   return msg::ACK_REJECTED;
 }
 
+std::uint8_t Controller::reject_request(const char* why, const char*& reason) {
+  // Its own copy: the rejection is kept for the log, and reason_buf_ is written by any command.
+  request_reason_ = why;
+  refuse_input("command", request_reason_.c_str());
+  return reject(request_reason_.c_str(), reason);
+}
+
 std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& reason) {
   Mission m;
   try {
@@ -769,9 +776,13 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
     case msg::CMD_TAKEOFF: {
       if (mode_ != msg::FLIGHT_ARMED_IDLE)
         return reject(airborne_mode() ? "already flying" : "not armed", reason);
-      const double h = cmd.param[0] > 0.0 ? cmd.param[0] : config_.takeoff_height_m;
-      if (h < 0.2 || h > config_.max_altitude_m)
-        return reject("take-off height outside [0.2 m, failsafe.max_altitude_m]", reason);
+      const bool asked = cmd.param[0] > 0.0;
+      const double h = asked ? cmd.param[0] : config_.takeoff_height_m;
+      if (h < 0.2 || h > config_.max_altitude_m) {
+        // Only a height the sender asked for is a bad request; the configured one is ours.
+        constexpr const char* kOutside = "take-off height outside [0.2 m, failsafe.max_altitude_m]";
+        return asked ? reject_request(kOutside, reason) : reject(kOutside, reason);
+      }
       const Eigen::Vector3d target = est_.position_ned_m - Eigen::Vector3d(0.0, 0.0, h);
       if (!fence_.contains(target)) return reject("take-off height outside the geofence", reason);
       takeoff_point_ = est_.position_ned_m;
@@ -819,7 +830,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
     case msg::CMD_SET_MODE: {
       const double m = cmd.param[0];
       if (m != msg::CONTROL_MODE_OMNI && m != msg::CONTROL_MODE_CONVENTIONAL)
-        return reject("param[0] must be 0 (omni) or 1 (conventional)", reason);
+        return reject_request("param[0] must be 0 (omni) or 1 (conventional)", reason);
       if (airborne_mode() && mode_ != msg::FLIGHT_HOLD)
         return reject("the control mode changes on the ground or in hold only", reason);
       if (config_.control_mode != static_cast<std::uint8_t>(m)) {
@@ -841,7 +852,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
         set_param(config_, name, cmd.param[0]);
       } catch (const ConfigError& e) {
         reason_buf_ = e.what();
-        return reject(reason_buf_.c_str(), reason);
+        return reject_request(reason_buf_.c_str(), reason);
       }
       spdlog::info("parameter {} = {}", name, cmd.param[0]);
       return msg::ACK_ACCEPTED;

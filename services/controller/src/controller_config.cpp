@@ -92,6 +92,9 @@ void check_relations(const ControllerConfig& c) {
   if (c.degraded_land_after_s < c.degraded_hold_after_s)
     throw ConfigError(
         "failsafe.degraded_land_after_s: must not be less than failsafe.degraded_hold_after_s");
+  // Else a take-off at the configured height would be refused on every flight.
+  if (c.takeoff_height_m > c.max_altitude_m)
+    throw ConfigError("flight.takeoff_height_m: must not be above failsafe.max_altitude_m");
 }
 
 void assign_param(ControllerConfig& config, std::string_view name, double value);

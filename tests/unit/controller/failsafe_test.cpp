@@ -363,10 +363,14 @@ TEST(Failsafe, RuntimeParametersAreValidated) {
   EXPECT_DOUBLE_EQ(h.ctl.config().vel_xy_p, 1.2);
   EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 30.0, "acceleration.tilt_max_deg"), msg::ACK_ACCEPTED);
   EXPECT_NEAR(h.ctl.config().tilt_max_rad, 30.0 * M_PI / 180.0, 1e-12);
+  // Each refused value is a bad input, counted as any other.
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
   EXPECT_EQ(h.command(msg::CMD_SET_PARAM, -1.0, "velocity.xy_p"), msg::ACK_REJECTED);
   EXPECT_NE(h.why().find("velocity.xy_p: must be within"), std::string::npos) << h.why();
   EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.0, "velocity.xyp"), msg::ACK_REJECTED);
   EXPECT_EQ(h.why(), "velocity.xyp: unknown parameter");
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, 3.0), msg::ACK_REJECTED);
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 3);
   EXPECT_DOUBLE_EQ(h.ctl.config().vel_xy_p, 1.2) << "a rejected value changes nothing";
   EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.0, "control_mode"), msg::ACK_ACCEPTED);
   EXPECT_EQ(h.ctl.control_mode(), msg::CONTROL_MODE_CONVENTIONAL);

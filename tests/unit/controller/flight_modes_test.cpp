@@ -84,10 +84,15 @@ TEST(FlightModes, IllegalTransitionsAreRejectedWithAReason) {
   EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED);
   EXPECT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_REJECTED);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  // A command refused for the flight's state is no bad input; one asking for what cannot be is.
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
   ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED);
   EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED)
       << "a mission starts from hold";
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected);
   EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 50.0), msg::ACK_REJECTED) << "above max altitude";
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 1);
+  EXPECT_STREQ(h.ctl.last_rejected_input(), "command");
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
   h.fly_to_hold();
   EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_REJECTED);

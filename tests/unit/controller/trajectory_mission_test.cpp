@@ -240,6 +240,8 @@ TEST(ControllerFile, DeployedFilesLoadAndBadOnesNameTheKey) {
   expect_config_error("failsafe: {degraded_land_after_s: 1, degraded_hold_after_s: 3}",
                       "c.yaml: failsafe.degraded_land_after_s: must not be less than");
   expect_config_error("velocity: {xy_p: 1, xy_p: 2}", "c.yaml: velocity.xy_p: duplicate key");
+  expect_config_error("flight: {takeoff_height_m: 3}\nfailsafe: {max_altitude_m: 2}",
+                      "c.yaml: flight.takeoff_height_m: must not be above failsafe.max_altitude_m");
   EXPECT_THROW(load_controller_config("/nonexistent.yaml"), ConfigError);
 }
 

@@ -34,6 +34,16 @@ TEST(CommandIntake, ANonFiniteParameterIsRefusedCountedAndNeverJudged) {
   EXPECT_EQ(intake.malformed(), 2u);
 }
 
+// A judge that finds a request asks for what cannot be has it counted at the door's count.
+TEST(CommandIntake, ABadRequestIsCountedApartFromTheMalformed) {
+  CommandIntake intake("allocator", nullptr);
+  msg::Command c = make_command(5, "omnictl", "allocator", msg::CMD_SET_ALLOCATOR);
+  c.text.assign("magic");
+  intake.count_bad_request(c, "unknown allocator 'magic'");
+  EXPECT_EQ(intake.bad_requests(), 1u);
+  EXPECT_EQ(intake.malformed(), 0u);
+}
+
 TEST(CommandIntake, AWellFormedCommandIsTheJudgesAndNotCounted) {
   CommandIntake intake("hal-sim", nullptr);
   CountingJudge judge;

@@ -95,11 +95,14 @@ TEST(SimActuatorTest, RefusedArmedAndForRequestsOutsideTheVehicleFile) {
   EXPECT_EQ(b.send(actuator_test(0, 0.2, 0, 0.0)), msg::ACK_REJECTED);
   EXPECT_FALSE(b.hal.actuator_test_running());
   EXPECT_TRUE(b.hal.core().props_fitted());
+  // Each asked for what cannot be: bad inputs, for the service to count.
+  EXPECT_EQ(b.hal.bad_requests(), 7u);
 
   b.run_s(0.01);
   ASSERT_EQ(b.send(plain(msg::CMD_ARM)), msg::ACK_ACCEPTED) << b.reason;
   EXPECT_EQ(b.send(actuator_test(0, 0.2, 0, 1.0)), msg::ACK_REJECTED);
   EXPECT_NE(b.reason.find("armed"), std::string::npos) << b.reason;
+  EXPECT_EQ(b.hal.bad_requests(), 7u) << "refused for the state, not for what it asked";
 }
 
 // The request checks both HALs share (hal-px4 calls the same function): each refusal names

@@ -323,10 +323,12 @@ TEST(SimDriver, RunUntilIsRefusedInRealTimeAndForNonsense) {
   std::string reason;
   EXPECT_EQ(rt.driver->run_until(1.0, rt.t0, reason), msg::ACK_REJECTED);
   EXPECT_NE(reason.find("lockstep"), std::string::npos);
+  EXPECT_EQ(rt.driver->bad_requests(), 0u) << "refused for the HAL's mode, not for what it asked";
   Rig ls(true);
   EXPECT_EQ(ls.driver->run_until(std::nan(""), ls.t0, reason), msg::ACK_REJECTED);
   EXPECT_EQ(ls.driver->run_until(1e9, ls.t0, reason), msg::ACK_REJECTED);
   EXPECT_FALSE(ls.driver->paused());
+  EXPECT_EQ(ls.driver->bad_requests(), 2u) << "bad inputs, for the service to count";
 }
 
 }  // namespace

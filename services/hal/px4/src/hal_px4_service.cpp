@@ -230,7 +230,8 @@ void HalPx4Service::publish_setpoints(const px4::ActuatorMotors_& motors_in,
 
 void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
   const std::uint64_t now = runtime::monotonic_ns();
-  plausibility_.on_sensor_combined(s);
+  plausibility_.on_sensor_combined(s, now);
+  note_plausibility_restart();
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kImplausible) return;
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
   // A clock gone back after a silence as long as the link's timeout is PX4 rebooted (from the
@@ -243,6 +244,7 @@ void HalPx4Service::on_sensor_combined(const px4::SensorCombined_& s) {
     if (s.timestamp != 0 && s.timestamp < last_us) {
       clock_.on_px4_restart();
       battery_.on_px4_restart();
+      link_.on_px4_restart(now);
       sensor_order_.restart();
       spdlog::warn(
           "sensor_combined timestamp went back {:.1f} s after {} ms without a sample taken: PX4 "
@@ -295,7 +297,8 @@ void HalPx4Service::repeat_unanswered_step() {
 
 void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
   const std::uint64_t now = now_ns();
-  plausibility_.on_vehicle_status(s);
+  plausibility_.on_vehicle_status(s, runtime::monotonic_ns());
+  note_plausibility_restart();
   if (plausibility_.verdict() == Px4Plausibility::Verdict::kPlausible) link_.plausible();
   if (const auto bad = check_vehicle_status(s)) return reject_input(*bad);
   OffboardLink::Outbox out;
@@ -303,6 +306,14 @@ void HalPx4Service::on_vehicle_status(const px4::VehicleStatus_& s) {
   if (const char* late = link_.on_vehicle_status(s, now, out)) return reject_input(late);
   if (link_.phase() != before && link_.phase() != OffboardLink::Phase::kActive) gate_.reset();
   flush(out, now);
+}
+
+void HalPx4Service::note_plausibility_restart() {
+  if (plausibility_.restarts() == plausibility_restarts_seen_) return;
+  plausibility_restarts_seen_ = plausibility_.restarts();
+  spdlog::warn(
+      "PX4's timestamps went back after a silence while its data was being checked: PX4 "
+      "restarted, the check starts over");
 }
 
 void HalPx4Service::reject_input(const std::string& why) {
@@ -416,9 +427,14 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
                   std::string("PX4 not ready (") + to_string(link_.phase()) + ")");
   }
   if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
+  // What the request asks is judged after the state: refused for it, the command is a bad input.
+  const auto bad_request = [&](const std::string& why) {
+    commands_.count_bad_request(cmd, why);
+    return answer(msg::ACK_REJECTED, why);
+  };
   std::string bad;
   const auto request = hal_sim::read_actuator_test(cmd, mapping_.rotor_count(), bad);
-  if (!request) return answer(msg::ACK_REJECTED, bad);
+  if (!request) return bad_request(bad);
   const std::size_t rotor = request->rotor;
   float control = 0.f;
   int function = 0;
@@ -427,7 +443,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     function = 101 + mapping_.motor_output(rotor);
   } else {
     if (std::abs(request->value) > mapping_.servo_half_range_rad(rotor) + 1e-9) {
-      return answer(msg::ACK_REJECTED, "tilt beyond the servo range of the vehicle file");
+      return bad_request("tilt beyond the servo range of the vehicle file");
     }
     control = mapping_.servo_control(rotor, request->value);
     function = 201 + mapping_.servo_output(rotor);

@@ -77,6 +77,10 @@ void OffboardLink::heartbeat_sent(std::uint64_t now_ns) {
   last_heartbeat_ns_ = now_ns;
 }
 
+void OffboardLink::on_px4_restart(std::uint64_t now_ns) {
+  if (heartbeat_since_ns_) heartbeat_since_ns_ = now_ns;
+}
+
 double OffboardLink::heartbeat_age_s(std::uint64_t now_ns) const {
   return heartbeat_since_ns_ && now_ns > *heartbeat_since_ns_
              ? static_cast<double>(now_ns - *heartbeat_since_ns_) * 1e-9
@@ -198,8 +202,12 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
                                             std::uint64_t now_ns, Outbox& out) {
   const auto stamp_ns = px4_stamp_ns(s.timestamp);
   if (!stamp_ns) return "vehicle_status timestamp absurd";
-  // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it.
-  if (!link_ok(now_ns)) status_order_.restart();
+  // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it; and
+  // rebooted or cut off, it heard none of the heartbeat meanwhile.
+  if (!link_ok(now_ns)) {
+    status_order_.restart();
+    if (have_status_) on_px4_restart(now_ns);
+  }
   if (const char* bad = msg::stamp_reason(status_order_.judge(*stamp_ns),
                                           "vehicle_status timestamp before the previous one")) {
     return bad;
@@ -288,6 +296,11 @@ std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
   }
   if (phase_ == Phase::kConnecting) return "PX4 data not yet checked";
   if (!sensors_fresh_) return "no sensor_combined from PX4: the graph would fly without an imu";
+  if (const double age = heartbeat_age_s(now_ns);
+      age * 1e9 < static_cast<double>(config.warmup_ns)) {
+    return fmt::format(
+        "offboard heartbeat has run {:.2f} s; PX4 needs more than 1 s before offboard", age);
+  }
   return {};
 }
 
@@ -303,12 +316,6 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       if (phase_ == Phase::kActive) {
         reason = "already armed in offboard";
         return msg::ACK_ACCEPTED;
-      }
-      const double age = heartbeat_age_s(now_ns);
-      if (heartbeat_age_s(now_ns) * 1e9 < static_cast<double>(config.warmup_ns)) {
-        reason = fmt::format(
-            "offboard heartbeat has run {:.2f} s; PX4 needs more than 1 s before offboard", age);
-        return msg::ACK_REJECTED;
       }
       phase_ = Phase::kStarting;
       seen_offboard_ = false;

@@ -38,8 +38,20 @@ void Px4Plausibility::update() {
   }
 }
 
-void Px4Plausibility::on_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s) {
+void Px4Plausibility::restart_if_rebooted(bool went_back, std::uint64_t last_arrival_ns,
+                                          std::uint64_t arrival_ns) {
+  if (!went_back || arrival_ns < last_arrival_ns + kRestartSilenceNs) return;
+  sensor_samples_ = 0;
+  status_samples_ = 0;
+  ++restarts_;
+}
+
+void Px4Plausibility::on_sensor_combined(const px4_msgs::msg::dds_::SensorCombined_& s,
+                                         std::uint64_t arrival_ns) {
   if (verdict_ != Verdict::kPending) return;
+  if (sensor_samples_ > 0 && s.timestamp != 0) {
+    restart_if_rebooted(s.timestamp <= last_sensor_us_, sensor_arrival_ns_, arrival_ns);
+  }
   if (s.timestamp == 0 || (sensor_samples_ > 0 && s.timestamp <= last_sensor_us_)) {
     return fail("sensor_combined timestamps do not advance");
   }
@@ -59,12 +71,17 @@ void Px4Plausibility::on_sensor_combined(const px4_msgs::msg::dds_::SensorCombin
     return fail("sensor_combined integration intervals are not IMU_INTEG_RATE-like");
   }
   last_sensor_us_ = s.timestamp;
+  sensor_arrival_ns_ = arrival_ns;
   ++sensor_samples_;
   update();
 }
 
-void Px4Plausibility::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s) {
+void Px4Plausibility::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus_& s,
+                                        std::uint64_t arrival_ns) {
   if (verdict_ != Verdict::kPending) return;
+  if (status_samples_ > 0 && s.timestamp != 0) {
+    restart_if_rebooted(s.timestamp < last_status_us_, status_arrival_ns_, arrival_ns);
+  }
   if (s.timestamp == 0 || (status_samples_ > 0 && s.timestamp < last_status_us_)) {
     return fail("vehicle_status timestamps do not advance");
   }
@@ -81,6 +98,7 @@ void Px4Plausibility::on_vehicle_status(const px4_msgs::msg::dds_::VehicleStatus
                 " is out of range");
   }
   last_status_us_ = s.timestamp;
+  status_arrival_ns_ = arrival_ns;
   ++status_samples_;
   update();
 }

@@ -38,7 +38,10 @@ std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
 
 std::uint8_t ActuatorTest::start(const msg::Command& cmd, double now_s, std::string& reason) {
   const auto request = read_actuator_test(cmd, vehicle_.rotors.size(), reason);
-  if (!request) return msg::ACK_REJECTED;
+  if (!request) {
+    ++bad_requests_;
+    return msg::ACK_REJECTED;
+  }
   if (active_) {
     reason = "an actuator test is still running";
     return msg::ACK_REJECTED;
@@ -46,6 +49,7 @@ std::uint8_t ActuatorTest::start(const msg::Command& cmd, double now_s, std::str
   const model::RotorSpec& r = vehicle_.rotors[request->rotor];
   if (request->servo &&
       !(request->value >= r.tilt_min_rad - 1e-9 && request->value <= r.tilt_max_rad + 1e-9)) {
+    ++bad_requests_;
     reason = "tilt beyond the servo range of the vehicle file";
     return msg::ACK_REJECTED;
   }

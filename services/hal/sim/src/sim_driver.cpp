@@ -41,6 +41,7 @@ std::uint8_t SimDriver::run_until(double t_s, WallClock::time_point now, std::st
     return msg::ACK_REJECTED;
   }
   if (!std::isfinite(t_s) || t_s > 1e6) {
+    ++bad_requests_;
     reason = "run-until time must be finite and at most 1e6 s";
     return msg::ACK_REJECTED;
   }

@@ -37,12 +37,22 @@ class CommandIntake {
   // sender's answer, if it is owed one. For a service that answers some commands its own way.
   bool refuses(const msg::Command& cmd, std::optional<msg::CommandAck>& ack);
 
+  // A command that reads, but asks for what cannot be (a parameter outside its range, a rotor
+  // the vehicle lacks, an allocator the service does not have): as bad an input as a malformed
+  // one, so counted and logged the same way. The service's judge calls it once it has found the
+  // request so; a refusal for the vehicle's state (armed, not flying) is no bad input.
+  void count_bad_request(const msg::Command& cmd, std::string_view why);
+
   std::uint64_t malformed() const { return malformed_; }
+  std::uint64_t bad_requests() const { return bad_requests_; }
 
  private:
+  void count(const msg::Command& cmd, std::string_view why);
+
   std::string service_;
   HealthReporter* health_;
   std::uint64_t malformed_ = 0;
+  std::uint64_t bad_requests_ = 0;
   RateLimitedLog log_;
 };
 

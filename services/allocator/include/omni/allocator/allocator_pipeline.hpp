@@ -86,6 +86,8 @@ class AllocatorPipeline {
   std::uint8_t request_swap(std::string_view name, const char*& reason);
 
   std::string_view active_allocator() const;
+  // A name request_swap can swap to (one refused for it is a bad request, not a bad moment).
+  bool has_allocator(std::string_view name) const { return index_of(name) >= 0; }
   bool blending() const { return blending_; }
   std::uint64_t rejected() const { return rejected_; }
   std::uint64_t faulty_answers() const { return faulty_answers_; }

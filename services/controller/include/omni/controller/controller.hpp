@@ -118,6 +118,9 @@ class Controller {
   bool airborne_mode() const;
   const char* arming_refusal();
   std::uint8_t reject(const char* why, const char*& reason);
+  // A command asking for what cannot be (a parameter out of its range, one that does not
+  // exist): refused, and counted as a rejected input, unlike a refusal for the flight's state.
+  std::uint8_t reject_request(const char* why, const char*& reason);
   void fill_reference_msg(const msg::VehicleState& s);
   std::uint8_t start_mission(const msg::Command& cmd, const char*& reason);
   void shift_times(double d);
@@ -211,6 +214,7 @@ class Controller {
   const char* last_rejection_ = "";
   const char* last_rejected_input_ = "";
   std::string reason_buf_;
+  std::string request_reason_;
 };
 
 }  // namespace omni::controller

@@ -65,6 +65,8 @@ class HalPx4Service {
                          std::uint64_t now_ns);
   void publish_status(std::uint64_t now_ns);
   void reject_input(const std::string& why);
+  // Logs a PX4 reboot that restarted the connect-time check, once each.
+  void note_plausibility_restart();
   std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
   // The time every rule runs on: data time in lockstep, CLOCK_MONOTONIC otherwise.
   std::uint64_t now_ns() const;
@@ -80,6 +82,7 @@ class HalPx4Service {
   OffboardLink link_;
   Px4Clock clock_;
   Px4Plausibility plausibility_;
+  int plausibility_restarts_seen_ = 0;
   Px4Topics topics_;
 
   bus::Publisher<px4::OffboardControlMode_> heartbeat_pub_;

@@ -77,6 +77,9 @@ class OffboardLink {
   // Set by the caller when the heartbeat has been published.
   void heartbeat_sent(std::uint64_t now_ns);
   bool heartbeat_due(std::uint64_t now_ns) const;
+  // PX4 rebooted: it heard none of the heartbeat sent before, so the warm-up it needs runs
+  // again from now, and until then the HAL is not ready rather than sending an arm PX4 refuses.
+  void on_px4_restart(std::uint64_t now_ns);
 
   // Why the status was refused, or nullptr once taken. PX4's own clock orders its statuses: a
   // late old one ("disarmed", another nav_state) would take the link out of offboard in flight.
@@ -121,7 +124,8 @@ class OffboardLink {
   std::uint8_t hal_failsafe() const;  // omni::msg::FAILSAFE_*
   const std::string& refusal() const { return refusal_; }
   // Why CMD_ARM would be refused before anything goes to PX4 (refused for good, silent, still
-  // connecting, no IMU), in that order; empty when the graph may arm. hal_status's `ready`.
+  // connecting, no IMU, a heartbeat PX4 has not heard long enough), in that order; empty when
+  // the graph may arm. hal_status's `ready`.
   std::string not_ready(std::uint64_t now_ns) const;
   double heartbeat_age_s(std::uint64_t now_ns) const;
   // Ticks that came late by stall_excused_from_ns or more, and how late they were in all.

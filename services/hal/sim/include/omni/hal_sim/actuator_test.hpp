@@ -47,6 +47,9 @@ class ActuatorTest {
   void stop() { active_ = false; }
 
   bool active() const { return active_; }
+  // Requests refused for what they asked (a rotor the vehicle lacks, a value out of range), not
+  // for a test still running: bad inputs, for the service to count.
+  std::uint64_t bad_requests() const { return bad_requests_; }
   // True once the running test has lasted its duration at `now_s`; it is then over.
   bool expire(double now_s);
   // The command that flies this step: the tested actuator, the rest stopped (NaN) and neutral.
@@ -54,6 +57,7 @@ class ActuatorTest {
 
  private:
   const model::VehicleSpec& vehicle_;
+  std::uint64_t bad_requests_ = 0;
   bool active_ = false;
   bool servo_ = false;
   int rotor_ = 0;

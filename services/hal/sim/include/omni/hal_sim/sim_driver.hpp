@@ -74,6 +74,8 @@ class SimDriver {
   // CommandAck result, with the reason in `reason`.
   std::uint8_t run_until(double t_s, WallClock::time_point now, std::string& reason);
   bool paused() const { return paused_; }
+  // Run-until times refused for what they asked (not finite, too far), not for the HAL's mode.
+  std::uint64_t bad_requests() const { return bad_requests_; }
 
   bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }
   std::uint64_t overruns() const { return overruns_; }
@@ -105,6 +107,7 @@ class SimDriver {
   bool answered_once_ = false;
   bool limited_ = false;
   bool paused_ = false;
+  std::uint64_t bad_requests_ = 0;
   std::uint64_t limit_step_ = 0;
   std::uint64_t repeats_ = 0;
   std::uint64_t step_repeats_ = 0;

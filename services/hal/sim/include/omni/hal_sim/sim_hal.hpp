@@ -101,6 +101,8 @@ class SimHal {
   bool armed() const { return armed_; }
   bool fallback_engaged() const { return lander_.engaged(); }
   bool actuator_test_running() const { return actuator_test_.active(); }
+  // Commands refused for what they asked, not for the vehicle's state: bad inputs to count.
+  std::uint64_t bad_requests() const { return actuator_test_.bad_requests(); }
   std::uint64_t rejected_commands() const { return gate_.rejected(); }
   const ActuatorCommandGate& gate() const { return gate_; }
   const model::SimulatorCore& core() const { return core_; }
