@@ -92,10 +92,7 @@ int main(int argc, char** argv) {
   runtime::CommandIntake commands(svc.name(), &svc.health());
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     // Refused at the door, a command was logged there, and may not be a swap at all.
-    if (std::optional<msg::CommandAck> refusal; commands.refuses(cmd, refusal)) {
-      if (refusal) ack_pub.write(*refusal);
-      return;
-    }
+    if (commands.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub.write(a); })) return;
     bool bad_request = false;
     const auto ack = runtime::answer_command(
         cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {

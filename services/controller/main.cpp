@@ -154,10 +154,7 @@ int main(int argc, char** argv) {
       return;
     }
     // Refused at the door, a command was logged there and changed nothing.
-    if (std::optional<msg::CommandAck> refusal; commands.refuses(cmd, refusal)) {
-      if (refusal) ack_pub.write(*refusal);
-      return;
-    }
+    if (commands.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub.write(a); })) return;
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
     const std::uint64_t rejected_before = ctl.rejected_inputs();
     const auto ack = runtime::answer_command(cmd, svc.name(), judge);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <vector>
 
 namespace omni::runtime {
 namespace {
@@ -89,6 +90,18 @@ TEST(CommandIntake, RefusesTellsAServiceThatAnswersOnItsOwnWhatToSend) {
   ASSERT_TRUE(ack.has_value());
   EXPECT_EQ(ack->result, msg::ACK_REJECTED);
   EXPECT_EQ(ack->kind, msg::CMD_ACTUATOR_TEST);
+
+  // Handed to a sender instead: the same ack, sent once; nothing for a good command.
+  std::vector<msg::CommandAck> sent;
+  const auto send = [&](const msg::CommandAck& a) { sent.push_back(a); };
+  EXPECT_TRUE(intake.refuses(c, send));
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].result, msg::ACK_REJECTED);
+  EXPECT_EQ(sent[0].command_id, 8u);
+  c.param[1] = 0.5;
+  EXPECT_FALSE(intake.refuses(c, send));
+  EXPECT_EQ(sent.size(), 1u);
+  EXPECT_EQ(intake.malformed(), 2u);
 }
 
 }  // namespace

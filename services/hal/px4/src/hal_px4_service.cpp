@@ -384,10 +384,7 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
 
 void HalPx4Service::on_command(const msg::Command& cmd) {
   const std::uint64_t now = now_ns();
-  if (std::optional<msg::CommandAck> refusal; commands_.refuses(cmd, refusal)) {
-    if (refusal) ack_pub_.write(*refusal);
-    return;
-  }
+  if (commands_.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub_.write(a); })) return;
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
   OffboardLink::Outbox out;
   std::string reason;

@@ -1,6 +1,7 @@
 #ifndef OMNI_RUNTIME_COMMAND_INTAKE_HPP
 #define OMNI_RUNTIME_COMMAND_INTAKE_HPP
 
+#include <concepts>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,6 +37,15 @@ class CommandIntake {
   // True when `cmd` is addressed here and malformed (then counted and logged); `ack` is then the
   // sender's answer, if it is owed one. For a service that answers some commands its own way.
   bool refuses(const msg::Command& cmd, std::optional<msg::CommandAck>& ack);
+  // The same, handing the ack it owes to `send` (a publisher's write): one line at the door.
+  template <class Send>
+  requires std::invocable<Send&, const msg::CommandAck&>
+  bool refuses(const msg::Command& cmd, Send&& send) {
+    std::optional<msg::CommandAck> ack;
+    if (!refuses(cmd, ack)) return false;
+    if (ack) send(*ack);
+    return true;
+  }
 
   // A command that reads, but asks for what cannot be (a parameter outside its range, a rotor
   // the vehicle lacks, an allocator the service does not have): as bad an input as a malformed
