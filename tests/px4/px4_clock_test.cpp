@@ -3,8 +3,6 @@
 
 #include "omni/hal_px4/px4_clock.hpp"
 
-#include <algorithm>
-
 namespace omni::hal_px4 {
 namespace {
 
@@ -78,58 +76,6 @@ TEST(Px4Clock, AfterAPx4RestartTheClockIsLearntAgainAtOnce) {
   EXPECT_TRUE(c.on_timesync(sync(base), kRealtimeMinusMonotonicNs)) << "taken, not confirmed";
   EXPECT_EQ(c.method(), Px4Clock::Method::kTimesync);
   EXPECT_EQ(c.offset_ns(), base * 1000 - kRealtimeMinusMonotonicNs);
-}
-
-// By arrival, 200 Hz samples whose delay on the link is `delay_ns`, PX4 booted at `boot_ns` on
-// the graph clock, from graph time `from_ns` for `for_ns`.
-void arrive(Px4Clock& c, std::uint64_t boot_ns, std::uint64_t from_ns, std::uint64_t for_ns,
-            std::uint64_t delay_ns = 300'000) {
-  for (std::uint64_t t = from_ns; t < from_ns + for_ns; t += 5'000'000) {
-    c.on_arrival((t - boot_ns) / 1000, t + delay_ns);
-  }
-}
-
-// PX4 rebooted within its first seconds (its new stamps larger than its old ones, so they never
-// went back): every sample now comes "later" than the least delay seen before. Kept, that offset
-// would put every imu stamp seconds in the past; the next whole window relearns it.
-TEST(Px4Clock, ByArrivalAClockThatFellBehindIsLearntAgain) {
-  Px4Clock c;
-  arrive(c, 100'000'000'000, 101'000'000'000, 2'000'000'000);  // up 1 s, for 2 s
-  const std::uint64_t stamp_us = 1'500'000;
-  EXPECT_EQ(c.to_graph_ns(stamp_us), 101'500'300'000u);
-  // Down at 103 s, booted again at 104 s, heard from 108 s (up 4 s, past the old 3 s).
-  arrive(c, 104'000'000'000, 108'000'000'000, 2'100'000'000);
-  EXPECT_EQ(c.method(), Px4Clock::Method::kArrival);
-  EXPECT_EQ(c.to_graph_ns(5'000'000), 109'000'300'000u) << "still on the clock before the reboot";
-}
-
-// A link that buffered for a while delivers a burst of late samples after its silence: not PX4's
-// clock falling behind, and the fresh samples after the burst keep the offset.
-TEST(Px4Clock, ByArrivalABurstOfLateSamplesMovesNothing) {
-  Px4Clock c;
-  arrive(c, 100'000'000'000, 101'000'000'000, 2'000'000'000);
-  const std::int64_t offset = c.offset_ns();
-  // Silent 103–105 s, then the last 0.5 s of PX4's samples come at once, 1.5–2 s late.
-  for (std::uint64_t t = 104'500'000'000; t < 105'000'000'000; t += 5'000'000) {
-    c.on_arrival((t - 100'000'000'000) / 1000, 105'000'000'000 + (t - 104'500'000'000) / 100);
-  }
-  arrive(c, 100'000'000'000, 105'010'000'000, 3'000'000'000);
-  EXPECT_EQ(c.offset_ns(), offset);
-}
-
-// A PX4 crystal 100 ppm slower than the host's: by arrival the mapped stamps fall behind by
-// 0.1 ms a second, and are caught up once that reaches kArrivalRelearnNs.
-TEST(Px4Clock, ByArrivalASlowCrystalIsFollowed) {
-  Px4Clock c;
-  const std::uint64_t boot_ns = 100'000'000'000;
-  std::uint64_t worst_lag_ns = 0;
-  for (std::uint64_t t = boot_ns + 1'000'000'000; t < boot_ns + 1'000'000'000'000; t += 5'000'000) {
-    const std::uint64_t px4_us = (t - boot_ns) / 1000 * 9999 / 10000;  // 100 ppm slow
-    c.on_arrival(px4_us, t + 300'000);
-    worst_lag_ns = std::max(worst_lag_ns, t + 300'000 - c.to_graph_ns(px4_us));
-  }
-  EXPECT_LE(worst_lag_ns, static_cast<std::uint64_t>(Px4Clock::kArrivalRelearnNs) + 1'000'000)
-      << "without relearning the lag reaches 100 ms after 1000 s";
 }
 
 TEST(Px4Clock, ALockstepClockIsNotRestarted) {

@@ -1,7 +1,5 @@
 #include "omni/hal_px4/px4_clock.hpp"
 
-#include <algorithm>
-
 namespace omni::hal_px4 {
 
 bool Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
@@ -30,21 +28,6 @@ void Px4Clock::on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns) 
       static_cast<std::int64_t>(arrival_graph_ns) - static_cast<std::int64_t>(px4_us * 1000);
   if (method_ == Method::kNone || observed < offset_ns_) offset_ns_ = observed;
   method_ = Method::kArrival;
-  if (!window_open_ || arrival_graph_ns < window_start_ns_) {
-    window_open_ = true;
-    window_start_ns_ = arrival_graph_ns;
-    window_min_ns_ = observed;
-    return;
-  }
-  if (arrival_graph_ns - window_start_ns_ < kArrivalWindowNs) {
-    window_min_ns_ = std::min(window_min_ns_, observed);
-    return;
-  }
-  // The window closes with the sample before this one; this one opens the next.
-  if (window_min_ns_ >= offset_ns_ + kArrivalRelearnNs)
-    offset_ns_ = std::min(window_min_ns_, observed);
-  window_start_ns_ = arrival_graph_ns;
-  window_min_ns_ = observed;
 }
 
 std::uint64_t Px4Clock::to_graph_ns(std::uint64_t px4_us) const {

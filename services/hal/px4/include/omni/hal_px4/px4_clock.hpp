@@ -30,13 +30,7 @@ inline std::optional<std::uint64_t> px4_stamp_ns(std::uint64_t px4_us) {
 //     least-delayed sample defines the offset. That overstates every stamp by
 //     the link's minimum latency, well under a millisecond on Ethernet and a
 //     few on a serial link; hal_status keeps link_ok but the log says which
-//     method is in use. When every sample of a whole window (kArrivalWindowNs)
-//     came later than that by kArrivalRelearnNs or more, the least of the
-//     window is taken instead: PX4's clock fell behind (a PX4 rebooted whose
-//     new stamps are larger than its old ones, or a crystal slower than the
-//     host's), and the old least delay would keep every stamp that far behind.
-//     A burst of late samples after a silence (a link that buffered) is not a
-//     whole window: the fresh samples after it hold the offset.
+//     method is in use.
 //  3. Lockstep (against the test emulator only): PX4's clock is the sim clock,
 //     so graph_ns = px4_us * 1000 and neither of the above is consulted; the
 //     wall clock has no say in a lockstep run.
@@ -55,8 +49,6 @@ class Px4Clock {
   // otherwise move every imu stamp, and the graph would refuse them as going back.
   static constexpr std::int64_t kMaxStepNs = 10'000'000;
   static constexpr int kConfirmations = 3;
-  static constexpr std::uint64_t kArrivalWindowNs = 1'000'000'000;
-  static constexpr std::int64_t kArrivalRelearnNs = 20'000'000;
 
   // realtime_minus_monotonic_ns: this host's CLOCK_REALTIME - CLOCK_MONOTONIC now. Returns
   // false for a sample held back as an unconfirmed step.
@@ -69,7 +61,6 @@ class Px4Clock {
   void on_px4_restart() {
     method_ = method_ == Method::kLockstep ? method_ : Method::kNone;
     step_votes_ = 0;
-    window_open_ = false;
   }
 
   Method method() const { return method_; }
@@ -88,10 +79,6 @@ class Px4Clock {
   std::int64_t offset_ns_ = 0;
   std::int64_t step_ns_ = 0;  // the offset a step would go to
   int step_votes_ = 0;
-  // The arrival window: when it opened, and the least (arrival - stamp) in it.
-  bool window_open_ = false;
-  std::uint64_t window_start_ns_ = 0;
-  std::int64_t window_min_ns_ = 0;
 };
 
 }  // namespace omni::hal_px4
