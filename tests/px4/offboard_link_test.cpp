@@ -119,14 +119,18 @@ TEST(OffboardLink, APx4RebootRunsTheHeartbeatWarmUpAgain) {
   f.arm();
 }
 
-// Cut off for as long as the link's timeout (the agent or the serial link down), PX4 heard none
-// of the heartbeat either, and wants a second of it again before offboard.
-TEST(OffboardLink, ALinkLostForItsTimeoutRunsTheHeartbeatWarmUpAgain) {
+// Cut off for twice the link's timeout (the agent or the serial link down), PX4 heard none of
+// the heartbeat either, and wants a second of it again before offboard. One lost status (PX4 sends
+// them at 2 Hz) is a gap of about one timeout, and is not taken for that.
+TEST(OffboardLink, ALinkLostForTwiceItsTimeoutRunsTheHeartbeatWarmUpAgain) {
   Fixture f;
   f.ready();
   EXPECT_EQ(f.link.not_ready(f.t), "");
   f.advance(f.link.config.status_timeout_ns + 100 * kMs);
   EXPECT_NE(f.link.not_ready(f.t).find("no vehicle_status"), std::string::npos);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.not_ready(f.t), "") << "one status lost";
+  f.advance(2 * f.link.config.status_timeout_ns + 100 * kMs);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
   EXPECT_NE(f.link.not_ready(f.t).find("heartbeat has run 0.00 s"), std::string::npos)
       << f.link.not_ready(f.t);

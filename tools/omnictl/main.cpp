@@ -181,8 +181,9 @@ int run_actuator_test(const omni::bus::NodeOptions& options, const omni::ctl::Ac
   while (Clock::now() < settle && node.spin_once(std::chrono::milliseconds(20))) {
   }
   // A HAL still coming up is given until the timeout: hal-px4 is ready only once PX4 has heard a
-  // second of its heartbeat, after its start or a PX4 reboot.
-  while (Clock::now() < deadline && !hal->armed && !hal->ready &&
+  // second of its heartbeat, after its start or a PX4 reboot. One without a link (no PX4, or
+  // refused for good) is not coming up.
+  while (Clock::now() < deadline && !hal->armed && !hal->ready && hal->link_ok &&
          node.spin_once(std::chrono::milliseconds(20))) {
   }
   if (const auto why = ctl::actuator_test_refusal(*hal)) {

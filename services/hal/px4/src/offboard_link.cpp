@@ -202,11 +202,14 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
                                             std::uint64_t now_ns, Outbox& out) {
   const auto stamp_ns = px4_stamp_ns(s.timestamp);
   if (!stamp_ns) return "vehicle_status timestamp absurd";
-  // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it; and
-  // rebooted or cut off, it heard none of the heartbeat meanwhile.
+  // After a silence as long as the link's timeout PX4 may have rebooted, its clock with it.
   if (!link_ok(now_ns)) {
     status_order_.restart();
-    if (have_status_) on_px4_restart(now_ns);
+    // Silent for twice that, the link itself was down (one status lost of PX4's 2 Hz is a gap of
+    // about one timeout), and PX4 heard none of the heartbeat meanwhile either.
+    if (have_status_ && now_ns >= last_status_ns_ + 2 * config.status_timeout_ns) {
+      on_px4_restart(now_ns);
+    }
   }
   if (const char* bad = msg::stamp_reason(status_order_.judge(*stamp_ns),
                                           "vehicle_status timestamp before the previous one")) {
@@ -296,7 +299,9 @@ std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
   }
   if (phase_ == Phase::kConnecting) return "PX4 data not yet checked";
   if (!sensors_fresh_) return "no sensor_combined from PX4: the graph would fly without an imu";
+  // Armed in offboard, the warm-up is behind us whatever the heartbeat's age says.
   if (const double age = heartbeat_age_s(now_ns);
+      phase_ != Phase::kActive && phase_ != Phase::kStarting &&
       age * 1e9 < static_cast<double>(config.warmup_ns)) {
     return fmt::format(
         "offboard heartbeat has run {:.2f} s; PX4 needs more than 1 s before offboard", age);
