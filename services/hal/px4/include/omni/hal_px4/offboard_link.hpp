@@ -77,8 +77,9 @@ class OffboardLink {
   // Set by the caller when the heartbeat has been published.
   void heartbeat_sent(std::uint64_t now_ns);
   bool heartbeat_due(std::uint64_t now_ns) const;
-  // PX4 rebooted: it heard none of the heartbeat sent before, so the warm-up it needs runs
-  // again from now, and until then the HAL is not ready rather than sending an arm PX4 refuses.
+  // PX4 rebooted, or the link was down (on_vehicle_status sees that): PX4 heard none of the
+  // heartbeat sent before, so the warm-up it needs runs again from now, and until then the HAL is
+  // not ready rather than sending an arm PX4 refuses.
   void on_px4_restart(std::uint64_t now_ns);
 
   // Why the status was refused, or nullptr once taken. PX4's own clock orders its statuses: a
