@@ -480,29 +480,28 @@ TEST(HalPx4Emulator, AMalformedCommandIsRefusedCountedAndNotSentToPx4) {
   });
   ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready && health; }, 40s))
       << rig.logs();
-  const std::uint64_t rejected_before = health->rejected_inputs;
   const std::size_t sent_before = rig.commands.size();
-  const auto ack = rig.command(msg::CMD_ARM, 20s, std::numeric_limits<double>::quiet_NaN());
-  ASSERT_TRUE(ack.has_value()) << rig.logs();
-  EXPECT_EQ(ack->result, msg::ACK_REJECTED);
-  EXPECT_EQ(ack->reason.view(), "a parameter is not finite");
-  EXPECT_TRUE(rig.spin_until([&] { return health->rejected_inputs > rejected_before; }, 5s))
-      << rig.logs();
-  EXPECT_EQ(rig.commands.size(), sent_before) << "a vehicle_command went to PX4";
+  // Refused with `why`, counted in health, and nothing sent to PX4.
+  const auto refused_and_counted = [&](std::uint8_t kind, double param1, std::string_view why) {
+    const std::uint64_t rejected_before = health->rejected_inputs;
+    const auto ack = rig.command(kind, 20s, param1);
+    ASSERT_TRUE(ack.has_value()) << rig.logs();
+    EXPECT_EQ(ack->result, msg::ACK_REJECTED);
+    EXPECT_EQ(ack->reason.view(), why);
+    EXPECT_TRUE(rig.spin_until([&] { return health->rejected_inputs > rejected_before; }, 5s))
+        << rig.logs();
+    EXPECT_EQ(rig.commands.size(), sent_before) << "a vehicle_command went to PX4";
+  };
+  ASSERT_NO_FATAL_FAILURE(refused_and_counted(
+      msg::CMD_ARM, std::numeric_limits<double>::quiet_NaN(), "a parameter is not finite"));
   EXPECT_FALSE(rig.status->armed);
   EXPECT_NE(rig.hal->output().find("refused: a parameter is not finite"), std::string::npos)
       << rig.logs();
 
   // Well formed, but asking for what cannot be (an actuator test of no duration): as bad an
   // input, counted the same way, and nothing goes to PX4.
-  const std::uint64_t rejected_then = health->rejected_inputs;
-  const auto test_ack = rig.command(msg::CMD_ACTUATOR_TEST, 20s, 0.5);
-  ASSERT_TRUE(test_ack.has_value()) << rig.logs();
-  EXPECT_EQ(test_ack->result, msg::ACK_REJECTED);
-  EXPECT_EQ(test_ack->reason.view(), "duration must be in (0, 10] s");
-  EXPECT_TRUE(rig.spin_until([&] { return health->rejected_inputs > rejected_then; }, 5s))
-      << rig.logs();
-  EXPECT_EQ(rig.commands.size(), sent_before) << "a vehicle_command went to PX4";
+  ASSERT_NO_FATAL_FAILURE(
+      refused_and_counted(msg::CMD_ACTUATOR_TEST, 0.5, "duration must be in (0, 10] s"));
 }
 
 // An IMU that goes silent while PX4 still reports its status: the graph has no imu, so the HAL

@@ -49,14 +49,14 @@ void read_section(const YAML::Node& root, const std::string& section, const Sett
   }
 }
 
-// Every real-valued setting is a positive quantity; `max` keeps the derived nanosecond figures
-// within 64 bits.
 double number(const YAML::Node& n) {
   const std::optional<double> v = model::detail::plain_number(n);
   if (!v) throw std::domain_error("must be a number, got " + model::detail::describe_node(n));
   return *v;
 }
 
+// Every real-valued setting is a positive quantity; `max` keeps the derived nanosecond figures
+// within 64 bits.
 auto real(double& out, double scale = 1.0, double max = 1e12) {
   return [&out, scale, max](const YAML::Node& n) {
     const double v = number(n);
