@@ -15,6 +15,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using Verdict = ActuatorCommandGate::Verdict;
+// The HAL's own time in these tests: every origin they offer is of a sample it already took.
+constexpr std::uint64_t kNow = 1'000'000'000'000;
 
 model::VehicleSpec x500() {
   return model::load_vehicle_file(std::string(OMNI_SOURCE_DIR) +
@@ -37,7 +39,7 @@ msg::ActuatorCommand hover(std::uint64_t origin_ns, std::uint32_t clock = 5) {
 TEST(ActuatorCommandGate, AcceptsAnInRangeCommandAndHoldsIt) {
   ActuatorCommandGate gate(x500());
   EXPECT_FALSE(gate.has_command());
-  EXPECT_EQ(gate.offer(hover(100), 5), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(100), 5, kNow), Verdict::kAccepted);
   EXPECT_TRUE(gate.has_command());
   EXPECT_EQ(gate.in_force().thrust_n[2], 5.0);
   EXPECT_EQ(gate.rejected(), 0u);
@@ -45,7 +47,7 @@ TEST(ActuatorCommandGate, AcceptsAnInRangeCommandAndHoldsIt) {
 
 TEST(ActuatorCommandGate, RejectsNanInfAndOutOfRangeKeepingTheLastGoodOne) {
   ActuatorCommandGate gate(x500());
-  ASSERT_EQ(gate.offer(hover(100), 5), Verdict::kAccepted);
+  ASSERT_EQ(gate.offer(hover(100), 5, kNow), Verdict::kAccepted);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   struct Case {
@@ -74,7 +76,7 @@ TEST(ActuatorCommandGate, RejectsNanInfAndOutOfRangeKeepingTheLastGoodOne) {
   for (const Case& k : cases) {
     msg::ActuatorCommand bad = hover(t++);
     k.spoil(bad, k.value);
-    EXPECT_EQ(gate.offer(bad, 5), k.expected) << k.field;
+    EXPECT_EQ(gate.offer(bad, 5, kNow), k.expected) << k.field;
     EXPECT_NE(gate.last_reason().find(k.field), std::string::npos) << gate.last_reason();
     EXPECT_EQ(gate.in_force().hdr.origin_ns, 100u) << "the last good command must stay";
     for (int i = 0; i < 4; ++i) {
@@ -89,12 +91,12 @@ TEST(ActuatorCommandGate, RejectsTheWrongRotorCountClockOrAStampGoingBack) {
   ActuatorCommandGate gate(x500());
   msg::ActuatorCommand hexa = hover(100);
   hexa.rotor_count = 6;
-  EXPECT_EQ(gate.offer(hexa, 5), Verdict::kWrongRotorCount);
+  EXPECT_EQ(gate.offer(hexa, 5, kNow), Verdict::kWrongRotorCount);
   EXPECT_NE(gate.last_reason().find("rotor_count 6"), std::string::npos);
-  EXPECT_EQ(gate.offer(hover(100, 4), 5), Verdict::kWrongClock);
-  ASSERT_EQ(gate.offer(hover(300), 5), Verdict::kAccepted);
-  EXPECT_EQ(gate.offer(hover(200), 5), Verdict::kStampWentBack);
-  EXPECT_EQ(gate.offer(hover(300), 5), Verdict::kAccepted) << "the same step twice is fine";
+  EXPECT_EQ(gate.offer(hover(100, 4), 5, kNow), Verdict::kWrongClock);
+  ASSERT_EQ(gate.offer(hover(300), 5, kNow), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(200), 5, kNow), Verdict::kStampWentBack);
+  EXPECT_EQ(gate.offer(hover(300), 5, kNow), Verdict::kAccepted) << "the same step twice is fine";
   EXPECT_EQ(gate.rejected(), 3u);
 }
 
@@ -102,23 +104,41 @@ TEST(ActuatorCommandGate, RejectsTheWrongRotorCountClockOrAStampGoingBack) {
 // would hold it as the command in force, and its watchdog would never find it stale.
 TEST(ActuatorCommandGate, OneCommandFromTheFarFutureIsRefusedAndTheNextOnesTaken) {
   ActuatorCommandGate gate(x500());
-  ASSERT_EQ(gate.offer(hover(1'000'000), 5), Verdict::kAccepted);
-  EXPECT_EQ(gate.offer(hover(1'000'000'000'000'000'000ULL), 5), Verdict::kStampJumpedAhead);
+  ASSERT_EQ(gate.offer(hover(1'000'000), 5, kNow), Verdict::kAccepted);
+  // A HAL whose own time is that far on: the jump is what is refused.
+  EXPECT_EQ(gate.offer(hover(1'000'000'000'000'000'000ULL), 5, ~0ULL), Verdict::kStampJumpedAhead);
   EXPECT_NE(gate.last_reason().find("more than 1 s after"), std::string::npos)
       << gate.last_reason();
   EXPECT_EQ(gate.in_force().hdr.origin_ns, 1'000'000u);
-  EXPECT_EQ(gate.offer(hover(2'000'000), 5), Verdict::kAccepted);
-  EXPECT_EQ(gate.offer(hover(3'000'000), 5), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(2'000'000), 5, kNow), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(3'000'000), 5, kNow), Verdict::kAccepted);
   EXPECT_EQ(gate.rejected(), 1u);
+}
+
+// After a reset (an arm) any origin may start the stream, but not one from after the HAL's own
+// time: taken in force, the watchdog would count its age from the future and never trip, and every
+// real command would look older than it.
+TEST(ActuatorCommandGate, ACommandAnsweringASampleNotYetTakenIsRefused) {
+  ActuatorCommandGate gate(x500());
+  gate.reset();
+  EXPECT_EQ(gate.offer(hover(kNow + 1), 5, kNow), Verdict::kStampFromTheFuture);
+  EXPECT_NE(gate.last_reason().find("after the HAL's time"), std::string::npos)
+      << gate.last_reason();
+  EXPECT_FALSE(gate.has_command());
+  EXPECT_EQ(gate.offer(hover(kNow - 1'000'000), 5, kNow), Verdict::kAccepted);
+  EXPECT_EQ(gate.offer(hover(kNow + 900'000'000), 5, kNow), Verdict::kStampFromTheFuture)
+      << "within the 1 s a jump may take, still ahead of the HAL";
+  EXPECT_EQ(gate.offer(hover(kNow), 5, kNow), Verdict::kAccepted) << "the newest sample itself";
+  EXPECT_EQ(gate.rejected(), 2u);
 }
 
 TEST(ActuatorCommandGate, ResetStopsTheMotors) {
   ActuatorCommandGate gate(x500());
-  ASSERT_EQ(gate.offer(hover(100), 5), Verdict::kAccepted);
+  ASSERT_EQ(gate.offer(hover(100), 5, kNow), Verdict::kAccepted);
   gate.reset();
   EXPECT_FALSE(gate.has_command());
   for (int i = 0; i < 4; ++i) EXPECT_EQ(gate.in_force().thrust_n[i], 0.0);
-  EXPECT_EQ(gate.offer(hover(50), 5), Verdict::kAccepted) << "a new clock may start lower";
+  EXPECT_EQ(gate.offer(hover(50), 5, kNow), Verdict::kAccepted) << "a new clock may start lower";
 }
 
 TEST(StepPairing, AnswersOnlyTheAwaitedStep) {

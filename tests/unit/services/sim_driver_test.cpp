@@ -131,6 +131,42 @@ TEST(SimDriver, InLockstepRefusedAnswersInARowStartTheFallbackToo) {
   EXPECT_EQ(r.hal->status().missed_steps, 0u) << "every step was answered";
 }
 
+// A pipeline slower than the step timeout misses every step, and each late answer arrives while
+// the HAL awaits the next one. The gate takes it (it is newer than the command in force), but it
+// answers no awaited step, so it must not start the count of misses over: otherwise the fallback
+// would never come, and the vehicle would fly each step on the one before's command.
+TEST(SimDriver, InLockstepLateAnswersToMissedStepsDoNotHoldTheFallbackOff) {
+  Rig r(true);
+  std::string reason;
+  msg::Command arm{};
+  arm.kind = msg::CMD_ARM;
+  ASSERT_EQ(r.hal->on_command(arm, reason), msg::ACK_ACCEPTED) << reason;
+  const auto command_for = [&](std::uint64_t stamp) {
+    msg::ActuatorCommand c = r.answer_to(stamp);
+    c.armed = true;
+    for (int i = 0; i < 4; ++i) c.thrust_n[i] = 1.3 * r.vehicle.hover_thrust_n();
+    return c;
+  };
+  for (int k = 0; k < 1500; ++k) {
+    r.driver->on_actuator_command(command_for(r.sink.imu_stamps.back()), r.t0);
+  }
+  ASSERT_FALSE(r.hal->core().ground().on_ground);
+  auto t = r.t0;
+  for (int k = 0; k < 4; ++k) {
+    const std::uint64_t missed = r.sink.imu_stamps.back();
+    t += 250ms;
+    r.driver->on_tick(t);
+    ASSERT_NE(r.sink.imu_stamps.back(), missed) << "a missed step still steps";
+    EXPECT_EQ(r.driver->on_actuator_command(command_for(missed), t),
+              ActuatorCommandGate::Verdict::kAccepted);
+  }
+  EXPECT_FALSE(r.hal->fallback_engaged());
+  t += 250ms;
+  r.driver->on_tick(t);
+  EXPECT_TRUE(r.hal->fallback_engaged()) << "five misses in a row, late answers between them";
+  EXPECT_EQ(r.hal->status().missed_steps, 5u);
+}
+
 TEST(SimDriver, ALockstepTimeoutIsAMissedStepThatStillSteps) {
   Rig r(true);
   r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);

@@ -333,7 +333,9 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
   const std::uint64_t now = now_ns();
   const std::uint64_t wall_now = runtime::monotonic_ns();
   health_.count_loop();
-  const auto verdict = gate_.offer(cmd, options_.clock_id);
+  // An answer can name no sample newer than the last imu out; the mapped PX4 stamps may run a
+  // little ahead of this host's clock, so that stamp counts as the HAL's time too.
+  const auto verdict = gate_.offer(cmd, options_.clock_id, std::max(now, last_imu_stamp_ns_));
   if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
     ++rejected_commands_;
     health_.count_rejected();

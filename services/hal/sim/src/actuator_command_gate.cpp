@@ -35,7 +35,8 @@ ActuatorCommandGate::Verdict ActuatorCommandGate::reject(Verdict v, std::string 
 }
 
 ActuatorCommandGate::Verdict ActuatorCommandGate::offer(const msg::ActuatorCommand& cmd,
-                                                        std::uint32_t hal_clock_id) {
+                                                        std::uint32_t hal_clock_id,
+                                                        std::uint64_t hal_now_ns) {
   if (cmd.rotor_count != rotor_count_) {
     return reject(Verdict::kWrongRotorCount,
                   fmt::format("rotor_count {}, the vehicle has {}", cmd.rotor_count, rotor_count_));
@@ -66,6 +67,11 @@ ActuatorCommandGate::Verdict ActuatorCommandGate::offer(const msg::ActuatorComma
     if (cmd.tilt_rad[i] < l.tilt_min_rad - kSlack || cmd.tilt_rad[i] > l.tilt_max_rad + kSlack) {
       return out("tilt_rad", cmd.tilt_rad[i], l.tilt_min_rad, l.tilt_max_rad);
     }
+  }
+  if (cmd.hdr.origin_ns > hal_now_ns) {
+    return reject(
+        Verdict::kStampFromTheFuture,
+        fmt::format("origin_ns {} is after the HAL's time ({})", cmd.hdr.origin_ns, hal_now_ns));
   }
   switch (origins_.judge(cmd.hdr.origin_ns)) {
     case msg::StampOrder::Verdict::kInOrder:
@@ -100,6 +106,8 @@ const char* to_string(ActuatorCommandGate::Verdict verdict) {
       return "stamp went back";
     case ActuatorCommandGate::Verdict::kStampJumpedAhead:
       return "stamp jumped ahead";
+    case ActuatorCommandGate::Verdict::kStampFromTheFuture:
+      return "stamp from the future";
   }
   return "unknown";
 }

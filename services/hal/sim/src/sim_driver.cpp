@@ -94,7 +94,11 @@ ActuatorCommandGate::Verdict SimDriver::on_actuator_command(const msg::ActuatorC
   // A rejected command still answers its step: the stage spoke, with something unusable, and
   // the last good command is held. Waiting on would only stall the loop into a timeout.
   if (options_.lockstep && !free_running_ && pairing_.answer(cmd.hdr.origin_ns)) {
-    if (verdict != ActuatorCommandGate::Verdict::kAccepted) hal_.on_refused_answer();
+    if (verdict == ActuatorCommandGate::Verdict::kAccepted) {
+      hal_.on_answered_step();
+    } else {
+      hal_.on_refused_answer();
+    }
     answered_once_ = true;
     run_until_awaiting(now);
   }

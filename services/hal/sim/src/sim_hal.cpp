@@ -191,12 +191,13 @@ void SimHal::advance() {
 }
 
 ActuatorCommandGate::Verdict SimHal::on_actuator_command(const msg::ActuatorCommand& cmd) {
-  const auto verdict = gate_.offer(cmd, options_.clock_id);
-  if (verdict == ActuatorCommandGate::Verdict::kAccepted) {
-    watchdog_.on_command(cmd.hdr.origin_ns);
-    consecutive_missed_ = 0;
-  }
+  const auto verdict = gate_.offer(cmd, options_.clock_id, now_ns());
+  if (verdict == ActuatorCommandGate::Verdict::kAccepted) watchdog_.on_command(cmd.hdr.origin_ns);
   return verdict;
+}
+
+void SimHal::on_answered_step() {
+  consecutive_missed_ = 0;
 }
 
 void SimHal::on_missed_step() {

@@ -13,10 +13,10 @@ namespace omni::hal_sim {
 
 // The last check before the actuators: an actuator_command is applied only
 // when every used slot is finite and within the vehicle file's limits, the
-// rotor count matches, it is on the HAL's clock and it does not go back in
-// time. Anything else is rejected, counted and described, and the last good
-// command stays in force, so no NaN or out-of-range value ever reaches a motor
-// or servo.
+// rotor count matches, it is on the HAL's clock and it neither goes back in
+// time nor answers a sample the HAL has not yet taken. Anything else is rejected, counted and
+// described, and the last good command stays in force, so no NaN or out-of-range value ever reaches
+// a motor or servo.
 class ActuatorCommandGate {
  public:
   explicit ActuatorCommandGate(const model::VehicleSpec& vehicle);
@@ -29,9 +29,14 @@ class ActuatorCommandGate {
     kWrongClock,
     kStampWentBack,
     kStampJumpedAhead,
+    kStampFromTheFuture,
   };
-  // On acceptance the command becomes the one in force.
-  Verdict offer(const msg::ActuatorCommand& cmd, std::uint32_t hal_clock_id);
+  // On acceptance the command becomes the one in force. `hal_now_ns` is the HAL's own time: an
+  // origin after it names a sample the HAL never published, and taken in force it would hold
+  // the command watchdog off (its age would count from the future) and lock every real command
+  // out as older.
+  Verdict offer(const msg::ActuatorCommand& cmd, std::uint32_t hal_clock_id,
+                std::uint64_t hal_now_ns);
 
   const msg::ActuatorCommand& in_force() const { return in_force_; }
   bool has_command() const { return origins_.started(); }

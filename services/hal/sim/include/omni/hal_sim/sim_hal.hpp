@@ -83,6 +83,11 @@ class SimHal {
   // answer does, so without counting it towards the same fallback a pipeline that only answers
   // with garbage would fly the last good command for ever.
   void on_refused_answer();
+  // Lockstep: the awaited step was answered with a command the gate took. Only that ends a run
+  // of misses: a late answer to a step already missed is accepted (it is newer than the command
+  // in force), and if it counted, a pipeline slower than the step timeout would miss every step
+  // and never start the fallback.
+  void on_answered_step();
   // Real time: the HAL's thread stood still for `ns` and is catching up; the command
   // watchdog does not hold that stretch against the pipeline (CommandWatchdog::excuse).
   void excuse_stall(std::uint64_t ns) { watchdog_.excuse(ns); }
