@@ -33,6 +33,10 @@ constexpr double kBlockedDescent_m = 0.15;
 // the thrust below this fraction of hover.
 constexpr double kTouchdownMinDescent_s = 1.0;
 constexpr double kTouchdownThrustFraction = 0.9;
+// With no estimate at all the descent cannot be a rate: a constant small downward acceleration on
+// the thrust that last held the vehicle (the velocity loop's integrator, frozen). From a few metres
+// that touches down at about 1 m/s.
+constexpr double kBlindDescentAccel_m_s2 = 0.3;
 
 int failsafe_rank(std::uint8_t f) {
   switch (f) {
@@ -267,7 +271,11 @@ void Controller::evaluate_failsafes(const msg::VehicleState& s) {
 
 bool Controller::touchdown() {
   const Eigen::Vector3d& v = est_.velocity_ned_m_s;
-  const bool slow = v.z() < config_.land_touchdown_speed_m_s &&
+  // An uninitialised estimate's zero velocity is filler, not stillness: taken for it, a blind
+  // landing would find its touchdown in the air and switch the motors off. Then only the HAL can
+  // say the vehicle is down.
+  const bool slow = estimate_status_ != msg::ESTIMATE_UNINITIALISED &&
+                    v.z() < config_.land_touchdown_speed_m_s &&
                     v.head<2>().norm() < config_.land_touchdown_speed_m_s;
   const bool blocked =
       land_lost_ || ref_.position_ned_m.z() - est_.position_ned_m.z() > kBlockedDescent_m;
@@ -323,7 +331,21 @@ void Controller::update_reference() {
     case msg::FLIGHT_LAND:
       ref_.yaw_rad = hold_yaw_;
       ref_.acceleration_valid = false;
-      if (land_lost_) {
+      if (land_lost_ && estimate_status_ == msg::ESTIMATE_UNINITIALISED) {
+        // Nothing estimated: the state's velocity, position and attitude are filler (identity,
+        // zero). A velocity loop on them would wind its integrator down for as long as the
+        // descent lasts, into a fall, and a yaw reference from before would spin the vehicle
+        // against an attitude that never moves. So no feedback but the gyro's: the references
+        // equal the filler, which leaves the rate loop damping, and the thrust that held the
+        // vehicle less a small fixed acceleration.
+        ref_.position_valid = false;
+        ref_.velocity_valid = false;
+        ref_.position_ned_m = est_.position_ned_m;
+        ref_.velocity_ned_m_s = est_.velocity_ned_m_s;
+        ref_.acceleration_valid = true;
+        ref_.acceleration_ned_m_s2 = Eigen::Vector3d(0.0, 0.0, kBlindDescentAccel_m_s2);
+        ref_.yaw_rad = yaw_of(est_.attitude);
+      } else if (land_lost_) {
         ref_.position_valid = false;
         ref_.position_ned_m = est_.position_ned_m;
         ref_.velocity_ned_m_s = Eigen::Vector3d(0.0, 0.0, config_.lost_descent_m_s);

@@ -2,6 +2,7 @@
 // battery, geofence, kill; and bad input keeping the last valid behaviour.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -49,6 +50,46 @@ TEST(Failsafe, LostLandsAtAFixedRateWithoutThePositionLoop) {
   h.ctl.on_hal_status(h.hal);
   h.seconds(1.0);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+// The estimator restarted in the air (a gap in the imu) and has no pose to start again from: its
+// states are filler, zero velocity and an identity attitude. The landing must not take that for a
+// vehicle standing still (it would disarm in the air), wind its thrust down against a velocity
+// that never moves, or turn the vehicle to a yaw the filler never shows.
+TEST(Failsafe, WithNoEstimateAtAllTheLandingIsBlindAndOnlyTheHalEndsIt) {
+  Harness h;
+  const double yaw = 1.0;
+  h.state.attitude_wxyz[0] = std::cos(yaw / 2);
+  h.state.attitude_wxyz[3] = std::sin(yaw / 2);
+  h.fly_to_hold();
+  const double hover = derive_limits(x500()).hover_thrust_n;
+  const auto thrust = [&] { return -h.ctl.cascade().output().force_ned_n.z(); };
+  const double held = thrust();
+  h.state.status = msg::ESTIMATE_UNINITIALISED;
+  h.state.attitude_wxyz[0] = 1.0;
+  h.state.attitude_wxyz[3] = 0.0;
+  for (double& p : h.state.position_ned_m) p = 0.0;
+  h.step();
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  ASSERT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_LOST_LAND);
+  h.seconds(0.5);
+  const double early = thrust();
+  EXPECT_LT(early, held) << "it descends";
+  EXPECT_GT(early, held - 0.1 * hover) << "gently";
+  const double yaw_torque = h.step().wrench.torque_frd_nm[2];
+  for (int k = 0; k < 10; ++k) {
+    const auto& w = h.step(500).wrench;
+    ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND) << "no touchdown in the air, at " << k;
+    EXPECT_TRUE(w.armed);
+    EXPECT_NEAR(h.ctl.cascade().output().rate_sp.z(), 0.0, 1e-9)
+        << "no turn towards the yaw from before";
+    EXPECT_NEAR(w.torque_frd_nm[2], yaw_torque, 1e-6);
+  }
+  EXPECT_NEAR(thrust(), early, 1e-3 * hover) << "the thrust does not wind down into a fall";
+  h.hal.on_ground = true;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED) << "the HAL's word ends it";
 }
 
 TEST(Failsafe, StaleHalStatusLands) {
