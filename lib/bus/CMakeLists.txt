@@ -38,6 +38,7 @@ target_link_libraries(omni_fastdds_qos PUBLIC fastrtps)
 
 add_library(omni_bus_fastdds OBJECT
   "${OMNI_GEN_GLUE_DIR}/fastdds_convert.cpp"
+  src/backends/fastdds/guarded_type.cpp
   src/backends/fastdds/participant.cpp)
 target_include_directories(omni_bus_fastdds PRIVATE src/backends/fastdds)
 target_link_libraries(omni_bus_fastdds PUBLIC omni_msg omni_wire_fastdds omni_fastdds_qos

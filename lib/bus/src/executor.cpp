@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include "omni/bus/signals.hpp"
 
@@ -43,9 +45,18 @@ bool Executor::try_run_inline(SourceId id) {
     if (ready_.empty() && id < sources_.size() && !sources_[id].pending)
       drain = &sources_[id].drain;
   }
+  bool threw = false;
   if (drain != nullptr) {
     owner_ = std::this_thread::get_id();
-    (*drain)();
+    try {
+      (*drain)();
+    } catch (...) {
+      // Out of a DDS thread nothing would catch it and the process would end, the service's
+      // own handler unheard: the spinner rethrows it instead (spin_once).
+      std::lock_guard lock(mutex_);
+      if (!inline_error_) inline_error_ = std::current_exception();
+      threw = true;
+    }
     owner_ = std::thread::id{};
   }
   // The parked spinner is deliberately not woken: on two cores its wake-up
@@ -53,7 +64,20 @@ bool Executor::try_run_inline(SourceId id) {
   // one way). spin_once() therefore returns at its timeout, or when something
   // is queued, not when work was served inline.
   dispatch_.unlock();
+  if (threw) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(wake_fd_, &one, sizeof one);
+  }
   return drain != nullptr;
+}
+
+void Executor::rethrow_inline_error() {
+  std::exception_ptr error;
+  {
+    std::lock_guard lock(mutex_);
+    error = std::exchange(inline_error_, nullptr);
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 void Executor::notify(SourceId id) {
@@ -132,6 +156,7 @@ bool Executor::spin_once(std::chrono::nanoseconds timeout) {
     owner_ = std::this_thread::get_id();
     waiting_ = false;
   }
+  rethrow_inline_error();
   run_ready_sources();
   run_due_timers();
   owner_ = std::thread::id{};

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
 
 #include "participant.hpp"
@@ -108,8 +109,22 @@ void EventSink::liveliness_changed(const std::string& topic, const char* what) {
   spdlog::warn("[{}] liveliness on '{}': {}", node_name_, topic, what);
 }
 
+void EventSink::undecodable(const std::string& topic) {
+  const std::uint64_t n = ++undecodable_;
+  // A writer sending garbage at 1 kHz must not turn the log into its echo.
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch())
+                               .count();
+  std::int64_t last = undecodable_logged_ns_.load();
+  if (last != 0 && now - last < 1'000'000'000) return;
+  if (!undecodable_logged_ns_.compare_exchange_strong(last, now)) return;
+  spdlog::warn("[{}] a sample on '{}' would not decode and was dropped ({} so far)", node_name_,
+               topic, n);
+}
+
 EventCounts EventSink::counts() const {
-  return EventCounts{incompatible_qos_.load(), deadline_missed_.load(), liveliness_changed_.load()};
+  return EventCounts{incompatible_qos_.load(), deadline_missed_.load(), liveliness_changed_.load(),
+                     undecodable_.load()};
 }
 
 }  // namespace detail

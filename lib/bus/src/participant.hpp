@@ -48,6 +48,8 @@ class EventSink {
   void incompatible_qos(const std::string& topic, const char* side, const char* policy);
   void deadline_missed(const std::string& topic, const char* side);
   void liveliness_changed(const std::string& topic, const char* what);
+  // Called on DDS threads, each time; logs at most once a second.
+  void undecodable(const std::string& topic);
   EventCounts counts() const;
 
  private:
@@ -55,6 +57,8 @@ class EventSink {
   std::atomic<std::uint64_t> incompatible_qos_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> liveliness_changed_{0};
+  std::atomic<std::uint64_t> undecodable_{0};
+  std::atomic<std::int64_t> undecodable_logged_ns_{0};
 };
 
 class ParticipantBackend {

@@ -12,7 +12,7 @@ namespace omni::runtime {
 
 HealthReporter::HealthReporter(bus::Node& node, std::string service,
                                std::chrono::nanoseconds period)
-    : pub_(node.publish(bus::topics::health)), start_ns_(monotonic_ns()) {
+    : node_(node), pub_(node.publish(bus::topics::health)), start_ns_(monotonic_ns()) {
   health_.service.assign(service);
   health_.pid = static_cast<std::int32_t>(::getpid());
   health_.state = msg::SERVICE_STARTING;
@@ -59,7 +59,8 @@ void HealthReporter::publish_now() {
   health_.hdr.clock_id = 0;
   health_.uptime_ns = now - start_ns_;
   health_.loop_count = loop_count_;
-  health_.rejected_inputs = rejected_;
+  // A sample that would not decode never reached the service's checks, but was an input refused.
+  health_.rejected_inputs = rejected_ + node_.events().undecodable;
   pub_.write(health_);
 }
 

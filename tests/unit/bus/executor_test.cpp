@@ -127,6 +127,47 @@ TEST(Executor, InlineDispatchRunsOnTheNotifyingThreadWhileTheSpinnerIsParked) {
   EXPECT_GT(inline_runs, 0) << "the callback never ran on the notifying thread";
 }
 
+// A callback that throws while run inline on a DDS thread: nothing there would catch it, and the
+// process would end without the service's own handler (which reports SERVICE_ERROR in health)
+// ever running. The spinner rethrows it, and the executor is still usable.
+TEST(Executor, AnExceptionThrownInlineReachesTheSpinnerNotTheNotifyingThread) {
+  Executor ex(Executor::Dispatch::kInline);
+  std::atomic<int> runs{0};
+  std::atomic<bool> ran_inline{false};
+  std::thread::id spinner = std::this_thread::get_id();
+  const auto a = ex.add_source([&] {
+    ++runs;
+    if (std::this_thread::get_id() != spinner) ran_inline = true;
+    throw std::runtime_error("bad sample");
+  });
+  for (int attempt = 0; attempt < 10 && !ran_inline; ++attempt) {
+    std::thread t([&] {
+      std::this_thread::sleep_for(100ms);
+      ex.notify(a);
+    });
+    const int before = runs;
+    bool thrown = false;
+    const auto start = std::chrono::steady_clock::now();
+    while (!thrown && std::chrono::steady_clock::now() - start < 5s) {
+      try {
+        ex.spin_once(300ms);
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "bad sample");
+        thrown = true;
+      }
+    }
+    t.join();
+    ASSERT_TRUE(thrown);
+    ASSERT_EQ(runs, before + 1);
+  }
+  EXPECT_TRUE(ran_inline) << "the callback never ran on the notifying thread";
+  int b_runs = 0;
+  const auto b = ex.add_source([&] { ++b_runs; });
+  ex.notify(b);
+  ex.spin_once(10ms);
+  EXPECT_EQ(b_runs, 1) << "the executor goes on";
+}
+
 INSTANTIATE_TEST_SUITE_P(Dispatch, ExecutorModes,
                          ::testing::Values(Executor::Dispatch::kInline,
                                            Executor::Dispatch::kSpinThread),

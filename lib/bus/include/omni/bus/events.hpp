@@ -10,6 +10,9 @@ struct EventCounts {
   std::uint64_t incompatible_qos = 0;
   std::uint64_t deadline_missed = 0;
   std::uint64_t liveliness_changed = 0;
+  // Samples that arrived but would not decode (bad bytes from a foreign or broken writer):
+  // taken out of the reader and dropped, never handed to the service.
+  std::uint64_t undecodable = 0;
 };
 
 }  // namespace omni::bus

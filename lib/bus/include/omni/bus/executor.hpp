@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -55,7 +56,8 @@ class Executor {
   void spin();
   // Serves what is queued, waiting at most `timeout` for something to be
   // queued. Work a DDS thread served inline meanwhile does not end the wait.
-  // Returns false once the executor is stopped.
+  // Returns false once the executor is stopped. An exception a callback threw
+  // on a DDS thread is rethrown here, on the spinning thread.
   bool spin_once(std::chrono::nanoseconds timeout);
   // Thread-safe; also wakes a spin_once that is waiting.
   void stop();
@@ -78,6 +80,7 @@ class Executor {
   void run_ready_sources();
   void run_due_timers();
   bool try_run_inline(SourceId id);
+  void rethrow_inline_error();
 
   Dispatch dispatch_mode_;
   int wake_fd_ = -1;
@@ -92,6 +95,7 @@ class Executor {
   std::vector<Timer> timers_;  // only the spinning thread touches them
   bool timers_started_ = false;
   bool stopped_ = false;
+  std::exception_ptr inline_error_;  // guarded by mutex_
 };
 
 }  // namespace omni::bus

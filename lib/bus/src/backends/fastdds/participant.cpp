@@ -20,6 +20,7 @@
 
 #include "../../participant.hpp"
 #include "endpoint_qos.hpp"
+#include "guarded_type.hpp"
 #include "type_ops.hpp"
 
 namespace omni::bus::detail {
@@ -121,6 +122,8 @@ class Writer final : public WriterBackend, public dds::DataWriterListener {
   dds::DataWriter* writer_ = nullptr;
 };
 
+constexpr int kMaxUndecodableInOneTake = 4096;
+
 class Reader final : public ReaderBackend, public dds::DataReaderListener {
  public:
   Reader(std::string topic, const fastdds::TypeOps& ops, dds::TypeSupport& type,
@@ -145,7 +148,17 @@ class Reader final : public ReaderBackend, public dds::DataReaderListener {
   bool take(void* plain) override {
     if (reader_ == nullptr) return false;  // a listener call can precede attach()
     dds::SampleInfo info;
-    while (reader_->take_next_sample(wire_, &info) == ReturnCode_t::RETCODE_OK) {
+    fastdds::GuardedType::take_failure();  // whatever an earlier call on this thread left
+    // Bounded only against a Fast DDS that kept such a sample: this one takes it out.
+    for (int undecodable = 0; undecodable < kMaxUndecodableInOneTake;) {
+      const ReturnCode_t rc = reader_->take_next_sample(wire_, &info);
+      if (fastdds::GuardedType::take_failure()) {
+        // Fast DDS has dropped it from the history and answers with an error: on to the next.
+        events_.undecodable(topic_);
+        ++undecodable;
+        continue;
+      }
+      if (rc != ReturnCode_t::RETCODE_OK) return false;
       if (!info.valid_data) continue;  // disposal notices carry no sample
       ops_.from_wire(wire_, plain);
       return true;
@@ -258,7 +271,7 @@ class Participant final : public ParticipantBackend {
   std::pair<dds::Topic*, dds::TypeSupport&> topic_for(const EndpointSpec& spec) {
     auto type_it = types_.find(spec.type->type_name);
     if (type_it == types_.end()) {
-      dds::TypeSupport type(spec.type->fastdds->make_type());
+      dds::TypeSupport type(new fastdds::GuardedType(spec.type->fastdds->make_type()));
       type.register_type(core_->participant, spec.type->type_name);
       type_it = types_.emplace(spec.type->type_name, type).first;
     }

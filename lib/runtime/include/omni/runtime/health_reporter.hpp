@@ -38,6 +38,7 @@ class HealthReporter {
  private:
   void take_period_figures(std::uint64_t now);
 
+  bus::Node& node_;
   bus::Publisher<msg::Health> pub_;
   msg::Health health_{};
   std::uint64_t start_ns_;

@@ -1,0 +1,149 @@
+// A sample whose bytes will not decode, from a writer that is not lib/bus (a foreign tool, a
+// fuzzer, a C program whose bool was never set): Fast CDR throws for a boolean byte that is
+// neither 0 nor 1, and fastddsgen's type support does not catch it. Out of Fast DDS's receive
+// thread that ended the process. The node must drop the sample, count it, and go on.
+#include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <chrono>
+#include <cstring>
+#include <vector>
+
+#include "domain_lease.hpp"
+#include "omni/bus/node.hpp"
+#include "omni/bus/topics.hpp"
+#include "wait.hpp"
+
+#pragma push_macro("omni")
+#define omni omni_fastdds
+#include "omni/msg/mocap_pose.h"
+#include "omni/msg/mocap_posePubSubTypes.h"
+#pragma pop_macro("omni")
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using namespace std::chrono_literals;
+using Bytes = std::vector<unsigned char>;
+
+// Sends whatever bytes it is given as the serialised sample, under MocapPose's type name.
+class RawType : public fdds::TopicDataType {
+ public:
+  RawType() {
+    setName("omni::msg::MocapPose");
+    m_typeSize = 1024;
+    m_isGetKeyDefined = false;
+    auto_fill_type_object(false);
+    auto_fill_type_information(false);
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const Bytes& b = *static_cast<Bytes*>(data);
+    std::memcpy(payload->data, b.data(), b.size());
+    payload->length = static_cast<uint32_t>(b.size());
+    payload->encapsulation = b[1] == 1 ? CDR_LE : CDR_BE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    const auto n = static_cast<uint32_t>(static_cast<Bytes*>(data)->size());
+    return [n] { return n; };
+  }
+  void* createData() override { return new Bytes(); }
+  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+Bytes serialised(bool tracking_valid, std::uint64_t seq) {
+  omni_fastdds::msg::MocapPose pose;
+  pose.hdr().seq(seq);
+  pose.hdr().stamp_ns(seq * 1000);
+  pose.attitude_wxyz()[0] = 1.0;
+  pose.tracking_valid(tracking_valid);
+  omni_fastdds::msg::MocapPosePubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(&pose, &payload));
+  return Bytes(payload.data, payload.data + payload.length);
+}
+
+TEST(FastDdsUndecodable, ASampleThatWillNotDecodeIsDroppedAndCountedAndTheNextOneArrives) {
+  omni::bus::NodeOptions o;
+  o.backend = omni::bus::Backend::kFastDds;
+  o.domain = omni::test::test_domain();
+  omni::bus::Node node("victim", o);
+  std::vector<omni::msg::MocapPose> got;
+  auto sub = node.subscribe(omni::bus::topics::mocap_pose,
+                            [&](const omni::msg::MocapPose& p) { got.push_back(p); });
+
+  // The node has loaded the project's host profile; the foreign writer joins the same way.
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pqos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("omni_host", pqos), ReturnCode_t::RETCODE_OK);
+  fdds::DomainParticipant* participant = factory->create_participant(o.domain, pqos);
+  ASSERT_NE(participant, nullptr);
+  fdds::TypeSupport type(new RawType());
+  ASSERT_EQ(type.register_type(participant), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* topic =
+      participant->create_topic("mocap_pose", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos wqos = publisher->get_default_datawriter_qos();
+  wqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, wqos);
+  ASSERT_NE(writer, nullptr);
+  const auto writer_matched = [&] {
+    fdds::PublicationMatchedStatus status;
+    writer->get_publication_matched_status(status);
+    return status.current_count == 1;
+  };
+  ASSERT_TRUE(
+      omni::test::spin_until([&] { return sub.matched() == 1 && writer_matched(); }, 10s, node));
+
+  // The one byte in which tracking_valid false and true differ is the boolean; 2 is neither.
+  Bytes bad = serialised(false, 1);
+  const Bytes good = serialised(true, 1);
+  ASSERT_EQ(bad.size(), good.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    if (bad[i] != good[i]) {
+      bad[i] = 2;
+      ++differing;
+    }
+  }
+  ASSERT_EQ(differing, 1);
+  {
+    // The premise: the generated type support lets Fast CDR's exception out.
+    omni_fastdds::msg::MocapPosePubSubType generated;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bad.size()));
+    std::memcpy(payload.data, bad.data(), bad.size());
+    payload.length = static_cast<uint32_t>(bad.size());
+    omni_fastdds::msg::MocapPose decoded;
+    EXPECT_ANY_THROW(generated.deserialize(&payload, &decoded));
+  }
+  // One at a time: the stream keeps only its newest sample for a reader.
+  Bytes first = serialised(true, 1);
+  ASSERT_TRUE(writer->write(&first));
+  ASSERT_TRUE(omni::test::spin_until([&] { return !got.empty(); }, 10s, node));
+  got.clear();
+  ASSERT_TRUE(writer->write(&bad));
+  ASSERT_TRUE(omni::test::spin_until([&] { return node.events().undecodable == 1; }, 10s, node));
+  EXPECT_TRUE(got.empty()) << "the bad sample is not handed over, half decoded or not";
+  Bytes next = serialised(true, 2);
+  ASSERT_TRUE(writer->write(&next));
+  ASSERT_TRUE(omni::test::spin_until([&] { return !got.empty(); }, 10s, node));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].hdr.seq, 2u);
+  EXPECT_TRUE(got[0].tracking_valid);
+  EXPECT_EQ(node.events().undecodable, 1u);
+
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+}
+
+}  // namespace
