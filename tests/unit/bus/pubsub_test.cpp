@@ -128,6 +128,8 @@ TEST_P(PubSub, OnlyARecorderIsSentALockstepStreamsPastSamples) {
       [&] { return s1.matched() == 1 && s2.matched() == 1 && pub.matched() == 2; }, 10s, stage));
   ASSERT_TRUE(test::spin_until([&] { return !recorder_got.empty() && recorder_got.back() == 10; },
                                10s, recorder));
+  EXPECT_EQ(recorder_got, (std::vector<std::uint64_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}))
+      << "the recorder is sent the whole history, not its newest sample";
   // Long enough for the history to have reached the stage too, had it been sent.
   test::spin_for(500ms, stage);
   EXPECT_TRUE(stage_got.empty()) << stage_got.size() << " old samples reached a pipeline stage";

@@ -50,6 +50,13 @@ struct QosHandle {
                                ? DDS_DURABILITY_TRANSIENT_LOCAL
                                : DDS_DURABILITY_VOLATILE);
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(depth));
+    // What a transient-local writer keeps for late joiners is its durability service's history,
+    // not its own, and that defaults to the newest sample only: a recorder joining a Cyclone
+    // writer would be sent one sample where a Fast DDS writer sends the stream's whole depth.
+    if (qos.durability == Durability::kTransientLocal) {
+      dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(depth),
+                                  DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    }
     dds_qset_deadline(q, to_duration(qos.deadline));
     dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, to_duration(qos.liveliness_lease));
   }
