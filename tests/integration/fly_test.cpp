@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <thread>
 
 #include "domain_lease.hpp"
 #include "process.hpp"
@@ -160,6 +163,62 @@ TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
   }
   EXPECT_GE(compared, 15u);
   EXPECT_GT(num(a, "tracking", "samples"), 5000);
+}
+
+// Ctrl-C, or a supervisor's SIGTERM, in the middle of a flight: the graph goes down, every topic's
+// recording is flushed whole, and the report says why the flight did not complete.
+TEST(FlySquare, AnInterruptedFlightKeepsItsRecordingAndSaysWhy) {
+  const std::string dir = ::testing::TempDir() + "/fly-interrupted";
+  std::filesystem::remove_all(dir);
+  Process fly({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out", dir, "--no-plots",
+               "--timeout-s", "400"});
+  const auto start = std::chrono::steady_clock::now();
+  while (fly.output().find("graph up") == std::string::npos && fly.running() &&
+         std::chrono::steady_clock::now() - start < 120s) {
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_NE(fly.output().find("graph up"), std::string::npos) << fly.output();
+  std::this_thread::sleep_for(2s);  // arming, taking off
+  fly.signal(SIGINT);
+  const auto code = fly.wait(90s);
+  ASSERT_TRUE(code) << fly.output();
+  EXPECT_EQ(*code, 128 + SIGINT) << fly.output();
+  const YAML::Node report = YAML::LoadFile(dir + "/report.json");
+  EXPECT_FALSE(report["completed"].as<bool>());
+  EXPECT_NE(report["failure"].as<std::string>().find("interrupted by signal 2"), std::string::npos)
+      << report["failure"].as<std::string>();
+  for (const char* topic : {"ground_truth", "imu", "actuator_command", "hal_status", "health"}) {
+    std::string text;
+    if (std::FILE* in = std::fopen((dir + "/" + topic + ".csv").c_str(), "r")) {
+      char buf[65536];
+      std::size_t n;
+      while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
+      std::fclose(in);
+    }
+    const auto rows = std::count(text.begin(), text.end(), '\n');
+    EXPECT_GT(rows, 1) << topic << ": a header and rows";
+    EXPECT_TRUE(!text.empty() && text.back() == '\n') << topic << ": no row cut short";
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/launch.log"));
+  EXPECT_TRUE(fly.group_gone());
+}
+
+// The mission's path travels in a command's text (128 characters): a longer one would reach the
+// controller cut short, after the take-off. It is refused before anything starts.
+TEST(FlySquare, AMissionPathTooLongForACommandIsRefusedBeforeTheFlight) {
+  std::string deep = ::testing::TempDir() + "/fly-long-path";
+  while (deep.size() < 140) deep += "/a-directory-with-a-long-name";
+  std::filesystem::create_directories(deep);
+  const std::string mission = deep + "/square.yaml";
+  std::filesystem::copy_file(std::string(OMNI_SOURCE_DIR) + "/deploy/missions/square.yaml", mission,
+                             std::filesystem::copy_options::overwrite_existing);
+  const RunResult r = run({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out",
+                           ::testing::TempDir() + "/fly-long", "--mission", mission},
+                          30s);
+  ASSERT_TRUE(r.exit_code) << r.output;
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--mission: the absolute path"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("graph up"), std::string::npos) << "nothing was launched";
 }
 
 }  // namespace

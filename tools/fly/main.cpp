@@ -9,8 +9,10 @@
 
 #include "omni/fly/compare.hpp"
 #include "omni/fly/fly_session.hpp"
+#include "omni/fly/interrupt.hpp"
 #include "omni/fly/plots.hpp"
 #include "omni/model/vehicle.hpp"
+#include "omni/msg/command.hpp"
 #include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/data_path.hpp"
 
@@ -106,6 +108,14 @@ int main(int argc, char** argv) {
   for (std::string* p : {&o.graph, &o.vehicle, &o.mission, &o.scenario}) {
     if (!p->empty()) *p = std::filesystem::absolute(*p).string();
   }
+  // The controller is sent the mission's path in a command's text; cut short, it would name
+  // another file, found out only after the take-off.
+  if (o.mission.size() > msg::Command{}.text.capacity()) {
+    std::cerr << "omni-fly: --mission: the absolute path " << o.mission << " is longer than the "
+              << msg::Command{}.text.capacity()
+              << " characters a command carries; move the file or link it from a shorter path\n";
+    return 2;
+  }
 
   model::VehicleSpec vehicle;
   try {
@@ -116,13 +126,22 @@ int main(int argc, char** argv) {
   }
   fly::FlightRecord record;
   fly::FlyResult r;
+  fly::install_interrupt_handlers();
   try {
     r = fly::fly(o, &record);
   } catch (const std::exception& e) {
     std::cerr << "omni-fly: " << e.what() << "\n";
     return 2;
   }
-  std::ofstream(o.out + "/report.json") << fly::report_json(o, r);
+  {
+    std::ofstream report(o.out + "/report.json");
+    report << fly::report_json(o, r);
+    report.close();
+    if (!report) {
+      std::cerr << "omni-fly: could not write " << o.out << "/report.json\n";
+      return 2;
+    }
+  }
   if (plots) {
     const std::string title = o.mode + " / " + o.allocator;
     if (auto why = fly::plot_flight(record, vehicle, o.out, title); !why.empty()) {
@@ -132,5 +151,6 @@ int main(int argc, char** argv) {
   std::cout << fly::report_json(o, r);
   if (r.completed) return 0;
   std::cerr << "omni-fly: flight not completed: " << r.failure << "\n";
+  if (const int signo = fly::interrupted()) return 128 + signo;
   return r.metrics.crashed ? 3 : 1;
 }

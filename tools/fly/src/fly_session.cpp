@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <deque>
 #include <filesystem>
 #include <functional>
@@ -17,6 +18,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
+#include "omni/fly/interrupt.hpp"
 #include "omni/fly/mission_watch.hpp"
 #include "omni/launch/launcher_child.hpp"
 #include "omni/msg/repeat_filter.hpp"
@@ -120,11 +122,21 @@ class Session {
             launch::LauncherChild* graph) {
     const auto deadline = Clock::now() + limit;
     while (!done()) {
-      if (Clock::now() > deadline || Clock::now() > overall_deadline_) return false;
+      if (Clock::now() > deadline || Clock::now() > overall_deadline_ || interrupted()) {
+        return false;
+      }
       if (graph && !graph->pump()) return false;
       node_.spin_once(5ms);
     }
     return true;
+  }
+
+  // Serves what the readers still hold once the graph is down (queued while nothing spun,
+  // during the stop): the last samples of the run belong in the recording and the metrics.
+  // No deadline applies, not even the flight's own.
+  void drain(std::chrono::milliseconds d) {
+    const auto end = Clock::now() + d;
+    while (Clock::now() < end) node_.spin_once(5ms);
   }
 
   void set_overall_deadline(Clock::time_point t) { overall_deadline_ = t; }
@@ -550,11 +562,17 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   };
 
   r.completed = fly_script();
+  if (const int signo = interrupted()) {
+    r.completed = false;
+    fail(fmt::format("interrupted by signal {} ({})", signo,
+                     signo == SIGINT ? "SIGINT" : "SIGTERM"));
+  }
   r.missed_steps = s.hal().missed_steps;
   r.repeated_samples = s.repeated_samples();
   r.rejected_by_service = s.rejected_by_service();
   for (const auto& [name, n] : r.rejected_by_service) r.rejected_inputs += n;
   graph.stop();
+  s.drain(100ms);
   if (!s.flush_all()) {
     r.completed = false;
     fail("writing the recording failed");

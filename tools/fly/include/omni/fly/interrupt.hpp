@@ -1,0 +1,16 @@
+#ifndef OMNI_FLY_INTERRUPT_HPP
+#define OMNI_FLY_INTERRUPT_HPP
+
+namespace omni::fly {
+
+// SIGINT or SIGTERM ends a flight as a failure, not the process: the graph is stopped, the
+// recording flushed and the report written, as for any flight that did not complete. Only the
+// first signal is caught; a second one ends omni-fly at once (the launcher still stops the graph,
+// having been told to by its parent's death).
+void install_interrupt_handlers();
+// The signal that interrupted the flight, or 0.
+int interrupted();
+
+}  // namespace omni::fly
+
+#endif
