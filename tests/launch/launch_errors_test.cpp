@@ -123,6 +123,25 @@ TEST(LaunchErrors, ABadFlagExits2) {
   EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
 }
 
+// Up once, then gone for good while the rest still comes up: the graph can never be whole, and
+// what waits on it would wait for ever. Before, the launcher hung there without a word.
+TEST(LaunchErrors, AServiceThatEndsAndStaysDownDuringTheBringUpFailsIt) {
+  TempFile graph(
+      "graph: g\n"
+      "services:\n"
+      "  - {name: agent, binary: sleep, args: ['1'], health: false, ready_after_s: 0.2, "
+      "restart: never}\n"
+      "  - {name: slow, binary: sleep, args: ['60'], health: false, ready_after_s: 20, "
+      "after: [agent]}\n");
+  const auto start = std::chrono::steady_clock::now();
+  const RunResult r = launch_once({graph.path(), "--domain", std::to_string(test_domain())});
+  EXPECT_EQ(r.exit_code.value_or(-1), 1) << r.output;
+  EXPECT_NE(r.output.find("bring-up failed: agent"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stays down (policy never)"), std::string::npos) << r.output;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 15s) << "not after slow's 20 s";
+  EXPECT_NE(r.output.find("stopped slow"), std::string::npos) << r.output;
+}
+
 TEST(LaunchErrors, AServiceThatNeverReportsHealthFailsTheBringUp) {
   // `sleep` runs but publishes no health: as an omnirotor service it is not up.
   TempFile graph(

@@ -218,9 +218,16 @@ void Supervisor::on_exit(Service& s, ExitStatus status) {
                  describe(status), s.tracker.restarts(), *delay, to_string(s.spec->restart));
   } else {
     s.state = State::kDown;
+    const std::string why = s.tracker.limit_reached()
+                                ? std::string("max_restarts reached")
+                                : std::string("policy ") + to_string(s.spec->restart);
     spdlog::warn("{} (pid {}) ended, {}; stays down ({})", s.spec->name, old, describe(status),
-                 s.tracker.limit_reached() ? "max_restarts reached"
-                                           : std::string("policy ") + to_string(s.spec->restart));
+                 why);
+    // The graph can no longer come up whole, and what waits on this service would wait for ever.
+    if (bringing_up_) {
+      failure_ = s.spec->name + " (pid " + std::to_string(old) + ") ended during the bring-up, " +
+                 describe(status) + ", and stays down (" + why + ")";
+    }
   }
 }
 
