@@ -224,7 +224,16 @@ void parse_backoff(Fields& f, Backoff& b) {
   bf.number("max_s", b.max_s, 0.0, 3600.0);
   bf.number("reset_after_s", b.reset_after_s, 0.0, 86400.0);
   bf.refuse_unknown();
-  if (b.max_s < b.initial_s) throw bf.error("max_s", "must not be below initial_s");
+  if (b.max_s < b.initial_s) {
+    // The error names a value this mapping set: the other may have come from `defaults:`.
+    std::ostringstream why;
+    if (n["max_s"]) {
+      why << "must not be below initial_s (" << b.initial_s << ")";
+      throw bf.error("max_s", why.str());
+    }
+    why << "must not be above max_s (" << b.max_s << ", from the defaults)";
+    throw bf.error("initial_s", why.str());
+  }
 }
 
 // The per-service fields that `defaults:` may also set.
