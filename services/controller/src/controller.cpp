@@ -150,6 +150,8 @@ void Controller::set_mode(std::uint8_t mode, const char* why) {
     cascade_.reset();
   }
   if (mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED) {
+    // A mission's fence was that flight's; the next one starts within the vehicle's own.
+    fence_ = vehicle_fence_;
     // What a rejected state is answered with from here on: this mode's zero wrench, never a
     // flight's held one (a re-arm while the states are still bad would answer with it).
     for (int i = 0; i < 3; ++i) last_wrench_.force_frd_n[i] = last_wrench_.torque_frd_nm[i] = 0.0;
@@ -853,6 +855,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
       const double m = cmd.param[0];
       if (m != msg::CONTROL_MODE_OMNI && m != msg::CONTROL_MODE_CONVENTIONAL)
         return reject_request("param[0] must be 0 (omni) or 1 (conventional)", reason);
+      if (latched) return reject("failsafe active: only land or kill", reason);
       if (airborne_mode() && mode_ != msg::FLIGHT_HOLD)
         return reject("the control mode changes on the ground or in hold only", reason);
       if (config_.control_mode != static_cast<std::uint8_t>(m)) {
@@ -870,6 +873,8 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
         as_mode.kind = msg::CMD_SET_MODE;
         return judge(as_mode, reason);
       }
+      // A gain changed under a failsafe landing would change the landing the ladder chose.
+      if (latched) return reject("failsafe active: only land or kill", reason);
       try {
         set_param(config_, name, cmd.param[0]);
       } catch (const ConfigError& e) {

@@ -25,6 +25,11 @@ TEST(Failsafe, DegradedHoldsThenLands) {
   EXPECT_EQ(h.step().wrench.status, msg::WRENCH_FAILSAFE);
   EXPECT_EQ(h.command(msg::CMD_MISSION, 0, mission_path("square.yaml")), msg::ACK_REJECTED)
       << "latched";
+  // Neither the control mode nor a gain changes under a failsafe: the hold it chose stays the one
+  // flown.
+  EXPECT_EQ(h.command(msg::CMD_SET_MODE, msg::CONTROL_MODE_CONVENTIONAL), msg::ACK_REJECTED);
+  EXPECT_EQ(h.command(msg::CMD_SET_PARAM, 1.2, "velocity.xy_p"), msg::ACK_REJECTED);
+  EXPECT_NE(h.why().find("failsafe active"), std::string::npos) << h.why();
   h.seconds(5.0);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
   EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_DEGRADED_HOLD);

@@ -186,6 +186,31 @@ TEST(Mission, FixedAttitudeWaypointsCarryTheirAttitude) {
   EXPECT_FALSE(m.relative_to_takeoff);
 }
 
+// A mission's geofence is its flight's: once landed and disarmed, the next flight is fenced by
+// the vehicle file again, not by the last mission (its take-off was refused as outside).
+TEST(Mission, AMissionsGeofenceEndsWithItsFlight) {
+  Harness h;
+  h.fly_to_hold();
+  const std::string path = ::testing::TempDir() + "/small-fence.yaml";
+  std::ofstream(path) << "frame: takeoff\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n"
+                         "geofence: {min_ned_m: [-1, -1, -3], max_ned_m: [1, 1, 0.5]}\n"
+                         "waypoints:\n  - {position_ned_m: [0.5, 0, -1.5]}\n";
+  ASSERT_EQ(h.command(msg::CMD_MISSION, 0, path), msg::ACK_ACCEPTED) << h.why();
+  h.seconds(0.5);
+  ASSERT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED) << h.why();
+  h.hal.on_ground = true;
+  h.ctl.on_hal_status(h.hal);
+  h.seconds(1.0);
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  h.hal.armed = false;
+  h.ctl.on_hal_status(h.hal);
+  h.state.position_ned_m[0] = 3.0;  // inside the vehicle's 5 m, outside the mission's 1 m
+  h.set_z(0.0);
+  h.seconds(0.2);
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+}
+
 TEST(Mission, AMissionOutsideTheGeofenceIsRefusedAndTheHoldKept) {
   Harness h;
   h.fly_to_hold();
