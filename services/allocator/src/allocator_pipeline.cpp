@@ -145,8 +145,16 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
       w.armed && (w.status == msg::WRENCH_ACTIVE || w.status == msg::WRENCH_FAILSAFE);
 
   if (pending_ >= 0) {
-    begin_blend_to(pending_, last_armed_);
+    const int target = pending_;
     pending_ = -1;
+    // The mode may have changed since the swap was accepted. Its allocator would be left at once
+    // for the fallback, and that blend would start from an answer that never flew, not from the
+    // command in force: the swap is dropped and the active allocator goes on.
+    if (const char* why = allocators_[static_cast<std::size_t>(target)]->refuses_mode(last_mode_)) {
+      out_.fell_back_because = why;
+    } else {
+      begin_blend_to(target, last_armed_);
+    }
   }
   if (const char* why = allocators_[static_cast<std::size_t>(active_)]->refuses_mode(last_mode_)) {
     out_.fell_back_because = why;

@@ -24,19 +24,26 @@ void PseudoInverseAllocator::allocate(const model::WrenchVector& demand, RotorSe
   for (int i = 0; i < model_.rotor_count(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const RotorLimits& lim = model_.limits(i);
+    const bool above = out.tilt_rad[k] > lim.tilt_max_rad;
+    const bool below = out.tilt_rad[k] < lim.tilt_min_rad;
+    if (above || below) {
+      out.tilt_rad[k] = above ? lim.tilt_max_rad : lim.tilt_min_rad;
+      out.tilt_saturation[k] = above ? msg::SATURATION_UPPER : msg::SATURATION_LOWER;
+      // Along the clipped direction the rotor can give only the demand's component on it. The
+      // demand's whole length there pushed harder than asked, and for a demand pointing down
+      // (ver < 0, whose angle is near 180 degrees) it pushed up instead.
+      out.thrust_n[k] =
+          u_(2 * i) * std::sin(out.tilt_rad[k]) + u_(2 * i + 1) * std::cos(out.tilt_rad[k]);
+      // Nothing of the demand along any direction the gimbal reaches: the rotor idles upright,
+      // rather than at a limit whose side a near-zero lateral part would flip from step to step.
+      if (out.thrust_n[k] <= lim.thrust_min_n) out.tilt_rad[k] = 0.0;
+    }
     if (out.thrust_n[k] > lim.thrust_max_n) {
       out.thrust_n[k] = lim.thrust_max_n;
       out.thrust_saturation[k] = msg::SATURATION_UPPER;
     } else if (out.thrust_n[k] < lim.thrust_min_n) {
       out.thrust_n[k] = lim.thrust_min_n;
       out.thrust_saturation[k] = msg::SATURATION_LOWER;
-    }
-    if (out.tilt_rad[k] > lim.tilt_max_rad) {
-      out.tilt_rad[k] = lim.tilt_max_rad;
-      out.tilt_saturation[k] = msg::SATURATION_UPPER;
-    } else if (out.tilt_rad[k] < lim.tilt_min_rad) {
-      out.tilt_rad[k] = lim.tilt_min_rad;
-      out.tilt_saturation[k] = msg::SATURATION_LOWER;
     }
   }
   model_.enforce_limits(out);

@@ -213,6 +213,31 @@ TEST(AllocatorPipeline, ASecondSwapDuringABlendIsRefused) {
   EXPECT_EQ(alloc.request_swap("pseudo_inverse", reason), msg::ACK_ACCEPTED) << reason;
 }
 
+// A swap accepted under one control mode and overtaken by a mode its allocator refuses is dropped:
+// the active allocator goes on as if it had not been asked. Blending out of the refusing allocator
+// instead started from its answer (tilts locked, the lateral force dropped), not from the command
+// in force, a jump where a swap promises none.
+TEST(AllocatorPipeline, ASwapOvertakenByAModeItsAllocatorRefusesIsDroppedWithoutABump) {
+  AllocatorPipeline swapped(testing::x500(), {.allocator = "constrained"});
+  AllocatorPipeline plain(testing::x500(), {.allocator = "constrained"});
+  const model::WrenchVector v = hover(swapped.model());
+  model::WrenchVector lateral = v;
+  lateral(kFx) = 3.0;
+  for (AllocatorPipeline* a : {&swapped, &plain}) {
+    a->on_wrench(wrench_msg(v, 1, 4'000'000, msg::CONTROL_MODE_CONVENTIONAL));
+  }
+  const char* reason = nullptr;
+  ASSERT_EQ(swapped.request_swap("conventional", reason), msg::ACK_ACCEPTED) << reason;
+  const msg::ActuatorCommand expected = plain.on_wrench(wrench_msg(lateral, 2)).command;
+  const auto& out = swapped.on_wrench(wrench_msg(lateral, 2));
+  EXPECT_NE(out.fell_back_because, nullptr);
+  EXPECT_EQ(out.command.allocator, "constrained");
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(out.command.thrust_n[i], expected.thrust_n[i]) << "rotor " << i;
+    EXPECT_DOUBLE_EQ(out.command.tilt_rad[i], expected.tilt_rad[i]) << "rotor " << i;
+  }
+}
+
 TEST(AllocatorPipeline, OmniWrenchesMakeConventionalFallBackToThePseudoInverse) {
   AllocatorPipeline alloc(testing::x500(), {.allocator = "conventional"});
   const model::WrenchVector v = hover(alloc.model());

@@ -95,5 +95,26 @@ TEST(PseudoInverse, ClipsToTheLimitsAndSaysSo) {
   EXPECT_GT(max_abs(m.wrench(r) - v), 1.0);
 }
 
+// A rotor cannot push down. Asked to (a roll torque past what the collective leaves to the rotors
+// on one side), it gives its least thrust. Kept at the demand's length with its tilt clipped from
+// near 180 degrees to the gimbal's limit, it pushed up instead, lifting where nothing was asked.
+TEST(PseudoInverse, ARotorAskedToPushDownGivesItsLeastThrustNotAnUpwardOne) {
+  const AllocationModel m(testing::x500());
+  PseudoInverseAllocator alloc(m);
+  model::WrenchVector v = hover(m);
+  v(kTauX) = 8.0;
+  RotorSetpoints r;
+  alloc.allocate(v, r);
+  EXPECT_TRUE(testing::within_exact_limits(m, r));
+  int least = 0;
+  for (int i = 0; i < m.rotor_count(); ++i) {
+    if (r.thrust_saturation[i] != msg::SATURATION_LOWER) continue;
+    ++least;
+    EXPECT_DOUBLE_EQ(r.thrust_n[i], m.limits(i).thrust_min_n) << "rotor " << i;
+    EXPECT_EQ(r.tilt_rad[i], 0.0) << "upright, not at a limit whose side the noise picks";
+  }
+  EXPECT_EQ(least, 2) << "the two rotors on the side the torque pushes down";
+}
+
 }  // namespace
 }  // namespace omni::allocator
