@@ -118,18 +118,19 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.seq = 1;
   pub.write(req.command);
   // A reader discovered late misses the first write: re-send, with the same
-  // command_id, until the primary answers (services answer a repeat from
-  // their cache instead of acting twice).
+  // command_id, until the primary answers at all (only the controller answers a
+  // repeat from its cache; to the others a repeat is a new command).
   auto resend = Clock::now() + std::chrono::seconds(1);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
-    if (!acks.primary_answered() && Clock::now() >= resend) {
+    if (!acks.primary_heard() && Clock::now() >= resend) {
       pub.write(req.command);
       resend = Clock::now() + std::chrono::seconds(1);
     }
     if (acks.primary_answered() && done == Clock::time_point{})
       done = Clock::now() + std::chrono::milliseconds(300);
-    if (done != Clock::time_point{} && Clock::now() >= done) break;
+    // A responder still working (IN_PROGRESS) is waited for, up to the timeout.
+    if (done != Clock::time_point{} && Clock::now() >= done && !acks.any_in_progress()) break;
   }
   std::cout << acks.report() << std::flush;
   return acks.exit_code();

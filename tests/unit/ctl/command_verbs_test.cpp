@@ -99,6 +99,35 @@ TEST(AckCollector, TheFirstAnswerOfEachResponderStands) {
   EXPECT_EQ(c.report().find("already flying"), std::string::npos);
 }
 
+// hal-px4 answers an arm IN_PROGRESS while PX4 works on it; the controller has long accepted. Only
+// the HAL's final word decides: exiting 0 on the IN_PROGRESS would report success for an arm PX4
+// may still refuse.
+TEST(AckCollector, AnAnswerStillInProgressIsNoSuccess) {
+  AckCollector c(5, "controller");
+  c.on_ack(ack(5, "hal-px4", msg::ACK_IN_PROGRESS, "waiting for PX4"));
+  EXPECT_FALSE(c.primary_heard());
+  c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED));
+  EXPECT_TRUE(c.primary_heard());
+  EXPECT_TRUE(c.any_in_progress());
+  EXPECT_EQ(c.exit_code(), kNoAnswer);
+  EXPECT_NE(c.report().find("no final answer from hal-px4 (still IN_PROGRESS"), std::string::npos)
+      << c.report();
+  AckCollector refused = c;
+  c.on_ack(ack(5, "hal-px4", msg::ACK_ACCEPTED, "armed"));
+  EXPECT_FALSE(c.any_in_progress());
+  EXPECT_EQ(c.exit_code(), kAccepted);
+  refused.on_ack(ack(5, "hal-px4", msg::ACK_REJECTED, "PX4 refused the arm"));
+  EXPECT_EQ(refused.exit_code(), kRefused);
+}
+
+// A primary that has said IN_PROGRESS has heard the command: it is not sent again.
+TEST(AckCollector, APrimaryInProgressHasHeardTheCommand) {
+  AckCollector c(5, "hal-px4");
+  c.on_ack(ack(5, "hal-px4", msg::ACK_IN_PROGRESS));
+  EXPECT_TRUE(c.primary_heard());
+  EXPECT_FALSE(c.primary_answered());
+}
+
 TEST(AckCollector, SilenceIsReportedAsATimeout) {
   AckCollector c(5, "allocator");
   EXPECT_EQ(c.exit_code(), kNoAnswer);

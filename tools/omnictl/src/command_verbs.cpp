@@ -124,6 +124,7 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
   const bool refused = ack.result == msg::ACK_REJECTED || ack.result == msg::ACK_FAILED ||
                        (ack.result == msg::ACK_UNSUPPORTED && ack.responder.view() == primary_);
   anyone_refused_ = anyone_refused_ || refused;
+  if (ack.responder.view() == primary_) primary_heard_ = true;
   if (ack.responder.view() == primary_ && ack.result != msg::ACK_IN_PROGRESS) {
     primary_answered_ = true;
     primary_accepted_ = ack.result == msg::ACK_ACCEPTED;
@@ -131,9 +132,16 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
   return true;
 }
 
+bool AckCollector::any_in_progress() const {
+  for (const auto& a : acks_) {
+    if (a.result == msg::ACK_IN_PROGRESS) return true;
+  }
+  return false;
+}
+
 int AckCollector::exit_code() const {
   if (anyone_refused_) return kRefused;
-  if (!primary_answered_) return kNoAnswer;
+  if (!primary_answered_ || any_in_progress()) return kNoAnswer;
   return primary_accepted_ ? kAccepted : kRefused;
 }
 
@@ -145,6 +153,11 @@ std::string AckCollector::report() const {
     out << "\n";
   }
   if (!primary_answered_) out << "no answer from " << primary_ << " (timed out)\n";
+  for (const auto& a : acks_) {
+    if (a.result == msg::ACK_IN_PROGRESS) {
+      out << "no final answer from " << a.responder.view() << " (still IN_PROGRESS; timed out)\n";
+    }
+  }
   return out.str();
 }
 

@@ -49,6 +49,12 @@ class AckCollector {
   // Returns false for an ack of another command.
   bool on_ack(const msg::CommandAck& ack);
   bool primary_answered() const { return primary_answered_; }
+  // Anything from the primary, IN_PROGRESS included: a re-send from then on would reach a
+  // service still working on the first (hal-px4 waiting for PX4) as a new command.
+  bool primary_heard() const { return primary_heard_; }
+  // A responder that said IN_PROGRESS and has not given its final answer yet.
+  bool any_in_progress() const;
+  // Success needs every IN_PROGRESS answered: one still open is no answer (kNoAnswer).
   int exit_code() const;
   // One line per responder: "controller: ACCEPTED (reason)"; then a line
   // naming the primary when it never answered.
@@ -58,6 +64,7 @@ class AckCollector {
   std::uint64_t id_;
   std::string primary_;
   bool primary_answered_ = false;
+  bool primary_heard_ = false;
   bool primary_accepted_ = false;
   bool anyone_refused_ = false;
   std::vector<msg::CommandAck> acks_;
