@@ -93,7 +93,10 @@ void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
     if (held_count_ == 0 && have_answer_) sink.state(last_answer_);
     return;
   }
-  follow_clock(imu.hdr.clock_id, sink);
+  // An imu that fails its own checks names no time base: followed, one malformed sample on a
+  // foreign clock would restart the filter in flight, and the next good imu restart it again.
+  // It is refused in turn below, like any bad imu.
+  if (check_imu(imu, config_.limits) == nullptr) follow_clock(imu.hdr.clock_id, sink);
   if (lockstep_ && (held_count_ > 0 || imu.mocap_seq > newest_mocap_seq_)) {
     if (held_count_ == kHoldCapacity) {
       ++counters_.hold_overflows;

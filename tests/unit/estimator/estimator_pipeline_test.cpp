@@ -264,6 +264,25 @@ TEST(EstimatorPipeline, ANewClockIdStartsOver) {
   EXPECT_EQ(f.sink.states.back().reset_count, 2u);
 }
 
+// Nor does an imu that fails its own checks: on another clock it is refused like any bad imu, and
+// the filter flies on, where one malformed sample restarted it in flight.
+TEST(EstimatorPipeline, ABadImuOnAnotherClockIsRefusedAndDoesNotStartOver) {
+  Fed f(100);
+  ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  const std::uint32_t resets = f.sink.states.back().reset_count;
+  msg::Imu bad = imu_at(1 * kMs, 1, 0, kClock + 1);
+  bad.gyro_frd_rad_s[0] = std::numeric_limits<double>::quiet_NaN();
+  f.est.on_imu(bad, f.sink);
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.est.counters().imu_rejected, 1u);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  f.more(100, 20);
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.sink.states.back().reset_count, resets);
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock);
+}
+
 // Only the HAL's imu names the time base: a pose on another clock (a second mocap source, a
 // process left over from another run) is refused and counted, and the filter flies on.
 TEST(EstimatorPipeline, APoseOnAnotherClockIsRefusedAndDoesNotStartOver) {
