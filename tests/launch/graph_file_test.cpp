@@ -134,7 +134,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "defaults.backoff.max_s: must not be below initial_s (3)"},
         BadCase{"graph: g\ndefaults: {backoff: {initial_s: 0.2, max_s: 5}}\n"
                 "services: [{name: a, binary: b, backoff: {initial_s: 8}}]\n",
-                "services[0].backoff.initial_s: must not be above max_s (5, from the defaults)"},
+                "services[0].backoff.initial_s: must not be above max_s (5, which this mapping "
+                "does not set)"},
         BadCase{"graph: g\nservices: [{name: a, binary: b, args: [\"${NOPE}\"]}]\n",
                 "services[0].args[0]: variable NOPE is not set"},
         BadCase{"graph: g\nservices: [{name: a, binary: b, env: {1X: y}}]\n",

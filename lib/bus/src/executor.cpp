@@ -42,7 +42,9 @@ bool Executor::try_run_inline(SourceId id) {
   std::function<void()>* drain = nullptr;
   if (waiting_) {
     std::lock_guard lock(mutex_);
-    if (ready_.empty() && id < sources_.size() && !sources_[id].pending)
+    // After a callback threw, nothing more runs inline before the spinner has rethrown it: the
+    // service's state may be half updated, and a second exception would be lost.
+    if (ready_.empty() && id < sources_.size() && !sources_[id].pending && !inline_error_)
       drain = &sources_[id].drain;
   }
   bool threw = false;

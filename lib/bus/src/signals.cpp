@@ -30,13 +30,17 @@ void install_shutdown_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
     g_fd.store(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC));
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESTART;
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    on_stop_signals(on_signal, SA_RESTART);
   });
+}
+
+void on_stop_signals(void (*handler)(int), int sa_flags) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = sa_flags;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 bool shutdown_requested() {

@@ -36,7 +36,10 @@ void PseudoInverseAllocator::allocate(const model::WrenchVector& demand, RotorSe
           u_(2 * i) * std::sin(out.tilt_rad[k]) + u_(2 * i + 1) * std::cos(out.tilt_rad[k]);
       // Nothing of the demand along any direction the gimbal reaches: the rotor idles upright,
       // rather than at a limit whose side a near-zero lateral part would flip from step to step.
-      if (out.thrust_n[k] <= lim.thrust_min_n) out.tilt_rad[k] = 0.0;
+      if (out.thrust_n[k] <= lim.thrust_min_n) {
+        out.tilt_rad[k] = 0.0;
+        out.tilt_saturation[k] = 0;  // not at a limit now: the thrust's saturation says why
+      }
     }
     if (out.thrust_n[k] > lim.thrust_max_n) {
       out.thrust_n[k] = lim.thrust_max_n;

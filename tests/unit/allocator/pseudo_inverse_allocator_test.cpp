@@ -112,6 +112,7 @@ TEST(PseudoInverse, ARotorAskedToPushDownGivesItsLeastThrustNotAnUpwardOne) {
     ++least;
     EXPECT_DOUBLE_EQ(r.thrust_n[i], m.limits(i).thrust_min_n) << "rotor " << i;
     EXPECT_EQ(r.tilt_rad[i], 0.0) << "upright, not at a limit whose side the noise picks";
+    EXPECT_EQ(r.tilt_saturation[i], 0) << "and not reported at one";
   }
   EXPECT_EQ(least, 2) << "the two rotors on the side the torque pushes down";
 }

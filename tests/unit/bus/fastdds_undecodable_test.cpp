@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "domain_lease.hpp"
@@ -141,6 +142,62 @@ TEST(FastDdsUndecodable, ASampleThatWillNotDecodeIsDroppedAndCountedAndTheNextOn
   EXPECT_EQ(got[0].hdr.seq, 2u);
   EXPECT_TRUE(got[0].tracking_valid);
   EXPECT_EQ(node.events().undecodable, 1u);
+
+  participant->delete_contained_entities();
+  factory->delete_participant(participant);
+}
+
+// Queued behind one that will not decode, a good sample is still handed over: Fast DDS's take
+// drops the bad one and returns the next in the same call.
+TEST(FastDdsUndecodable, TheGoodSamplesQueuedBehindABadOneAllArrive) {
+  omni::bus::NodeOptions o;
+  o.backend = omni::bus::Backend::kFastDds;
+  o.domain = omni::test::test_domain();
+  o.profile = omni::bus::QosProfile::kLockstep;  // the reader keeps what is queued
+  omni::bus::Node node("victim", o);
+  std::vector<std::uint64_t> got;
+  auto sub = node.subscribe(omni::bus::topics::mocap_pose,
+                            [&](const omni::msg::MocapPose& p) { got.push_back(p.hdr.seq); });
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos pqos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("omni_host", pqos), ReturnCode_t::RETCODE_OK);
+  fdds::DomainParticipant* participant = factory->create_participant(o.domain, pqos);
+  ASSERT_NE(participant, nullptr);
+  fdds::TypeSupport type(new RawType());
+  ASSERT_EQ(type.register_type(participant), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* topic =
+      participant->create_topic("mocap_pose", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos wqos = publisher->get_default_datawriter_qos();
+  wqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  wqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  fdds::DataWriter* writer = publisher->create_datawriter(topic, wqos);
+  ASSERT_NE(writer, nullptr);
+  const auto writer_matched = [&] {
+    fdds::PublicationMatchedStatus status;
+    writer->get_publication_matched_status(status);
+    return status.current_count == 1;
+  };
+  ASSERT_TRUE(
+      omni::test::spin_until([&] { return sub.matched() == 1 && writer_matched(); }, 10s, node));
+  const auto spoiled = [](std::uint64_t seq) {
+    Bytes bad = serialised(false, seq);
+    const Bytes good = serialised(true, seq);
+    for (std::size_t i = 0; i < bad.size(); ++i) {
+      if (bad[i] != good[i]) bad[i] = 2;
+    }
+    return bad;
+  };
+  // Written while the node does not spin, so that they queue in its reader.
+  std::vector<Bytes> samples{spoiled(1), serialised(true, 2), spoiled(3), spoiled(4),
+                             serialised(true, 5)};
+  for (Bytes& b : samples) ASSERT_TRUE(writer->write(&b));
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(omni::test::spin_until([&] { return got.size() >= 2; }, 10s, node));
+  omni::test::spin_for(200ms, node);
+  EXPECT_EQ(got, (std::vector<std::uint64_t>{2, 5}));
+  EXPECT_EQ(node.events().undecodable, 3u);
 
   participant->delete_contained_entities();
   factory->delete_participant(participant);

@@ -2,6 +2,8 @@
 
 #include <csignal>
 
+#include "omni/bus/signals.hpp"
+
 namespace omni::fly {
 
 namespace {
@@ -9,18 +11,16 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 
 void on_signal(int signo) {
-  g_signal = signo;
+  if (g_signal == 0) g_signal = signo;
+  // Whichever comes next, SIGINT or SIGTERM, ends omni-fly at once.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
 }
 
 }  // namespace
 
 void install_interrupt_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  bus::on_stop_signals(on_signal, 0);
 }
 
 int interrupted() {

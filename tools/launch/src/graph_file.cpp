@@ -231,7 +231,7 @@ void parse_backoff(Fields& f, Backoff& b) {
       why << "must not be below initial_s (" << b.initial_s << ")";
       throw bf.error("max_s", why.str());
     }
-    why << "must not be above max_s (" << b.max_s << ", from the defaults)";
+    why << "must not be above max_s (" << b.max_s << ", which this mapping does not set)";
     throw bf.error("initial_s", why.str());
   }
 }

@@ -12,6 +12,9 @@ bool shutdown_requested();
 int shutdown_fd();
 // For tests: behaves as if a signal had arrived.
 void request_shutdown();
+// Sets `handler` for SIGINT and SIGTERM with `sa_flags`, for a program that ends its own way
+// (omni-fly) instead of stopping its executors.
+void on_stop_signals(void (*handler)(int), int sa_flags);
 
 }  // namespace omni::bus
 

@@ -3,7 +3,8 @@
 namespace omni::bus::fastdds {
 
 namespace {
-thread_local bool t_failed = false;
+thread_local int t_failures = 0;
+thread_local bool t_last_decoded = false;
 }  // namespace
 
 GuardedType::GuardedType(eprosima::fastdds::dds::TopicDataType* generated) : generated_(generated) {
@@ -29,7 +30,8 @@ bool GuardedType::deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* pay
     // Nothing about the bytes is worth keeping; the reader says what was dropped.
     ok = false;
   }
-  if (!ok) t_failed = true;
+  if (!ok) ++t_failures;
+  t_last_decoded = ok;
   return ok;
 }
 
@@ -62,10 +64,14 @@ bool GuardedType::construct_sample(void* memory) const {
   return generated_->construct_sample(memory);
 }
 
-bool GuardedType::take_failure() {
-  const bool failed = t_failed;
-  t_failed = false;
-  return failed;
+int GuardedType::take_failures() {
+  const int failures = t_failures;
+  t_failures = 0;
+  return failures;
+}
+
+bool GuardedType::last_decoded() {
+  return t_last_decoded;
 }
 
 }  // namespace omni::bus::fastdds

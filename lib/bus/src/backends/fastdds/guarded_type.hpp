@@ -28,8 +28,11 @@ class GuardedType final : public eprosima::fastdds::dds::TopicDataType {
   bool is_plain() const override;
   bool construct_sample(void* memory) const override;
 
-  // Whether a sample failed to decode on this thread since the last call; resets it.
-  static bool take_failure();
+  // How many samples failed to decode on this thread since the last call; resets the count.
+  static int take_failures();
+  // Whether the last sample decoded on this thread decoded: Fast DDS's take skips one that does
+  // not and hands out the next, which it decodes into the same buffer.
+  static bool last_decoded();
 
  private:
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> generated_;

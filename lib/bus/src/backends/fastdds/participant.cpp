@@ -148,18 +148,21 @@ class Reader final : public ReaderBackend, public dds::DataReaderListener {
   bool take(void* plain) override {
     if (reader_ == nullptr) return false;  // a listener call can precede attach()
     dds::SampleInfo info;
-    fastdds::GuardedType::take_failure();  // whatever an earlier call on this thread left
+    fastdds::GuardedType::take_failures();  // whatever an earlier call on this thread left
     // Bounded only against a Fast DDS that kept such a sample: this one takes it out.
     for (int undecodable = 0; undecodable < kMaxUndecodableInOneTake;) {
       const ReturnCode_t rc = reader_->take_next_sample(wire_, &info);
-      if (fastdds::GuardedType::take_failure()) {
-        // Fast DDS has dropped it from the history and answers with an error: on to the next.
-        events_.undecodable(topic_);
-        ++undecodable;
-        continue;
+      // Fast DDS drops a sample that will not decode and goes on to the next in the same call:
+      // what it hands out, if anything, is the first that did decode.
+      const int failed = fastdds::GuardedType::take_failures();
+      for (int n = 0; n < failed; ++n) events_.undecodable(topic_);
+      undecodable += failed;
+      if (rc != ReturnCode_t::RETCODE_OK) {
+        if (failed > 0) continue;  // the call ended on one: there may be more behind it
+        return false;
       }
-      if (rc != ReturnCode_t::RETCODE_OK) return false;
       if (!info.valid_data) continue;  // disposal notices carry no sample
+      if (!fastdds::GuardedType::last_decoded()) continue;
       ops_.from_wire(wire_, plain);
       return true;
     }
