@@ -73,6 +73,63 @@ Bytes serialised(bool tracking_valid, std::uint64_t seq) {
   return Bytes(payload.data, payload.data + payload.length);
 }
 
+// The one byte in which tracking_valid false and true differ is the boolean; 2 is neither.
+Bytes spoiled(std::uint64_t seq) {
+  Bytes bad = serialised(false, seq);
+  const Bytes good = serialised(true, seq);
+  int differing = 0;
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    if (bad[i] != good[i]) {
+      bad[i] = 2;
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 1);
+  return bad;
+}
+
+// A writer that is not lib/bus, on the host profile the node has loaded, under MocapPose's name.
+class ForeignWriter {
+ public:
+  ForeignWriter(int domain, bool keep_all) {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos pqos;
+    if (factory->get_participant_qos_from_profile("omni_host", pqos) != ReturnCode_t::RETCODE_OK)
+      return;
+    participant_ = factory->create_participant(domain, pqos);
+    if (participant_ == nullptr || type_.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      return;
+    fdds::Topic* topic =
+        participant_->create_topic("mocap_pose", type_.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Publisher* publisher = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    fdds::DataWriterQos wqos = publisher->get_default_datawriter_qos();
+    wqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    if (keep_all) wqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    writer_ = publisher->create_datawriter(topic, wqos);
+  }
+  ~ForeignWriter() {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  ForeignWriter(const ForeignWriter&) = delete;
+  ForeignWriter& operator=(const ForeignWriter&) = delete;
+
+  bool ready() const { return writer_ != nullptr; }
+  bool matched() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count == 1;
+  }
+  bool write(Bytes bytes) { return writer_->write(&bytes); }
+
+ private:
+  fdds::TypeSupport type_{new RawType()};
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
 TEST(FastDdsUndecodable, ASampleThatWillNotDecodeIsDroppedAndCountedAndTheNextOneArrives) {
   omni::bus::NodeOptions o;
   o.backend = omni::bus::Backend::kFastDds;
@@ -82,42 +139,11 @@ TEST(FastDdsUndecodable, ASampleThatWillNotDecodeIsDroppedAndCountedAndTheNextOn
   auto sub = node.subscribe(omni::bus::topics::mocap_pose,
                             [&](const omni::msg::MocapPose& p) { got.push_back(p); });
 
-  // The node has loaded the project's host profile; the foreign writer joins the same way.
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos pqos;
-  ASSERT_EQ(factory->get_participant_qos_from_profile("omni_host", pqos), ReturnCode_t::RETCODE_OK);
-  fdds::DomainParticipant* participant = factory->create_participant(o.domain, pqos);
-  ASSERT_NE(participant, nullptr);
-  fdds::TypeSupport type(new RawType());
-  ASSERT_EQ(type.register_type(participant), ReturnCode_t::RETCODE_OK);
-  fdds::Topic* topic =
-      participant->create_topic("mocap_pose", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  fdds::DataWriterQos wqos = publisher->get_default_datawriter_qos();
-  wqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  fdds::DataWriter* writer = publisher->create_datawriter(topic, wqos);
-  ASSERT_NE(writer, nullptr);
-  const auto writer_matched = [&] {
-    fdds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    return status.current_count == 1;
-  };
+  ForeignWriter writer(o.domain, false);
+  ASSERT_TRUE(writer.ready());
   ASSERT_TRUE(
-      omni::test::spin_until([&] { return sub.matched() == 1 && writer_matched(); }, 10s, node));
-
-  // The one byte in which tracking_valid false and true differ is the boolean; 2 is neither.
-  Bytes bad = serialised(false, 1);
-  const Bytes good = serialised(true, 1);
-  ASSERT_EQ(bad.size(), good.size());
-  int differing = 0;
-  for (std::size_t i = 0; i < bad.size(); ++i) {
-    if (bad[i] != good[i]) {
-      bad[i] = 2;
-      ++differing;
-    }
-  }
-  ASSERT_EQ(differing, 1);
+      omni::test::spin_until([&] { return sub.matched() == 1 && writer.matched(); }, 10s, node));
+  const Bytes bad = spoiled(1);
   {
     // The premise: the generated type support lets Fast CDR's exception out.
     omni_fastdds::msg::MocapPosePubSubType generated;
@@ -129,22 +155,19 @@ TEST(FastDdsUndecodable, ASampleThatWillNotDecodeIsDroppedAndCountedAndTheNextOn
   }
   // One at a time: the stream keeps only its newest sample for a reader.
   Bytes first = serialised(true, 1);
-  ASSERT_TRUE(writer->write(&first));
+  ASSERT_TRUE(writer.write(first));
   ASSERT_TRUE(omni::test::spin_until([&] { return !got.empty(); }, 10s, node));
   got.clear();
-  ASSERT_TRUE(writer->write(&bad));
+  ASSERT_TRUE(writer.write(bad));
   ASSERT_TRUE(omni::test::spin_until([&] { return node.events().undecodable == 1; }, 10s, node));
   EXPECT_TRUE(got.empty()) << "the bad sample is not handed over, half decoded or not";
   Bytes next = serialised(true, 2);
-  ASSERT_TRUE(writer->write(&next));
+  ASSERT_TRUE(writer.write(next));
   ASSERT_TRUE(omni::test::spin_until([&] { return !got.empty(); }, 10s, node));
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].hdr.seq, 2u);
   EXPECT_TRUE(got[0].tracking_valid);
   EXPECT_EQ(node.events().undecodable, 1u);
-
-  participant->delete_contained_entities();
-  factory->delete_participant(participant);
 }
 
 // Queued behind one that will not decode, a good sample is still handed over: Fast DDS's take
@@ -158,49 +181,19 @@ TEST(FastDdsUndecodable, TheGoodSamplesQueuedBehindABadOneAllArrive) {
   std::vector<std::uint64_t> got;
   auto sub = node.subscribe(omni::bus::topics::mocap_pose,
                             [&](const omni::msg::MocapPose& p) { got.push_back(p.hdr.seq); });
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos pqos;
-  ASSERT_EQ(factory->get_participant_qos_from_profile("omni_host", pqos), ReturnCode_t::RETCODE_OK);
-  fdds::DomainParticipant* participant = factory->create_participant(o.domain, pqos);
-  ASSERT_NE(participant, nullptr);
-  fdds::TypeSupport type(new RawType());
-  ASSERT_EQ(type.register_type(participant), ReturnCode_t::RETCODE_OK);
-  fdds::Topic* topic =
-      participant->create_topic("mocap_pose", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  fdds::DataWriterQos wqos = publisher->get_default_datawriter_qos();
-  wqos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  wqos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  fdds::DataWriter* writer = publisher->create_datawriter(topic, wqos);
-  ASSERT_NE(writer, nullptr);
-  const auto writer_matched = [&] {
-    fdds::PublicationMatchedStatus status;
-    writer->get_publication_matched_status(status);
-    return status.current_count == 1;
-  };
+  ForeignWriter writer(o.domain, true);
+  ASSERT_TRUE(writer.ready());
   ASSERT_TRUE(
-      omni::test::spin_until([&] { return sub.matched() == 1 && writer_matched(); }, 10s, node));
-  const auto spoiled = [](std::uint64_t seq) {
-    Bytes bad = serialised(false, seq);
-    const Bytes good = serialised(true, seq);
-    for (std::size_t i = 0; i < bad.size(); ++i) {
-      if (bad[i] != good[i]) bad[i] = 2;
-    }
-    return bad;
-  };
+      omni::test::spin_until([&] { return sub.matched() == 1 && writer.matched(); }, 10s, node));
   // Written while the node does not spin, so that they queue in its reader.
   std::vector<Bytes> samples{spoiled(1), serialised(true, 2), spoiled(3), spoiled(4),
                              serialised(true, 5)};
-  for (Bytes& b : samples) ASSERT_TRUE(writer->write(&b));
+  for (const Bytes& b : samples) ASSERT_TRUE(writer.write(b));
   std::this_thread::sleep_for(500ms);
   ASSERT_TRUE(omni::test::spin_until([&] { return got.size() >= 2; }, 10s, node));
   omni::test::spin_for(200ms, node);
   EXPECT_EQ(got, (std::vector<std::uint64_t>{2, 5}));
   EXPECT_EQ(node.events().undecodable, 3u);
-
-  participant->delete_contained_entities();
-  factory->delete_participant(participant);
 }
 
 }  // namespace
