@@ -110,9 +110,10 @@ int main(int argc, char** argv) {
   }
   // The controller is sent the mission's path in a command's text; cut short, it would name
   // another file, found out only after the take-off.
-  if (o.mission.size() > msg::Command{}.text.capacity()) {
+  constexpr std::size_t kTextCapacity = decltype(msg::Command::text)::capacity();
+  if (o.mission.size() > kTextCapacity) {
     std::cerr << "omni-fly: --mission: the absolute path " << o.mission << " is longer than the "
-              << msg::Command{}.text.capacity()
+              << kTextCapacity
               << " characters a command carries; move the file or link it from a shorter path\n";
     return 2;
   }

@@ -109,8 +109,8 @@ void EventSink::liveliness_changed(const std::string& topic, const char* what) {
   spdlog::warn("[{}] liveliness on '{}': {}", node_name_, topic, what);
 }
 
-void EventSink::undecodable(const std::string& topic) {
-  const std::uint64_t n = ++undecodable_;
+void EventSink::undecodable(const std::string& topic, std::uint64_t dropped) {
+  const std::uint64_t n = undecodable_ += dropped;
   // A writer sending garbage at 1 kHz must not turn the log into its echo.
   const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                std::chrono::steady_clock::now().time_since_epoch())

@@ -48,8 +48,8 @@ class EventSink {
   void incompatible_qos(const std::string& topic, const char* side, const char* policy);
   void deadline_missed(const std::string& topic, const char* side);
   void liveliness_changed(const std::string& topic, const char* what);
-  // Called on DDS threads, each time; logs at most once a second.
-  void undecodable(const std::string& topic);
+  // Called on DDS threads with the samples one take dropped; logs at most once a second.
+  void undecodable(const std::string& topic, std::uint64_t dropped);
   EventCounts counts() const;
 
  private:

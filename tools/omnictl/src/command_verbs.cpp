@@ -18,8 +18,10 @@ void expect_args(const std::string& verb, const std::vector<std::string>& args, 
 }
 
 void set_text(msg::Command& c, const std::string& text, const char* what) {
-  if (text.size() > 128)
-    throw std::invalid_argument(std::string(what) + " longer than 128 characters");
+  if (text.size() > c.text.capacity()) {
+    throw std::invalid_argument(std::string(what) + " longer than " +
+                                std::to_string(c.text.capacity()) + " characters");
+  }
   c.text.assign(text);
 }
 

@@ -155,7 +155,7 @@ class Reader final : public ReaderBackend, public dds::DataReaderListener {
       // Fast DDS drops a sample that will not decode and goes on to the next in the same call:
       // what it hands out, if anything, is the first that did decode.
       const int failed = fastdds::GuardedType::take_failures();
-      for (int n = 0; n < failed; ++n) events_.undecodable(topic_);
+      if (failed > 0) events_.undecodable(topic_, static_cast<std::uint64_t>(failed));
       undecodable += failed;
       if (rc != ReturnCode_t::RETCODE_OK) {
         if (failed > 0) continue;  // the call ended on one: there may be more behind it
