@@ -40,4 +40,4 @@ limits:                      # inputs beyond these are rejected and counted
 
 status:
   rate_hz: 10.0              # estimator_status, in data (imu) time
-  max_pose_lead_s: 1.0       # a pose stamped further ahead of the imu is refused
+  max_pose_lead_s: 0.1       # a pose stamped further ahead of the imu is refused

@@ -204,6 +204,27 @@ TEST(EstimatorPipeline, AFarFuturePoseBeforeTheFirstImuIsRefusedWhenTheImuComes)
                            dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
 }
 
+// In flight, one pose stamped half a second ahead of the imu (a glitched clock) is refused. Taken,
+// it would sit in the filter's queue until the imu caught up, and every good pose meanwhile would
+// be refused as older than it: half a second with no measurement. No pose can lead the imu by
+// more than the imu hole that restarts the filter, so the default lead is that hole.
+TEST(EstimatorPipeline, APoseHalfASecondAheadInFlightIsRefusedAndTheGoodOnesAfterItFused) {
+  EstimatorPipeline clean, dirty;
+  Collect clean_sink, dirty_sink;
+  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
+  feed(clean, clean_sink, 0, 200, ci, cp);
+  feed(dirty, dirty_sink, 0, 200, di, dp);
+  dirty.on_mocap(pose_at(700 * kMs, ++dp, 0.3), dirty_sink);
+  feed(clean, clean_sink, 200, 300, ci, cp);
+  feed(dirty, dirty_sink, 200, 300, di, dp);
+  EXPECT_EQ(dirty.counters().mocap_rejected, 1u);
+  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
+  EXPECT_EQ(dirty_sink.rejections[0], "mocap_pose: stamp too far ahead of the imu");
+  EXPECT_EQ(dirty.filter().counters().not_monotonic, 0u);
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
+                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+}
+
 // The poses before the first imu, within the lead, all count: three agreeing ones initialise the
 // filter on that very imu, as they did when they went straight to the filter.
 TEST(EstimatorPipeline, PosesBeforeTheFirstImuInitialiseOnIt) {

@@ -40,8 +40,10 @@ struct PipelineConfig {
   FilterConfig filter;
   InputLimits limits;
   std::uint64_t status_period_ns = 100'000'000;  // 10 Hz of data time
-  // A pose stamped further ahead of the newest imu than this is refused (a wrong clock).
-  std::uint64_t max_pose_lead_ns = 1'000'000'000;
+  // A pose stamped further ahead of the newest imu than this is refused (a wrong clock). No
+  // good pose leads by more than the imu hole that restarts the filter (max_imu_gap_s), and a
+  // pose taken from further ahead would have every good one after it refused as older.
+  std::uint64_t max_pose_lead_ns = 100'000'000;
 };
 
 // Where the pipeline's outputs go; main.cpp writes them to the bus, tests collect them.

@@ -34,7 +34,7 @@ struct HalPx4Options {
   // The estimator's bounds for a pose (its config's limits), so PX4's EKF2 is fed the poses the
   // graph's estimator takes and no other.
   msg::MocapPoseLimits mocap_limits;
-  std::uint64_t max_pose_lead_ns = 1'000'000'000;  // a pose stamped further ahead of the imu
+  std::uint64_t max_pose_lead_ns = 100'000'000;  // a pose stamped further ahead of the imu
   // Against the PX4 emulator in lockstep: PX4 time is the graph clock, every rule runs on the
   // data time of the last SensorCombined, and every accepted actuator_command is answered with
   // one ActuatorMotors/ActuatorServos pair (NaN while not flying) naming its SensorCombined.
