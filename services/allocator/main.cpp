@@ -91,8 +91,10 @@ int main(int argc, char** argv) {
   });
   runtime::CommandIntake commands(svc.name(), &svc.health());
   svc.node().subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    // Refused at the door, a command was logged there, and may not be a swap at all.
-    if (commands.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub.write(a); })) return;
+    const auto send = [&](const msg::CommandAck& a) { ack_pub.write(a); };
+    // A repeat gets its answer again, not a second swap; refused at the door, a command was
+    // logged there, and may not be a swap at all.
+    if (commands.repeats(cmd, send) || commands.refuses(cmd, send)) return;
     bool bad_request = false;
     const auto ack = runtime::answer_command(
         cmd, svc.name(), [&](const msg::Command& c, const char*& reason) -> std::uint8_t {
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
         });
     if (!ack) return;
     ack_pub.write(*ack);
+    commands.remember(*ack);
     // A sender that repeats a refused swap gets its answer every time, the log at a bounded rate.
     if (ack->result == msg::ACK_ACCEPTED) {
       spdlog::info("set allocator '{}': accepted ({})", cmd.text.view(), ack->reason.view());

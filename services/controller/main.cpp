@@ -143,18 +143,13 @@ int main(int argc, char** argv) {
     ctl.on_trajectory_setpoint(sp);
     after_input();
   });
-  // omnictl re-sends a command until it hears from us: a repeat of the last
-  // one gets the same answer again, not a second action.
-  std::optional<msg::CommandAck> last_ack;
   runtime::RateLimitedLog refusal_log;
   runtime::CommandIntake commands(svc.name(), &svc.health());
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
-    if (last_ack && cmd.command_id == last_ack->command_id && cmd.kind == last_ack->kind) {
-      ack_pub.write(*last_ack);
-      return;
-    }
-    // Refused at the door, a command was logged there and changed nothing.
-    if (commands.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub.write(a); })) return;
+    const auto send = [&](const msg::CommandAck& a) { ack_pub.write(a); };
+    // A repeat gets the same answer again, not a second action; refused at the door, a command
+    // was logged there and changed nothing.
+    if (commands.repeats(cmd, send) || commands.refuses(cmd, send)) return;
     const auto judge = [&](const msg::Command& c, const char*& r) { return ctl.judge(c, r); };
     const std::uint64_t rejected_before = ctl.rejected_inputs();
     const auto ack = runtime::answer_command(cmd, svc.name(), judge);
@@ -164,7 +159,7 @@ int main(int argc, char** argv) {
     const bool bad_request = ctl.rejected_inputs() != rejected_before;
     if (ack) {
       ack_pub.write(*ack);
-      last_ack = ack;
+      commands.remember(*ack);
       // The ack carries the reason to the sender; the log keeps it for the flight's record, at
       // a bounded rate, so a sender that repeats a refused command cannot flood it.
       if (ack->result == msg::ACK_REJECTED && !bad_request) {

@@ -24,6 +24,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/hal_px4/px4_topics.hpp"
+#include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
 #include "stand_in_node.hpp"
@@ -468,6 +469,50 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   EXPECT_NE(rig.hal->output().find("PX4 restarted, its clock is learnt again"), std::string::npos)
       << rig.logs();
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+}
+
+// omnictl says a command again, unchanged, until its primary responder answers. To the HAL the
+// repeat is the same arm: answered as the first was, and not sent to PX4 again. Before, it was a
+// second arm, refused as busy while PX4 answered the first.
+TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
+  Rig rig;
+  ASSERT_TRUE(rig.spin_until(
+      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
+      << rig.logs();
+  rig.spin_for(1300ms);  // PX4 wants more than 1 s of heartbeat, as in arm_when_ready
+  rig.streaming = true;
+  msg::Command arm{};
+  std::optional<msg::CommandAck> ack;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    if (attempt > 0) rig.spin_for(500ms);
+    arm = runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ARM);
+    arm.hdr.stamp_ns = runtime::monotonic_ns();
+    rig.command_pub.write(arm);
+    rig.command_pub.write(arm);  // said again before PX4 can have answered the first
+    ack = rig.final_ack(arm.command_id, 20s);
+    ASSERT_TRUE(ack) << rig.logs();
+    if (ack->reason.view().find("TEMPORARILY_REJECTED") == std::string_view::npos &&
+        ack->reason.view().find("heartbeat has run") == std::string_view::npos)
+      break;
+  }
+  ASSERT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view() << "\n" << rig.logs();
+  ASSERT_TRUE(rig.spin_until([&] { return rig.status->armed; }, 10s)) << rig.logs();
+  const auto answers = [&] {
+    std::vector<msg::CommandAck> out;
+    for (const auto& a : rig.acks)
+      if (a.command_id == arm.command_id) out.push_back(a);
+    return out;
+  };
+  for (const auto& a : answers()) EXPECT_NE(a.result, msg::ACK_REJECTED) << a.reason.view();
+  // Once armed, the same arm said again gets the final answer again, and PX4 hears nothing.
+  const std::size_t answered = answers().size();
+  const std::size_t sent_to_px4 = rig.commands.size();
+  rig.command_pub.write(arm);
+  ASSERT_TRUE(rig.spin_until([&] { return answers().size() > answered; }, 5s)) << rig.logs();
+  EXPECT_EQ(answers().back(), *ack);
+  rig.spin_for(300ms);
+  EXPECT_EQ(rig.commands.size(), sent_to_px4) << "the repeat went to PX4";
+  EXPECT_TRUE(rig.status->armed);
 }
 
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this

@@ -117,9 +117,9 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.origin_ns = req.command.hdr.stamp_ns;
   req.command.hdr.seq = 1;
   pub.write(req.command);
-  // A reader discovered late misses the first write: re-send, with the same
-  // command_id, until the primary answers at all (only the controller answers a
-  // repeat from its cache; to the others a repeat is a new command).
+  // A reader discovered late misses the first write: re-send the same command
+  // until the primary answers at all. Every service answers a repeat with the
+  // answer it gave the first (runtime::CommandIntake), so none acts twice.
   auto resend = Clock::now() + std::chrono::seconds(1);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {

@@ -22,7 +22,35 @@ bool CommandIntake::refuses(const msg::Command& cmd, std::optional<msg::CommandA
   } else if (cmd.target.view() == service_) {
     ack = make_ack(cmd, service_, msg::ACK_UNSUPPORTED, why);
   }
+  if (ack) remember(*ack);
   return true;
+}
+
+namespace {
+// An ack carries its command's header, so the two can be matched without the command.
+template <class A, class B>
+bool same_command(const A& a, const B& b) {
+  return a.command_id == b.command_id && a.kind == b.kind && a.hdr.stamp_ns == b.hdr.stamp_ns;
+}
+}  // namespace
+
+const msg::CommandAck* CommandIntake::answered_before(const msg::Command& cmd) const {
+  for (std::size_t i = 0; i < answered_count_; ++i) {
+    if (same_command(answered_[i], cmd)) return &answered_[i];
+  }
+  return nullptr;
+}
+
+void CommandIntake::remember(const msg::CommandAck& ack) {
+  for (std::size_t i = 0; i < answered_count_; ++i) {
+    if (same_command(answered_[i], ack)) {
+      answered_[i] = ack;
+      return;
+    }
+  }
+  answered_[answered_next_] = ack;
+  answered_next_ = (answered_next_ + 1) % kRemembered;
+  if (answered_count_ < kRemembered) ++answered_count_;
 }
 
 void CommandIntake::count_bad_request(const msg::Command& cmd, std::string_view why) {

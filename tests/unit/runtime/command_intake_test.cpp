@@ -30,6 +30,7 @@ TEST(CommandIntake, ANonFiniteParameterIsRefusedCountedAndNeverJudged) {
   EXPECT_EQ(ack->command_id, 3u);
   EXPECT_EQ(judge.calls, 0);
   EXPECT_EQ(intake.malformed(), 1u);
+  c.command_id = 4;  // a new request; the same id again would be a repeat of the first
   c.param[2] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(intake.answer(c, judge)->result, msg::ACK_REJECTED);
   EXPECT_EQ(intake.malformed(), 2u);
@@ -102,6 +103,69 @@ TEST(CommandIntake, RefusesTellsAServiceThatAnswersOnItsOwnWhatToSend) {
   EXPECT_FALSE(intake.refuses(c, send));
   EXPECT_EQ(sent.size(), 1u);
   EXPECT_EQ(intake.malformed(), 2u);
+}
+
+// A sender says a command again until it hears an answer. The repeat is the same request: it gets
+// the answer the first one had, and the judge does not act a second time.
+TEST(CommandIntake, ARepeatGetsTheAnswerItHadAndIsNotJudgedAgain) {
+  CommandIntake intake("allocator", nullptr);
+  CountingJudge judge;
+  msg::Command swap = make_command(20, "omnictl", "allocator", msg::CMD_SET_ALLOCATOR);
+  swap.hdr.stamp_ns = 5'000;
+  const auto first = intake.answer(swap, judge);
+  ASSERT_TRUE(first.has_value());
+  const auto again = intake.answer(swap, judge);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(*again, *first);
+  EXPECT_EQ(judge.calls, 1);
+  // A new request is judged, whichever of id, kind or stamp tells it apart.
+  msg::Command other = swap;
+  other.command_id = 21;
+  intake.answer(other, judge);
+  other = swap;
+  other.hdr.stamp_ns = 6'000;
+  intake.answer(other, judge);
+  other = swap;
+  other.kind = msg::CMD_ARM;
+  intake.answer(other, judge);
+  EXPECT_EQ(judge.calls, 4);
+  // A malformed command said again is answered again, and counted once.
+  msg::Command bad = make_command(22, "omnictl", "allocator", msg::CMD_SET_ALLOCATOR);
+  bad.param[1] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(intake.answer(bad, judge)->result, msg::ACK_REJECTED);
+  EXPECT_EQ(intake.answer(bad, judge)->result, msg::ACK_REJECTED);
+  EXPECT_EQ(intake.malformed(), 1u);
+}
+
+// A service that answers IN_PROGRESS and later finally (hal-px4, waiting for PX4) answers a repeat
+// with its newest answer: IN_PROGRESS while it waits, the final one after.
+TEST(CommandIntake, ARepeatGetsTheNewestAnswerTheServiceGave) {
+  CommandIntake intake("hal-px4", nullptr);
+  const msg::Command arm = make_command(30, "omnictl", "", msg::CMD_ARM);
+  std::vector<msg::CommandAck> sent;
+  const auto send = [&](const msg::CommandAck& a) { sent.push_back(a); };
+  EXPECT_FALSE(intake.repeats(arm, send));
+  intake.remember(make_ack(arm, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
+  EXPECT_TRUE(intake.repeats(arm, send));
+  intake.remember(make_ack(arm, "hal-px4", msg::ACK_ACCEPTED, ""));
+  EXPECT_TRUE(intake.repeats(arm, send));
+  ASSERT_EQ(sent.size(), 2u);
+  EXPECT_EQ(sent[0].result, msg::ACK_IN_PROGRESS);
+  EXPECT_EQ(sent[1].result, msg::ACK_ACCEPTED);
+}
+
+// The memory is bounded: the oldest answers make room, and a repeat of one forgotten is judged.
+TEST(CommandIntake, OnlyTheLatestAnswersAreRemembered) {
+  CommandIntake intake("controller", nullptr);
+  CountingJudge judge;
+  for (std::uint64_t id = 1; id <= 17; ++id)
+    intake.answer(make_command(id, "omnictl", "", msg::CMD_LAND), judge);
+  ASSERT_EQ(judge.calls, 17);
+  intake.answer(make_command(17, "omnictl", "", msg::CMD_LAND), judge);
+  intake.answer(make_command(2, "omnictl", "", msg::CMD_LAND), judge);
+  EXPECT_EQ(judge.calls, 17);
+  intake.answer(make_command(1, "omnictl", "", msg::CMD_LAND), judge);
+  EXPECT_EQ(judge.calls, 18);
 }
 
 }  // namespace

@@ -141,12 +141,17 @@ bool HalPx4Service::sensors_fresh(std::uint64_t now_ns) const {
          (sensor_heard_ns_ != 0 && now_ns <= sensor_heard_ns_ + kSensorSilence_ns);
 }
 
+void HalPx4Service::send_ack(const msg::CommandAck& ack) {
+  commands_.remember(ack);
+  ack_pub_.write(ack);
+}
+
 void HalPx4Service::flush(OffboardLink::Outbox& out, std::uint64_t now_ns) {
   for (auto& vc : out.commands) {
     vc.timestamp = clock_.valid() ? clock_.to_px4_us(now_ns) : 0;
     vehicle_command_pub_.write(vc);
   }
-  for (const auto& ack : out.acks) ack_pub_.write(ack);
+  for (const auto& ack : out.acks) send_ack(ack);
   for (const auto& e : out.events) spdlog::info("{}", e);
   if (!out.events.empty() || !out.acks.empty()) publish_status(now_ns);
 }
@@ -386,7 +391,9 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
 
 void HalPx4Service::on_command(const msg::Command& cmd) {
   const std::uint64_t now = now_ns();
-  if (commands_.refuses(cmd, [&](const msg::CommandAck& a) { ack_pub_.write(a); })) return;
+  // A repeat is answered as before (an arm said again must not reach PX4 a second time).
+  const auto send = [&](const msg::CommandAck& a) { ack_pub_.write(a); };
+  if (commands_.repeats(cmd, send) || commands_.refuses(cmd, send)) return;
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
   OffboardLink::Outbox out;
   std::string reason;
@@ -396,7 +403,7 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
     r = reason.c_str();
     return result;
   };
-  if (auto ack = runtime::answer_command(cmd, "hal-px4", judge)) ack_pub_.write(*ack);
+  if (auto ack = runtime::answer_command(cmd, "hal-px4", judge)) send_ack(*ack);
   if (!link_.flying_allowed()) gate_.reset();
   flush(out, now);
 }
@@ -412,7 +419,7 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
 bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now) {
   if (!runtime::addressed_to(cmd, "hal-px4")) return true;
   const auto answer = [&](std::uint8_t result, const std::string& why) {
-    ack_pub_.write(runtime::make_ack(cmd, "hal-px4", result, why));
+    send_ack(runtime::make_ack(cmd, "hal-px4", result, why));
     return true;
   };
   // The vehicle's state first: "disarm first" matters more than what is wrong with the request.
@@ -463,7 +470,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
   actuator_test_sent_ns_ = now;
   spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
                request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
-  ack_pub_.write(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
+  send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
   return true;
 }
 

@@ -61,6 +61,8 @@ class HalPx4Service {
   void on_command(const msg::Command& cmd);
   void on_mocap(const msg::MocapPose& pose);
   void flush(OffboardLink::Outbox& out, std::uint64_t now_ns);
+  // Every answer to a command goes out here, so that a repeat of the command gets the newest.
+  void send_ack(const msg::CommandAck& ack);
   void publish_setpoints(const px4::ActuatorMotors_& motors, const px4::ActuatorServos_& servos,
                          std::uint64_t now_ns);
   void publish_status(std::uint64_t now_ns);
