@@ -245,7 +245,9 @@ void Controller::evaluate_failsafes(const msg::VehicleState& s) {
   const Eigen::Vector3d& p = est_.position_ned_m;
   const bool breach = !fence_.contains(p) || takeoff_point_.z() - p.z() > config_.max_altitude_m ||
                       est_.velocity_ned_m_s.norm() > config_.max_speed_m_s;
-  if (breach && rank < 2) {
+  // A landing is already the fence's last action: a breach while landing (a drift over the edge,
+  // near which the landing began) must not step back to a hold in the air.
+  if (breach && rank < 2 && mode_ != msg::FLIGHT_LAND) {
     trigger_failsafe(msg::CONTROLLER_FAILSAFE_GEOFENCE, msg::FLIGHT_HOLD,
                      "geofence, altitude or speed limit breached");
     return;
@@ -613,6 +615,12 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
     r.attitude = Eigen::Quaterniond(sp.attitude_wxyz[0], sp.attitude_wxyz[1], sp.attitude_wxyz[2],
                                     sp.attitude_wxyz[3])
                      .normalized();
+  // The cascade flies a fixed attitude as given: an offboard sender may ask for one no further
+  // from level than a conventional flight may tilt (a mission's is bounded in its file).
+  if (r.attitude_mode == msg::ATTITUDE_FIXED && tilt_of(r.attitude) > config_.tilt_max_rad) {
+    refuse_input("trajectory_setpoint", "fixed attitude tilted beyond acceleration.tilt_max_deg");
+    return false;
+  }
   r.position_valid = sp.position_valid;
   r.velocity_valid = sp.velocity_valid;
   r.acceleration_valid = sp.acceleration_valid;

@@ -141,6 +141,27 @@ TEST(Failsafe, GeofenceBreachHoldsInsideThenLands) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
 }
 
+// A failsafe steps up, never down: a landing that drifts over the fence's edge goes on landing,
+// where the breach used to stop it for a three-second hold in the air.
+TEST(Failsafe, ABreachWhileLandingDoesNotStopTheLanding) {
+  Harness h;
+  h.fly_to_hold();
+  h.state.position_ned_m[0] = 4.9;  // near the x500 fence's edge at 5 m
+  h.step(100);
+  ASSERT_EQ(h.command(msg::CMD_LAND), msg::ACK_ACCEPTED);
+  h.step(200);
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  h.state.position_ned_m[0] = 5.3;  // drifted over it
+  for (int i = 0; i < 10; ++i) {
+    h.step(100);
+    ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND) << "after " << (i + 1) * 100 << " ms";
+    // Still descending: the reference below the vehicle, moving down.
+    EXPECT_GT(h.ctl.reference().velocity_ned_m_s.z(), 0.0);
+    EXPECT_GT(h.ctl.reference().position_ned_m.z(), h.state.position_ned_m[2]);
+  }
+  EXPECT_NE(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_GEOFENCE);
+}
+
 TEST(Failsafe, AltitudeAndSpeedLimitsAreBreaches) {
   {
     ControllerConfig c;

@@ -1,7 +1,10 @@
 // The flight-mode machine: legal and illegal transitions, arming refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "harness.hpp"
+#include "omni/controller/attitude_control.hpp"
 
 namespace omni::controller::test {
 namespace {
@@ -134,6 +137,34 @@ TEST(FlightModes, OffboardTakesOverAndFallsBackToHoldWhenItsSetpointStops) {
   EXPECT_EQ(h.ctl.reference().position_ned_m.x(), 1.0);
   h.seconds(1.0);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+// A fixed attitude is flown as given, so an offboard one is bounded as a conventional flight's
+// tilt is: 30 degrees of roll is taken, 60 (or the vehicle on its back) refused and counted.
+TEST(FlightModes, AnOffboardFixedAttitudeBeyondTheTiltLimitIsRefused) {
+  Harness h;
+  h.fly_to_hold();
+  msg::TrajectorySetpoint sp;
+  sp.hdr = {5'000'000'000, 5'000'000'000, 1, 3};
+  sp.position_ned_m[2] = -1.5;
+  sp.position_valid = true;
+  sp.attitude_mode = msg::ATTITUDE_FIXED;
+  const auto roll = [&](double deg) {
+    const double half = deg * M_PI / 360.0;
+    sp.attitude_wxyz = {std::cos(half), std::sin(half), 0.0, 0.0};
+    sp.hdr.stamp_ns += 1'000'000;
+    return h.ctl.on_trajectory_setpoint(sp);
+  };
+  EXPECT_TRUE(roll(30.0));
+  const auto rejected = h.ctl.rejected_inputs();
+  EXPECT_FALSE(roll(60.0));
+  EXPECT_FALSE(roll(180.0));
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 2);
+  EXPECT_STREQ(h.ctl.last_rejection(), "fixed attitude tilted beyond acceleration.tilt_max_deg");
+  ASSERT_EQ(h.command(msg::CMD_OFFBOARD), msg::ACK_ACCEPTED) << h.why();
+  h.step();
+  EXPECT_NEAR(tilt_of(h.ctl.reference().attitude), 30.0 * M_PI / 180.0, 1e-9)
+      << "the last good setpoint is in force";
 }
 
 // A setpoint older than the one in force (a replay, a late duplicate) neither moves the
