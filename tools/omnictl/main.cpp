@@ -261,8 +261,9 @@ int main(int argc, char** argv) {
   actuator_cmd->add_option("args", actuator_test.args, "motor|servo INDEX VALUE")->expected(3);
   actuator_cmd->add_option("--duration", actuator_test.duration_s, "Seconds, at most 10")
       ->capture_default_str();
-  actuator_cmd->add_option("--hal", actuator_test.hal,
-                           "hal-sim or hal-px4 (default: the one heard)");
+  actuator_cmd
+      ->add_option("--hal", actuator_test.hal, "hal-sim or hal-px4 (default: the one heard)")
+      ->check(CLI::IsMember({"hal-sim", "hal-px4"}));
   actuator_cmd->add_option("--timeout", actuator_test_timeout_s, "Seconds to wait for the HAL")
       ->check(CLI::PositiveNumber);
   actuator_cmd->footer(
@@ -272,7 +273,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11's own codes (105, 106, ...) are not the status every footer promises for bad
+    // arguments; --help is a parse "error" that exits 0.
+    return app.exit(e) == 0 ? 0 : omni::ctl::kBadArguments;
   }
   try {
     omni::runtime::init_logging("omnictl", common.log_level.empty() ? "warn" : common.log_level);
