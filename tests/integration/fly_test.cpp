@@ -115,8 +115,9 @@ TEST(FlySquare, AllocatorsSwapLiveWithoutABump) {
   ASSERT_TRUE(swapped.report) << explain(swapped);
   ASSERT_TRUE(swapped.report["completed"].as<bool>()) << explain(swapped);
   ASSERT_EQ(swapped.report["swaps"].size(), 2u);
+  // Accepted, and flown: "..., but the allocator stayed on ..." would follow a dropped one.
   for (const auto& s : swapped.report["swaps"]) {
-    EXPECT_NE(s.as<std::string>().find("accepted"), std::string::npos) << s.as<std::string>();
+    EXPECT_TRUE(s.as<std::string>().ends_with(": accepted")) << s.as<std::string>();
   }
   EXPECT_EQ(num(swapped, "missed_steps"), 0);
   const auto b = base.report["window_pos_max_m"];

@@ -91,6 +91,22 @@ TEST(FlightMetrics, LatencyPercentilesAndSaturationFraction) {
   EXPECT_NEAR(m.saturated_fraction, 0.3, 1e-12);
 }
 
+// What a swap flew: the first status stamped after its ack, whatever order the statuses arrived in;
+// an allocator that dropped the swap goes on naming itself.
+TEST(FlightMetrics, TheAllocatorAfterASwapIsTheOneItsNextStatusNames) {
+  const auto status = [](std::uint64_t ms, const char* name) {
+    msg::AllocatorStatus st;
+    st.hdr.stamp_ns = ms * kMs;
+    st.allocator.assign(name);
+    return st;
+  };
+  std::vector<msg::AllocatorStatus> rec{status(9, "pseudo_inverse"), status(10, "pseudo_inverse"),
+                                        status(12, "pseudo_inverse"), status(11, "constrained")};
+  EXPECT_EQ(allocator_after(rec, 10 * kMs), "constrained");
+  EXPECT_EQ(allocator_after(rec, 11 * kMs), "pseudo_inverse");
+  EXPECT_EQ(allocator_after(rec, 12 * kMs), "") << "nothing after it";
+}
+
 TEST(FlightMetrics, EulerAnglesFollowPx4sZyxConvention) {
   const double yaw = 0.7, pitch = 0.2, roll = -0.3;
   // q = qz(yaw) * qy(pitch) * qx(roll)

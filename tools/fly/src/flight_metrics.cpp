@@ -123,4 +123,15 @@ FlightMetrics score(const FlightRecord& r) {
   return m;
 }
 
+std::string allocator_after(const std::vector<msg::AllocatorStatus>& statuses,
+                            std::uint64_t after_ns) {
+  // Recorded in arrival order, which a best-effort hop may shuffle: the earliest stamp decides.
+  const msg::AllocatorStatus* first = nullptr;
+  for (const auto& st : statuses) {
+    if (st.hdr.stamp_ns > after_ns && (first == nullptr || st.hdr.stamp_ns < first->hdr.stamp_ns))
+      first = &st;
+  }
+  return first == nullptr ? std::string() : std::string(first->allocator.view());
+}
+
 }  // namespace omni::fly

@@ -420,6 +420,13 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     r.failure = std::move(why);
     spdlog::error("{}", r.failure);
   };
+  // The swaps the allocator accepted, to check against what it flew once the recording is whole.
+  struct SwapTaken {
+    std::size_t index;          // into r.swap_results
+    std::uint64_t acked_at_ns;  // data time when the ack came: the HAL paused, or just passed
+    std::string name;
+  };
+  std::vector<SwapTaken> swaps_taken;
   const auto fly_script = [&]() -> bool {
     if (!s.wait([&] { return s.graph_up(); }, 120s, &graph)) {
       fail(graph.pump() ? "the graph did not come up (see launch.log)"
@@ -534,6 +541,8 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
       s.record().window_start_ns.push_back(s.sim_ns());
       const auto ack =
           s.command(msg::CMD_SET_ALLOCATOR, "allocator", "allocator", &graph, 0.0, name);
+      if (ack && ack->result == msg::ACK_ACCEPTED)
+        swaps_taken.push_back({r.swap_results.size(), s.sim_ns(), name});
       r.swap_results.push_back(fmt::format(
           "{:.3f} {}: {}", seconds(s.sim_ns() - s.record().mission_start_ns), name,
           ack ? (ack->result == msg::ACK_ACCEPTED ? "accepted" : std::string(ack->reason.view()))
@@ -578,6 +587,13 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     fail("writing the recording failed");
   }
   r.metrics = score(s.record());
+  for (const auto& swap : swaps_taken) {
+    const std::string flew = allocator_after(s.record().allocator, swap.acked_at_ns);
+    if (flew != swap.name) {
+      r.swap_results[swap.index] += flew.empty() ? ", but no allocator_status came after it"
+                                                 : ", but the allocator stayed on " + flew;
+    }
+  }
   if (r.metrics.crashed) {
     r.completed = false;
     if (r.failure.empty()) fail("crashed: " + r.metrics.crash_reason);

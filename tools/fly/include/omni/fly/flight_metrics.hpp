@@ -56,6 +56,12 @@ inline constexpr std::uint64_t kWindowNs = 500'000'000;
 
 FlightMetrics score(const FlightRecord& record);
 
+// The allocator named by the first allocator_status stamped after `after_ns`, or "" when none
+// was. A swap's ack says the allocator took the request; what it then flew is in its next status
+// (a swap overtaken by a control mode its allocator refuses is dropped, and the old one goes on).
+std::string allocator_after(const std::vector<msg::AllocatorStatus>& statuses,
+                            std::uint64_t after_ns);
+
 // Roll, pitch, yaw (ZYX, as PX4 reports them) of a body-to-NED quaternion, in degrees.
 struct EulerDeg {
   double roll = 0.0;
