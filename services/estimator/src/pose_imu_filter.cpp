@@ -64,6 +64,7 @@ void PoseImuFilter::push_entry(const ImuInput& imu, const FilterState& state) {
 void PoseImuFilter::clear_history() {
   history_head_ = 0;
   history_count_ = 0;
+  have_after_fusion_ = false;
 }
 
 const PoseInput& PoseImuFilter::pending(std::size_t i) const {
@@ -169,11 +170,24 @@ void PoseImuFilter::fuse_ready(std::uint64_t max_pose_seq) {
   std::size_t i = history_count_ - 1;
   while (entry(i).stamp_ns > pending(0).stamp_ns) --i;
   FilterState& s = scratch_;
-  s = entry(i).state;
   std::uint64_t t_ns = entry(i).stamp_ns;
   std::size_t k = 0;
-  while (k < n && pending(k).stamp_ns == t_ns) fuse_one(s, pending(k++));
-  entry(i).state = s;
+  const auto fuse_next = [&] {
+    fuse_one(s, pending(k++));
+    if (k == n) {
+      after_fusion_ = s;
+      after_fusion_ns_ = t_ns;
+      have_after_fusion_ = true;
+    }
+  };
+  if (have_after_fusion_ && after_fusion_ns_ > t_ns && after_fusion_ns_ < pending(0).stamp_ns) {
+    s = after_fusion_;  // a pose fused earlier inside this step: go on from just after it
+    t_ns = after_fusion_ns_;
+  } else {
+    s = entry(i).state;
+    while (k < n && pending(k).stamp_ns == t_ns) fuse_next();
+    entry(i).state = s;
+  }
   for (std::size_t j = i + 1; j < history_count_; ++j) {
     Entry& before = entry(j - 1);
     Entry& after = entry(j);
@@ -182,7 +196,7 @@ void PoseImuFilter::fuse_ready(std::uint64_t max_pose_seq) {
     while (k < n && pending(k).stamp_ns <= after.stamp_ns) {
       propagate(s, gyro, accel, seconds_between(t_ns, pending(k).stamp_ns), config_.imu);
       t_ns = pending(k).stamp_ns;
-      fuse_one(s, pending(k++));
+      fuse_next();
     }
     propagate(s, gyro, accel, seconds_between(t_ns, after.stamp_ns), config_.imu);
     t_ns = after.stamp_ns;

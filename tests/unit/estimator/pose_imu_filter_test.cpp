@@ -57,6 +57,36 @@ TEST(PoseImuFilter, ALatePoseGivesBitForBitTheStateItWouldHaveGivenOnTime) {
   EXPECT_EQ(a.current().P, b.current().P);
 }
 
+// A 200 Hz IMU and mocap at 240 Hz put two poses in one IMU step now and then. The first may be
+// fused before the second arrives: the second must go on from the first, as if both had come
+// together. Replayed from the step's start, it undid the first.
+TEST(PoseImuFilter, TwoPosesInOneImuStepCountWhetherTheyComeTogetherOrApart) {
+  PoseImuFilter apart(quick_init()), together(quick_init());
+  const auto imu = [&](std::uint64_t ms) {
+    apart.add_imu(rest_imu(ms * kMs));
+    together.add_imu(rest_imu(ms * kMs));
+  };
+  apart.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));
+  together.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));
+  for (std::uint64_t ms = 0; ms <= 10; ms += 5) imu(ms);
+  ASSERT_TRUE(apart.initialised());
+  // Both in the step from 10 to 15 ms, 2 mm apart, so each one's pull shows.
+  const PoseInput a = pose_at(11 * kMs, 2, Eigen::Vector3d(0.002, 0, -1));
+  const PoseInput b = pose_at(14 * kMs, 3, Eigen::Vector3d(0.004, 0, -1));
+  apart.add_pose(a);
+  together.add_pose(a);
+  together.add_pose(b);
+  imu(15);  // `apart` fuses a alone, `together` both
+  apart.add_pose(b);
+  imu(20);
+  imu(25);
+  ASSERT_EQ(together.counters().fused, 2u);
+  ASSERT_EQ(apart.counters().fused, 2u);
+  EXPECT_EQ(apart.current().x.position_ned_m, together.current().x.position_ned_m);
+  EXPECT_EQ(apart.current().x.velocity_ned_m_s, together.current().x.velocity_ned_m_s);
+  EXPECT_EQ(apart.current().P, together.current().P);
+}
+
 TEST(PoseImuFilter, APoseBetweenTwoImuStampsIsFusedAtItsOwnTime) {
   // A vehicle moving at 1 m/s north: a pose stamped 0.5 ms after an IMU sample must be
   // fused as a position 0.5 mm further on than the one at the sample.

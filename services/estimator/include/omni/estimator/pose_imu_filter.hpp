@@ -133,6 +133,12 @@ class PoseImuFilter {
   PoseInnovation last_innovation_;
   FilterCounters counters_;
   FilterState scratch_;
+  // The state just after the newest fused pose, at its stamp. A later pose inside the same IMU
+  // step replays from here: the step's stored start does not hold that fusion (only the step's
+  // end does), and replaying from it would undo it.
+  bool have_after_fusion_ = false;
+  std::uint64_t after_fusion_ns_ = 0;
+  FilterState after_fusion_;
 };
 
 }  // namespace omni::estimator
