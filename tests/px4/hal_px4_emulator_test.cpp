@@ -425,9 +425,15 @@ TEST(HalPx4Emulator, ASilentBatteryStatusIsReportedUnknown) {
 
 // PX4 rebooted from the ground station (after a parameter change), its clock from zero again:
 // the HAL hears it again, ready and with its imu on the graph clock, without a restart of its
-// own. Before, it refused every SensorCombined after the reboot as older than the last one.
-TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
-  Rig rig({"--booted-s", "600"});
+// own. Without time sync PX4's stamps go back: before, the HAL refused every SensorCombined after
+// the reboot as older than the last one. With it, they are the companion's realtime clock on
+// either side of the reboot, and only the silence says PX4 was away.
+void reboot_is_heard_again(bool timesync) {
+  const std::vector<std::string> synct =
+      timesync ? std::vector<std::string>{} : std::vector<std::string>{"--no-timesync"};
+  std::vector<std::string> first = synct;
+  first.insert(first.end(), {"--booted-s", "600"});
+  Rig rig(first);
   // Mapped with the clock PX4 had before its reboot, an imu would go back by the lost uptime;
   // the switch from arrival to time sync moves a stamp back only by the link's delay, which a
   // loaded machine may make tens of ms.
@@ -440,7 +446,8 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   ASSERT_TRUE(rig.spin_until([&] { return rig.status && rig.status->ready && rig.imu; }, 40s))
       << rig.logs();
   const std::uint64_t before = rig.imu->hdr.stamp_ns;
-  ASSERT_NO_FATAL_FAILURE(rig.reboot_emulator(1500ms));  // up 5 s after its boot
+  // Away for longer than twice the status timeout, as a reboot is: up 5 s after its boot.
+  ASSERT_NO_FATAL_FAILURE(rig.reboot_emulator(2500ms, synct));
   const std::uint64_t rebooted_at = runtime::monotonic_ns();
   ASSERT_GT(rebooted_at, before);
   // The rebooted PX4 heard none of the heartbeat sent before it, so the HAL says it is not ready
@@ -452,23 +459,27 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
   EXPECT_GE(std::chrono::steady_clock::now() - imu_again, 800ms)
       << "ready before the rebooted PX4 heard a second of heartbeat\n"
       << rig.logs();
-  // Time sync taken again after the arrival's first mapping, so both were seen.
-  const auto timesync_lines = [&] {
-    const std::string out = rig.hal->output();
-    int n = 0;
-    for (auto at = out.find("by PX4 TimesyncStatus"); at != std::string::npos;
-         at = out.find("by PX4 TimesyncStatus", at + 1))
-      ++n;
-    return n;
-  };
-  EXPECT_TRUE(rig.spin_until([&] { return timesync_lines() >= 2; }, 10s)) << rig.logs();
   rig.spin_for(200ms);
   // On the graph clock: within a second of now, not 600 s in the past, from the first on.
   EXPECT_LT(runtime::monotonic_ns() - rig.imu->hdr.stamp_ns, 1'000'000'000u);
   EXPECT_EQ(went_back, 0) << "imu stamps mapped with the clock PX4 had before its reboot";
-  EXPECT_NE(rig.hal->output().find("PX4 restarted, its clock is learnt again"), std::string::npos)
-      << rig.logs();
+  const std::string out = rig.hal->output();
+  if (timesync) {
+    EXPECT_NE(out.find("by PX4 TimesyncStatus"), std::string::npos) << rig.logs();
+  } else {
+    EXPECT_NE(out.find("PX4 restarted, its clock is learnt again"), std::string::npos)
+        << rig.logs();
+    EXPECT_EQ(out.find("by PX4 TimesyncStatus"), std::string::npos) << rig.logs();
+  }
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+}
+
+TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
+  reboot_is_heard_again(/*timesync=*/true);
+}
+
+TEST(HalPx4Emulator, APx4RebootWithoutTimeSyncIsHeardAgainWithoutARestartOfTheHal) {
+  reboot_is_heard_again(/*timesync=*/false);
 }
 
 // omnictl says a command again, unchanged, until its primary responder answers. To the HAL the
@@ -546,7 +557,7 @@ TEST(HalPx4Emulator, AMalformedCommandIsRefusedCountedAndNotSentToPx4) {
   // Well formed, but asking for what cannot be (an actuator test of no duration): as bad an
   // input, counted the same way, and nothing goes to PX4.
   ASSERT_NO_FATAL_FAILURE(
-      refused_and_counted(msg::CMD_ACTUATOR_TEST, 0.5, "duration must be in (0, 10] s"));
+      refused_and_counted(msg::CMD_ACTUATOR_TEST, 0.5, "duration must be in (0, 3] s"));
 }
 
 // An IMU that goes silent while PX4 still reports its status: the graph has no imu, so the HAL

@@ -19,9 +19,13 @@
 //    detector disarms (COM_DISARM_LAND).
 //  * Every VehicleCommand addressed to it is acked with VehicleCommandAck
 //    (commander's answer_command), target = the command's source.
-//  * SensorCombined at IMU_INTEG_RATE (200 Hz default), stamped with PX4's
-//    boot-time microseconds; TimesyncStatus with estimated_offset = companion
-//    CLOCK_REALTIME - PX4 time; BatteryStatus with a compensation scale.
+//  * SensorCombined at IMU_INTEG_RATE (200 Hz default). Its stamps, and every
+//    other one sent, are what PX4's uXRCE-DDS client puts on the wire: with
+//    time sync (UXRCE_DDS_SYNCT = 1, the default) its serialisation adds the
+//    sync's (agent - PX4), so they are the companion's CLOCK_REALTIME in us,
+//    and TimesyncStatus says estimated_offset = PX4 - agent; with
+//    --no-timesync, PX4's boot-time microseconds and no TimesyncStatus.
+//    BatteryStatus with a compensation scale.
 //  * SIGUSR1 plays the pilot switching to Position mode on the RC; SIGUSR2, in real time, an
 //    IMU lost (SensorCombined stops, the rest flows on) or, sent again, found.
 //  * --garble plays an older PX4 whose layout differs: the fields arrive
@@ -127,6 +131,7 @@ struct Options {
   double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
   double booted_s = 5.0;        // real time: how long ago PX4 booted (its clock's reading)
   bool garble = false;
+  bool synct = true;  // UXRCE_DDS_SYNCT
   bool lockstep = false;
   double step_timeout_ms = 200.0;
   hal_sim::Scenario scenario;
@@ -188,6 +193,15 @@ class Emulator {
     node.subscribe(topics_.offboard_control_mode, [this](const px4::OffboardControlMode_& m) {
       const std::uint64_t now = now_ns();
       if (!m.direct_actuator) return;
+      // PX4 takes the heartbeat's stamp off the wire (minus the sync's offset; 0 is "now") and
+      // counts it lost once COM_OF_LOSS_T old: a stamp in the wrong clock is no heartbeat.
+      if (!o_.lockstep && m.timestamp != 0 && heartbeat_age_ns(m.timestamp) > loss_ns()) {
+        ++stale_heartbeats_;
+        if (stale_heartbeats_ == 1 || stale_heartbeats_ % 100 == 0)
+          spdlog::error("offboard_control_mode stamped {} us: {} stale", m.timestamp,
+                        stale_heartbeats_);
+        return;
+      }
       // A gap longer than the loss timeout restarts the "streaming for 1 s" clock.
       if (heartbeat_since_ == 0 || now > last_heartbeat_ + loss_ns()) heartbeat_since_ = now;
       last_heartbeat_ = now;
@@ -254,6 +268,25 @@ class Emulator {
   }
   std::uint64_t loss_ns() const { return static_cast<std::uint64_t>(o_.com_of_loss_t_s * 1e9); }
   std::uint64_t px4_us(std::uint64_t ns) const { return (ns - boot_ns_) / 1000; }
+  // What the uXRCE-DDS client puts on the wire for a stamp taken at `ns`: with time sync on, its
+  // serialisation adds (agent - PX4), so the stamp is the agent's CLOCK_REALTIME in us; off, or
+  // in lockstep (no agent clock in play), PX4's own.
+  bool time_synced() const { return o_.synct && !o_.lockstep; }
+  // How old a stamp received from the wire is, in PX4's time, as its deserialisation reads it.
+  std::uint64_t heartbeat_age_ns(std::uint64_t wire_stamp_us) const {
+    const std::int64_t px4_stamp_us =
+        static_cast<std::int64_t>(wire_stamp_us) - (time_synced() ? agent_minus_px4_us() : 0);
+    const std::int64_t now_us = static_cast<std::int64_t>(px4_us(now_ns()));
+    return px4_stamp_us >= now_us ? 0 : static_cast<std::uint64_t>(now_us - px4_stamp_us) * 1000;
+  }
+  std::int64_t agent_minus_px4_us() const {
+    return (realtime_minus_monotonic_ns() + static_cast<std::int64_t>(boot_ns_)) / 1000;
+  }
+  std::uint64_t wire_us(std::uint64_t ns) const {
+    return time_synced() ? static_cast<std::uint64_t>(static_cast<std::int64_t>(px4_us(ns)) +
+                                                      agent_minus_px4_us())
+                         : px4_us(ns);
+  }
   bool heartbeat_fresh(std::uint64_t now) const {
     return heartbeat_since_ != 0 && now <= last_heartbeat_ + loss_ns();
   }
@@ -267,7 +300,7 @@ class Emulator {
 
   void ack(const px4::VehicleCommand_& c, std::uint8_t result) {
     px4::VehicleCommandAck_ a{};
-    a.timestamp = px4_us(now_ns());
+    a.timestamp = wire_us(now_ns());
     a.command = c.command;
     a.result = result;
     a.target_system = c.source_system;
@@ -318,13 +351,26 @@ class Emulator {
     }
   }
 
-  // PX4's actuator test (MAV_CMD_ACTUATOR_TEST, 310; commander's handle_command and
+  // PX4's actuator test (MAV_CMD_ACTUATOR_TEST, 310; Commander::handleCommandActuatorTest and
   // src/lib/mixer_module "actuator_test"): param1 the value (-1..1, NaN = off), param2 the
-  // timeout in s, param5 the output function (Motor1 = 101..., Servo1 = 201...). Refused while
-  // armed, as commander does.
+  // timeout in s (PX4 caps it at 3), param5 the output function as MAVLink's
+  // ACTUATOR_OUTPUT_FUNCTION (Motor1 = 1, Servo1 = 33) or, from 1000 on, PX4's own number plus
+  // 1000 (Motor1 = 1101, Servo1 = 1201); anything else is UNSUPPORTED. Refused while armed, as
+  // commander does.
   void on_actuator_test(const px4::VehicleCommand_& c) {
     if (armed_) return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
-    const int function = static_cast<int>(c.param5);
+    int function = static_cast<int>(c.param5 + 0.5f);
+    if (function < 1000) {
+      if (function >= 1 && function < 1 + 12) {
+        function = function - 1 + 101;
+      } else if (function >= 33 && function < 33 + 8) {
+        function = function - 33 + 201;
+      } else {
+        return ack(c, AckC::VEHICLE_CMD_RESULT_UNSUPPORTED);
+      }
+    } else {
+      function -= 1000;
+    }
     const bool motor = function >= 101 && function <= 112;
     const bool servo = function >= 201 && function <= 208;
     if ((!motor && !servo) || !(std::isnan(c.param1) || std::abs(c.param1) <= 1.f) ||
@@ -513,7 +559,7 @@ class Emulator {
     const std::uint64_t now = runtime::monotonic_ns();
     if (g_imu_lost) return;
     px4::SensorCombined_ s{};
-    s.timestamp = px4_us(now);
+    s.timestamp = wire_us(now);
     const auto& x = core_.state();
     const Eigen::Vector3d g(0.0, 0.0, model::kStandardGravity_m_s2);
     const Eigen::Vector3d f_frd = x.attitude.conjugate() * (core_.acceleration_ned_m_s2() - g);
@@ -536,7 +582,7 @@ class Emulator {
 
   void publish_status() {
     px4::VehicleStatus_ s{};
-    s.timestamp = px4_us(now_ns());
+    s.timestamp = wire_us(now_ns());
     s.arming_state = armed_ ? Status::ARMING_STATE_ARMED : Status::ARMING_STATE_DISARMED;
     s.nav_state = nav_state_;
     s.nav_state_user_intention = nav_state_;
@@ -568,16 +614,20 @@ class Emulator {
     }
     // vehicle_status at 10 Hz, as PX4's commander does while something changes.
     publish_status();
+    // PX4 publishes TimesyncStatus only while it runs time sync; its offset is PX4 - agent.
     px4::TimesyncStatus_ t{};
-    t.timestamp = px4_us(now);
-    t.source_protocol = px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS;
-    const std::int64_t companion_us =
-        (static_cast<std::int64_t>(runtime::monotonic_ns()) + realtime_minus_monotonic_ns()) / 1000;
-    t.remote_timestamp = static_cast<std::uint64_t>(companion_us);
-    t.estimated_offset = companion_us - static_cast<std::int64_t>(px4_us(now));
-    t.observed_offset = t.estimated_offset;
-    t.round_trip_time = 200;
-    timesync_pub_.write(t);
+    t.timestamp = wire_us(now);
+    if (time_synced()) {
+      t.source_protocol = px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS;
+      const std::int64_t companion_us =
+          (static_cast<std::int64_t>(runtime::monotonic_ns()) + realtime_minus_monotonic_ns()) /
+          1000;
+      t.remote_timestamp = static_cast<std::uint64_t>(companion_us);
+      t.estimated_offset = -agent_minus_px4_us();
+      t.observed_offset = t.estimated_offset;
+      t.round_trip_time = 200;
+      timesync_pub_.write(t);
+    }
     if (++slow_ticks_ % 10 == 0 &&
         (o_.battery_for_s < 0.0 || slow_ticks_ <= o_.battery_for_s * 10)) {
       px4::BatteryStatus_ b{};
@@ -612,6 +662,7 @@ class Emulator {
   px4::ActuatorServos_ servos_{};
   hal_px4::Px4Topics topics_;
   std::uint64_t boot_ns_;
+  std::uint64_t stale_heartbeats_ = 0;
   bus::Publisher<px4::SensorCombined_> sensor_pub_;
   bus::Publisher<px4::VehicleStatus_> status_pub_;
   bus::Publisher<px4::VehicleCommandAck_> ack_pub_;
@@ -674,6 +725,8 @@ int main(int argc, char** argv) {
                      "Accept ARM in any mode");
   svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  svc.app().add_flag("--no-timesync{false}", o.synct,
+                     "UXRCE_DDS_SYNCT = 0: stamps are PX4's boot time, no TimesyncStatus");
   svc.app()
       .add_option("--booted-s", o.booted_s, "real time: PX4's uptime at start, s")
       ->check(CLI::Range(0.0, 1e6));

@@ -119,8 +119,10 @@ TEST(ActuatorTestRequestChecks, EachBadFieldIsNamedAndAGoodRequestKeepsItsValues
   EXPECT_EQ(refused(actuator_test(-1, 0.5, 0, 1.0)), "no rotor -1 in the vehicle file");
   EXPECT_EQ(refused(actuator_test(NAN, 0.5, 0, 1.0)), "no rotor nan in the vehicle file");
   EXPECT_EQ(refused(actuator_test(0, 0.5, 2, 1.0)), "kind must be 0 (motor) or 1 (servo)");
-  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, 0.0)), "duration must be in (0, 10] s");
-  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, INFINITY)), "duration must be in (0, 10] s");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, 0.0)), "duration must be in (0, 3] s");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, INFINITY)), "duration must be in (0, 3] s");
+  EXPECT_EQ(refused(actuator_test(0, 0.5, 0, 3.5)), "duration must be in (0, 3] s")
+      << "PX4 would cut it short at 3 s";
   EXPECT_EQ(refused(actuator_test(0, 1.01, 0, 1.0)),
             "motor value must be a thrust fraction in 0..1");
   EXPECT_EQ(refused(actuator_test(0, -0.1, 0, 1.0)),
@@ -129,12 +131,12 @@ TEST(ActuatorTestRequestChecks, EachBadFieldIsNamedAndAGoodRequestKeepsItsValues
             "tilt beyond the servo range of the vehicle file");
 
   std::string reason;
-  const auto servo = read_actuator_test(actuator_test(3, -0.4, 1, 10.0), 4, reason);
+  const auto servo = read_actuator_test(actuator_test(3, -0.4, 1, 3.0), 4, reason);
   ASSERT_TRUE(servo.has_value()) << reason;
   EXPECT_EQ(servo->rotor, 3u);
   EXPECT_TRUE(servo->servo);
   EXPECT_DOUBLE_EQ(servo->value, -0.4);
-  EXPECT_DOUBLE_EQ(servo->duration_s, 10.0);
+  EXPECT_DOUBLE_EQ(servo->duration_s, 3.0);
   const auto motor = read_actuator_test(actuator_test(0, 1.0, 0, 0.5), 4, reason);
   ASSERT_TRUE(motor.has_value()) << reason;
   EXPECT_FALSE(motor->servo);
@@ -143,7 +145,7 @@ TEST(ActuatorTestRequestChecks, EachBadFieldIsNamedAndAGoodRequestKeepsItsValues
 
 TEST(SimActuatorTest, KillEndsATestAtOnce) {
   Bench b;
-  ASSERT_EQ(b.send(actuator_test(0, 0.4, 0, 5.0)), msg::ACK_ACCEPTED);
+  ASSERT_EQ(b.send(actuator_test(0, 0.4, 0, 3.0)), msg::ACK_ACCEPTED);
   b.run_s(0.2);
   EXPECT_EQ(b.send(plain(msg::CMD_KILL)), msg::ACK_ACCEPTED);
   b.run_s(0.2);

@@ -31,7 +31,7 @@ CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& 
     value *= std::numbers::pi / 180.0;
   }
   if (!(a.duration_s > 0.0 && a.duration_s <= kActuatorTestMaxDurationS)) {
-    throw std::invalid_argument("--duration must be in (0, 10] s");
+    throw std::invalid_argument("--duration must be in (0, 3] s");
   }
   CommandRequest r;
   r.primary = hal;

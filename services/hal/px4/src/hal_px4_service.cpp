@@ -26,6 +26,8 @@ namespace {
 constexpr auto kTickPeriod = std::chrono::milliseconds(5);
 // Lockstep: an unanswered imu is said again this often, as omni-hal-sim does (its step_repeat).
 constexpr auto kStepRepeat = std::chrono::milliseconds(10);
+// VEHICLE_CMD_ACTUATOR_TEST's param5 names PX4's own output functions from 1000 on.
+constexpr int kPx4OwnFunction = 1000;
 
 LinkConfig ticked(LinkConfig link, bool lockstep) {
   if (!lockstep) link.tick_period_ns = std::chrono::nanoseconds(kTickPeriod).count();
@@ -103,12 +105,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   });
   node.subscribe(topics_.timesync_status, [this](const px4::TimesyncStatus_& t) {
     if (const auto bad = check_timesync(t)) return reject_input(*bad);
-    if (!clock_.on_timesync(t, realtime_minus_monotonic_ns())) {
-      reject_input(
-          fmt::format("timesync_status offset stepped to {} us: not taken until {} "
-                      "samples agree",
-                      t.estimated_offset, Px4Clock::kConfirmations));
-    }
+    clock_.on_timesync(t, realtime_minus_monotonic_ns());
   });
   node.subscribe(topics_.battery_status, [this](const px4::BatteryStatus_& b) {
     if (const auto bad = battery_.on_status(b, now_ns())) reject_input(*bad);
@@ -411,8 +408,10 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
 // omnictl actuator-test (props off): param[0] rotor index of the vehicle file, param[1] the
 // value (motor: thrust fraction 0..1; servo: tilt, rad), param[2] kind (0 motor, 1 servo),
 // param[3] duration, s. It becomes PX4's own actuator test, VEHICLE_CMD_ACTUATOR_TEST (310:
-// param1 value -1..1 or 0..1 for motors, param2 timeout s, param5 output function, Motor1 =
-// 101, Servo1 = 201; PX4 commander and src/lib/mixer_module/actuator_test.cpp), on the output
+// param1 value -1..1 or 0..1 for motors, param2 timeout s, param5 output function, PX4's own
+// number plus 1000: Motor1 = 1101, Servo1 = 1201, since below 1000 commander reads MAVLink's
+// ACTUATOR_OUTPUT_FUNCTION (Motor1 = 1, Servo1 = 33) and refuses 101 as UNSUPPORTED;
+// Commander::handleCommandActuatorTest, src/lib/mixer_module/actuator_test.cpp), on the output
 // the vehicle file names, so motor order, servo direction and trim are checked through the same
 // mapping as flight. Refused while flying or about to: PX4 itself refuses it armed. False when
 // the command is not addressed to this HAL (another service answers it).
@@ -446,13 +445,13 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
   int function = 0;
   if (!request->servo) {
     control = static_cast<float>(request->value);
-    function = 101 + mapping_.motor_output(rotor);
+    function = kPx4OwnFunction + 101 + mapping_.motor_output(rotor);
   } else {
     if (std::abs(request->value) > mapping_.servo_half_range_rad(rotor) + 1e-9) {
       return bad_request("tilt beyond the servo range of the vehicle file");
     }
     control = mapping_.servo_control(rotor, request->value);
-    function = 201 + mapping_.servo_output(rotor);
+    function = kPx4OwnFunction + 201 + mapping_.servo_output(rotor);
   }
   px4::VehicleCommand_ vc{};
   vc.timestamp = clock_.valid() ? clock_.to_px4_us(now) : 0;

@@ -2,24 +2,14 @@
 
 namespace omni::hal_px4 {
 
-bool Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
+void Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
                            std::int64_t realtime_minus_monotonic_ns) {
-  // PX4 publishes zero offsets until its first round trip completes.
-  if (method_ == Method::kLockstep) return true;
-  if (ts.estimated_offset == 0 && ts.round_trip_time == 0) return true;
-  const std::int64_t offset = ts.estimated_offset * 1000 - realtime_minus_monotonic_ns;
-  const auto apart = [](std::int64_t a, std::int64_t b) {
-    return a > b ? a - b > kMaxStepNs : b - a > kMaxStepNs;
-  };
-  if (method_ == Method::kTimesync && apart(offset, offset_ns_)) {
-    step_votes_ = step_votes_ > 0 && !apart(offset, step_ns_) ? step_votes_ + 1 : 1;
-    step_ns_ = offset;
-    if (step_votes_ < kConfirmations) return false;
-  }
-  step_votes_ = 0;
-  offset_ns_ = offset;
+  if (method_ == Method::kLockstep) return;
+  // PX4 publishes zero offsets until its first round trip completes, and sends its own boot
+  // time until then.
+  if (ts.estimated_offset == 0 && ts.round_trip_time == 0) return;
+  offset_ns_ = -realtime_minus_monotonic_ns;
   method_ = Method::kTimesync;
-  return true;
 }
 
 void Px4Clock::on_arrival(std::uint64_t px4_us, std::uint64_t arrival_graph_ns) {

@@ -7,7 +7,7 @@
 namespace omni::hal_sim {
 
 namespace {
-constexpr double kMaxDurationS = 10.0;  // as omnictl and PX4 cap it
+constexpr double kMaxDurationS = 3.0;  // PX4 caps its test there (handleCommandActuatorTest)
 }
 
 std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
@@ -27,7 +27,7 @@ std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
   }
   if (kind != 0.0 && kind != 1.0) return refuse("kind must be 0 (motor) or 1 (servo)");
   if (!std::isfinite(duration) || duration <= 0.0 || duration > kMaxDurationS) {
-    return refuse("duration must be in (0, 10] s");
+    return refuse("duration must be in (0, 3] s");
   }
   if (kind == 0.0 && !(std::isfinite(value) && value >= 0.0 && value <= 1.0)) {
     return refuse("motor value must be a thrust fraction in 0..1");

@@ -26,7 +26,7 @@
 
 namespace omni::ctl {
 
-inline constexpr double kActuatorTestMaxDurationS = 10.0;  // PX4 caps its test timeout too
+inline constexpr double kActuatorTestMaxDurationS = 3.0;  // where PX4 caps its test
 
 struct ActuatorTestArgs {
   bool props_off = false;

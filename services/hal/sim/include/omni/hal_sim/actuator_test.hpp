@@ -21,7 +21,7 @@ struct ActuatorTestRequest {
 };
 
 // The checks both HALs make of the request itself: a rotor of the vehicle file, a known kind,
-// a duration in (0, 10] s, a motor value in 0..1 and a finite tilt. Returns nullopt with
+// a duration in (0, 3] s, a motor value in 0..1 and a finite tilt. Returns nullopt with
 // `reason` otherwise. Whether the tilt is in range is the HAL's: the simulated servo turns
 // between the vehicle file's tilt limits, the Pixhawk's output over its mapped range.
 std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
@@ -30,7 +30,7 @@ std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
 // omnictl actuator-test on the simulated vehicle (CMD_ACTUATOR_TEST, the same request hal-px4
 // turns into PX4's VEHICLE_CMD_ACTUATOR_TEST): param[0] rotor index of the vehicle file,
 // param[1] value (motor: thrust fraction 0..1 of thrust_max_n; servo: tilt, rad), param[2]
-// kind (0 motor, 1 servo), param[3] duration, s, in (0, 10].
+// kind (0 motor, 1 servo), param[3] duration, s, in (0, 3].
 //
 // One actuator moves, the others stay stopped and neutral, for the duration in sim time; the
 // props are off, so the rotors push nothing and the vehicle stays where it is while the
