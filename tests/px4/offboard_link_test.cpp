@@ -512,5 +512,44 @@ TEST(OffboardLink, DisarmIsSentAndAcked) {
   EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
 }
 
+// A kill stops the motors and tells PX4 even when PX4's vehicle_status has gone quiet (a
+// saturated or one-way link). Before, it was answered "no link to PX4" and nothing happened: in
+// offboard the setpoints kept flowing on the last status heard.
+TEST(OffboardLink, AKillWithPx4sStatusSilentStillStopsTheMotorsAndTellsPx4) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  f.out = {};
+  f.t += 1500 * kMs;  // no vehicle_status for 1.5 s, past the link's timeout
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_FALSE(f.link.flying_allowed()) << "motors stop at once";
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
+  EXPECT_EQ(f.out.commands[0].param1, 0.f);
+  EXPECT_EQ(f.out.commands[0].param2, 21196.f) << "forced";
+}
+
+// A disarm during the arm's handshake overtakes it, as a kill does; before, it was refused as
+// busy and the arm went on to arm PX4.
+TEST(OffboardLink, ADisarmDuringTheArmsHandshakeOvertakesIt) {
+  Fixture f;
+  f.ready();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.out = {};
+  EXPECT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_FAILED) << "the arm, overtaken";
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
+  EXPECT_EQ(f.out.commands[0].param1, 0.f);
+  // PX4's late answer to the set-mode step arms nothing.
+  f.out = {};
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  EXPECT_TRUE(f.out.commands.empty());
+  EXPECT_FALSE(f.link.flying_allowed());
+}
+
 }  // namespace
 }  // namespace omni::hal_px4

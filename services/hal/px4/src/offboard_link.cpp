@@ -333,21 +333,16 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
     case msg::CMD_DISARM:
     case msg::CMD_KILL: {
       const bool kill = cmd.kind == msg::CMD_KILL || cmd.param[0] == kForceDisarm;
-      if (!link_ok(now_ns)) {
-        reason = "no link to PX4";
-        return msg::ACK_FAILED;
-      }
-      if (pending_ && !kill) {
-        reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
-        return msg::ACK_REJECTED;
-      }
+      // Neither waits on anything: an arm still in its handshake is overtaken, and a
+      // vehicle_status gone quiet (a saturated or one-way link) is no reason to keep the motors
+      // running. Motors go to NaN at once, and PX4 is told, whether or not it is heard.
       finish(msg::ACK_FAILED, "overtaken by a disarm", out);
-      // Motors go to NaN at once, whatever PX4 answers.
       if (phase_ == Phase::kActive || phase_ == Phase::kStarting) phase_ = Phase::kReady;
       send(cmd, true, Step::kDisarm,
            make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,
            out);
       reason = kill ? "force disarm sent to PX4" : "disarm sent to PX4";
+      if (!link_ok(now_ns)) reason += " (no vehicle_status heard from it lately)";
       return msg::ACK_IN_PROGRESS;
     }
     default:
