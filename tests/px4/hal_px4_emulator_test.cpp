@@ -118,6 +118,8 @@ struct Rig {
   // set, every wait keeps actuator_command flowing at about 100 Hz.
   bool streaming = false;
   double streaming_thrust_n = 5.0;
+  // Set: every command answers this sample, as a pipeline that has fallen behind would.
+  std::optional<msg::StampHeader> answering;
   Clock::time_point last_sent{};
 
   template <class Pred>
@@ -199,7 +201,7 @@ struct Rig {
   void send_actuator(double thrust_n) {
     if (!imu) return;
     msg::ActuatorCommand c{};
-    c.hdr = imu->hdr;
+    c.hdr = answering ? *answering : imu->hdr;
     c.rotor_count = 4;
     c.armed = true;
     for (int i = 0; i < 4; ++i) {
@@ -480,6 +482,31 @@ TEST(HalPx4Emulator, APx4RebootIsHeardAgainWithoutARestartOfTheHal) {
 
 TEST(HalPx4Emulator, APx4RebootWithoutTimeSyncIsHeardAgainWithoutARestartOfTheHal) {
   reboot_is_heard_again(/*timesync=*/false);
+}
+
+// A pipeline that lags keeps answering, but samples ever further back. The HAL judges a command
+// by the sample it answers, as omni-hal-sim does, so the fallback comes though commands keep
+// arriving. Before, their arrival alone fed the deadline, and a backlogged companion flew on stale
+// state for as long as the backlog lasted.
+TEST(HalPx4Emulator, CommandsAnsweringAnOldSampleAreStaleThoughTheyKeepComing) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+  rig.stream(300ms);
+  rig.answering = rig.imu->hdr;
+  const auto frozen = Clock::now();
+  std::optional<Clock::time_point> land_at;
+  ASSERT_TRUE(rig.spin_until(
+      [&] {
+        for (const auto& c : rig.commands) {
+          if (c.command == Cmd::VEHICLE_CMD_NAV_LAND && c.at > frozen && !land_at) land_at = c.at;
+        }
+        return land_at.has_value();
+      },
+      5s))
+      << "commands answering one old sample held the fallback off\n"
+      << rig.logs();
+  const double ms = std::chrono::duration<double, std::milli>(*land_at - frozen).count();
+  EXPECT_LT(ms, kDeadlineMs + 50.0 + 500.0);
 }
 
 // omnictl says a command again, unchanged, until its primary responder answers. To the HAL the

@@ -345,7 +345,10 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
                      gate_.last_reason());
     return;
   }
-  link_.on_actuator_command(now);
+  // A command is as fresh as the sample it answers, as omni-hal-sim judges it: a pipeline that
+  // lags behind keeps answering, and its arrivals alone would hold the deadline off for as long
+  // as the backlog lasts. The mapped stamp may run a little ahead of this host's clock.
+  link_.on_actuator_command(std::min(now, cmd.hdr.origin_ns));
   if (options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed()) {
     // Lockstep: every step is answered, with stopped motors while not flying.
     px4::ActuatorMotors_ motors{};
