@@ -49,7 +49,8 @@ EstimatorPipeline::EstimatorPipeline(const PipelineConfig& config, bool lockstep
 }
 
 std::uint64_t EstimatorPipeline::rejected_total() const {
-  return counters_.imu_rejected + counters_.mocap_rejected + filter_.counters().gated;
+  return counters_.imu_rejected + counters_.mocap_rejected + filter_.counters().gated +
+         filter_.counters().stale;
 }
 
 bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink) {
@@ -141,6 +142,7 @@ void EstimatorPipeline::process_imu(const msg::Imu& imu, PipelineSink& sink) {
   in.accel_frd_m_s2 =
       Eigen::Vector3d(imu.accel_frd_m_s2[0], imu.accel_frd_m_s2[1], imu.accel_frd_m_s2[2]);
   filter_.add_imu(in, lockstep_ ? imu.mocap_seq : UINT64_MAX);
+  report_stale(sink);
   answer(imu, sink);
 }
 
@@ -201,6 +203,15 @@ void EstimatorPipeline::queue_pose(const PoseInput& pose, PipelineSink& sink) {
   if (filter_.add_pose(pose) != PoseVerdict::kQueued) {
     refuse_pose("stamp not after the previous pose", sink);
   }
+  report_stale(sink);
+}
+
+// The filter drops a pose it can no longer place (older than its history, or pushed out of a full
+// queue) without a word; to the sender it is a pose refused like any other.
+void EstimatorPipeline::report_stale(PipelineSink& sink) {
+  for (; stale_reported_ < filter_.counters().stale; ++stale_reported_) {
+    sink.rejected("mocap_pose", "older than the filter's history, or one too many queued");
+  }
 }
 
 std::uint64_t EstimatorPipeline::pose_lead_limit_ns() const {
@@ -258,7 +269,7 @@ void EstimatorPipeline::answer(const msg::Imu& imu, PipelineSink& sink) {
   st.status = out.status;
   const FilterCounters& c = filter_.counters();
   st.fused_count = c.fused;
-  st.rejected_count = counters_.mocap_rejected + c.gated;
+  st.rejected_count = counters_.mocap_rejected + c.gated + c.stale;
   st.reset_count = c.resets;
   const PoseInnovation& inn = filter_.last_innovation();
   put3(st.position_innovation_m, inn.residual.head<3>());

@@ -136,6 +136,13 @@ void PoseImuFilter::try_initialise(const ImuInput& imu, std::uint64_t max_pose_s
     init_agreeing_ = agrees ? init_agreeing_ + 1 : 1;
     init_last_ = pose;
     if (init_agreeing_ < config_.init_poses) continue;
+    // Newer poses of the same body already here (after a hole in the imu stream, as long as it
+    // was): start from the newest of them, not from one that old.
+    if (pending_count_ > 0 && pending(0).stamp_ns <= imu.stamp_ns &&
+        pending(0).seq <= max_pose_seq &&
+        poses_agree(pending(0), pose, config_.init_agreement_m, config_.init_agreement_rad)) {
+      continue;
+    }
 
     // The pose is a latency old; anchoring it at the IMU's stamp costs that much motion once,
     // which the next fused poses take out.

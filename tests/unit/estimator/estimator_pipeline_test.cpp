@@ -227,6 +227,25 @@ TEST(EstimatorPipeline, APoseHalfASecondAheadInFlightIsRefusedAndTheGoodOnesAfte
 
 // The poses before the first imu, within the lead, all count: three agreeing ones initialise the
 // filter on that very imu, as they did when they went straight to the filter.
+// A pose too late for the filter's history (here 350 ms behind the imu, which the filter keeps
+// 256 ms of) cannot be placed, and is dropped: refused like any other pose, counted in health and
+// status, and said. Before, only the filter's own counter knew.
+TEST(EstimatorPipeline, APoseOlderThanTheHistoryIsRefusedAndCounted) {
+  Fed f(200);
+  const auto before = f.est.rejected_total();
+  for (std::uint64_t ms = 200; ms < 600; ++ms) f.est.on_imu(imu_at(ms * kMs, ++f.imu_seq), f.sink);
+  f.est.on_mocap(pose_at(250 * kMs, ++f.pose_seq), f.sink);
+  f.est.on_imu(imu_at(600 * kMs, ++f.imu_seq), f.sink);
+  EXPECT_EQ(f.est.filter().counters().stale, 1u);
+  EXPECT_EQ(f.est.rejected_total(), before + 1);
+  ASSERT_FALSE(f.sink.rejections.empty());
+  EXPECT_EQ(f.sink.rejections.back(),
+            "mocap_pose: older than the filter's history, or one too many queued");
+  for (std::uint64_t ms = 601; ms <= 700; ++ms) f.est.on_imu(imu_at(ms * kMs, ++f.imu_seq), f.sink);
+  ASSERT_FALSE(f.sink.statuses.empty());
+  EXPECT_EQ(f.sink.statuses.back().rejected_count, 1u);
+}
+
 TEST(EstimatorPipeline, PosesBeforeTheFirstImuInitialiseOnIt) {
   EstimatorPipeline est;
   Collect sink;

@@ -193,6 +193,26 @@ TEST(PoseImuFilter, AHoleInTheImuStreamStartsOver) {
   EXPECT_EQ(f.counters().resets, 2u);
 }
 
+// After a hole in the imu stream the filter starts over from the poses that came meanwhile. It
+// starts from the newest of them, where it took the third oldest, as old as the hole: a vehicle
+// at 1 m/s then started 0.27 m behind, with every fresh pose gated against it.
+TEST(PoseImuFilter, AfterAnImuHoleItStartsOverFromTheNewestPose) {
+  PoseImuFilter f(FilterConfig{});  // three agreeing poses to initialise, as deployed
+  std::uint64_t seq = 0;
+  const auto north_at = [](std::uint64_t ms) { return Eigen::Vector3d(1e-3 * ms, 0, -1); };
+  for (std::uint64_t ms = 0; ms <= 1000; ++ms) {
+    if (ms % 10 == 0) f.add_pose(pose_at(ms * kMs, ++seq, north_at(ms)));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  ASSERT_TRUE(f.initialised());
+  for (std::uint64_t ms = 1010; ms <= 1300; ms += 10)
+    f.add_pose(pose_at(ms * kMs, ++seq, north_at(ms)));
+  f.add_imu(rest_imu(1301 * kMs));  // 0.3 s without an imu: starts over
+  ASSERT_EQ(f.counters().imu_gaps, 1u);
+  ASSERT_TRUE(f.initialised());
+  EXPECT_NEAR(f.current().x.position_ned_m.x(), 1.3, 0.005);
+}
+
 TEST(PoseImuFilter, StatusFollowsTheDataTimeSinceTheLastFusedPose) {
   FilterConfig c = quick_init();
   c.degraded_after_s = 0.05;

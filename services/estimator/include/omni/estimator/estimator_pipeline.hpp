@@ -90,6 +90,7 @@ class EstimatorPipeline {
   void refuse_pose(const char* reason, PipelineSink& sink);
   void release_held(PipelineSink& sink);
   std::uint64_t pose_lead_limit_ns() const;
+  void report_stale(PipelineSink& sink);
   void answer(const msg::Imu& imu, PipelineSink& sink);
 
   PipelineConfig config_;
@@ -111,6 +112,7 @@ class EstimatorPipeline {
   msg::VehicleState last_answer_{};
   msg::StampOrder imu_order_{/*equal_allowed=*/false};
   std::uint64_t newest_mocap_seq_ = 0;
+  std::uint64_t stale_reported_ = 0;  // of the filter's stale count
   std::array<msg::Imu, kHoldCapacity> held_{};
   std::size_t held_head_ = 0;
   std::size_t held_count_ = 0;
