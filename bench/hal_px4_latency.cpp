@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
   arm.target.assign("hal-px4");
   arm.kind = msg::CMD_ARM;
   for (int attempt = 0; attempt < 20 && !(status && status->armed); ++attempt) {
+    arm.command_id = static_cast<std::uint64_t>(attempt) + 1;  // each try a request of its own
     cmd_pub.write(arm);
     spin_until(
         [&] {

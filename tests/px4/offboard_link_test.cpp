@@ -551,5 +551,19 @@ TEST(OffboardLink, ADisarmDuringTheArmsHandshakeOvertakesIt) {
   EXPECT_FALSE(f.link.flying_allowed());
 }
 
+// A plain disarm does not overtake a kill on its way: the kill's force stays, and so does its ack.
+TEST(OffboardLink, APlainDisarmDoesNotOvertakeAKill) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.out = {};
+  EXPECT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("busy"), std::string::npos) << reason;
+  EXPECT_TRUE(f.out.acks.empty()) << "the kill is not answered FAILED";
+  EXPECT_TRUE(f.out.commands.empty());
+}
+
 }  // namespace
 }  // namespace omni::hal_px4

@@ -259,7 +259,7 @@ int main(int argc, char** argv) {
   actuator_cmd->add_flag("--props-off", actuator_test.props_off,
                          "Confirm the propellers are off (required)");
   actuator_cmd->add_option("args", actuator_test.args, "motor|servo INDEX VALUE")->expected(3);
-  actuator_cmd->add_option("--duration", actuator_test.duration_s, "Seconds, at most 10")
+  actuator_cmd->add_option("--duration", actuator_test.duration_s, "Seconds, at most 3 (PX4's cap)")
       ->capture_default_str();
   actuator_cmd
       ->add_option("--hal", actuator_test.hal, "hal-sim or hal-px4 (default: the one heard)")

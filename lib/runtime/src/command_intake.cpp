@@ -35,6 +35,7 @@ bool same_command(const A& a, const B& b) {
 }  // namespace
 
 const msg::CommandAck* CommandIntake::answered_before(const msg::Command& cmd) const {
+  if (cmd.hdr.stamp_ns == 0) return nullptr;  // unstamped: a retry under the same id is new
   for (std::size_t i = 0; i < answered_count_; ++i) {
     if (same_command(answered_[i], cmd)) return &answered_[i];
   }
@@ -42,6 +43,7 @@ const msg::CommandAck* CommandIntake::answered_before(const msg::Command& cmd) c
 }
 
 void CommandIntake::remember(const msg::CommandAck& ack) {
+  if (ack.hdr.stamp_ns == 0) return;
   for (std::size_t i = 0; i < answered_count_; ++i) {
     if (same_command(answered_[i], ack)) {
       answered_[i] = ack;

@@ -174,16 +174,15 @@ void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sin
     return;
   }
   const char* reason = check_mocap(pose, config_.limits);
-  if (reason == nullptr && imu_order_.started() && pose.hdr.stamp_ns > pose_lead_limit_ns()) {
-    reason = kPoseTooFarAhead;
-  }
   if (reason != nullptr) {
     refuse_pose(reason, sink);
-  } else if (!imu_order_.started()) {
+  } else if (!imu_order_.started() || pose.hdr.stamp_ns > pose_lead_limit_ns()) {
     // Before the first imu nothing tells a wrong clock's pose from a good one, and the filter
     // would hold every later pose to it: they wait, in arrival order, to be judged by that imu.
-    // As many wait as the filter queues (at least one, by its config), and as in its queue the
-    // oldest goes first: not a bad pose, only one too many to wait, so not counted as refused.
+    // So does a pose further ahead of the newest imu than the lead allows: the imu may only be
+    // late (a hole, after which the filter starts over from these very poses), and the next imu
+    // says which. As many wait as the filter queues (at least one, by its config), and as in its
+    // queue the oldest goes first: not a bad pose, only one too many to wait, so not refused.
     if (poses_before_imu_.size() >= config_.filter.pending_poses) {
       poses_before_imu_.erase(poses_before_imu_.begin());
     }
@@ -206,11 +205,12 @@ void EstimatorPipeline::queue_pose(const PoseInput& pose, PipelineSink& sink) {
   report_stale(sink);
 }
 
-// The filter drops a pose it can no longer place (older than its history, or pushed out of a full
-// queue) without a word; to the sender it is a pose refused like any other.
+// The filter drops a pose it can no longer place (older than its history) without a word; to the
+// sender it is a pose refused like any other. One pushed out of its full queue by newer ones is
+// no bad pose, as for those that wait for an imu, and is not refused.
 void EstimatorPipeline::report_stale(PipelineSink& sink) {
   for (; stale_reported_ < filter_.counters().stale; ++stale_reported_) {
-    sink.rejected("mocap_pose", "older than the filter's history, or one too many queued");
+    sink.rejected("mocap_pose", "older than the filter's history");
   }
 }
 

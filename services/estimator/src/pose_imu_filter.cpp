@@ -93,7 +93,7 @@ PoseVerdict PoseImuFilter::add_pose(const PoseInput& pose) {
   last_pose_stamp_ns_ = pose.stamp_ns;
   if (pending_count_ == pending_.size()) {
     pop_pending();
-    ++counters_.stale;
+    ++counters_.overflowed;
   }
   pending_[(pending_head_ + pending_count_) % pending_.size()] = pose;
   ++pending_count_;

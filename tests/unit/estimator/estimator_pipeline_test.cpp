@@ -146,9 +146,7 @@ TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
   dirty.on_mocap(p, dirty_sink);
   p = pose_at(t + 10'000 * kMs, ++dp);  // ten seconds in the future of the imu
   dirty.on_mocap(p, dirty_sink);
-  EXPECT_EQ(dirty.counters().mocap_rejected, 5u);
-  EXPECT_EQ(dirty.rejected_total(), 10u);
-  EXPECT_EQ(dirty_sink.rejections.size(), 10u);
+  EXPECT_EQ(dirty.counters().mocap_rejected, 4u) << "the one from the future waits for an imu";
 
   // One answer per imu, bad ones included, every one finite.
   EXPECT_EQ(dirty_sink.states.size(), 205u);
@@ -156,6 +154,9 @@ TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
   // The filter never saw them: the next good imu gives the clean run's state exactly.
   clean.on_imu(imu_at(t + kMs, ++ci, cp), clean_sink);
   dirty.on_imu(imu_at(t + kMs, ++di, dp), dirty_sink);
+  EXPECT_EQ(dirty.counters().mocap_rejected, 5u);
+  EXPECT_EQ(dirty.rejected_total(), 10u);
+  EXPECT_EQ(dirty_sink.rejections.size(), 10u);
   EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
                            dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
   EXPECT_EQ(0, std::memcmp(clean_sink.states.back().attitude_wxyz.data(),
@@ -240,10 +241,31 @@ TEST(EstimatorPipeline, APoseOlderThanTheHistoryIsRefusedAndCounted) {
   EXPECT_EQ(f.est.rejected_total(), before + 1);
   ASSERT_FALSE(f.sink.rejections.empty());
   EXPECT_EQ(f.sink.rejections.back(),
-            "mocap_pose: older than the filter's history, or one too many queued");
+            "mocap_pose: older than the filter's history");
   for (std::uint64_t ms = 601; ms <= 700; ++ms) f.est.on_imu(imu_at(ms * kMs, ++f.imu_seq), f.sink);
   ASSERT_FALSE(f.sink.statuses.empty());
   EXPECT_EQ(f.sink.statuses.back().rejected_count, 1u);
+}
+
+// During a hole in the imu stream good poses lead the newest imu by the hole. They wait for the
+// next imu to judge them, as poses before the first imu do, and the filter starts over from the
+// newest of them. Refused at once as too far ahead, they left it to start over 0.2 s behind.
+TEST(EstimatorPipeline, PosesDuringAnImuHoleAreJudgedByTheNextImuAndStartItOver) {
+  EstimatorPipeline est;
+  Collect sink;
+  std::uint64_t imu_seq = 0, pose_seq = 0;
+  const auto north = [](std::uint64_t ms) { return 1e-3 * static_cast<double>(ms); };  // 1 m/s
+  for (std::uint64_t ms = 0; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) est.on_mocap(pose_at(ms * kMs, ++pose_seq, north(ms)), sink);
+    est.on_imu(imu_at(ms * kMs, ++imu_seq), sink);
+  }
+  ASSERT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  for (std::uint64_t ms = 1008; ms <= 1296; ms += 8)
+    est.on_mocap(pose_at(ms * kMs, ++pose_seq, north(ms)), sink);
+  est.on_imu(imu_at(1300 * kMs, ++imu_seq), sink);  // 0.3 s after the last: the filter restarts
+  EXPECT_TRUE(sink.rejections.empty()) << sink.rejections.front();
+  EXPECT_EQ(est.filter().counters().imu_gaps, 1u);
+  EXPECT_NEAR(sink.states.back().position_ned_m[0], north(1296), 0.005);
 }
 
 TEST(EstimatorPipeline, PosesBeforeTheFirstImuInitialiseOnIt) {

@@ -129,8 +129,14 @@ TEST(CommandIntake, ARepeatGetsTheAnswerItHadAndIsNotJudgedAgain) {
   other.kind = msg::CMD_ARM;
   intake.answer(other, judge);
   EXPECT_EQ(judge.calls, 4);
+  // An unstamped command is new every time (a bench retrying under one id).
+  const msg::Command unstamped = make_command(23, "bench", "allocator", msg::CMD_SET_ALLOCATOR);
+  intake.answer(unstamped, judge);
+  intake.answer(unstamped, judge);
+  EXPECT_EQ(judge.calls, 6);
   // A malformed command said again is answered again, and counted once.
   msg::Command bad = make_command(22, "omnictl", "allocator", msg::CMD_SET_ALLOCATOR);
+  bad.hdr.stamp_ns = 8'000;
   bad.param[1] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(intake.answer(bad, judge)->result, msg::ACK_REJECTED);
   EXPECT_EQ(intake.answer(bad, judge)->result, msg::ACK_REJECTED);
@@ -141,7 +147,8 @@ TEST(CommandIntake, ARepeatGetsTheAnswerItHadAndIsNotJudgedAgain) {
 // with its newest answer: IN_PROGRESS while it waits, the final one after.
 TEST(CommandIntake, ARepeatGetsTheNewestAnswerTheServiceGave) {
   CommandIntake intake("hal-px4", nullptr);
-  const msg::Command arm = make_command(30, "omnictl", "", msg::CMD_ARM);
+  msg::Command arm = make_command(30, "omnictl", "", msg::CMD_ARM);
+  arm.hdr.stamp_ns = 7'000;
   std::vector<msg::CommandAck> sent;
   const auto send = [&](const msg::CommandAck& a) { sent.push_back(a); };
   EXPECT_FALSE(intake.repeats(arm, send));
@@ -158,13 +165,17 @@ TEST(CommandIntake, ARepeatGetsTheNewestAnswerTheServiceGave) {
 TEST(CommandIntake, OnlyTheLatestAnswersAreRemembered) {
   CommandIntake intake("controller", nullptr);
   CountingJudge judge;
-  for (std::uint64_t id = 1; id <= 17; ++id)
-    intake.answer(make_command(id, "omnictl", "", msg::CMD_LAND), judge);
+  const auto land = [](std::uint64_t id) {
+    msg::Command c = make_command(id, "omnictl", "", msg::CMD_LAND);
+    c.hdr.stamp_ns = 1'000 * id;
+    return c;
+  };
+  for (std::uint64_t id = 1; id <= 17; ++id) intake.answer(land(id), judge);
   ASSERT_EQ(judge.calls, 17);
-  intake.answer(make_command(17, "omnictl", "", msg::CMD_LAND), judge);
-  intake.answer(make_command(2, "omnictl", "", msg::CMD_LAND), judge);
+  intake.answer(land(17), judge);
+  intake.answer(land(2), judge);
   EXPECT_EQ(judge.calls, 17);
-  intake.answer(make_command(1, "omnictl", "", msg::CMD_LAND), judge);
+  intake.answer(land(1), judge);
   EXPECT_EQ(judge.calls, 18);
 }
 

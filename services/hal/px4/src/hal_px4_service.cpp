@@ -490,9 +490,11 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   if (pose.hdr.clock_id != options_.clock_id) {
     return reject_input("mocap_pose clock_id is not the HAL's");
   }
-  // Ahead of the imu by more than the estimator allows, one pose taken would make every later
-  // one look old, and EKF2 would lose vision until a restart.
-  if (pose.hdr.stamp_ns > last_imu_stamp_ns_ + options_.max_pose_lead_ns) {
+  // Ahead of the HAL's time by more than the estimator allows, one pose taken would make every
+  // later one look old, and EKF2 would lose vision until a restart. The HAL's time, not only its
+  // newest imu's: EKF2 has an imu of its own, and a sensor_combined late over DDS is no reason
+  // to keep good poses from it.
+  if (pose.hdr.stamp_ns > std::max(now_ns(), last_imu_stamp_ns_) + options_.max_pose_lead_ns) {
     return reject_input("mocap_pose stamped too far ahead of the imu");
   }
   if (const char* late = msg::stamp_reason(mocap_order_.judge(pose.hdr.stamp_ns),

@@ -333,6 +333,12 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
     case msg::CMD_DISARM:
     case msg::CMD_KILL: {
       const bool kill = cmd.kind == msg::CMD_KILL || cmd.param[0] == kForceDisarm;
+      // A disarm already on its way (a kill, most likely) is not overtaken by a plain one, which
+      // would answer it FAILED though PX4 was sent it, and take its force away.
+      if (!kill && pending_ && pending_->step == Step::kDisarm) {
+        reason = "busy: a disarm already waits for PX4's answer";
+        return msg::ACK_REJECTED;
+      }
       // Neither waits on anything: an arm still in its handshake is overtaken, and a
       // vehicle_status gone quiet (a saturated or one-way link) is no reason to keep the motors
       // running. Motors go to NaN at once, and PX4 is told, whether or not it is heard.

@@ -5,8 +5,8 @@ namespace omni::hal_px4 {
 void Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
                            std::int64_t realtime_minus_monotonic_ns) {
   if (method_ == Method::kLockstep) return;
-  // PX4 publishes zero offsets until its first round trip completes, and sends its own boot
-  // time until then.
+  // PX4 publishes zero offsets until its first round trip completes. It synchronises before it
+  // creates its writers, so its stamps are on the agent's clock from the first.
   if (ts.estimated_offset == 0 && ts.round_trip_time == 0) return;
   offset_ns_ = -realtime_minus_monotonic_ns;
   method_ = Method::kTimesync;

@@ -26,8 +26,10 @@ class HealthReporter;
 //
 // A sender says a command again until it hears an answer (omnictl does, when a reader matched
 // late), so a command heard before (the same command_id, kind and stamp) is the same request, not
-// a second one: it gets the newest answer this service gave it, and nothing more is done. To the
-// HAL a repeated arm would otherwise be a second arm, refused as busy while PX4 answers the first.
+// a second one: it gets the newest answer this service gave it, and nothing more is done. An
+// unstamped command (stamp 0: a test's or a bench's, retried under the same id) is always new. To
+// the HAL a repeated arm would otherwise be a second arm, refused as busy while PX4 answers the
+// first.
 class CommandIntake {
  public:
   // `health` may be null (tests); the count is kept here as well.

@@ -40,9 +40,10 @@ struct PipelineConfig {
   FilterConfig filter;
   InputLimits limits;
   std::uint64_t status_period_ns = 100'000'000;  // 10 Hz of data time
-  // A pose stamped further ahead of the newest imu than this is refused (a wrong clock). No
-  // good pose leads by more than the imu hole that restarts the filter (max_imu_gap_s), and a
-  // pose taken from further ahead would have every good one after it refused as older.
+  // A pose stamped further ahead of the imu than this is refused (a wrong clock): taken, it would
+  // have every good one after it refused as older. It is judged against the next imu, not the
+  // newest, since during an imu hole good poses lead by the hole; a hole longer than
+  // max_imu_gap_s restarts the filter from them anyway.
   std::uint64_t max_pose_lead_ns = 100'000'000;
 };
 
@@ -103,7 +104,8 @@ class EstimatorPipeline {
   // before its first imu, and is taken once that imu switches the clock.
   bool has_early_pose_ = false;
   msg::MocapPose early_pose_{};
-  // The good poses on the imu's clock before its first imu, judged against that imu.
+  // The good poses on the imu's clock before its first imu, or further ahead of the newest imu
+  // than the lead, judged against the next imu.
   std::vector<PoseInput> poses_before_imu_;
   // The newest imu and pose heard, and the answer to the newest imu run, for repeats.
   msg::RepeatFilter imu_heard_;
