@@ -82,6 +82,31 @@ bool all_finite(const msg::VehicleState& s) {
   return true;
 }
 
+// One pose refused as too far ahead and nothing else: no good pose after it was refused as older,
+// and the estimate is the clean run's.
+void expect_only_a_pose_refused_ahead(const EstimatorPipeline& dirty, const Collect& clean_sink,
+                                      const Collect& dirty_sink) {
+  EXPECT_EQ(dirty.counters().mocap_rejected, 1u);
+  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
+  EXPECT_EQ(dirty_sink.rejections[0], "mocap_pose: stamp too far ahead of the imu");
+  EXPECT_EQ(dirty.filter().counters().not_monotonic, 0u);
+  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
+                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+}
+
+// Two pipelines fed the same 200 ms: `clean` goes on as it was, `dirty` is given bad input, and
+// the two must agree on what the bad input should not have changed.
+class EstimatorPipelineBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    feed(clean, clean_sink, 0, 200, ci, cp);
+    feed(dirty, dirty_sink, 0, 200, di, dp);
+  }
+  EstimatorPipeline clean, dirty;
+  Collect clean_sink, dirty_sink;
+  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
+};
+
 TEST(EstimatorPipeline, AnswersEveryImuCarryingItsOriginEvenUninitialised) {
   EstimatorPipeline est;
   Collect sink;
@@ -111,12 +136,7 @@ TEST(EstimatorPipeline, InitialisesFromPosesAndReportsOk) {
   EXPECT_EQ(f.sink.states.size(), 100u);
 }
 
-TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
-  EstimatorPipeline clean, dirty;
-  Collect clean_sink, dirty_sink;
-  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
-  feed(clean, clean_sink, 0, 200, ci, cp);
-  feed(dirty, dirty_sink, 0, 200, di, dp);
+TEST_F(EstimatorPipelineBadInput, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::uint64_t t = 199 * kMs;
 
@@ -165,12 +185,7 @@ TEST(EstimatorPipeline, BadInputsAreRejectedCountedAndLeaveTheEstimateAlone) {
 
 // One imu stamped far in the future is refused like any bad imu; the imus after it are fused, as
 // if it had never come. Taken at its word it would make every later imu look old.
-TEST(EstimatorPipeline, OneImuFromTheFarFutureIsRefusedAndTheNextOnesFused) {
-  EstimatorPipeline clean, dirty;
-  Collect clean_sink, dirty_sink;
-  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
-  feed(clean, clean_sink, 0, 200, ci, cp);
-  feed(dirty, dirty_sink, 0, 200, di, dp);
+TEST_F(EstimatorPipelineBadInput, OneImuFromTheFarFutureIsRefusedAndTheNextOnesFused) {
   dirty.on_imu(imu_at(1'000'000'000'000'000'000ULL, ++di, dp), dirty_sink);
   ASSERT_EQ(dirty.counters().imu_rejected, 1u);
   ASSERT_EQ(dirty_sink.rejections.size(), 1u);
@@ -196,34 +211,20 @@ TEST(EstimatorPipeline, AFarFuturePoseBeforeTheFirstImuIsRefusedWhenTheImuComes)
   std::uint64_t ci = 0, cp = 1, di = 0, dp = 1;
   feed(clean, clean_sink, 1, 200, ci, cp);
   feed(dirty, dirty_sink, 1, 200, di, dp);
-  EXPECT_EQ(dirty.counters().mocap_rejected, 1u);
-  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
-  EXPECT_EQ(dirty_sink.rejections[0], "mocap_pose: stamp too far ahead of the imu");
-  EXPECT_EQ(dirty.filter().counters().not_monotonic, 0u);
   ASSERT_EQ(dirty_sink.states.back().status, msg::ESTIMATE_OK);
-  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
-                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+  expect_only_a_pose_refused_ahead(dirty, clean_sink, dirty_sink);
 }
 
-// In flight, one pose stamped half a second ahead of the imu (a glitched clock) is refused. Taken,
-// it would sit in the filter's queue until the imu caught up, and every good pose meanwhile would
-// be refused as older than it: half a second with no measurement. No pose can lead the imu by
-// more than the imu hole that restarts the filter, so the default lead is that hole.
-TEST(EstimatorPipeline, APoseHalfASecondAheadInFlightIsRefusedAndTheGoodOnesAfterItFused) {
-  EstimatorPipeline clean, dirty;
-  Collect clean_sink, dirty_sink;
-  std::uint64_t ci = 0, cp = 0, di = 0, dp = 0;
-  feed(clean, clean_sink, 0, 200, ci, cp);
-  feed(dirty, dirty_sink, 0, 200, di, dp);
+// In flight, one pose stamped half a second ahead of the imu (a glitched clock) is refused by the
+// next imu, 0.1 s being the lead allowed. Taken, it would sit in the filter's queue until the imu
+// caught up, and every good pose meanwhile would be refused as older than it: half a second with
+// no measurement.
+TEST_F(EstimatorPipelineBadInput,
+       APoseHalfASecondAheadInFlightIsRefusedAndTheGoodOnesAfterItFused) {
   dirty.on_mocap(pose_at(700 * kMs, ++dp, 0.3), dirty_sink);
   feed(clean, clean_sink, 200, 300, ci, cp);
   feed(dirty, dirty_sink, 200, 300, di, dp);
-  EXPECT_EQ(dirty.counters().mocap_rejected, 1u);
-  ASSERT_EQ(dirty_sink.rejections.size(), 1u);
-  EXPECT_EQ(dirty_sink.rejections[0], "mocap_pose: stamp too far ahead of the imu");
-  EXPECT_EQ(dirty.filter().counters().not_monotonic, 0u);
-  EXPECT_EQ(0, std::memcmp(clean_sink.states.back().position_ned_m.data(),
-                           dirty_sink.states.back().position_ned_m.data(), sizeof(double) * 3));
+  expect_only_a_pose_refused_ahead(dirty, clean_sink, dirty_sink);
 }
 
 // The poses before the first imu, within the lead, all count: three agreeing ones initialise the
@@ -240,8 +241,7 @@ TEST(EstimatorPipeline, APoseOlderThanTheHistoryIsRefusedAndCounted) {
   EXPECT_EQ(f.est.filter().counters().stale, 1u);
   EXPECT_EQ(f.est.rejected_total(), before + 1);
   ASSERT_FALSE(f.sink.rejections.empty());
-  EXPECT_EQ(f.sink.rejections.back(),
-            "mocap_pose: older than the filter's history");
+  EXPECT_EQ(f.sink.rejections.back(), "mocap_pose: older than the filter's history");
   for (std::uint64_t ms = 601; ms <= 700; ++ms) f.est.on_imu(imu_at(ms * kMs, ++f.imu_seq), f.sink);
   ASSERT_FALSE(f.sink.statuses.empty());
   EXPECT_EQ(f.sink.statuses.back().rejected_count, 1u);

@@ -56,7 +56,7 @@ enum class PoseVerdict : std::uint8_t {
 
 struct FilterCounters {
   std::uint64_t fused = 0;
-  std::uint64_t gated = 0;  // rejected by the innovation gate
+  std::uint64_t gated = 0;       // rejected by the innovation gate
   std::uint64_t stale = 0;       // older than the history: too late to place
   std::uint64_t overflowed = 0;  // pushed out of a full queue by a newer one: not a bad pose
   std::uint64_t not_monotonic = 0;
