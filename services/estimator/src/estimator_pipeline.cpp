@@ -202,12 +202,11 @@ void EstimatorPipeline::queue_pose(const PoseInput& pose, PipelineSink& sink) {
   if (filter_.add_pose(pose) != PoseVerdict::kQueued) {
     refuse_pose("stamp not after the previous pose", sink);
   }
-  report_stale(sink);
 }
 
-// The filter drops a pose it can no longer place (older than its history) without a word; to the
-// sender it is a pose refused like any other. One pushed out of its full queue by newer ones is
-// no bad pose, as for those that wait for an imu, and is not refused.
+// The filter drops a pose it can no longer place (older than its history, found when an imu is
+// added) without a word; to the sender it is a pose refused like any other. One pushed out of its
+// full queue by newer ones is no bad pose, as for those that wait for an imu, and is not refused.
 void EstimatorPipeline::report_stale(PipelineSink& sink) {
   for (; stale_reported_ < filter_.counters().stale; ++stale_reported_) {
     sink.rejected("mocap_pose", "older than the filter's history");

@@ -335,9 +335,8 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
   const std::uint64_t now = now_ns();
   const std::uint64_t wall_now = runtime::monotonic_ns();
   health_.count_loop();
-  // An answer can name no sample newer than the last imu out; the mapped PX4 stamps may run a
-  // little ahead of this host's clock, so that stamp counts as the HAL's time too.
-  const auto verdict = gate_.offer(cmd, options_.clock_id, std::max(now, last_imu_stamp_ns_));
+  // An answer can name no sample newer than the last imu out.
+  const auto verdict = gate_.offer(cmd, options_.clock_id, hal_time_ns(now));
   if (verdict != hal_sim::ActuatorCommandGate::Verdict::kAccepted) {
     ++rejected_commands_;
     health_.count_rejected();
@@ -494,7 +493,7 @@ void HalPx4Service::on_mocap(const msg::MocapPose& pose) {
   // later one look old, and EKF2 would lose vision until a restart. The HAL's time, not only its
   // newest imu's: EKF2 has an imu of its own, and a sensor_combined late over DDS is no reason
   // to keep good poses from it.
-  if (pose.hdr.stamp_ns > std::max(now_ns(), last_imu_stamp_ns_) + options_.max_pose_lead_ns) {
+  if (pose.hdr.stamp_ns > hal_time_ns(now_ns()) + options_.max_pose_lead_ns) {
     return reject_input("mocap_pose stamped too far ahead of the imu");
   }
   if (const char* late = msg::stamp_reason(mocap_order_.judge(pose.hdr.stamp_ns),

@@ -1,6 +1,7 @@
 #ifndef OMNI_HAL_PX4_HAL_PX4_SERVICE_HPP
 #define OMNI_HAL_PX4_HAL_PX4_SERVICE_HPP
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -72,6 +73,11 @@ class HalPx4Service {
   std::uint64_t px4_sample_for(std::uint64_t origin_ns) const;
   // The time every rule runs on: data time in lockstep, CLOCK_MONOTONIC otherwise.
   std::uint64_t now_ns() const;
+  // The HAL's time as its inputs are judged: the later of its clock and its newest imu's stamp,
+  // since mapped PX4 stamps may run a little ahead of this host's clock.
+  std::uint64_t hal_time_ns(std::uint64_t now_ns) const {
+    return std::max(now_ns, last_imu_stamp_ns_);
+  }
   // Real time only: in lockstep a silent PX4 is time standing still, not a fault.
   bool sensors_fresh(std::uint64_t now_ns) const;
   bool on_actuator_test(const msg::Command& cmd, std::uint64_t now_ns);
