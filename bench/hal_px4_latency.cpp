@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   latency_ns.clear();
+  // The last command of the arm's wait may have come before the HAL flew, and gets no finite
+  // answer: waiting 100 ms for one would leave the HAL's 50 ms deadline to land the vehicle.
+  written_ns = 0;
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                       std::chrono::duration<double>(seconds));
   std::uint64_t sent = 0;
