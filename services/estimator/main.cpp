@@ -77,6 +77,7 @@ struct NatNetFlags {
   std::string up_axis = "y";
   double yaw_offset_deg = 0.0;
   std::uint64_t clock_hz = 0;
+  std::string version = "3.0";
   double transit_ms = 0.0;
 };
 
@@ -102,6 +103,19 @@ void add_natnet_flags(CLI::App& app, NatNetFlags& f) {
       ->capture_default_str();
   app.add_option("--natnet-clock-hz", f.clock_hz,
                  "server clock rate; 0 takes it from the server info")
+      ->capture_default_str();
+  // Motive says its version only when asked, so a receiver that only listens must be told.
+  app.add_option("--natnet-version", f.version,
+                 "NatNet version of the stream (3.0 to 4.x) until Motive's server info says; "
+                 "listening only to Motive 3.1 or later needs 4.1")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return estimator::natnet::parse_version(v)
+                       ? std::string()
+                       : std::string("'") + v +
+                             "' is not a NatNet version from 3.0 to 4.x (MAJOR.MINOR)";
+          },
+          "MAJOR.MINOR"))
       ->capture_default_str();
   app.add_option("--natnet-transit-ms", f.transit_ms,
                  "network transit from Motive, subtracted from the arrival time")
@@ -217,6 +231,7 @@ int main(int argc, char** argv) {
         natnet_flags.up_axis == "z" ? estimator::natnet::UpAxis::kZ : estimator::natnet::UpAxis::kY;
     dc.conversion.yaw_offset_rad = natnet_flags.yaw_offset_deg * std::numbers::pi / 180.0;
     dc.clock_hz = natnet_flags.clock_hz;
+    dc.version = *estimator::natnet::parse_version(natnet_flags.version);
     dc.network_transit_ns = static_cast<std::uint64_t>(std::llround(natnet_flags.transit_ms * 1e6));
     if (!svc.load([&] {
           decoder = std::make_unique<estimator::natnet::NatNetDecoder>(dc);

@@ -20,10 +20,23 @@ TEST(ServiceFlags, EveryExecutableAnswersHelp) {
 }
 
 TEST(ServiceFlags, AnUnknownBackendIsRejectedNamingTheFlag) {
-  const RunResult r = run({kAllocator, "--dds", "opendds"}, 10s);
-  ASSERT_TRUE(r.exit_code.has_value());
-  EXPECT_NE(*r.exit_code, 0);
-  EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
+  for (const auto* bin : {&kEstimator, &kController, &kAllocator, &kHalSim}) {
+    const RunResult r = run({*bin, "--dds", "opendds"}, 10s);
+    ASSERT_TRUE(r.exit_code.has_value()) << *bin;
+    EXPECT_EQ(*r.exit_code, 2) << *bin << " exits as for a bad file\n" << r.output;
+    EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
+  }
+}
+
+TEST(ServiceFlags, ANatNetVersionTheDecoderCannotReadIsRejectedNamingTheFlag) {
+  for (const char* version : {"2.9", "4", "four.one"}) {
+    const RunResult r = run({kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1",
+                             "--natnet-version", version},
+                            10s);
+    ASSERT_TRUE(r.exit_code.has_value()) << version;
+    EXPECT_EQ(*r.exit_code, 2) << version << "\n" << r.output;
+    EXPECT_NE(r.output.find("--natnet-version"), std::string::npos) << r.output;
+  }
 }
 
 TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {

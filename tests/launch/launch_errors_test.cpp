@@ -119,7 +119,7 @@ TEST(LaunchErrors, CheckRunsEachServicesOwnCheckAndNamesTheOneThatFails) {
 
 TEST(LaunchErrors, ABadFlagExits2) {
   const RunResult r = launch_once({kSimGraph, "--dds", "zeromq"});
-  EXPECT_NE(r.exit_code.value_or(0), 0) << r.output;
+  EXPECT_EQ(r.exit_code.value_or(0), 2) << r.output;
   EXPECT_NE(r.output.find("--dds"), std::string::npos) << r.output;
 }
 

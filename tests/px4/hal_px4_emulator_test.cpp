@@ -762,7 +762,7 @@ TEST(HalPx4Flags, BadConfigIsAClearError) {
   bad_flag.insert(bad_flag.end(), {"--stale-fallback", "hover"});
   const auto f = run(bad_flag, std::chrono::seconds(30));
   ASSERT_TRUE(f.exit_code);
-  EXPECT_NE(*f.exit_code, 0) << f.output;
+  EXPECT_EQ(*f.exit_code, 2) << f.output;
   EXPECT_NE(f.output.find("stale-fallback"), std::string::npos) << f.output;
 
   // --check judges the same and exits without joining the bus: 0 on good flags, 2 on a bad

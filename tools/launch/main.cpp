@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : kExitBadGraph;  // as the footer says, not CLI11's codes
   }
   try {
     omni::runtime::init_logging("launch", o.log_level);

@@ -35,7 +35,9 @@ std::optional<int> ServiceMain::parse(int argc, char** argv) {
   try {
     app_.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app_.exit(e);
+    // CLI11's own codes (105, 106, ...) would tell a supervisor nothing; a bad flag is a bad
+    // configuration like a bad file.
+    return app_.exit(e) == 0 ? 0 : kBadConfig;
   }
   try {
     init_logging(name_, flags_.log_level);

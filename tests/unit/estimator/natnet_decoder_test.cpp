@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "natnet_builder.hpp"
 #include "omni/estimator/natnet/natnet_client.hpp"
 #include "omni/estimator/natnet/natnet_decoder.hpp"
 
@@ -73,6 +74,26 @@ TEST(NatNetDecoder, AnIdNotInTheFrameGivesNoPoseAndGarbageIsCounted) {
   EXPECT_FALSE(dec.handle(bad, kArrival, 1).has_value());
   EXPECT_EQ(dec.counters().malformed, 1u);
   EXPECT_THROW(NatNetDecoder(DecoderConfig{}), std::invalid_argument);
+}
+
+TEST(NatNetDecoder, AListenerToldTheVersionDecodesMotive31FramesWithoutServerInfo) {
+  const auto frame = test::build_frame(
+      true, 1, {{5, {0.5f, 1.0f, -2.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 0.001f, true}}, 1000, 19204);
+  DecoderConfig cfg;
+  cfg.rigid_body_id = 5;
+  cfg.clock_hz = 1'000'000;
+  NatNetDecoder guessing(cfg);
+  EXPECT_FALSE(guessing.handle(frame, kArrival, 1).has_value());
+  EXPECT_EQ(guessing.counters().malformed, 1u) << "read as 3.0, a 4.1 frame does not decode";
+
+  cfg.version = Version{4, 1};
+  NatNetDecoder told(cfg);
+  const auto pose = told.handle(frame, kArrival, 1);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_EQ(pose->rigid_body_id, 5);
+  EXPECT_NEAR(pose->position_ned_m[0], 0.5, 1e-6);
+  // (19204 - 1000) ticks at 1 MHz before arrival.
+  EXPECT_NEAR(static_cast<double>(kArrival - pose->hdr.stamp_ns), 18.204e6, 1e3);
 }
 
 TEST(NatNetClient, ReceivesUnicastDatagramsOnItsDataPort) {

@@ -170,6 +170,44 @@ TEST(NatNetPackets, HandBuiltFramesDecodeIn30And41) {
   }
 }
 
+TEST(NatNetPackets, TheSelectedBodyIsKeptWhereverItSitsInTheFrame) {
+  std::vector<test::BuiltBody> bodies;
+  const auto many = static_cast<std::int32_t>(Frame::kMaxRigidBodies) + 8;
+  for (std::int32_t i = 0; i < many; ++i) {
+    const float x = static_cast<float>(i);
+    bodies.push_back({100 + i, {x, 1.0f, 2.0f}, {0.0f, 0.0f, 0.0f, 1.0f}, 0.001f, true});
+  }
+  const std::int32_t last = 100 + many - 1;
+  for (const bool v41 : {false, true}) {
+    const auto bytes = test::build_frame(v41, 7, bodies, 1000, 19204);
+    Frame f;
+    ASSERT_EQ(parse_frame(bytes, v41 ? kV41 : kV30, f), nullptr);
+    EXPECT_EQ(f.rigid_body_count, many);
+    EXPECT_EQ(f.find(last), nullptr) << "only the array is kept when nothing is selected";
+    ASSERT_EQ(parse_frame(bytes, v41 ? kV41 : kV30, f, last), nullptr);
+    const RigidBody* b = f.find(last);
+    ASSERT_NE(b, nullptr) << "4.1: " << v41;
+    EXPECT_FLOAT_EQ(b->position_m[0], static_cast<float>(many - 1));
+    ASSERT_NE(f.find(105), nullptr);
+    EXPECT_FLOAT_EQ(f.find(105)->position_m[0], 5.0f);
+    // A frame without it forgets the last one's.
+    const auto fewer = test::build_frame(
+        v41, 8, std::vector<test::BuiltBody>(bodies.begin(), bodies.end() - 1), 1000, 19204);
+    ASSERT_EQ(parse_frame(fewer, v41 ? kV41 : kV30, f, last), nullptr);
+    EXPECT_EQ(f.find(last), nullptr);
+  }
+}
+
+TEST(NatNetPackets, AVersionIsMajorDotMinorFrom30To4x) {
+  EXPECT_EQ(parse_version("3.0"), kV30);
+  EXPECT_EQ(parse_version("4.1"), kV41);
+  EXPECT_EQ(parse_version("4.2"), (Version{4, 2}));
+  for (const char* bad :
+       {"", "4", "4.", ".1", "2.9", "5.0", "4.1.0", "4.x", "-4.1", "4.256", " 4.1", "4.1 "}) {
+    EXPECT_FALSE(parse_version(bad).has_value()) << "'" << bad << "'";
+  }
+}
+
 TEST(NatNetPackets, EveryTruncationOfTheRealFrameIsRefused) {
   const auto full = packet("mocapframe_packet_v3.bin");
   // Cut off after the transmit stamp is as short as a frame may be and still decode.

@@ -63,7 +63,7 @@ std::optional<msg::MocapPose> NatNetDecoder::handle(std::span<const std::uint8_t
       return std::nullopt;  // other traffic on the port (other clients' requests, pings)
   }
   ++counters_.frames;
-  if ((reason = parse_frame(datagram, version_, frame_)) != nullptr) {
+  if ((reason = parse_frame(datagram, version_, frame_, selected_id_)) != nullptr) {
     ++counters_.malformed;
     return fail(reason);
   }

@@ -1,5 +1,6 @@
 #include "omni/estimator/natnet/natnet_packets.hpp"
 
+#include <charconv>
 #include <cstring>
 
 #include "byte_reader.hpp"
@@ -70,7 +71,24 @@ const RigidBody* Frame::find(std::int32_t id) const {
   for (std::size_t i = 0; i < stored_bodies(); ++i) {
     if (bodies[i].id == id) return &bodies[i];
   }
+  if (selected && selected->id == id) return &*selected;
   return nullptr;
+}
+
+std::optional<Version> parse_version(std::string_view text) {
+  const auto dot = text.find('.');
+  if (dot == std::string_view::npos) return std::nullopt;
+  const auto number = [](std::string_view digits) -> std::optional<unsigned> {
+    unsigned v = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (digits.empty() || ec != std::errc{} || end != digits.data() + digits.size() || v > 255)
+      return std::nullopt;
+    return v;
+  };
+  const auto major = number(text.substr(0, dot));
+  const auto minor = number(text.substr(dot + 1));
+  if (!major || !minor || *major < 3 || *major > 4) return std::nullopt;
+  return Version{static_cast<std::uint8_t>(*major), static_cast<std::uint8_t>(*minor)};
 }
 
 int message_id(std::span<const std::uint8_t> packet) {
@@ -81,11 +99,13 @@ int message_id(std::span<const std::uint8_t> packet) {
   return id;
 }
 
-const char* parse_frame(std::span<const std::uint8_t> packet, Version version, Frame& out) {
+const char* parse_frame(std::span<const std::uint8_t> packet, Version version, Frame& out,
+                        std::int32_t select_id) {
   std::span<const std::uint8_t> payload;
   if (const char* why = open_payload(packet, kMsgFrameOfData, payload)) return why;
   if (version.major < 3) return "NatNet before 3.0 is not supported";
   const bool sized = version.has_section_sizes();
+  out.selected.reset();
   ByteReader r(payload);
   out.frame_number = r.read<std::int32_t>();
 
@@ -129,6 +149,8 @@ const char* parse_frame(std::span<const std::uint8_t> packet, Version version, F
     body.tracking_valid = (r.read<std::int16_t>() & 0x01) != 0;
     if (static_cast<std::size_t>(i) < Frame::kMaxRigidBodies) {
       out.bodies[static_cast<std::size_t>(i)] = body;
+    } else if (select_id >= 0 && body.id == select_id && r.ok()) {
+      out.selected = body;
     }
   }
   if (!r.ok()) return "truncated in the rigid bodies";

@@ -13,7 +13,8 @@
 //
 // Every read is bounds-checked against the datagram: a truncated, malformed or hostile packet
 // is refused with a reason, never read past its end. Frame decoding allocates nothing (the
-// rigid bodies land in a fixed array; bodies beyond it are counted and skipped).
+// rigid bodies land in a fixed array; bodies beyond it are counted and skipped, except the one
+// the caller selects, which is kept wherever it sits in the frame).
 //
 // Limits: NatNet 2.x is refused (Motive 2.0 and later stream 3.0 or newer); model definitions
 // of 3.x can only be walked through marker sets and rigid bodies (other descriptions carry no
@@ -22,8 +23,10 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace omni::estimator::natnet {
@@ -40,7 +43,12 @@ struct Version {
   std::uint8_t minor = 0;
   // 4.1 and later carry a byte count after each section count.
   bool has_section_sizes() const { return major > 4 || (major == 4 && minor >= 1); }
+  bool operator==(const Version&) const = default;
 };
+
+// "MAJOR.MINOR" as Motive's streaming pane shows it (3.0, 4.0, 4.1); nullopt if it is not that
+// or not a version this decoder reads (3.0 to 4.x).
+std::optional<Version> parse_version(std::string_view text);
 
 struct RigidBody {
   std::int32_t id = 0;
@@ -57,6 +65,8 @@ struct Frame {
   std::int32_t other_marker_count = 0;
   std::int32_t rigid_body_count = 0;  // as sent; at most kMaxRigidBodies are in `bodies`
   std::array<RigidBody, kMaxRigidBodies> bodies{};
+  // A scene of many bodies can put the one flown past the array.
+  std::optional<RigidBody> selected;
   std::int32_t skeleton_count = 0;
   std::int32_t labeled_marker_count = 0;
   double timestamp_s = 0.0;
@@ -96,7 +106,9 @@ struct ModelDefs {
 int message_id(std::span<const std::uint8_t> packet);
 
 // Each returns nullptr on success, else a static reason; `out` is then unspecified.
-const char* parse_frame(std::span<const std::uint8_t> packet, Version version, Frame& out);
+// `select_id` (>= 0) names a body to keep in `out.selected` wherever it is in the frame.
+const char* parse_frame(std::span<const std::uint8_t> packet, Version version, Frame& out,
+                        std::int32_t select_id = -1);
 const char* parse_server_info(std::span<const std::uint8_t> packet, ServerInfo& out);
 const char* parse_model_defs(std::span<const std::uint8_t> packet, Version version, ModelDefs& out);
 
