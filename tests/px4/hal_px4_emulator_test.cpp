@@ -553,6 +553,56 @@ TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
   EXPECT_TRUE(rig.status->armed);
 }
 
+// PX4 runs an accepted actuator test for its whole timeout and overrides the output even once
+// armed, so the HAL refuses an arm until the test has timed out, and a kill releases the output.
+TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
+  Rig rig;
+  ASSERT_TRUE(rig.spin_until(
+      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
+      << rig.logs();
+  rig.spin_for(1300ms);  // PX4 wants more than 1 s of heartbeat, as in arm_when_ready
+  const auto actuator_test = [&](double duration_s) {
+    msg::Command c =
+        runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
+    c.param[0] = 0;    // rotor 0: the vehicle file's motor output 0, PX4's Motor1
+    c.param[1] = 0.2;  // of thrust_max
+    c.param[2] = 0;    // a motor
+    c.param[3] = duration_s;
+    rig.command_pub.write(c);
+    return rig.final_ack(c.command_id, 10s);
+  };
+  auto test_ack = actuator_test(3.0);
+  ASSERT_TRUE(test_ack) << rig.logs();
+  ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
+  rig.streaming = true;
+  auto arm = rig.command(msg::CMD_ARM, 10s);
+  ASSERT_TRUE(arm) << rig.logs();
+  EXPECT_EQ(arm->result, msg::ACK_REJECTED) << rig.logs();
+  EXPECT_NE(arm->reason.view().find("actuator test"), std::string_view::npos) << arm->reason.view();
+  EXPECT_FALSE(rig.status->armed);
+
+  const auto kill = rig.command(msg::CMD_KILL, 10s);
+  ASSERT_TRUE(kill) << rig.logs();
+  EXPECT_EQ(kill->result, msg::ACK_ACCEPTED) << kill->reason.view();
+  EXPECT_TRUE(rig.spin_until(
+      [&] {
+        return rig.emulator->output().find("actuator test: motor 1 released") != std::string::npos;
+      },
+      5s))
+      << rig.logs();
+
+  // A short test times out, and then the arm is the HAL's to judge again.
+  rig.streaming = false;
+  test_ack = actuator_test(0.3);
+  ASSERT_TRUE(test_ack) << rig.logs();
+  ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
+  rig.spin_for(600ms);
+  rig.streaming = true;
+  arm = rig.arm();
+  ASSERT_TRUE(arm) << rig.logs();
+  EXPECT_EQ(arm->result, msg::ACK_ACCEPTED) << arm->reason.view() << "\n" << rig.logs();
+}
+
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this
 // arm would have gone on to PX4.
 TEST(HalPx4Emulator, AMalformedCommandIsRefusedCountedAndNotSentToPx4) {

@@ -373,12 +373,18 @@ class Emulator {
     }
     const bool motor = function >= 101 && function <= 112;
     const bool servo = function >= 201 && function <= 208;
-    if ((!motor && !servo) || !(std::isnan(c.param1) || std::abs(c.param1) <= 1.f) ||
-        !(c.param2 >= 0.f && c.param2 <= 10.f)) {
+    if (!motor && !servo) return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
+    const int output = function - (motor ? 100 : 200);
+    // A timeout of 0 or less is ACTION_RELEASE_CONTROL, whatever the value.
+    if (!(c.param2 > 0.f)) {
+      spdlog::info("actuator test: {} {} released", motor ? "motor" : "servo", output);
+      return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
+    }
+    if (!(std::isnan(c.param1) || std::abs(c.param1) <= 1.f) || !(c.param2 <= 10.f)) {
       return ack(c, AckC::VEHICLE_CMD_RESULT_DENIED);
     }
-    spdlog::info("actuator test: {} {} = {} for {} s", motor ? "motor" : "servo",
-                 function - (motor ? 100 : 200), c.param1, c.param2);
+    spdlog::info("actuator test: {} {} = {} for {} s", motor ? "motor" : "servo", output, c.param1,
+                 c.param2);
     ++actuator_tests_;
     return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
   }

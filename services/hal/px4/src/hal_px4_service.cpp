@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "omni/bus/topics.hpp"
@@ -91,6 +92,11 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
         a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST) {
       const bool ok =
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
+      if (ok) {
+        std::erase_if(running_tests_,
+                      [&](const RunningTest& t) { return t.function == actuator_test_function_; });
+        running_tests_.push_back({actuator_test_function_, now + actuator_test_duration_ns_});
+      }
       out.acks.push_back(
           runtime::make_ack(*actuator_test_, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
                             ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
@@ -394,6 +400,14 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   const auto send = [&](const msg::CommandAck& a) { ack_pub_.write(a); };
   if (commands_.repeats(cmd, send) || commands_.refuses(cmd, send)) return;
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
+  if (cmd.kind == msg::CMD_ARM && runtime::addressed_to(cmd, "hal-px4") &&
+      actuator_test_running(now)) {
+    send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_REJECTED, hal_sim::kArmDuringActuatorTest));
+    return;
+  }
+  if (cmd.kind == msg::CMD_KILL && runtime::addressed_to(cmd, "hal-px4")) {
+    release_actuator_tests(now);
+  }
   OffboardLink::Outbox out;
   std::string reason;
   link_.set_sensors_fresh(sensors_fresh(now));
@@ -434,6 +448,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
                   std::string("PX4 not ready (") + to_string(link_.phase()) + ")");
   }
   if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
+  (void)actuator_test_running(now);  // forgets the tests that have timed out
   // What the request asks is judged after the state: refused for it, the command is a bad input.
   const auto bad_request = [&](const std::string& why) {
     commands_.count_bad_request(cmd, why);
@@ -455,24 +470,53 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     control = mapping_.servo_control(rotor, request->value);
     function = kPx4OwnFunction + 201 + mapping_.servo_output(rotor);
   }
+  send_actuator_test(control, static_cast<float>(request->duration_s), function, now);
+  actuator_test_ = cmd;
+  actuator_test_sent_ns_ = now;
+  actuator_test_function_ = function;
+  actuator_test_duration_ns_ = static_cast<std::uint64_t>(std::llround(request->duration_s * 1e9));
+  spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
+               request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
+  send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
+  return true;
+}
+
+void HalPx4Service::send_actuator_test(float value, float timeout_s, int function,
+                                       std::uint64_t now) {
   px4::VehicleCommand_ vc{};
   vc.timestamp = clock_.valid() ? clock_.to_px4_us(now) : 0;
   vc.command = px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST;
-  vc.param1 = control;
-  vc.param2 = static_cast<float>(request->duration_s);
-  vc.param5 = function;
+  vc.param1 = value;
+  vc.param2 = timeout_s;
+  vc.param5 = static_cast<float>(function);
   vc.target_system = options_.link.target_system;
   vc.target_component = options_.link.target_component;
   vc.source_system = options_.link.source_system;
   vc.source_component = options_.link.source_component;
   vc.from_external = true;
   vehicle_command_pub_.write(vc);
-  actuator_test_ = cmd;
-  actuator_test_sent_ns_ = now;
-  spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
-               request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
-  send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
-  return true;
+}
+
+bool HalPx4Service::actuator_test_running(std::uint64_t now) {
+  std::erase_if(running_tests_, [&](const RunningTest& t) { return now >= t.end_ns; });
+  return actuator_test_.has_value() || !running_tests_.empty();
+}
+
+void HalPx4Service::release_actuator_tests(std::uint64_t now) {
+  // PX4 may accept a test still on its way, so its output is released too.
+  if (actuator_test_) {
+    running_tests_.push_back({actuator_test_function_, now + actuator_test_duration_ns_});
+    send_ack(runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED,
+                               "stopped by a kill before PX4 answered"));
+    actuator_test_.reset();
+  }
+  (void)actuator_test_running(now);
+  for (const RunningTest& t : running_tests_) {
+    // Commander::handleCommandActuatorTest: a timeout of 0 is ACTION_RELEASE_CONTROL.
+    send_actuator_test(std::numeric_limits<float>::quiet_NaN(), 0.f, t.function, now);
+    spdlog::warn("actuator test on output function {} released by the kill", t.function);
+  }
+  running_tests_.clear();
 }
 
 void HalPx4Service::on_mocap(const msg::MocapPose& pose) {

@@ -220,7 +220,7 @@ std::uint8_t SimHal::on_command(const msg::Command& cmd, std::string& reason) {
   switch (cmd.kind) {
     case msg::CMD_ARM:
       if (actuator_test_.active()) {
-        reason = "an actuator test is running (props off)";
+        reason = kArmDuringActuatorTest;
         return msg::ACK_REJECTED;
       }
       if (lander_.engaged()) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "omni/bus/node.hpp"
 #include "omni/hal_px4/actuator_mapping.hpp"
@@ -81,6 +82,12 @@ class HalPx4Service {
   // Real time only: in lockstep a silent PX4 is time standing still, not a fault.
   bool sensors_fresh(std::uint64_t now_ns) const;
   bool on_actuator_test(const msg::Command& cmd, std::uint64_t now_ns);
+  // A test sent and not answered, or accepted and not yet timed out: PX4 then overrides the
+  // output even once armed (mixer_module's ActuatorTest), so an arm must wait.
+  bool actuator_test_running(std::uint64_t now_ns);
+  // Tells PX4 to release every output still under test (a kill), as a zero timeout does.
+  void release_actuator_tests(std::uint64_t now_ns);
+  void send_actuator_test(float value, float timeout_s, int function, std::uint64_t now_ns);
 
   bus::Node& node_;
   runtime::HealthReporter& health_;
@@ -150,6 +157,14 @@ class HalPx4Service {
   // An actuator test forwarded to PX4, answered when PX4 acks it.
   std::optional<msg::Command> actuator_test_;
   std::uint64_t actuator_test_sent_ns_ = 0;
+  int actuator_test_function_ = 0;
+  std::uint64_t actuator_test_duration_ns_ = 0;
+  struct RunningTest {
+    int function = 0;
+    std::uint64_t end_ns = 0;
+  };
+  // PX4 tests outputs side by side, one per function; at most every motor and servo output.
+  std::vector<RunningTest> running_tests_;
 };
 
 }  // namespace omni::hal_px4

@@ -20,6 +20,9 @@ struct ActuatorTestRequest {
   double duration_s = 0.0;
 };
 
+// Why both HALs refuse an arm while a test runs.
+inline constexpr const char* kArmDuringActuatorTest = "an actuator test is running (props off)";
+
 // The checks both HALs make of the request itself: a rotor of the vehicle file, a known kind,
 // a duration in (0, 3] s, a motor value in 0..1 and a finite tilt. Returns nullopt with
 // `reason` otherwise. Whether the tilt is in range is the HAL's: the simulated servo turns
