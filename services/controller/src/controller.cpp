@@ -742,7 +742,7 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
     if (!path.empty() && reason_buf_.starts_with(path)) {
       reason_buf_.replace(0, path.size(), std::filesystem::path(path).filename().string());
     }
-    return reject(reason_buf_.c_str(), reason);
+    return reject_request(reason_buf_.c_str(), reason);
   }
   model::Geofence fence = m.geofence ? intersect(vehicle_fence_, *m.geofence) : vehicle_fence_;
   MissionTrack track(m, hold_position_, hold_yaw_, takeoff_point_);
@@ -750,7 +750,7 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
     const Eigen::Vector3d& p = track.target(i);
     if (!fence.contains(p) || takeoff_point_.z() - p.z() > config_.max_altitude_m) {
       reason_buf_ = "waypoint " + std::to_string(i) + " is outside the geofence or altitude limit";
-      return reject(reason_buf_.c_str(), reason);
+      return reject_request(reason_buf_.c_str(), reason);
     }
   }
   fence_ = fence;

@@ -217,11 +217,15 @@ TEST(Mission, AMissionOutsideTheGeofenceIsRefusedAndTheHoldKept) {
   const std::string path = ::testing::TempDir() + "/far.yaml";
   std::ofstream(path) << "frame: takeoff\nspeed_max_m_s: 1\naccel_max_m_s2: 1\nwaypoints:\n"
                          "  - {position_ned_m: [20, 0, -1.5]}\n";
+  const auto rejected = h.ctl.rejected_inputs();
   EXPECT_EQ(h.command(msg::CMD_MISSION, 0, path), msg::ACK_REJECTED);
   EXPECT_NE(h.why().find("waypoint 0 is outside the geofence"), std::string::npos) << h.why();
   EXPECT_EQ(h.command(msg::CMD_MISSION, 0, "/nonexistent.yaml"), msg::ACK_REJECTED);
   EXPECT_NE(h.why().find("cannot open"), std::string::npos);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  // Both are bad requests, counted and logged like any refused input.
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 2);
+  EXPECT_NE(std::string(h.ctl.last_rejection()).find("cannot open"), std::string::npos);
 }
 
 void expect_config_error(const std::string& yaml, const std::string& needle) {
