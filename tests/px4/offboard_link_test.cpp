@@ -334,16 +334,75 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
   EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
   EXPECT_FALSE(f.link.setpoints_allowed());
   EXPECT_EQ(f.link.hal_failsafe(), msg::FAILSAFE_PILOT_TAKEOVER);
+  // Nor is offboard offered any more: PX4 stops allowing it once the heartbeat is gone.
+  EXPECT_FALSE(f.link.offers_offboard());
+  EXPECT_FALSE(f.link.heartbeat_due(f.t + 200 * kMs));
   // Staying taken over: neither time nor fresh commands bring the setpoints back.
   f.link.on_actuator_command(f.t);
   f.advance(500 * kMs);
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
   EXPECT_FALSE(f.link.setpoints_allowed());
-  // Re-entry is the arm sequence again.
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "NaN would stop the motors in the air";
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.not_ready(f.t), "") << "a re-entry may be asked for";
+
+  // Re-entry is the arm sequence again, after the heartbeat has run long enough for PX4.
   f.out.commands.clear();
-  f.arm();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_TRUE(f.link.offers_offboard());
+  EXPECT_TRUE(f.link.heartbeat_due(f.t));
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED) << "one re-entry at a time";
+  f.advance(1000 * kMs);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE before PX4 heard the heartbeat 1 s";
+  f.advance(200 * kMs);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
   EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  EXPECT_TRUE(f.link.flying_allowed());
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED) << f.out.acks.back().reason.view();
+}
+
+TEST(OffboardLink, AfterTheFallbackTheHeartbeatStopsAndItsWarmUpRunsAgainOnTheGround) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  f.advance(100 * kMs);  // no actuator_command: the fallback
+  ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
+  EXPECT_FALSE(f.link.offers_offboard());
+  EXPECT_FALSE(f.link.heartbeat_due(f.t + 200 * kMs));
+  // Landed and disarmed by PX4: the heartbeat comes back, and PX4 must hear it long enough.
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_AUTO_LAND), f.t, f.out);
+  ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kReady);
+  EXPECT_TRUE(f.link.heartbeat_due(f.t));
+  f.advance(500 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_AUTO_LAND), f.t, f.out);
+  EXPECT_NE(f.link.not_ready(f.t).find("heartbeat has run 0.50 s"), std::string::npos)
+      << f.link.not_ready(f.t);
+  f.advance(700 * kMs);
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+}
+
+// PX4 takes actuator_motors from the bus in any mode, beside its own allocator's: a pilot flying
+// in position mode with the HAL up must get no stopped motors from it.
+TEST(OffboardLink, StoppedMotorsGoOnlyToADisarmedPx4InOffboard) {
+  Fixture f;
+  f.ready();
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "disarmed in position mode";
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "armed by the pilot in position mode";
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_TRUE(f.link.stopped_setpoints_allowed());
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "armed: only the graph's setpoints";
 }
 
 TEST(OffboardLink, RefusedLinkNeverArms) {

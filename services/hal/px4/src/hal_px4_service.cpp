@@ -202,9 +202,10 @@ void HalPx4Service::on_tick() {
     spdlog::warn("battery_status silent for {} s: the battery is reported unknown",
                  BatteryMonitor::kSilenceNs / 1'000'000'000);
   }
-  // Not flying: stopped motors at the heartbeat rate, so PX4's outputs see
-  // NaN (stopped) rather than nothing. Flying: setpoints go out per command.
-  if (!options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed() &&
+  // Disarmed in offboard: stopped motors at the heartbeat rate, so PX4's outputs see NaN
+  // (stopped) rather than nothing. Flying: setpoints go out per command. Outside offboard
+  // nothing: PX4 would take them beside its own allocator's.
+  if (!options_.lockstep && link_.stopped_setpoints_allowed() &&
       now >= last_setpoint_ns_ + options_.link.heartbeat_period_ns) {
     px4::ActuatorMotors_ motors{};
     px4::ActuatorServos_ servos{};

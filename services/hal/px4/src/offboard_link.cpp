@@ -69,7 +69,17 @@ OffboardLink::OffboardLink(LinkConfig c, std::string responder)
       watchdog_(std::chrono::nanoseconds(config.command_deadline_ns)) {}
 
 bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
+  if (!offers_offboard()) return false;
   return !heartbeat_since_ns_ || now_ns >= last_heartbeat_ns_ + config.heartbeat_period_ns;
+}
+
+bool OffboardLink::offers_offboard() const {
+  return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused;
+}
+
+void OffboardLink::stop_offering(Phase phase) {
+  phase_ = phase;
+  heartbeat_since_ns_.reset();
 }
 
 void OffboardLink::heartbeat_sent(std::uint64_t now_ns) {
@@ -94,6 +104,10 @@ bool OffboardLink::link_ok(std::uint64_t now_ns) const {
 
 bool OffboardLink::setpoints_allowed() const {
   return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused;
+}
+
+bool OffboardLink::stopped_setpoints_allowed() const {
+  return setpoints_allowed() && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD && !armed_;
 }
 
 bool OffboardLink::flying_allowed() const {
@@ -147,7 +161,7 @@ void OffboardLink::finish(std::uint8_t result, const std::string& reason, Outbox
 
 void OffboardLink::refuse(const std::string& reason, Outbox& out) {
   if (phase_ == Phase::kRefused) return;
-  phase_ = Phase::kRefused;
+  stop_offering(Phase::kRefused);
   refusal_ = reason;
   finish(msg::ACK_REJECTED, reason, out);
   out.events.push_back("refusing PX4: " + reason);
@@ -158,7 +172,7 @@ void OffboardLink::on_actuator_command(std::uint64_t now_ns) {
 }
 
 void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out) {
-  phase_ = Phase::kFallback;
+  stop_offering(Phase::kFallback);
   // A graph command waiting on PX4 is overtaken by the fallback.
   finish(msg::ACK_FAILED, "overtaken by the stale-command fallback", out);
   msg::Command none{};
@@ -185,7 +199,15 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
     stalled_ns_ += late;
   }
   last_tick_ns_ = now_ns;
-  if (pending_ && now_ns > pending_->sent_ns + config.ack_timeout_ns) {
+  if (pending_ && pending_->step == Step::kWarmUp &&
+      heartbeat_age_s(now_ns) * 1e9 >= static_cast<double>(config.warmup_ns)) {
+    const msg::Command cmd = pending_->cmd;
+    send(cmd, true, Step::kSetMode,
+         make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeOffboard), now_ns, out);
+  }
+  const std::uint64_t wait_ns =
+      config.ack_timeout_ns + (pending_ && pending_->step == Step::kWarmUp ? config.warmup_ns : 0);
+  if (pending_ && now_ns > pending_->sent_ns + wait_ns) {
     const std::string what = fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
                                          pending_->px4_command, config.ack_timeout_ns * 1e-9);
     out.events.push_back(what);
@@ -236,7 +258,7 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
       phase_ = Phase::kReady;
       out.events.push_back("PX4 disarmed");
     } else if (seen_offboard_ && !offboard) {
-      phase_ = Phase::kTakenOver;
+      stop_offering(Phase::kTakenOver);
       out.events.push_back(fmt::format(
           "PX4 left offboard (nav_state {}{}): setpoints stopped, re-entry needs CMD_ARM",
           nav_state_, failsafe_ ? ", PX4 failsafe" : ", pilot"));
@@ -256,6 +278,8 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
   const bool ok = ack.result == Ack::VEHICLE_CMD_RESULT_ACCEPTED;
   const std::string result = px4_result_name(ack.result);
   switch (pending_->step) {
+    case Step::kWarmUp:
+      return;  // nothing was sent yet
     case Step::kSetMode:
       if (!ok) {
         phase_ = Phase::kReady;
@@ -292,13 +316,20 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
   }
 }
 
-std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
+std::string OffboardLink::not_ready_but_warm_up(std::uint64_t now_ns) const {
   if (phase_ == Phase::kRefused) return refusal_;
   if (!link_ok(now_ns)) {
     return "no vehicle_status_v1 from PX4 (is the agent running, and is it PX4 1.16?)";
   }
   if (phase_ == Phase::kConnecting) return "PX4 data not yet checked";
   if (!sensors_fresh_) return "no sensor_combined from PX4: the graph would fly without an imu";
+  return {};
+}
+
+std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
+  if (std::string why = not_ready_but_warm_up(now_ns); !why.empty()) return why;
+  // Taken over or fallen back, the heartbeat is stopped; a re-entry's arm runs its warm-up.
+  if (phase_ == Phase::kTakenOver || phase_ == Phase::kFallback) return {};
   // Armed in offboard, the warm-up is behind us whatever the heartbeat's age says.
   if (const double age = heartbeat_age_s(now_ns);
       phase_ != Phase::kActive && phase_ != Phase::kStarting &&
@@ -315,16 +346,29 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
     case msg::CMD_ARM: {
       if (reason = not_ready(now_ns); !reason.empty()) return msg::ACK_REJECTED;
       if (pending_) {
-        reason = fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
+        reason =
+            pending_->step == Step::kWarmUp
+                ? std::string("busy: the offboard heartbeat is warming up for a re-entry")
+                : fmt::format("busy: waiting for PX4 to answer command {}", pending_->px4_command);
         return msg::ACK_REJECTED;
       }
       if (phase_ == Phase::kActive) {
         reason = "already armed in offboard";
         return msg::ACK_ACCEPTED;
       }
+      const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback;
       phase_ = Phase::kStarting;
       seen_offboard_ = false;
       seen_armed_ = false;
+      if (reentry) {
+        // The heartbeat stopped with the setpoints; PX4 offers offboard again once it has heard
+        // it long enough, and on_tick then sends DO_SET_MODE.
+        pending_ = Pending{cmd, true, Step::kWarmUp, 0, now_ns};
+        reason =
+            "restarting the offboard heartbeat; PX4 switches to offboard once it has run, "
+            "then arms";
+        return msg::ACK_IN_PROGRESS;
+      }
       send(cmd, true, Step::kSetMode,
            make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeOffboard), now_ns, out);
       reason = "switching PX4 to offboard, then arming";

@@ -49,6 +49,9 @@ struct LinkConfig {
 //           taken_over; actuator_command stale --> fallback (Land or Hold is
 //           commanded). Both stop the setpoints at once and stay until an
 //           explicit CMD_ARM re-enters. PX4 disarming --> ready.
+//   taken_over, fallback, refused: no heartbeat either, so PX4 soon stops offering offboard
+//           (COM_OF_LOSS_T) and a pilot cannot switch back into a mode no setpoint comes for.
+//           A re-entry's CMD_ARM runs the heartbeat's warm-up again before DO_SET_MODE.
 class OffboardLink {
  public:
   enum class Phase : std::uint8_t {
@@ -116,6 +119,12 @@ class OffboardLink {
   Phase phase() const { return phase_; }
   // Actuator setpoints may be published at all (NaN or values).
   bool setpoints_allowed() const;
+  // Stopped motors (NaN) may be sent to keep PX4's outputs fed: only to a disarmed PX4 in
+  // offboard. PX4 takes actuator_motors from the bus in any mode, beside its own allocator's
+  // (its offboard docs: do not publish them outside offboard), and a NaN stops a motor.
+  bool stopped_setpoints_allowed() const;
+  // The offboard_control_mode heartbeat is offered (see the phases above).
+  bool offers_offboard() const;
   // Setpoints may carry thrust: we are active and PX4 says armed in offboard.
   bool flying_allowed() const;
   bool px4_armed() const { return armed_; }
@@ -134,7 +143,8 @@ class OffboardLink {
   std::uint64_t stalled_ns() const { return stalled_ns_; }
 
  private:
-  enum class Step : std::uint8_t { kSetMode, kArm, kDisarm, kFallbackMode };
+  // kWarmUp: a re-entry waits, with nothing sent to PX4, for the heartbeat to have run.
+  enum class Step : std::uint8_t { kWarmUp, kSetMode, kArm, kDisarm, kFallbackMode };
   struct Pending {
     msg::Command cmd;
     bool answer;  // a graph command waits for the final ack
@@ -149,6 +159,10 @@ class OffboardLink {
             px4_msgs::msg::dds_::VehicleCommand_ vc, std::uint64_t now_ns, Outbox& out);
   void finish(std::uint8_t result, const std::string& reason, Outbox& out);
   void enter_fallback(std::uint64_t now_ns, Outbox& out);
+  // Into taken_over, fallback or refused: the heartbeat stops, and its warm-up starts over.
+  void stop_offering(Phase phase);
+  // Everything not_ready() says but the heartbeat's warm-up.
+  std::string not_ready_but_warm_up(std::uint64_t now_ns) const;
 
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
