@@ -561,12 +561,12 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
       [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
       << rig.logs();
   rig.spin_for(1300ms);  // PX4 wants more than 1 s of heartbeat, as in arm_when_ready
-  const auto actuator_test = [&](double duration_s) {
+  const auto actuator_test = [&](double duration_s, double rotor = 0) {
     msg::Command c =
         runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
-    c.param[0] = 0;    // rotor 0: the vehicle file's motor output 0, PX4's Motor1
-    c.param[1] = 0.2;  // of thrust_max
-    c.param[2] = 0;    // a motor
+    c.param[0] = rotor;  // rotor 0: the vehicle file's motor output 0, PX4's Motor1
+    c.param[1] = 0.2;    // of thrust_max
+    c.param[2] = 0;      // a motor
     c.param[3] = duration_s;
     rig.command_pub.write(c);
     return rig.final_ack(c.command_id, 10s);
@@ -591,9 +591,13 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
       5s))
       << rig.logs();
 
-  // A short test times out, and then the arm is the HAL's to judge again.
+  // PX4 keeps one timeout for all the outputs under test: a long test on rotor 0, then a short
+  // one on rotor 1, both end at the short one's end; then the arm is the HAL's to judge again.
   rig.streaming = false;
-  test_ack = actuator_test(0.3);
+  test_ack = actuator_test(3.0, 0);
+  ASSERT_TRUE(test_ack) << rig.logs();
+  ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
+  test_ack = actuator_test(0.3, 1);
   ASSERT_TRUE(test_ack) << rig.logs();
   ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
   rig.spin_for(600ms);
@@ -601,6 +605,35 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
   arm = rig.arm();
   ASSERT_TRUE(arm) << rig.logs();
   EXPECT_EQ(arm->result, msg::ACK_ACCEPTED) << arm->reason.view() << "\n" << rig.logs();
+}
+
+// The ack of an accepted test can be what is lost: the HAL then holds the test as running.
+TEST(HalPx4Emulator, AnActuatorTestWhoseAckIsLostIsHeldAsRunning) {
+  Rig rig({"--unanswered-actuator-test"});
+  ASSERT_TRUE(rig.spin_until(
+      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
+      << rig.logs();
+  rig.spin_for(1300ms);
+  msg::Command c =
+      runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
+  c.param[1] = 0.2;
+  c.param[3] = 3.0;
+  rig.command_pub.write(c);
+  const auto test_ack = rig.final_ack(c.command_id, 10s);
+  ASSERT_TRUE(test_ack) << rig.logs();
+  EXPECT_EQ(test_ack->result, msg::ACK_FAILED) << test_ack->reason.view();
+  rig.streaming = true;
+  const auto arm = rig.command(msg::CMD_ARM, 10s);
+  ASSERT_TRUE(arm) << rig.logs();
+  EXPECT_EQ(arm->result, msg::ACK_REJECTED) << rig.logs();
+  EXPECT_NE(arm->reason.view().find("actuator test"), std::string_view::npos) << arm->reason.view();
+  ASSERT_TRUE(rig.command(msg::CMD_KILL, 10s)) << rig.logs();
+  EXPECT_TRUE(rig.spin_until(
+      [&] {
+        return rig.emulator->output().find("actuator test: motor 1 released") != std::string::npos;
+      },
+      5s))
+      << rig.logs();
 }
 
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this

@@ -370,6 +370,81 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
   EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED) << f.out.acks.back().reason.view();
 }
 
+// Re-entries that do not happen leave the link where it was: no heartbeat, still taken over.
+TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
+  const auto taken_over = [](Fixture& f) {
+    f.ready();
+    f.arm();
+    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+    ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
+    std::string reason;
+    ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+    f.out.commands.clear();
+    f.out.acks.clear();
+  };
+  const auto still_taken_over = [](Fixture& f, const char* why) {
+    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver) << why;
+    EXPECT_FALSE(f.link.offers_offboard()) << why;
+    EXPECT_EQ(f.link.hal_failsafe(), msg::FAILSAFE_PILOT_TAKEOVER) << why;
+    ASSERT_FALSE(f.out.acks.empty()) << why;
+    EXPECT_NE(f.out.acks.back().result, msg::ACK_ACCEPTED) << why;
+  };
+  {
+    Fixture f;
+    taken_over(f);
+    for (int i = 0; i < 12; ++i) {
+      f.advance(100 * kMs);
+      f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+    }
+    ASSERT_EQ(f.out.commands.size(), 1u);
+    f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_DENIED), f.t, f.out);
+    still_taken_over(f, "PX4 refused offboard");
+  }
+  {
+    Fixture f;
+    taken_over(f);
+    f.advance(1200 * kMs);  // vehicle_status silent meanwhile: the link is down
+    EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE to a PX4 not heard for a second";
+    still_taken_over(f, "PX4 went silent during the warm-up");
+  }
+  {
+    Fixture f;
+    taken_over(f);
+    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+    f.link.set_sensors_fresh(false);
+    for (int i = 0; i < 12; ++i) {
+      f.advance(100 * kMs);
+      f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+    }
+    EXPECT_TRUE(f.out.commands.empty());
+    still_taken_over(f, "PX4's imu stopped during the warm-up");
+  }
+}
+
+// A pilot flying PX4 in position mode while the HAL is up: no heartbeat, so offboard cannot be
+// switched into by mistake; the graph's own arm warms the heartbeat up and then takes over.
+TEST(OffboardLink, WithThePilotFlyingTheHeartbeatWaitsForTheGraphsArm) {
+  Fixture f;
+  f.ready();
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_FALSE(f.link.offers_offboard());
+  EXPECT_FALSE(f.link.heartbeat_due(f.t + 200 * kMs));
+  EXPECT_EQ(f.link.not_ready(f.t), "");
+  std::string reason;
+  f.advance(500 * kMs);  // the pilot flies on, with no heartbeat: its warm-up starts over
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_TRUE(f.link.heartbeat_due(f.t));
+  f.advance(500 * kMs);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE before PX4 heard the heartbeat again";
+  for (int i = 0; i < 12; ++i) {
+    f.advance(100 * kMs);
+    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  }
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+}
+
 TEST(OffboardLink, AfterTheFallbackTheHeartbeatStopsAndItsWarmUpRunsAgainOnTheGround) {
   Fixture f;
   f.ready();
@@ -399,10 +474,16 @@ TEST(OffboardLink, StoppedMotorsGoOnlyToADisarmedPx4InOffboard) {
   EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "disarmed in position mode";
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
   EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "armed by the pilot in position mode";
+  EXPECT_FALSE(f.link.offers_offboard()) << "nor a heartbeat to switch into offboard with";
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
   EXPECT_TRUE(f.link.stopped_setpoints_allowed());
+  f.arm();
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "flying: only the graph's setpoints";
+  // A kill stops the motors at once, before PX4 says it has disarmed.
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
-  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "armed: only the graph's setpoints";
+  EXPECT_TRUE(f.link.stopped_setpoints_allowed());
 }
 
 TEST(OffboardLink, RefusedLinkNeverArms) {

@@ -131,6 +131,7 @@ struct Options {
   double battery_for_s = -1.0;  // then battery_status stops (a monitor gone); < 0: never
   double booted_s = 5.0;        // real time: how long ago PX4 booted (its clock's reading)
   bool garble = false;
+  bool unanswered_actuator_test = false;
   bool synct = true;  // UXRCE_DDS_SYNCT
   bool lockstep = false;
   double step_timeout_ms = 200.0;
@@ -386,6 +387,7 @@ class Emulator {
     spdlog::info("actuator test: {} {} = {} for {} s", motor ? "motor" : "servo", output, c.param1,
                  c.param2);
     ++actuator_tests_;
+    if (o_.unanswered_actuator_test) return;
     return ack(c, AckC::VEHICLE_CMD_RESULT_ACCEPTED);
   }
 
@@ -731,6 +733,8 @@ int main(int argc, char** argv) {
                      "Accept ARM in any mode");
   svc.app().add_option("--land-time-s", o.land_time_s, "AUTO_LAND until the land detector disarms");
   svc.app().add_flag("--garble", o.garble, "Play a PX4 with another message layout");
+  svc.app().add_flag("--unanswered-actuator-test", o.unanswered_actuator_test,
+                     "Run an actuator test but lose its ack");
   svc.app().add_flag("--no-timesync{false}", o.synct,
                      "UXRCE_DDS_SYNCT = 0: stamps are PX4's boot time, no TimesyncStatus");
   svc.app()

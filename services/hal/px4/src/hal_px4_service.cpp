@@ -87,26 +87,26 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
   node.subscribe(topics_.vehicle_command_ack, [this](const px4::VehicleCommandAck_& a) {
     OffboardLink::Outbox out;
     const std::uint64_t now = now_ns();
-    // The link judges its own acks' addressee; the actuator test's is judged here, as its own.
+    const std::optional<std::uint64_t> ack_graph_ns =
+        clock_.synchronised() && a.timestamp != 0
+            ? std::optional<std::uint64_t>(clock_.to_graph_ns(a.timestamp))
+            : std::nullopt;
+    // The link judges its own acks' addressee; the actuator test's is judged here, as its own,
+    // and by the link's rule for an ack older than the command (a kill's release, answered late).
     if (actuator_test_ && link_.addressed_to_us(a) &&
-        a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST) {
+        a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST &&
+        !(ack_graph_ns &&
+          *ack_graph_ns + OffboardLink::kAckClockSlackNs < actuator_test_sent_ns_)) {
       const bool ok =
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
-      if (ok) {
-        std::erase_if(running_tests_,
-                      [&](const RunningTest& t) { return t.function == actuator_test_function_; });
-        running_tests_.push_back({actuator_test_function_, now + actuator_test_duration_ns_});
-      }
+      if (ok) note_test_running(actuator_test_function_, now);
       out.acks.push_back(
           runtime::make_ack(*actuator_test_, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
                             ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
       actuator_test_.reset();
       return flush(out, now);
     }
-    link_.on_ack(a, now, out,
-                 clock_.synchronised() && a.timestamp != 0
-                     ? std::optional<std::uint64_t>(clock_.to_graph_ns(a.timestamp))
-                     : std::nullopt);
+    link_.on_ack(a, now, out, ack_graph_ns);
     flush(out, now);
   });
   node.subscribe(topics_.timesync_status, [this](const px4::TimesyncStatus_& t) {
@@ -215,6 +215,8 @@ void HalPx4Service::on_tick() {
   if (actuator_test_ && now > actuator_test_sent_ns_ + options_.link.ack_timeout_ns) {
     out.acks.push_back(
         runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
+    // Its ack may be what was lost: held as running, so an arm waits and a kill releases it.
+    note_test_running(actuator_test_function_, now);
     actuator_test_.reset();
   }
   flush(out, now);
@@ -498,6 +500,15 @@ void HalPx4Service::send_actuator_test(float value, float timeout_s, int functio
   vehicle_command_pub_.write(vc);
 }
 
+void HalPx4Service::note_test_running(int function, std::uint64_t now) {
+  // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each new
+  // test moves all of them to its own end.
+  const std::uint64_t end = now + actuator_test_duration_ns_;
+  std::erase_if(running_tests_, [&](const RunningTest& t) { return t.function == function; });
+  for (RunningTest& t : running_tests_) t.end_ns = end;
+  running_tests_.push_back({function, end});
+}
+
 bool HalPx4Service::actuator_test_running(std::uint64_t now) {
   std::erase_if(running_tests_, [&](const RunningTest& t) { return now >= t.end_ns; });
   return actuator_test_.has_value() || !running_tests_.empty();
@@ -506,7 +517,7 @@ bool HalPx4Service::actuator_test_running(std::uint64_t now) {
 void HalPx4Service::release_actuator_tests(std::uint64_t now) {
   // PX4 may accept a test still on its way, so its output is released too.
   if (actuator_test_) {
-    running_tests_.push_back({actuator_test_function_, now + actuator_test_duration_ns_});
+    note_test_running(actuator_test_function_, now);
     send_ack(runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED,
                                "stopped by a kill before PX4 answered"));
     actuator_test_.reset();

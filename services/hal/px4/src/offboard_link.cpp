@@ -74,7 +74,8 @@ bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
 }
 
 bool OffboardLink::offers_offboard() const {
-  return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused;
+  return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused &&
+         !held_off();
 }
 
 void OffboardLink::stop_offering(Phase phase) {
@@ -82,8 +83,25 @@ void OffboardLink::stop_offering(Phase phase) {
   heartbeat_since_ns_.reset();
 }
 
+bool OffboardLink::held_off() const {
+  return phase_ == Phase::kReady && armed_ && nav_state_ != Status::NAVIGATION_STATE_OFFBOARD;
+}
+
+void OffboardLink::abandon_start() {
+  // A re-entry that does not happen leaves PX4 where it was, flown by the pilot or landing: the
+  // phase it came from, heartbeat stopped, not one that offers offboard with no setpoints.
+  if (start_from_ == Phase::kTakenOver || start_from_ == Phase::kFallback) {
+    stop_offering(start_from_);
+  } else {
+    phase_ = Phase::kReady;
+  }
+}
+
 void OffboardLink::heartbeat_sent(std::uint64_t now_ns) {
-  if (!heartbeat_since_ns_) heartbeat_since_ns_ = now_ns;
+  // After a gap PX4 may have stopped offering offboard; its warm-up is counted again.
+  if (!heartbeat_since_ns_ || now_ns > last_heartbeat_ns_ + 2 * config.heartbeat_period_ns) {
+    heartbeat_since_ns_ = now_ns;
+  }
   last_heartbeat_ns_ = now_ns;
 }
 
@@ -107,7 +125,10 @@ bool OffboardLink::setpoints_allowed() const {
 }
 
 bool OffboardLink::stopped_setpoints_allowed() const {
-  return setpoints_allowed() && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD && !armed_;
+  // In offboard, not flying: disarmed, or disarmed or killed by the graph while PX4 still says
+  // armed. Not while a re-entry switches an airborne PX4 back into offboard.
+  return setpoints_allowed() && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD &&
+         !flying_allowed() && !(phase_ == Phase::kStarting && armed_);
 }
 
 bool OffboardLink::flying_allowed() const {
@@ -201,19 +222,28 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
   last_tick_ns_ = now_ns;
   if (pending_ && pending_->step == Step::kWarmUp &&
       heartbeat_age_s(now_ns) * 1e9 >= static_cast<double>(config.warmup_ns)) {
-    const msg::Command cmd = pending_->cmd;
-    send(cmd, true, Step::kSetMode,
-         make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeOffboard), now_ns, out);
+    // The link or PX4's imu may have gone during the warm-up.
+    if (const std::string why = not_ready_but_warm_up(now_ns); !why.empty()) {
+      finish(msg::ACK_REJECTED, why, out);
+      abandon_start();
+    } else {
+      const msg::Command cmd = pending_->cmd;
+      send(cmd, true, Step::kSetMode,
+           make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeOffboard), now_ns, out);
+    }
   }
-  const std::uint64_t wait_ns =
-      config.ack_timeout_ns + (pending_ && pending_->step == Step::kWarmUp ? config.warmup_ns : 0);
+  const bool warming = pending_ && pending_->step == Step::kWarmUp;
+  const std::uint64_t wait_ns = config.ack_timeout_ns + (warming ? config.warmup_ns : 0);
   if (pending_ && now_ns > pending_->sent_ns + wait_ns) {
-    const std::string what = fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
-                                         pending_->px4_command, config.ack_timeout_ns * 1e-9);
+    const std::string what =
+        warming ? fmt::format("the offboard heartbeat did not run {:.1f} s within {:.1f} s",
+                              config.warmup_ns * 1e-9, wait_ns * 1e-9)
+                : fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
+                              pending_->px4_command, config.ack_timeout_ns * 1e-9);
     out.events.push_back(what);
     const bool starting = phase_ == Phase::kStarting;
     finish(msg::ACK_FAILED, what, out);
-    if (starting) phase_ = Phase::kReady;
+    if (starting) abandon_start();
   }
   if (phase_ == Phase::kActive && flying_allowed() && watchdog_.stale(now_ns)) {
     enter_fallback(now_ns, out);
@@ -282,7 +312,7 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       return;  // nothing was sent yet
     case Step::kSetMode:
       if (!ok) {
-        phase_ = Phase::kReady;
+        abandon_start();
         finish(msg::ACK_REJECTED, "PX4 refused offboard mode: " + result, out);
         return;
       }
@@ -293,7 +323,7 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       return;
     case Step::kArm:
       if (!ok) {
-        phase_ = Phase::kReady;
+        abandon_start();
         finish(msg::ACK_REJECTED, "PX4 refused to arm: " + result, out);
         return;
       }
@@ -328,8 +358,9 @@ std::string OffboardLink::not_ready_but_warm_up(std::uint64_t now_ns) const {
 
 std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
   if (std::string why = not_ready_but_warm_up(now_ns); !why.empty()) return why;
-  // Taken over or fallen back, the heartbeat is stopped; a re-entry's arm runs its warm-up.
-  if (phase_ == Phase::kTakenOver || phase_ == Phase::kFallback) return {};
+  // The heartbeat is stopped (taken over, fallen back, PX4 flown by the pilot): the arm runs its
+  // warm-up again.
+  if (phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off()) return {};
   // Armed in offboard, the warm-up is behind us whatever the heartbeat's age says.
   if (const double age = heartbeat_age_s(now_ns);
       phase_ != Phase::kActive && phase_ != Phase::kStarting &&
@@ -356,7 +387,8 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
         reason = "already armed in offboard";
         return msg::ACK_ACCEPTED;
       }
-      const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback;
+      const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off();
+      start_from_ = phase_;
       phase_ = Phase::kStarting;
       seen_offboard_ = false;
       seen_armed_ = false;

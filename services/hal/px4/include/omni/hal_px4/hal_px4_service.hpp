@@ -82,9 +82,12 @@ class HalPx4Service {
   // Real time only: in lockstep a silent PX4 is time standing still, not a fault.
   bool sensors_fresh(std::uint64_t now_ns) const;
   bool on_actuator_test(const msg::Command& cmd, std::uint64_t now_ns);
-  // A test sent and not answered, or accepted and not yet timed out: PX4 then overrides the
-  // output even once armed (mixer_module's ActuatorTest), so an arm must wait.
+  // A test sent and not answered, or accepted and not yet timed out. PX4 overrides the output
+  // only while disarmed (mixer_module), so a test still running at an arm would take the motor
+  // again at the disarm after a short flight: an arm waits for it.
   bool actuator_test_running(std::uint64_t now_ns);
+  // PX4 accepted (or may have accepted) the pending test on `function`.
+  void note_test_running(int function, std::uint64_t now_ns);
   // Tells PX4 to release every output still under test (a kill), as a zero timeout does.
   void release_actuator_tests(std::uint64_t now_ns);
   void send_actuator_test(float value, float timeout_s, int function, std::uint64_t now_ns);

@@ -49,9 +49,11 @@ struct LinkConfig {
 //           taken_over; actuator_command stale --> fallback (Land or Hold is
 //           commanded). Both stop the setpoints at once and stay until an
 //           explicit CMD_ARM re-enters. PX4 disarming --> ready.
-//   taken_over, fallback, refused: no heartbeat either, so PX4 soon stops offering offboard
-//           (COM_OF_LOSS_T) and a pilot cannot switch back into a mode no setpoint comes for.
-//           A re-entry's CMD_ARM runs the heartbeat's warm-up again before DO_SET_MODE.
+//   taken_over, fallback, refused, and ready while PX4 is armed in another mode (a pilot
+//           flying it): no heartbeat either, so PX4 soon stops offering offboard (COM_OF_LOSS_T)
+//           and a pilot cannot switch into a mode no setpoint comes for. The CMD_ARM of a
+//           re-entry runs the heartbeat's warm-up again before DO_SET_MODE, and returns to the
+//           phase it came from if PX4 refuses or the link goes meanwhile.
 class OffboardLink {
  public:
   enum class Phase : std::uint8_t {
@@ -161,11 +163,16 @@ class OffboardLink {
   void enter_fallback(std::uint64_t now_ns, Outbox& out);
   // Into taken_over, fallback or refused: the heartbeat stops, and its warm-up starts over.
   void stop_offering(Phase phase);
+  // Ready, with PX4 armed in another mode (a pilot flying it): no heartbeat either.
+  bool held_off() const;
+  // A start that failed returns to the phase it began in.
+  void abandon_start();
   // Everything not_ready() says but the heartbeat's warm-up.
   std::string not_ready_but_warm_up(std::uint64_t now_ns) const;
 
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
+  Phase start_from_ = Phase::kReady;  // where the current start (arm or re-entry) began
   bool plausible_ = false;
   bool sensors_fresh_ = false;
   // A gap longer than the link's timeout restarts the order anyway (link_ok): the lead is no
