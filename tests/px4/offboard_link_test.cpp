@@ -613,10 +613,17 @@ TEST(OffboardLink, ALateAckOfAnEarlierCommandDoesNotAnswerTheNextOne) {
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
   const std::uint64_t disarm_sent = f.t;
-  // No answer: the disarm failed. PX4's statuses flow meanwhile, still armed.
-  f.advance(500 * kMs);
+  // No answer: the disarm failed. PX4's statuses flow meanwhile, still armed, and so do the
+  // graph's commands, which a plain disarm leaves flying until PX4 accepts it.
+  const auto flying_for = [&](std::uint64_t dt) {
+    for (const std::uint64_t end = f.t + dt; f.t < end;) {
+      f.link.on_actuator_command(f.t);
+      f.advance(10 * kMs);
+    }
+  };
+  flying_for(500 * kMs);
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
-  f.advance(f.link.config.ack_timeout_ns - 400 * kMs);
+  flying_for(f.link.config.ack_timeout_ns - 400 * kMs);
   ASSERT_FALSE(f.out.acks.empty());
   EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
   f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
@@ -636,20 +643,34 @@ TEST(OffboardLink, ALateAckOfAnEarlierCommandDoesNotAnswerTheNextOne) {
   EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
 }
 
-TEST(OffboardLink, DisarmIsSentAndAcked) {
+// A plain disarm is PX4's to judge: commander refuses it in flight. Until PX4 accepts it the
+// graph's setpoints flow; cut at once, a refused disarm would have dropped the vehicle.
+TEST(OffboardLink, APlainDisarmStopsTheMotorsOnlyOncePx4AcceptsIt) {
   Fixture f;
   f.ready();
   f.arm();
   f.out = {};
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS);
-  EXPECT_FALSE(f.link.flying_allowed()) << "motors stop at once";
+  EXPECT_TRUE(f.link.flying_allowed()) << "PX4 has not said yet";
   ASSERT_EQ(f.out.commands.size(), 1u);
   EXPECT_EQ(f.out.commands[0].param1, 0.f);
+  EXPECT_EQ(f.out.commands[0].param2, 0.f) << "not forced";
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
+                f.out);
+  ASSERT_EQ(f.out.acks.size(), 1u);
+  EXPECT_EQ(f.out.acks[0].result, msg::ACK_REJECTED);
+  EXPECT_TRUE(f.link.flying_allowed()) << "refused in flight: still flying";
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+
+  f.out = {};
+  ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS);
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
                 f.out);
   ASSERT_EQ(f.out.acks.size(), 1u);
   EXPECT_EQ(f.out.acks[0].result, msg::ACK_ACCEPTED);
+  EXPECT_FALSE(f.link.flying_allowed());
+  EXPECT_TRUE(f.link.stopped_setpoints_allowed()) << "NaN from now on, before PX4's status";
 }
 
 // A kill stops the motors and tells PX4 even when PX4's vehicle_status has gone quiet (a

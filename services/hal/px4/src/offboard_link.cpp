@@ -415,11 +415,15 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
         reason = "busy: a disarm already waits for PX4's answer";
         return msg::ACK_REJECTED;
       }
-      // Neither waits on anything: an arm still in its handshake is overtaken, and a
-      // vehicle_status gone quiet (a saturated or one-way link) is no reason to keep the motors
-      // running. Motors go to NaN at once, and PX4 is told, whether or not it is heard.
+      // Neither waits on anything: an arm still in its handshake is overtaken, and a kill stops
+      // the motors (NaN) at once and tells PX4, whether or not it is heard: a vehicle_status
+      // gone quiet (a saturated or one-way link) is no reason to keep them running. A plain
+      // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
+      // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
       finish(msg::ACK_FAILED, "overtaken by a disarm", out);
-      if (phase_ == Phase::kActive || phase_ == Phase::kStarting) phase_ = Phase::kReady;
+      if (phase_ == Phase::kStarting || (phase_ == Phase::kActive && kill)) {
+        phase_ = Phase::kReady;
+      }
       send(cmd, true, Step::kDisarm,
            make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,
            out);
