@@ -229,12 +229,16 @@ struct Rig {
                        [](const bus::Subscription& s) { return s.matched() > 0; });
   }
 
-  void arm_when_ready() {
+  void ready_to_arm() {
     ASSERT_TRUE(spin_until([&] { return status && status->ready && imu && all_matched(); }, 40s))
         << "hal-px4 never became ready\n"
         << logs();
     // PX4 wants more than 1 s of heartbeat; the HAL has sent it since start-up.
     spin_for(1300ms);
+  }
+
+  void arm_when_ready() {
+    ASSERT_NO_FATAL_FAILURE(ready_to_arm());
     streaming = true;
     const auto ack = arm();
     ASSERT_TRUE(ack) << logs();
@@ -514,10 +518,7 @@ TEST(HalPx4Emulator, CommandsAnsweringAnOldSampleAreStaleThoughTheyKeepComing) {
 // second arm, refused as busy while PX4 answered the first.
 TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
   Rig rig;
-  ASSERT_TRUE(rig.spin_until(
-      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
-      << rig.logs();
-  rig.spin_for(1300ms);  // PX4 wants more than 1 s of heartbeat, as in arm_when_ready
+  ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
   rig.streaming = true;
   msg::Command arm{};
   std::optional<msg::CommandAck> ack;
@@ -557,10 +558,7 @@ TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
 // armed, so the HAL refuses an arm until the test has timed out, and a kill releases the output.
 TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
   Rig rig;
-  ASSERT_TRUE(rig.spin_until(
-      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
-      << rig.logs();
-  rig.spin_for(1300ms);  // PX4 wants more than 1 s of heartbeat, as in arm_when_ready
+  ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
   const auto actuator_test = [&](double duration_s, double rotor = 0) {
     msg::Command c =
         runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
@@ -610,10 +608,7 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
 // The ack of an accepted test can be what is lost: the HAL then holds the test as running.
 TEST(HalPx4Emulator, AnActuatorTestWhoseAckIsLostIsHeldAsRunning) {
   Rig rig({"--unanswered-actuator-test"});
-  ASSERT_TRUE(rig.spin_until(
-      [&] { return rig.status && rig.status->ready && rig.imu && rig.all_matched(); }, 40s))
-      << rig.logs();
-  rig.spin_for(1300ms);
+  ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
   msg::Command c =
       runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
   c.param[1] = 0.2;

@@ -66,6 +66,13 @@ struct Fixture {
     advance(600 * kMs);
     link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
   }
+  // Time passes with PX4 armed in position mode (a pilot flying it), its status at 10 Hz.
+  void fly_by_pilot(std::uint64_t dt_ns) {
+    for (const std::uint64_t end = t + dt_ns; t < end;) {
+      advance(100 * kMs);
+      link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), t, out);
+    }
+  }
   // One tick of the caller's timer at `at`, however late it comes.
   void tick_at(std::uint64_t at) {
     t = at;
@@ -85,6 +92,7 @@ struct Fixture {
                 out);
     link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), t, out);
     ASSERT_TRUE(link.flying_allowed());
+    link.set_graph_armed(true);  // the graph flies: its commands say armed
   }
 };
 
@@ -392,10 +400,7 @@ TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
   {
     Fixture f;
     taken_over(f);
-    for (int i = 0; i < 12; ++i) {
-      f.advance(100 * kMs);
-      f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
-    }
+    f.fly_by_pilot(1200 * kMs);
     ASSERT_EQ(f.out.commands.size(), 1u);
     f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_DENIED), f.t, f.out);
     still_taken_over(f, "PX4 refused offboard");
@@ -412,10 +417,7 @@ TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
     taken_over(f);
     f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
     f.link.set_sensors_fresh(false);
-    for (int i = 0; i < 12; ++i) {
-      f.advance(100 * kMs);
-      f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
-    }
+    f.fly_by_pilot(1200 * kMs);
     EXPECT_TRUE(f.out.commands.empty());
     still_taken_over(f, "PX4's imu stopped during the warm-up");
   }
@@ -432,17 +434,53 @@ TEST(OffboardLink, WithThePilotFlyingTheHeartbeatWaitsForTheGraphsArm) {
   EXPECT_EQ(f.link.not_ready(f.t), "");
   std::string reason;
   f.advance(500 * kMs);  // the pilot flies on, with no heartbeat: its warm-up starts over
+  f.link.set_graph_armed(true);
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
   EXPECT_TRUE(f.link.heartbeat_due(f.t));
   f.advance(500 * kMs);
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
   EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE before PX4 heard the heartbeat again";
-  for (int i = 0; i < 12; ++i) {
-    f.advance(100 * kMs);
-    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
-  }
+  f.fly_by_pilot(1200 * kMs);
   ASSERT_EQ(f.out.commands.size(), 1u);
   EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+}
+
+// A re-entry PX4 switched to offboard but would not arm has nothing to fly it: the fallback.
+TEST(OffboardLink, AReentryWhoseArmPx4RefusesInOffboardFallsBack) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.fly_by_pilot(1200 * kMs);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.out = {};
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
+                f.out);
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.front().result, msg::ACK_REJECTED);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_NAV_LAND);
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed()) << "no NaN to an airborne PX4";
+  EXPECT_FALSE(f.link.offers_offboard());
+}
+
+// PX4 flown by a pilot, and a graph whose controller refused the arm (its commands say
+// disarmed): taken into offboard, its motors would be stopped in the air.
+TEST(OffboardLink, AnArmWhilePx4FliesAndTheGraphIsDisarmedIsRefused) {
+  Fixture f;
+  f.ready();
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.link.set_graph_armed(false);
+  std::string reason;
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("actuator_command is disarmed"), std::string::npos) << reason;
+  EXPECT_TRUE(f.out.commands.empty());
+  f.link.set_graph_armed(true);
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
 }
 
 TEST(OffboardLink, AfterTheFallbackTheHeartbeatStopsAndItsWarmUpRunsAgainOnTheGround) {

@@ -99,7 +99,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
           *ack_graph_ns + OffboardLink::kAckClockSlackNs < actuator_test_sent_ns_)) {
       const bool ok =
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
-      if (ok) note_test_running(actuator_test_function_, now);
+      if (ok) note_test_running(actuator_test_function_, now, true);
       out.acks.push_back(
           runtime::make_ack(*actuator_test_, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
                             ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
@@ -216,7 +216,7 @@ void HalPx4Service::on_tick() {
     out.acks.push_back(
         runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
     // Its ack may be what was lost: held as running, so an arm waits and a kill releases it.
-    note_test_running(actuator_test_function_, now);
+    note_test_running(actuator_test_function_, now, false);
     actuator_test_.reset();
   }
   flush(out, now);
@@ -357,6 +357,7 @@ void HalPx4Service::on_actuator_command(const msg::ActuatorCommand& cmd) {
   // lags behind keeps answering, and its arrivals alone would hold the deadline off for as long
   // as the backlog lasts. The mapped stamp may run a little ahead of this host's clock.
   link_.on_actuator_command(std::min(now, cmd.hdr.origin_ns));
+  link_.set_graph_armed(cmd.armed);
   if (options_.lockstep && link_.setpoints_allowed() && !link_.flying_allowed()) {
     // Lockstep: every step is answered, with stopped motors while not flying.
     px4::ActuatorMotors_ motors{};
@@ -500,12 +501,14 @@ void HalPx4Service::send_actuator_test(float value, float timeout_s, int functio
   vehicle_command_pub_.write(vc);
 }
 
-void HalPx4Service::note_test_running(int function, std::uint64_t now) {
-  // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each new
-  // test moves all of them to its own end.
+void HalPx4Service::note_test_running(int function, std::uint64_t now, bool confirmed) {
+  // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each test it
+  // accepts moves all of them to its own end. One it may not have had moves none.
   const std::uint64_t end = now + actuator_test_duration_ns_;
   std::erase_if(running_tests_, [&](const RunningTest& t) { return t.function == function; });
-  for (RunningTest& t : running_tests_) t.end_ns = end;
+  if (confirmed) {
+    for (RunningTest& t : running_tests_) t.end_ns = end;
+  }
   running_tests_.push_back({function, end});
 }
 
@@ -517,7 +520,7 @@ bool HalPx4Service::actuator_test_running(std::uint64_t now) {
 void HalPx4Service::release_actuator_tests(std::uint64_t now) {
   // PX4 may accept a test still on its way, so its output is released too.
   if (actuator_test_) {
-    note_test_running(actuator_test_function_, now);
+    note_test_running(actuator_test_function_, now, false);
     send_ack(runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED,
                                "stopped by a kill before PX4 answered"));
     actuator_test_.reset();

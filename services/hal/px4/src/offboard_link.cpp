@@ -87,7 +87,13 @@ bool OffboardLink::held_off() const {
   return phase_ == Phase::kReady && armed_ && nav_state_ != Status::NAVIGATION_STATE_OFFBOARD;
 }
 
-void OffboardLink::abandon_start() {
+void OffboardLink::abandon_start(std::uint64_t now_ns, Outbox& out, bool maybe_in_offboard) {
+  // PX4 armed and perhaps already switched to offboard by this start, with no setpoints to come:
+  // it is given a mode of its own, the fallback's.
+  if (armed_ && maybe_in_offboard) {
+    enter_fallback(now_ns, out, "the arm did not complete after PX4 may have entered offboard");
+    return;
+  }
   // A re-entry that does not happen leaves PX4 where it was, flown by the pilot or landing: the
   // phase it came from, heartbeat stopped, not one that offers offboard with no setpoints.
   if (start_from_ == Phase::kTakenOver || start_from_ == Phase::kFallback) {
@@ -128,7 +134,7 @@ bool OffboardLink::stopped_setpoints_allowed() const {
   // In offboard, not flying: disarmed, or disarmed or killed by the graph while PX4 still says
   // armed. Not while a re-entry switches an airborne PX4 back into offboard.
   return setpoints_allowed() && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD &&
-         !flying_allowed() && !(phase_ == Phase::kStarting && armed_);
+         !flying_allowed() && (!armed_ || stopped_by_graph_);
 }
 
 bool OffboardLink::flying_allowed() const {
@@ -192,19 +198,19 @@ void OffboardLink::on_actuator_command(std::uint64_t now_ns) {
   watchdog_.on_command(now_ns);
 }
 
-void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out) {
+void OffboardLink::enter_fallback(std::uint64_t now_ns, Outbox& out, const char* why) {
   stop_offering(Phase::kFallback);
   // A graph command waiting on PX4 is overtaken by the fallback.
   finish(msg::ACK_FAILED, "overtaken by the stale-command fallback", out);
   msg::Command none{};
   if (config.fallback == StaleFallback::kLand) {
     send(none, false, Step::kFallbackMode, make(Cmd::VEHICLE_CMD_NAV_LAND, 0.f), now_ns, out);
-    out.events.push_back("actuator_command stale: setpoints stopped, PX4 commanded to Land");
+    out.events.push_back(std::string(why) + ": setpoints stopped, PX4 commanded to Land");
   } else {
     send(none, false, Step::kFallbackMode,
          make(Cmd::VEHICLE_CMD_DO_SET_MODE, kCustomModeEnabled, kMainModeAuto, kAutoLoiter), now_ns,
          out);
-    out.events.push_back("actuator_command stale: setpoints stopped, PX4 commanded to Hold");
+    out.events.push_back(std::string(why) + ": setpoints stopped, PX4 commanded to Hold");
   }
 }
 
@@ -225,7 +231,7 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
     // The link or PX4's imu may have gone during the warm-up.
     if (const std::string why = not_ready_but_warm_up(now_ns); !why.empty()) {
       finish(msg::ACK_REJECTED, why, out);
-      abandon_start();
+      abandon_start(now_ns, out, false);
     } else {
       const msg::Command cmd = pending_->cmd;
       send(cmd, true, Step::kSetMode,
@@ -243,10 +249,10 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
     out.events.push_back(what);
     const bool starting = phase_ == Phase::kStarting;
     finish(msg::ACK_FAILED, what, out);
-    if (starting) abandon_start();
+    if (starting) abandon_start(now_ns, out, !warming);
   }
   if (phase_ == Phase::kActive && flying_allowed() && watchdog_.stale(now_ns)) {
-    enter_fallback(now_ns, out);
+    enter_fallback(now_ns, out, "actuator_command stale");
   }
 }
 
@@ -312,8 +318,8 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       return;  // nothing was sent yet
     case Step::kSetMode:
       if (!ok) {
-        abandon_start();
         finish(msg::ACK_REJECTED, "PX4 refused offboard mode: " + result, out);
+        abandon_start(now_ns, out, false);
         return;
       }
       {
@@ -323,8 +329,8 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       return;
     case Step::kArm:
       if (!ok) {
-        abandon_start();
         finish(msg::ACK_REJECTED, "PX4 refused to arm: " + result, out);
+        abandon_start(now_ns, out, true);
         return;
       }
       phase_ = Phase::kActive;
@@ -335,7 +341,10 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
       finish(msg::ACK_ACCEPTED, "armed in PX4 offboard", out);
       return;
     case Step::kDisarm:
-      if (ok) phase_ = Phase::kReady;
+      if (ok) {
+        phase_ = Phase::kReady;
+        stopped_by_graph_ = true;
+      }
       finish(ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
              ok ? "disarmed" : "PX4 refused to disarm: " + result, out);
       return;
@@ -387,9 +396,19 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
         reason = "already armed in offboard";
         return msg::ACK_ACCEPTED;
       }
+      // PX4 armed, flown by itself or a pilot: in offboard the graph's commands would fly it, and
+      // a graph whose commands say disarmed (its controller refused this arm) would stop the
+      // motors in the air.
+      if (armed_ && !graph_armed_) {
+        reason =
+            "PX4 is armed and flying, and the graph's actuator_command is disarmed: nothing "
+            "would fly it in offboard";
+        return msg::ACK_REJECTED;
+      }
       const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off();
       start_from_ = phase_;
       phase_ = Phase::kStarting;
+      stopped_by_graph_ = false;
       seen_offboard_ = false;
       seen_armed_ = false;
       if (reentry) {
@@ -420,9 +439,15 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // gone quiet (a saturated or one-way link) is no reason to keep them running. A plain
       // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
       // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
+      const bool set_mode_sent =
+          pending_ && (pending_->step == Step::kSetMode || pending_->step == Step::kArm);
       finish(msg::ACK_FAILED, "overtaken by a disarm", out);
-      if (phase_ == Phase::kStarting || (phase_ == Phase::kActive && kill)) {
-        phase_ = Phase::kReady;
+      if (kill) {
+        if (phase_ == Phase::kStarting || phase_ == Phase::kActive) phase_ = Phase::kReady;
+        stopped_by_graph_ = true;
+      } else if (phase_ == Phase::kStarting) {
+        // Overtaken, the start ends as if it had failed; PX4 judges the disarm.
+        abandon_start(now_ns, out, set_mode_sent);
       }
       send(cmd, true, Step::kDisarm,
            make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,

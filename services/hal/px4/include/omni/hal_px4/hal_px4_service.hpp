@@ -86,8 +86,8 @@ class HalPx4Service {
   // only while disarmed (mixer_module), so a test still running at an arm would take the motor
   // again at the disarm after a short flight: an arm waits for it.
   bool actuator_test_running(std::uint64_t now_ns);
-  // PX4 accepted (or may have accepted) the pending test on `function`.
-  void note_test_running(int function, std::uint64_t now_ns);
+  // PX4 accepted (`confirmed`), or may have accepted, the pending test on `function`.
+  void note_test_running(int function, std::uint64_t now_ns, bool confirmed);
   // Tells PX4 to release every output still under test (a kill), as a zero timeout does.
   void release_actuator_tests(std::uint64_t now_ns);
   void send_actuator_test(float value, float timeout_s, int function, std::uint64_t now_ns);

@@ -104,6 +104,9 @@ class OffboardLink {
   void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns, Outbox& out,
               std::optional<std::uint64_t> ack_graph_ns = std::nullopt);
   void on_actuator_command(std::uint64_t now_ns);
+  // Whether the graph's newest actuator_command is armed: an armed, flying PX4 is only taken into
+  // offboard by a graph that would fly it.
+  void set_graph_armed(bool armed) { graph_armed_ = armed; }
   // The data did not decode as PX4 1.16: refuse for good.
   void refuse(const std::string& reason, Outbox& out);
   void plausible() { plausible_ = true; }
@@ -160,19 +163,23 @@ class OffboardLink {
   void send(const msg::Command& cmd, bool answer, Step step,
             px4_msgs::msg::dds_::VehicleCommand_ vc, std::uint64_t now_ns, Outbox& out);
   void finish(std::uint8_t result, const std::string& reason, Outbox& out);
-  void enter_fallback(std::uint64_t now_ns, Outbox& out);
+  void enter_fallback(std::uint64_t now_ns, Outbox& out, const char* why);
   // Into taken_over, fallback or refused: the heartbeat stops, and its warm-up starts over.
   void stop_offering(Phase phase);
   // Ready, with PX4 armed in another mode (a pilot flying it): no heartbeat either.
   bool held_off() const;
-  // A start that failed returns to the phase it began in.
-  void abandon_start();
+  // A start that failed returns to the phase it began in; `maybe_in_offboard`: DO_SET_MODE
+  // went out, so an armed PX4 may be in offboard with nothing to fly it (then: the fallback).
+  void abandon_start(std::uint64_t now_ns, Outbox& out, bool maybe_in_offboard);
   // Everything not_ready() says but the heartbeat's warm-up.
   std::string not_ready_but_warm_up(std::uint64_t now_ns) const;
 
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
   Phase start_from_ = Phase::kReady;  // where the current start (arm or re-entry) began
+  // A kill, a forced disarm or a disarm PX4 accepted: NaN motors even while PX4 still says armed.
+  bool stopped_by_graph_ = false;
+  bool graph_armed_ = false;  // the newest actuator_command's `armed`
   bool plausible_ = false;
   bool sensors_fresh_ = false;
   // A gap longer than the link's timeout restarts the order anyway (link_ok): the lead is no
