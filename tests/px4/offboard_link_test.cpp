@@ -73,6 +73,17 @@ struct Fixture {
       link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), t, out);
     }
   }
+  // Flown by the graph, taken over by the pilot, and a re-entry asked for (warming up).
+  void taken_over_and_reentering() {
+    ready();
+    arm();
+    link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), t, out);
+    ASSERT_EQ(link.phase(), OffboardLink::Phase::kTakenOver);
+    std::string reason;
+    ASSERT_EQ(command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+    out.commands.clear();
+    out.acks.clear();
+  }
   // One tick of the caller's timer at `at`, however late it comes.
   void tick_at(std::uint64_t at) {
     t = at;
@@ -380,16 +391,6 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
 
 // Re-entries that do not happen leave the link where it was: no heartbeat, still taken over.
 TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
-  const auto taken_over = [](Fixture& f) {
-    f.ready();
-    f.arm();
-    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
-    ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
-    std::string reason;
-    ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
-    f.out.commands.clear();
-    f.out.acks.clear();
-  };
   const auto still_taken_over = [](Fixture& f, const char* why) {
     EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver) << why;
     EXPECT_FALSE(f.link.offers_offboard()) << why;
@@ -399,7 +400,7 @@ TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
   };
   {
     Fixture f;
-    taken_over(f);
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
     f.fly_by_pilot(1200 * kMs);
     ASSERT_EQ(f.out.commands.size(), 1u);
     f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_DENIED), f.t, f.out);
@@ -407,14 +408,14 @@ TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
   }
   {
     Fixture f;
-    taken_over(f);
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
     f.advance(1200 * kMs);  // vehicle_status silent meanwhile: the link is down
     EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE to a PX4 not heard for a second";
     still_taken_over(f, "PX4 went silent during the warm-up");
   }
   {
     Fixture f;
-    taken_over(f);
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
     f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
     f.link.set_sensors_fresh(false);
     f.fly_by_pilot(1200 * kMs);
@@ -448,11 +449,7 @@ TEST(OffboardLink, WithThePilotFlyingTheHeartbeatWaitsForTheGraphsArm) {
 // A re-entry PX4 switched to offboard but would not arm has nothing to fly it: the fallback.
 TEST(OffboardLink, AReentryWhoseArmPx4RefusesInOffboardFallsBack) {
   Fixture f;
-  f.ready();
-  f.arm();
-  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
-  std::string reason;
-  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
   f.fly_by_pilot(1200 * kMs);
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
