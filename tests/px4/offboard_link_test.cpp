@@ -79,6 +79,7 @@ struct Fixture {
     arm();
     link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), t, out);
     ASSERT_EQ(link.phase(), OffboardLink::Phase::kTakenOver);
+    graph_flying();
     std::string reason;
     ASSERT_EQ(command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
     out.commands.clear();
@@ -103,7 +104,12 @@ struct Fixture {
                 out);
     link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), t, out);
     ASSERT_TRUE(link.flying_allowed());
-    link.set_graph_armed(true);  // the graph flies: its commands say armed
+    graph_flying();
+  }
+  // The graph's commands come, armed, as a flying graph's do.
+  void graph_flying() {
+    link.set_graph_armed(true);
+    link.on_actuator_command(t);
   }
 };
 
@@ -367,6 +373,7 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
 
   // Re-entry is the arm sequence again, after the heartbeat has run long enough for PX4.
   f.out.commands.clear();
+  f.graph_flying();
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
   EXPECT_TRUE(f.link.offers_offboard());
@@ -409,6 +416,16 @@ TEST(OffboardLink, AReentryPx4RefusesOrThatLosesPx4ReturnsToTakenOver) {
   {
     Fixture f;
     ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+    f.fly_by_pilot(1200 * kMs);
+    ASSERT_EQ(f.out.commands.size(), 1u);
+    f.out.commands.clear();
+    f.fly_by_pilot(1200 * kMs);  // DO_SET_MODE's answer lost, the pilot still flying
+    EXPECT_TRUE(f.out.commands.empty()) << "a fallback taken from the pilot on a guess";
+    still_taken_over(f, "DO_SET_MODE unanswered");
+  }
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
     f.advance(1200 * kMs);  // vehicle_status silent meanwhile: the link is down
     EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE to a PX4 not heard for a second";
     still_taken_over(f, "PX4 went silent during the warm-up");
@@ -435,7 +452,7 @@ TEST(OffboardLink, WithThePilotFlyingTheHeartbeatWaitsForTheGraphsArm) {
   EXPECT_EQ(f.link.not_ready(f.t), "");
   std::string reason;
   f.advance(500 * kMs);  // the pilot flies on, with no heartbeat: its warm-up starts over
-  f.link.set_graph_armed(true);
+  f.graph_flying();
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
   EXPECT_TRUE(f.link.heartbeat_due(f.t));
   f.advance(500 * kMs);
@@ -476,7 +493,12 @@ TEST(OffboardLink, AnArmWhilePx4FliesAndTheGraphIsDisarmedIsRefused) {
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
   EXPECT_NE(reason.find("actuator_command is disarmed"), std::string::npos) << reason;
   EXPECT_TRUE(f.out.commands.empty());
-  f.link.set_graph_armed(true);
+  // Armed, but no longer coming: the graph is as good as dead.
+  f.graph_flying();
+  f.advance(100 * kMs);
+  EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("stale"), std::string::npos) << reason;
+  f.graph_flying();
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
 }
 
@@ -519,6 +541,10 @@ TEST(OffboardLink, StoppedMotorsGoOnlyToADisarmedPx4InOffboard) {
   EXPECT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
   EXPECT_TRUE(f.link.stopped_setpoints_allowed());
+  // Once PX4 has disarmed, the kill is done: a later arm (a pilot's) is not the graph's to stop.
+  f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed());
 }
 
 TEST(OffboardLink, RefusedLinkNeverArms) {

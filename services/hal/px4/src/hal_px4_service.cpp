@@ -503,12 +503,11 @@ void HalPx4Service::send_actuator_test(float value, float timeout_s, int functio
 
 void HalPx4Service::note_test_running(int function, std::uint64_t now, bool confirmed) {
   // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each test it
-  // accepts moves all of them to its own end. One it may not have had moves none.
+  // accepts moves all of them to its own end. One it may or may not have had can only be taken
+  // to make them last longer.
   const std::uint64_t end = now + actuator_test_duration_ns_;
   std::erase_if(running_tests_, [&](const RunningTest& t) { return t.function == function; });
-  if (confirmed) {
-    for (RunningTest& t : running_tests_) t.end_ns = end;
-  }
+  for (RunningTest& t : running_tests_) t.end_ns = confirmed ? end : std::max(t.end_ns, end);
   running_tests_.push_back({function, end});
 }
 

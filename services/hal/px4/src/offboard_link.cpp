@@ -87,10 +87,11 @@ bool OffboardLink::held_off() const {
   return phase_ == Phase::kReady && armed_ && nav_state_ != Status::NAVIGATION_STATE_OFFBOARD;
 }
 
-void OffboardLink::abandon_start(std::uint64_t now_ns, Outbox& out, bool maybe_in_offboard) {
-  // PX4 armed and perhaps already switched to offboard by this start, with no setpoints to come:
-  // it is given a mode of its own, the fallback's.
-  if (armed_ && maybe_in_offboard) {
+void OffboardLink::abandon_start(std::uint64_t now_ns, Outbox& out, bool offboard_accepted) {
+  // PX4 armed and switched to offboard by this start (it accepted DO_SET_MODE, or says so), with
+  // no setpoints to come: it is given a mode of its own, the fallback's. Not on a guess: a
+  // DO_SET_MODE whose answer was lost may have left the pilot flying.
+  if (armed_ && (offboard_accepted || nav_state_ == Status::NAVIGATION_STATE_OFFBOARD)) {
     enter_fallback(now_ns, out, "the arm did not complete after PX4 may have entered offboard");
     return;
   }
@@ -248,8 +249,9 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
                               pending_->px4_command, config.ack_timeout_ns * 1e-9);
     out.events.push_back(what);
     const bool starting = phase_ == Phase::kStarting;
+    const bool arming = pending_->step == Step::kArm;
     finish(msg::ACK_FAILED, what, out);
-    if (starting) abandon_start(now_ns, out, !warming);
+    if (starting) abandon_start(now_ns, out, arming);
   }
   if (phase_ == Phase::kActive && flying_allowed() && watchdog_.stale(now_ns)) {
     enter_fallback(now_ns, out, "actuator_command stale");
@@ -278,6 +280,8 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
   last_status_ns_ = now_ns;
   const bool was_armed = armed_;
   armed_ = s.arming_state == Status::ARMING_STATE_ARMED;
+  // Disarmed, the stop is done: an arm after it (a pilot's) is not the graph's to stop.
+  if (!armed_) stopped_by_graph_ = false;
   nav_state_ = s.nav_state;
   failsafe_ = s.failsafe;
   if (phase_ == Phase::kConnecting && plausible_) {
@@ -399,10 +403,10 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // PX4 armed, flown by itself or a pilot: in offboard the graph's commands would fly it, and
       // a graph whose commands say disarmed (its controller refused this arm) would stop the
       // motors in the air.
-      if (armed_ && !graph_armed_) {
+      if (armed_ && !(graph_armed_ && !watchdog_.stale(now_ns))) {
         reason =
-            "PX4 is armed and flying, and the graph's actuator_command is disarmed: nothing "
-            "would fly it in offboard";
+            "PX4 is armed and flying, and the graph's actuator_command is disarmed or stale: "
+            "nothing would fly it in offboard";
         return msg::ACK_REJECTED;
       }
       const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off();
@@ -439,15 +443,14 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // gone quiet (a saturated or one-way link) is no reason to keep them running. A plain
       // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
       // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
-      const bool set_mode_sent =
-          pending_ && (pending_->step == Step::kSetMode || pending_->step == Step::kArm);
+      const bool arming = pending_ && pending_->step == Step::kArm;
       finish(msg::ACK_FAILED, "overtaken by a disarm", out);
       if (kill) {
         if (phase_ == Phase::kStarting || phase_ == Phase::kActive) phase_ = Phase::kReady;
         stopped_by_graph_ = true;
       } else if (phase_ == Phase::kStarting) {
         // Overtaken, the start ends as if it had failed; PX4 judges the disarm.
-        abandon_start(now_ns, out, set_mode_sent);
+        abandon_start(now_ns, out, arming);
       }
       send(cmd, true, Step::kDisarm,
            make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,

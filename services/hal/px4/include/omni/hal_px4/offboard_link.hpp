@@ -168,16 +168,17 @@ class OffboardLink {
   void stop_offering(Phase phase);
   // Ready, with PX4 armed in another mode (a pilot flying it): no heartbeat either.
   bool held_off() const;
-  // A start that failed returns to the phase it began in; `maybe_in_offboard`: DO_SET_MODE
-  // went out, so an armed PX4 may be in offboard with nothing to fly it (then: the fallback).
-  void abandon_start(std::uint64_t now_ns, Outbox& out, bool maybe_in_offboard);
+  // A start that failed returns to the phase it began in; `offboard_accepted`: PX4 accepted
+  // DO_SET_MODE, so an armed PX4 is in offboard with nothing to fly it (then: the fallback).
+  void abandon_start(std::uint64_t now_ns, Outbox& out, bool offboard_accepted);
   // Everything not_ready() says but the heartbeat's warm-up.
   std::string not_ready_but_warm_up(std::uint64_t now_ns) const;
 
   std::string responder_;
   Phase phase_ = Phase::kConnecting;
   Phase start_from_ = Phase::kReady;  // where the current start (arm or re-entry) began
-  // A kill, a forced disarm or a disarm PX4 accepted: NaN motors even while PX4 still says armed.
+  // A kill, a forced disarm or a disarm PX4 accepted: NaN motors even while PX4 still says armed,
+  // until PX4 says disarmed.
   bool stopped_by_graph_ = false;
   bool graph_armed_ = false;  // the newest actuator_command's `armed`
   bool plausible_ = false;
