@@ -237,6 +237,23 @@ struct Rig {
     spin_for(1300ms);
   }
 
+  // omnictl's actuator test of a motor at 0.2 of thrust_max; the HAL's final answer.
+  std::optional<msg::CommandAck> motor_test(double duration_s, double rotor = 0) {
+    msg::Command c =
+        runtime::make_command(next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
+    c.param[0] = rotor;  // rotor 0: the vehicle file's motor output 0, PX4's Motor1
+    c.param[1] = 0.2;
+    c.param[2] = 0;  // a motor
+    c.param[3] = duration_s;
+    command_pub.write(c);
+    return final_ack(c.command_id, 10s);
+  }
+  // The emulator (PX4) was told to release motor `n`'s test (PX4's numbering, from 1).
+  bool motor_test_released(int n) {
+    const std::string line = "actuator test: motor " + std::to_string(n) + " released";
+    return spin_until([&] { return emulator->output().find(line) != std::string::npos; }, 5s);
+  }
+
   void arm_when_ready() {
     ASSERT_NO_FATAL_FAILURE(ready_to_arm());
     streaming = true;
@@ -554,22 +571,13 @@ TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
   EXPECT_TRUE(rig.status->armed);
 }
 
-// PX4 runs an accepted actuator test for its whole timeout and overrides the output even once
-// armed, so the HAL refuses an arm until the test has timed out, and a kill releases the output.
+// PX4 runs an accepted actuator test until its timeout and overrides the output whenever it is
+// disarmed, so a test still running at an arm would take its motor again at the disarm: the HAL
+// refuses an arm until the test has timed out, and a kill releases the output.
 TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
   Rig rig;
   ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
-  const auto actuator_test = [&](double duration_s, double rotor = 0) {
-    msg::Command c =
-        runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
-    c.param[0] = rotor;  // rotor 0: the vehicle file's motor output 0, PX4's Motor1
-    c.param[1] = 0.2;    // of thrust_max
-    c.param[2] = 0;      // a motor
-    c.param[3] = duration_s;
-    rig.command_pub.write(c);
-    return rig.final_ack(c.command_id, 10s);
-  };
-  auto test_ack = actuator_test(3.0);
+  auto test_ack = rig.motor_test(3.0);
   ASSERT_TRUE(test_ack) << rig.logs();
   ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
   rig.streaming = true;
@@ -582,20 +590,15 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
   const auto kill = rig.command(msg::CMD_KILL, 10s);
   ASSERT_TRUE(kill) << rig.logs();
   EXPECT_EQ(kill->result, msg::ACK_ACCEPTED) << kill->reason.view();
-  EXPECT_TRUE(rig.spin_until(
-      [&] {
-        return rig.emulator->output().find("actuator test: motor 1 released") != std::string::npos;
-      },
-      5s))
-      << rig.logs();
+  EXPECT_TRUE(rig.motor_test_released(1)) << rig.logs();
 
   // PX4 keeps one timeout for all the outputs under test: a long test on rotor 0, then a short
   // one on rotor 1, both end at the short one's end; then the arm is the HAL's to judge again.
   rig.streaming = false;
-  test_ack = actuator_test(3.0, 0);
+  test_ack = rig.motor_test(3.0, 0);
   ASSERT_TRUE(test_ack) << rig.logs();
   ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
-  test_ack = actuator_test(0.3, 1);
+  test_ack = rig.motor_test(0.3, 1);
   ASSERT_TRUE(test_ack) << rig.logs();
   ASSERT_EQ(test_ack->result, msg::ACK_ACCEPTED) << test_ack->reason.view() << rig.logs();
   rig.spin_for(600ms);
@@ -609,12 +612,7 @@ TEST(HalPx4Emulator, AnArmWaitsForAnActuatorTestAndAKillReleasesIt) {
 TEST(HalPx4Emulator, AnActuatorTestWhoseAckIsLostIsHeldAsRunning) {
   Rig rig({"--unanswered-actuator-test"});
   ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
-  msg::Command c =
-      runtime::make_command(rig.next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
-  c.param[1] = 0.2;
-  c.param[3] = 3.0;
-  rig.command_pub.write(c);
-  const auto test_ack = rig.final_ack(c.command_id, 10s);
+  const auto test_ack = rig.motor_test(3.0);
   ASSERT_TRUE(test_ack) << rig.logs();
   EXPECT_EQ(test_ack->result, msg::ACK_FAILED) << test_ack->reason.view();
   rig.streaming = true;
@@ -623,12 +621,7 @@ TEST(HalPx4Emulator, AnActuatorTestWhoseAckIsLostIsHeldAsRunning) {
   EXPECT_EQ(arm->result, msg::ACK_REJECTED) << rig.logs();
   EXPECT_NE(arm->reason.view().find("actuator test"), std::string_view::npos) << arm->reason.view();
   ASSERT_TRUE(rig.command(msg::CMD_KILL, 10s)) << rig.logs();
-  EXPECT_TRUE(rig.spin_until(
-      [&] {
-        return rig.emulator->output().find("actuator test: motor 1 released") != std::string::npos;
-      },
-      5s))
-      << rig.logs();
+  EXPECT_TRUE(rig.motor_test_released(1)) << rig.logs();
 }
 
 // A malformed command is refused at the HAL's door and counted as a rejected input; judged, this

@@ -95,14 +95,13 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
     // and by the link's rule for an ack older than the command (a kill's release, answered late).
     if (actuator_test_ && link_.addressed_to_us(a) &&
         a.command == px4_msgs::msg::VehicleCommand_Constants::VEHICLE_CMD_ACTUATOR_TEST &&
-        !(ack_graph_ns &&
-          *ack_graph_ns + OffboardLink::kAckClockSlackNs < actuator_test_sent_ns_)) {
+        !OffboardLink::answers_earlier(ack_graph_ns, actuator_test_->sent_ns)) {
       const bool ok =
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
-      if (ok) note_test_running(actuator_test_function_, now, true);
-      out.acks.push_back(
-          runtime::make_ack(*actuator_test_, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
-                            ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
+      if (ok) note_test_running(*actuator_test_, now, true);
+      out.acks.push_back(runtime::make_ack(
+          actuator_test_->cmd, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
+          ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
       actuator_test_.reset();
       return flush(out, now);
     }
@@ -212,11 +211,11 @@ void HalPx4Service::on_tick() {
     mapping_.map_stopped(motors, servos);
     publish_setpoints(motors, servos, now);
   }
-  if (actuator_test_ && now > actuator_test_sent_ns_ + options_.link.ack_timeout_ns) {
+  if (actuator_test_ && now > actuator_test_->sent_ns + options_.link.ack_timeout_ns) {
     out.acks.push_back(
-        runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
+        runtime::make_ack(actuator_test_->cmd, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
     // Its ack may be what was lost: held as running, so an arm waits and a kill releases it.
-    note_test_running(actuator_test_function_, now, false);
+    note_test_running(*actuator_test_, now, false);
     actuator_test_.reset();
   }
   flush(out, now);
@@ -452,7 +451,6 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
                   std::string("PX4 not ready (") + to_string(link_.phase()) + ")");
   }
   if (actuator_test_) return answer(msg::ACK_REJECTED, "an actuator test is still waiting for PX4");
-  (void)actuator_test_running(now);  // forgets the tests that have timed out
   // What the request asks is judged after the state: refused for it, the command is a bad input.
   const auto bad_request = [&](const std::string& why) {
     commands_.count_bad_request(cmd, why);
@@ -475,10 +473,8 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     function = kPx4OwnFunction + 201 + mapping_.servo_output(rotor);
   }
   send_actuator_test(control, static_cast<float>(request->duration_s), function, now);
-  actuator_test_ = cmd;
-  actuator_test_sent_ns_ = now;
-  actuator_test_function_ = function;
-  actuator_test_duration_ns_ = static_cast<std::uint64_t>(std::llround(request->duration_s * 1e9));
+  actuator_test_ = PendingTest{cmd, now, function,
+                               static_cast<std::uint64_t>(std::llround(request->duration_s * 1e9))};
   spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
                request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
   send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
@@ -501,30 +497,36 @@ void HalPx4Service::send_actuator_test(float value, float timeout_s, int functio
   vehicle_command_pub_.write(vc);
 }
 
-void HalPx4Service::note_test_running(int function, std::uint64_t now, bool confirmed) {
-  // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each test it
-  // accepts moves all of them to its own end. One it may or may not have had can only be taken
-  // to make them last longer.
-  const std::uint64_t end = now + actuator_test_duration_ns_;
-  std::erase_if(running_tests_, [&](const RunningTest& t) { return t.function == function; });
-  for (RunningTest& t : running_tests_) t.end_ns = confirmed ? end : std::max(t.end_ns, end);
-  running_tests_.push_back({function, end});
+void HalPx4Service::forget_finished_tests(std::uint64_t now) {
+  std::erase_if(running_tests_, [&](const RunningTest& t) { return now >= t.end_ns; });
 }
 
-bool HalPx4Service::actuator_test_running(std::uint64_t now) {
-  std::erase_if(running_tests_, [&](const RunningTest& t) { return now >= t.end_ns; });
-  return actuator_test_.has_value() || !running_tests_.empty();
+void HalPx4Service::note_test_running(const PendingTest& test, std::uint64_t now, bool confirmed) {
+  // PX4 keeps one timeout for every output under test (ActuatorTest::_next_timeout): each test it
+  // accepts moves all of them to its own end. One it may or may not have had can only be taken
+  // to make them last longer. Those already over stay over.
+  forget_finished_tests(now);
+  const std::uint64_t end = now + test.duration_ns;
+  std::erase_if(running_tests_, [&](const RunningTest& t) { return t.function == test.function; });
+  for (RunningTest& t : running_tests_) t.end_ns = confirmed ? end : std::max(t.end_ns, end);
+  running_tests_.push_back({test.function, end});
+}
+
+bool HalPx4Service::actuator_test_running(std::uint64_t now) const {
+  return actuator_test_.has_value() ||
+         std::any_of(running_tests_.begin(), running_tests_.end(),
+                     [&](const RunningTest& t) { return now < t.end_ns; });
 }
 
 void HalPx4Service::release_actuator_tests(std::uint64_t now) {
   // PX4 may accept a test still on its way, so its output is released too.
   if (actuator_test_) {
-    note_test_running(actuator_test_function_, now, false);
-    send_ack(runtime::make_ack(*actuator_test_, "hal-px4", msg::ACK_FAILED,
+    note_test_running(*actuator_test_, now, false);
+    send_ack(runtime::make_ack(actuator_test_->cmd, "hal-px4", msg::ACK_FAILED,
                                "stopped by a kill before PX4 answered"));
     actuator_test_.reset();
   }
-  (void)actuator_test_running(now);
+  forget_finished_tests(now);
   for (const RunningTest& t : running_tests_) {
     // Commander::handleCommandActuatorTest: a timeout of 0 is ACTION_RELEASE_CONTROL.
     send_actuator_test(std::numeric_limits<float>::quiet_NaN(), 0.f, t.function, now);

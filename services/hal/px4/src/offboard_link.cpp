@@ -74,8 +74,11 @@ bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
 }
 
 bool OffboardLink::offers_offboard() const {
-  return phase_ != Phase::kTakenOver && phase_ != Phase::kFallback && phase_ != Phase::kRefused &&
-         !held_off();
+  return setpoints_allowed() && !held_off();
+}
+
+bool OffboardLink::needs_reentry() const {
+  return phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off();
 }
 
 void OffboardLink::stop_offering(Phase phase) {
@@ -313,7 +316,7 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
 void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns,
                           Outbox& out, std::optional<std::uint64_t> ack_graph_ns) {
   if (!pending_ || ack.command != pending_->px4_command || !addressed_to_us(ack)) return;
-  if (ack_graph_ns && *ack_graph_ns + kAckClockSlackNs < pending_->sent_ns) return;
+  if (answers_earlier(ack_graph_ns, pending_->sent_ns)) return;
   if (ack.result == Ack::VEHICLE_CMD_RESULT_IN_PROGRESS) return;
   const bool ok = ack.result == Ack::VEHICLE_CMD_RESULT_ACCEPTED;
   const std::string result = px4_result_name(ack.result);
@@ -373,7 +376,7 @@ std::string OffboardLink::not_ready(std::uint64_t now_ns) const {
   if (std::string why = not_ready_but_warm_up(now_ns); !why.empty()) return why;
   // The heartbeat is stopped (taken over, fallen back, PX4 flown by the pilot): the arm runs its
   // warm-up again.
-  if (phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off()) return {};
+  if (needs_reentry()) return {};
   // Armed in offboard, the warm-up is behind us whatever the heartbeat's age says.
   if (const double age = heartbeat_age_s(now_ns);
       phase_ != Phase::kActive && phase_ != Phase::kStarting &&
@@ -409,7 +412,7 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
             "nothing would fly it in offboard";
         return msg::ACK_REJECTED;
       }
-      const bool reentry = phase_ == Phase::kTakenOver || phase_ == Phase::kFallback || held_off();
+      const bool reentry = needs_reentry();
       start_from_ = phase_;
       phase_ = Phase::kStarting;
       stopped_by_graph_ = false;

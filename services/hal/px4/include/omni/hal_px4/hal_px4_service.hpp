@@ -85,9 +85,16 @@ class HalPx4Service {
   // A test sent and not answered, or accepted and not yet timed out. PX4 overrides the output
   // only while disarmed (mixer_module), so a test still running at an arm would take the motor
   // again at the disarm after a short flight: an arm waits for it.
-  bool actuator_test_running(std::uint64_t now_ns);
-  // PX4 accepted (`confirmed`), or may have accepted, the pending test on `function`.
-  void note_test_running(int function, std::uint64_t now_ns, bool confirmed);
+  bool actuator_test_running(std::uint64_t now_ns) const;
+  struct PendingTest {
+    msg::Command cmd;
+    std::uint64_t sent_ns = 0;
+    int function = 0;  // PX4's output function, as sent in param5
+    std::uint64_t duration_ns = 0;
+  };
+  // PX4 accepted (`confirmed`), or may have accepted, `test`.
+  void note_test_running(const PendingTest& test, std::uint64_t now_ns, bool confirmed);
+  void forget_finished_tests(std::uint64_t now_ns);
   // Tells PX4 to release every output still under test (a kill), as a zero timeout does.
   void release_actuator_tests(std::uint64_t now_ns);
   void send_actuator_test(float value, float timeout_s, int function, std::uint64_t now_ns);
@@ -158,10 +165,7 @@ class HalPx4Service {
   runtime::RateLimitedLog repeat_log_;
   msg::RepeatFilter commands_heard_;
   // An actuator test forwarded to PX4, answered when PX4 acks it.
-  std::optional<msg::Command> actuator_test_;
-  std::uint64_t actuator_test_sent_ns_ = 0;
-  int actuator_test_function_ = 0;
-  std::uint64_t actuator_test_duration_ns_ = 0;
+  std::optional<PendingTest> actuator_test_;
   struct RunningTest {
     int function = 0;
     std::uint64_t end_ns = 0;

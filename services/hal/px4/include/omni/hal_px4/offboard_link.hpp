@@ -101,6 +101,9 @@ class OffboardLink {
   // stamped before the pending command went out (by more than kAckClockSlackNs, the clock's
   // error) answers an earlier one: a disarm that timed out shares the arm's command number.
   static constexpr std::uint64_t kAckClockSlackNs = 10'000'000;
+  static bool answers_earlier(std::optional<std::uint64_t> ack_graph_ns, std::uint64_t sent_ns) {
+    return ack_graph_ns && *ack_graph_ns + kAckClockSlackNs < sent_ns;
+  }
   void on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, std::uint64_t now_ns, Outbox& out,
               std::optional<std::uint64_t> ack_graph_ns = std::nullopt);
   void on_actuator_command(std::uint64_t now_ns);
@@ -168,6 +171,8 @@ class OffboardLink {
   void stop_offering(Phase phase);
   // Ready, with PX4 armed in another mode (a pilot flying it): no heartbeat either.
   bool held_off() const;
+  // The heartbeat is stopped (taken over, fallen back, held off): an arm re-enters, warm-up first.
+  bool needs_reentry() const;
   // A start that failed returns to the phase it began in; `offboard_accepted`: PX4 accepted
   // DO_SET_MODE, so an armed PX4 is in offboard with nothing to fly it (then: the fallback).
   void abandon_start(std::uint64_t now_ns, Outbox& out, bool offboard_accepted);
