@@ -8,6 +8,7 @@ add_library(omni_estimator STATIC
   src/input_checks.cpp
   src/pose_imu_filter.cpp
   src/ros2_pose.cpp
+  src/natnet/datagram_queue.cpp
   src/natnet/motive_frame.cpp
   src/natnet/natnet_client.cpp
   src/natnet/natnet_decoder.cpp

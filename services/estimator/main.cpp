@@ -2,25 +2,21 @@
 // directly) into vehicle_state and estimator_status.
 #include <spdlog/spdlog.h>
 
-#include <time.h>
-#include <array>
-
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <numbers>
 #include <optional>
 
 #include "omni/bus/topics.hpp"
 #include "omni/estimator/estimator_config_file.hpp"
 #include "omni/estimator/estimator_pipeline.hpp"
+#include "omni/estimator/natnet/datagram_queue.hpp"
 #include "omni/estimator/natnet/natnet_client.hpp"
 #include "omni/estimator/natnet/natnet_decoder.hpp"
 #include "omni/estimator/ros2_pose.hpp"
 #include "omni/foreign/ros2_msgs.hpp"
 #include "omni/runtime/logging.hpp"
-#include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
 
 namespace {
@@ -123,58 +119,6 @@ void add_natnet_flags(CLI::App& app, NatNetFlags& f) {
       ->capture_default_str();
 }
 
-// Datagrams cross from the NatNet thread to the executor through a small fixed ring; when the
-// executor falls behind, the oldest are dropped (a newer pose supersedes them anyway).
-class DatagramQueue {
- public:
-  static constexpr std::size_t kSlots = 16;
-  static constexpr std::size_t kMaxBytes = 65536;
-  void push(std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
-    std::lock_guard<std::mutex> lock(m_);
-    if (count_ == kSlots) {
-      head_ = (head_ + 1) % kSlots;
-      --count_;
-      ++dropped_;
-    }
-    Slot& s = slots_[(head_ + count_) % kSlots];
-    s.size = std::min(d.size(), kMaxBytes);
-    std::copy_n(d.begin(), s.size, s.bytes.begin());
-    s.arrival_ns = arrival_ns;
-    ++count_;
-  }
-  template <class F>
-  void drain(F&& f) {
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lock(m_);
-        if (count_ == 0) return;
-        work_ = slots_[head_];
-        head_ = (head_ + 1) % kSlots;
-        --count_;
-      }
-      f(std::span<const std::uint8_t>(work_.bytes.data(), work_.size), work_.arrival_ns);
-    }
-  }
-
-  std::uint64_t dropped() {
-    std::lock_guard<std::mutex> lock(m_);
-    return dropped_;
-  }
-
- private:
-  struct Slot {
-    std::array<std::uint8_t, kMaxBytes> bytes{};
-    std::size_t size = 0;
-    std::uint64_t arrival_ns = 0;
-  };
-  std::mutex m_;
-  std::array<Slot, kSlots> slots_{};
-  Slot work_;
-  std::size_t head_ = 0;
-  std::size_t count_ = 0;
-  std::uint64_t dropped_ = 0;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -251,32 +195,27 @@ int main(int argc, char** argv) {
             .count()));
   });
 
-  std::unique_ptr<DatagramQueue> queue;
+  std::unique_ptr<estimator::natnet::DatagramQueue> queue;
   std::unique_ptr<estimator::natnet::NatNetClient> client;
   runtime::RateLimitedLog natnet_log;
   std::uint64_t natnet_dropped = 0;
   runtime::RateLimitedLog ros2_stamp_log;
-  std::uint64_t ros2_seq = 0;
+  std::optional<estimator::Ros2PoseIntake> ros2_intake;
   if (mocap_source == "topic") {
     svc.node().subscribe(bus::topics::mocap_pose,
                          [&](const msg::MocapPose& pose) { est.on_mocap(pose, sink); });
   } else if (mocap_source == "ros2") {
     const auto& topic = ros2_pose_topic;
     const auto max_age_ns = static_cast<std::uint64_t>(std::llround(ros2_max_age_ms * 1e6));
-    svc.node().subscribe(*topic, [&, max_age_ns](const geometry_msgs::msg::dds_::PoseStamped_& m) {
-      timespec rt{};
-      clock_gettime(CLOCK_REALTIME, &rt);
-      const std::uint64_t mono = runtime::monotonic_ns();
-      const std::uint64_t realtime = static_cast<std::uint64_t>(rt.tv_sec) * 1'000'000'000ull +
-                                     static_cast<std::uint64_t>(rt.tv_nsec);
+    ros2_intake.emplace(max_age_ns);
+    svc.node().subscribe(*topic, [&](const geometry_msgs::msg::dds_::PoseStamped_& m) {
       const auto& p = m.pose.position;
       const auto& q = m.pose.orientation;
-      const estimator::Ros2Pose ned = estimator::enu_flu_to_ned_frd(
-          Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z));
-      msg::MocapPose pose{};
       bool used_arrival = false;
-      const std::uint64_t stamp = estimator::ros_stamp_to_monotonic_ns(
-          m.header.stamp.sec, m.header.stamp.nanosec, realtime, mono, max_age_ns, &used_arrival);
+      const msg::MocapPose pose =
+          ros2_intake->pose(Eigen::Vector3d(p.x, p.y, p.z), Eigen::Quaterniond(q.w, q.x, q.y, q.z),
+                            m.header.stamp.sec, m.header.stamp.nanosec,
+                            estimator::ArrivalClocks::now(), est.clock_id(), &used_arrival);
       // Still a pose, so not rejected; but a driver whose clock is off by more than the max age
       // (not synced to this machine's) costs the filter its latency correction, and is told.
       if (used_arrival) {
@@ -285,17 +224,10 @@ int main(int argc, char** argv) {
             "CLOCK_REALTIME: its arrival time is taken",
             m.header.stamp.sec, m.header.stamp.nanosec, ros2_max_age_ms);
       }
-      pose.hdr = {stamp, stamp, ++ros2_seq, est.clock_id()};
-      pose.position_ned_m = {ned.position_ned_m.x(), ned.position_ned_m.y(),
-                             ned.position_ned_m.z()};
-      pose.attitude_wxyz = {ned.attitude.w(), ned.attitude.x(), ned.attitude.y(), ned.attitude.z()};
-      // A NaN orientation (some drivers' "not tracked") fails the pipeline's checks.
-      pose.tracking_valid = true;
-      pose.source = msg::MOCAP_SOURCE_ROS2;
       est.on_mocap(pose, sink);
     });
   } else {
-    queue = std::make_unique<DatagramQueue>();
+    queue = std::make_unique<estimator::natnet::DatagramQueue>();
     const std::optional<bool> ok = svc.load([&] {
       const auto source = svc.node().executor().add_source([&] {
         queue->drain([&](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
@@ -310,7 +242,7 @@ int main(int argc, char** argv) {
           } else if (why != nullptr) {
             natnet_log.warn("natnet: {}", why);
           }
-          client->set_satisfied(decoder->clock_hz() != 0 && decoder->selected_id() >= 0);
+          client->set_satisfied(decoder->satisfied());
         });
         if (const std::uint64_t dropped = queue->dropped(); dropped != natnet_dropped) {
           natnet_log.warn(

@@ -173,27 +173,16 @@ int main(int argc, char** argv) {
     svc.health().count_loop();
     report_events();
   });
-  // CMD_SIM_RUN_UNTIL names the step by its stamp, which a scripted flight reads from our own
-  // messages, so it need not know the epoch.
   runtime::CommandIntake commands(svc.name(), &svc.health());
-  const auto run_until_stamp = [&](const msg::Command& cmd, std::string& reason) -> std::uint8_t {
-    const double stamp_ns = cmd.param[0];
-    if (stamp_ns >= 0.0 && stamp_ns < static_cast<double>(options.epoch_ns)) {
-      reason = "run-until stamp is before the simulation's start";
-      commands.count_bad_request(cmd, reason);
-      return msg::ACK_REJECTED;
-    }
-    const double t_s =
-        stamp_ns < 0.0 ? -1.0 : (stamp_ns - static_cast<double>(options.epoch_ns)) * 1e-9;
-    return driver.run_until(t_s, std::chrono::steady_clock::now(), reason);
-  };
   node.subscribe(bus::topics::command, [&](const msg::Command& cmd) {
     std::string reason;
     const auto judge = [&](const msg::Command& c, const char*& r) {
       const auto bad_requests = [&] { return hal.bad_requests() + driver.bad_requests(); };
       const std::uint64_t bad_before = bad_requests();
       const std::uint8_t result =
-          c.kind == msg::CMD_SIM_RUN_UNTIL ? run_until_stamp(c, reason) : hal.on_command(c, reason);
+          c.kind == msg::CMD_SIM_RUN_UNTIL
+              ? driver.run_until_stamp(c.param[0], std::chrono::steady_clock::now(), reason)
+              : hal.on_command(c, reason);
       if (bad_requests() != bad_before) commands.count_bad_request(c, reason);
       r = reason.c_str();
       return result;

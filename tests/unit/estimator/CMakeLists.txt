@@ -28,4 +28,5 @@ target_compile_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address -fn
 target_link_options(test_estimator_natnet_fuzz PRIVATE -fsanitize=address)
 omni_unit_test(test_estimator_natnet_decoder SOURCES natnet_decoder_test.cpp LIBS omni_estimator)
 omni_unit_test(test_estimator_ros2_pose SOURCES ros2_pose_test.cpp LIBS omni_estimator)
+omni_unit_test(test_estimator_datagram_queue SOURCES datagram_queue_test.cpp LIBS omni_estimator)
 omni_unit_test(test_estimator_config_file SOURCES estimator_config_file_test.cpp LIBS omni_estimator)

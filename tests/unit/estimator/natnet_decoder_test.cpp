@@ -39,12 +39,15 @@ TEST(NatNetDecoder, SelectsByNameStampsAtMidExposureAndConvertsToNed) {
   // Before the server info the clock rate is unknown, before the model defs the name is.
   EXPECT_FALSE(dec.handle(packet("mocapframe_packet_v3.bin"), kArrival, 3, &why).has_value());
   EXPECT_EQ(dec.counters().body_absent, 1u);
+  EXPECT_FALSE(dec.satisfied());
   EXPECT_FALSE(dec.handle(packet("modeldef_packet_v3.bin"), kArrival, 3).has_value());
   EXPECT_EQ(dec.selected_id(), 2);
+  EXPECT_FALSE(dec.satisfied()) << "the clock rate is still to be asked for";
   EXPECT_FALSE(dec.handle(packet("mocapframe_packet_v3.bin"), kArrival, 3, &why).has_value());
   EXPECT_EQ(dec.counters().unstamped, 1u) << why;
   EXPECT_FALSE(dec.handle(packet("serverinfo_packet_v3.bin"), kArrival, 3).has_value());
   EXPECT_EQ(dec.clock_hz(), 3312787u);
+  EXPECT_TRUE(dec.satisfied());
 
   const auto pose = dec.handle(packet("mocapframe_packet_v3.bin"), kArrival, 3);
   ASSERT_TRUE(pose.has_value());

@@ -37,12 +37,9 @@ TEST(Ros2Pose, AKnownEnuFluPoseBecomesTheExpectedNedFrdPose) {
 // rotation matrix is the identity, a level attitude from nothing.
 TEST(Ros2Pose, ANonUnitQuaternionStaysNonUnitAndIsRefused) {
   const auto checked = [](const Eigen::Quaterniond& q_enu) {
-    const Ros2Pose r = enu_flu_to_ned_frd(Eigen::Vector3d(1.0, 2.0, 0.5), q_enu);
-    msg::MocapPose pose{};
-    pose.position_ned_m = {r.position_ned_m.x(), r.position_ned_m.y(), r.position_ned_m.z()};
-    pose.attitude_wxyz = {r.attitude.w(), r.attitude.x(), r.attitude.y(), r.attitude.z()};
-    pose.mean_error_m = 0.0005;
-    pose.tracking_valid = true;
+    Ros2PoseIntake intake(200'000'000);
+    const msg::MocapPose pose =
+        intake.pose(Eigen::Vector3d(1.0, 2.0, 0.5), q_enu, 0, 0, {1'000'000'000, 5'000'000}, 7);
     return check_mocap(pose, InputLimits{});
   };
   EXPECT_EQ(checked(Eigen::Quaterniond::Identity()), nullptr);
@@ -70,6 +67,52 @@ TEST(Ros2Pose, StampsMoveFromTheRealtimeToTheMonotonicClock) {
   EXPECT_EQ(ros_stamp_to_monotonic_ns(1'699'999'999, 0, kRt, kMono, 200'000'000), kMono);
   EXPECT_EQ(ros_stamp_to_monotonic_ns(1'700'000'000, 2'000'000'000u, kRt, kMono, 200'000'000),
             kMono);
+}
+
+// What the estimator's ros2 source sends on, message by message: numbered, sourced, stamped on
+// the monotonic clock and in NED/FRD.
+TEST(Ros2Pose, TheIntakeNumbersStampsAndConvertsEachMessage) {
+  constexpr std::uint64_t kRt = 1'700'000'000'000'000'000ull;
+  constexpr std::uint64_t kMono = 50'000'000'000ull;
+  Ros2PoseIntake intake(200'000'000);
+  bool fallback = true;
+  const msg::MocapPose first =
+      intake.pose(Eigen::Vector3d(1.0, 2.0, 3.0), Eigen::Quaterniond::Identity(), 1'700'000'000, 0,
+                  {kRt + 4'000'000, kMono}, 42, &fallback);
+  EXPECT_FALSE(fallback);
+  EXPECT_EQ(first.hdr.stamp_ns, kMono - 4'000'000);
+  EXPECT_EQ(first.hdr.origin_ns, first.hdr.stamp_ns);
+  EXPECT_EQ(first.hdr.seq, 1u);
+  EXPECT_EQ(first.hdr.clock_id, 42u);
+  EXPECT_EQ(first.source, msg::MOCAP_SOURCE_ROS2);
+  EXPECT_TRUE(first.tracking_valid);
+  EXPECT_DOUBLE_EQ(first.position_ned_m[0], 2.0);
+  EXPECT_DOUBLE_EQ(first.position_ned_m[1], 1.0);
+  EXPECT_DOUBLE_EQ(first.position_ned_m[2], -3.0);
+  // Nose east: 90° about down.
+  EXPECT_NEAR(first.attitude_wxyz[0], std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(first.attitude_wxyz[3], std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(check_mocap(first, InputLimits{}), nullptr);
+  // A driver stamping 0 gets its arrival time, and the count goes on.
+  const msg::MocapPose second =
+      intake.pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0, 0,
+                  {kRt + 5'000'000, kMono + 1'000'000}, 42, &fallback);
+  EXPECT_TRUE(fallback);
+  EXPECT_EQ(second.hdr.stamp_ns, kMono + 1'000'000);
+  EXPECT_EQ(second.hdr.seq, 2u);
+}
+
+TEST(Ros2Pose, ArrivalClocksAreReadTogether) {
+  const ArrivalClocks a = ArrivalClocks::now();
+  const ArrivalClocks b = ArrivalClocks::now();
+  EXPECT_GT(a.realtime_ns, a.monotonic_ns);
+  EXPECT_GE(b.monotonic_ns, a.monotonic_ns);
+  // The offset between the clocks moves only by the read itself (and a step of the wall clock,
+  // which a test machine does not take within microseconds).
+  const auto offset = [](const ArrivalClocks& c) {
+    return static_cast<double>(c.realtime_ns) - static_cast<double>(c.monotonic_ns);
+  };
+  EXPECT_LT(std::abs(offset(a) - offset(b)), 1e6);
 }
 
 }  // namespace

@@ -367,5 +367,24 @@ TEST(SimDriver, RunUntilIsRefusedInRealTimeAndForNonsense) {
   EXPECT_EQ(ls.driver->bad_requests(), 2u) << "bad inputs, for the service to count";
 }
 
+TEST(SimDriver, ARunUntilStampIsTheStepOfThatStampAndOneBeforeTheStartIsABadRequest) {
+  Rig r(true);
+  std::string reason;
+  const double epoch = static_cast<double>(r.hal->epoch_ns());
+  ASSERT_EQ(r.driver->run_until_stamp(epoch + 3e6, r.t0, reason), msg::ACK_ACCEPTED) << reason;
+  for (int k = 0; k < 10; ++k) {
+    r.driver->on_actuator_command(r.answer_to(r.sink.imu_stamps.back()), r.t0);
+  }
+  EXPECT_EQ(r.driver->steps(), 3u);
+  EXPECT_TRUE(r.driver->paused());
+  EXPECT_EQ(r.driver->run_until_stamp(epoch - 1e6, r.t0, reason), msg::ACK_REJECTED);
+  EXPECT_NE(reason.find("before the simulation's start"), std::string::npos) << reason;
+  EXPECT_EQ(r.driver->run_until_stamp(std::nan(""), r.t0, reason), msg::ACK_REJECTED);
+  EXPECT_EQ(r.driver->bad_requests(), 2u);
+  EXPECT_TRUE(r.driver->paused()) << "a refused limit leaves the one in force";
+  ASSERT_EQ(r.driver->run_until_stamp(-1.0, r.t0, reason), msg::ACK_ACCEPTED);
+  EXPECT_FALSE(r.driver->paused());
+}
+
 }  // namespace
 }  // namespace omni::hal_sim

@@ -60,6 +60,18 @@ std::uint8_t SimDriver::run_until(double t_s, WallClock::time_point now, std::st
   return msg::ACK_ACCEPTED;
 }
 
+std::uint8_t SimDriver::run_until_stamp(double stamp_ns, WallClock::time_point now,
+                                        std::string& reason) {
+  const double epoch_ns = static_cast<double>(hal_.epoch_ns());
+  if (stamp_ns >= 0.0 && stamp_ns < epoch_ns) {
+    ++bad_requests_;
+    reason = "run-until stamp is before the simulation's start";
+    return msg::ACK_REJECTED;
+  }
+  // A NaN stamp passes both comparisons and is refused by run_until as not finite.
+  return run_until(stamp_ns < 0.0 ? -1.0 : (stamp_ns - epoch_ns) * 1e-9, now, reason);
+}
+
 void SimDriver::run_until_awaiting(WallClock::time_point now) {
   // Bounded, so a physics rate far above the imu rate cannot hold the thread forever.
   for (int i = 0; i < 100000; ++i) {

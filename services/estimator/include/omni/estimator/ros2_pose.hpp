@@ -19,6 +19,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "omni/msg/mocap_pose.hpp"
+
 namespace omni::estimator {
 
 struct Ros2Pose {
@@ -34,6 +36,30 @@ std::uint64_t ros_stamp_to_monotonic_ns(std::int32_t sec, std::uint32_t nanosec,
                                         std::uint64_t realtime_now_ns,
                                         std::uint64_t monotonic_now_ns, std::uint64_t max_age_ns,
                                         bool* used_arrival = nullptr);
+
+// Both clocks read at one arrival: the offset between them moves the driver's stamp.
+struct ArrivalClocks {
+  std::uint64_t realtime_ns = 0;
+  std::uint64_t monotonic_ns = 0;
+  static ArrivalClocks now();
+};
+
+// Turns each message of one driver into the mocap_pose the pipeline fuses, numbering them.
+class Ros2PoseIntake {
+ public:
+  explicit Ros2PoseIntake(std::uint64_t max_age_ns) : max_age_ns_(max_age_ns) {}
+
+  // The orientation goes to the pipeline's checks with the norm it came with; `used_arrival`
+  // as for ros_stamp_to_monotonic_ns.
+  msg::MocapPose pose(const Eigen::Vector3d& position_enu_m,
+                      const Eigen::Quaterniond& attitude_enu_flu, std::int32_t stamp_sec,
+                      std::uint32_t stamp_nanosec, ArrivalClocks arrival, std::uint32_t clock_id,
+                      bool* used_arrival = nullptr);
+
+ private:
+  std::uint64_t max_age_ns_;
+  std::uint64_t seq_ = 0;
+};
 
 }  // namespace omni::estimator
 

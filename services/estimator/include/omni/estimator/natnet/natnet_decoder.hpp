@@ -52,6 +52,8 @@ class NatNetDecoder {
   const DecoderCounters& counters() const { return counters_; }
   std::int32_t selected_id() const { return selected_id_; }
   std::uint64_t clock_hz() const { return clock_hz_; }
+  // The clock rate and the selected body are both known: nothing is left to ask Motive for.
+  bool satisfied() const { return clock_hz_ != 0 && selected_id_ >= 0; }
   Version version() const { return version_; }
   const std::optional<ServerInfo>& server() const { return server_; }
 

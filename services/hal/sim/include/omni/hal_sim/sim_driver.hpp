@@ -73,8 +73,12 @@ class SimDriver {
   // time lifts the limit. Resumes at once when the new limit is ahead. Returns a
   // CommandAck result, with the reason in `reason`.
   std::uint8_t run_until(double t_s, WallClock::time_point now, std::string& reason);
+  // The same limit named by the step's stamp (CMD_SIM_RUN_UNTIL's param 0, ns; negative lifts
+  // it): a scripted flight reads stamps from our own messages, so it need not know the epoch.
+  std::uint8_t run_until_stamp(double stamp_ns, WallClock::time_point now, std::string& reason);
   bool paused() const { return paused_; }
-  // Run-until times refused for what they asked (not finite, too far), not for the HAL's mode.
+  // Run-until times refused for what they asked (not finite, too far, before the start), not for
+  // the HAL's mode.
   std::uint64_t bad_requests() const { return bad_requests_; }
 
   bool awaiting() const { return pairing_.state() == StepPairing::State::kWaiting; }

@@ -102,6 +102,8 @@ class SimHal {
     options_.epoch_ns = wall_ns - (now_ns() - options_.epoch_ns);
   }
   double time_s() const { return core_.time_s(); }
+  // The stamp of sim time 0.
+  std::uint64_t epoch_ns() const { return options_.epoch_ns; }
   std::uint32_t clock_id() const { return options_.clock_id; }
   bool armed() const { return armed_; }
   bool fallback_engaged() const { return lander_.engaged(); }
