@@ -66,11 +66,15 @@ struct Fixture {
     advance(600 * kMs);
     link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_POSCTL), t, out);
   }
-  // Time passes with PX4 armed in position mode (a pilot flying it), its status at 10 Hz.
-  void fly_by_pilot(std::uint64_t dt_ns) {
+  // Time passes with PX4 armed in `nav` (position mode: a pilot flying it), its status every
+  // 10 ms, and unless the graph is dead its commands still coming as they were (a re-entry needs
+  // them fresh and armed at the warm-up's end).
+  void fly_by_pilot(std::uint64_t dt_ns, std::uint8_t nav = Status::NAVIGATION_STATE_POSCTL,
+                    bool graph_alive = true) {
     for (const std::uint64_t end = t + dt_ns; t < end;) {
-      advance(100 * kMs);
-      link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), t, out);
+      advance(10 * kMs);
+      if (graph_alive) link.on_actuator_command(t);
+      link.on_vehicle_status(status(true, nav), t, out);
     }
   }
   // Flown by the graph, taken over by the pilot, and a re-entry asked for (warming up).
@@ -379,11 +383,9 @@ TEST(OffboardLink, PilotTakeoverStopsSetpointsUntilExplicitReentry) {
   EXPECT_TRUE(f.link.offers_offboard());
   EXPECT_TRUE(f.link.heartbeat_due(f.t));
   EXPECT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_REJECTED) << "one re-entry at a time";
-  f.advance(1000 * kMs);
-  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.fly_by_pilot(1000 * kMs);
   EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE before PX4 heard the heartbeat 1 s";
-  f.advance(200 * kMs);
-  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_POSCTL), f.t, f.out);
+  f.fly_by_pilot(200 * kMs);
   ASSERT_EQ(f.out.commands.size(), 1u);
   EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
@@ -461,6 +463,141 @@ TEST(OffboardLink, WithThePilotFlyingTheHeartbeatWaitsForTheGraphsArm) {
   f.fly_by_pilot(1200 * kMs);
   ASSERT_EQ(f.out.commands.size(), 1u);
   EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+}
+
+// PX4 in offboard with no setpoints coming holds the last outputs it had. So a re-entry of an
+// airborne PX4 flies the graph's setpoints as soon as PX4 says offboard: after DO_SET_MODE, or
+// when the pilot switches back during the warm-up, not only once the arm's formality is answered.
+TEST(OffboardLink, AnAirborneReentryFliesFromTheMomentPx4IsInOffboard) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(300 * kMs);
+  EXPECT_FALSE(f.link.flying_allowed());
+  f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);  // the pilot's switch
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kStarting);
+  EXPECT_TRUE(f.link.flying_allowed()) << "PX4 in offboard, fed nothing, during the warm-up";
+  EXPECT_FALSE(f.link.stopped_setpoints_allowed());
+  EXPECT_TRUE(f.out.commands.empty());
+  f.fly_by_pilot(1000 * kMs, Status::NAVIGATION_STATE_OFFBOARD);  // the warm-up ends
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  EXPECT_TRUE(f.link.flying_allowed());
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED) << f.out.acks.back().reason.view();
+}
+
+// The pilot switches back to position mode before DO_SET_MODE: the setpoints stop again, and
+// the re-entry ends as a takeover rather than pulling PX4 into offboard against the pilot.
+TEST(OffboardLink, APilotWhoLeavesOffboardDuringAReentryKeepsTheVehicle) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+  EXPECT_TRUE(f.link.flying_allowed());
+  f.fly_by_pilot(20 * kMs);
+  EXPECT_FALSE(f.link.flying_allowed());
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
+  f.fly_by_pilot(1500 * kMs);
+  EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE after the pilot took PX4 back";
+  EXPECT_FALSE(f.link.offers_offboard());
+}
+
+// PX4 flies in offboard, the graph flying it, but the arm's ack is lost: taken as armed, not
+// landed by the fallback.
+TEST(OffboardLink, AnAirborneReentryWhoseArmAckIsLostIsTakenAsArmed) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(1200 * kMs);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.out.commands.clear();
+  f.fly_by_pilot(1200 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  EXPECT_TRUE(f.link.flying_allowed());
+  EXPECT_TRUE(f.out.commands.empty()) << "a fallback for a lost answer";
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED);
+}
+
+// The graph disarms during the warm-up: nothing would fly the airborne PX4 in offboard.
+TEST(OffboardLink, AGraphThatDisarmsDuringTheWarmUpEndsTheReentry) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(300 * kMs);
+  f.link.set_graph_armed(false);
+  f.fly_by_pilot(1000 * kMs);
+  EXPECT_TRUE(f.out.commands.empty()) << "DO_SET_MODE with the graph disarmed";
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kTakenOver);
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_REJECTED);
+  EXPECT_NE(f.out.acks.back().reason.view().find("disarmed or stale"), std::string::npos);
+}
+
+// Already flying when the arm's ack comes, the graph's deadline runs on from its last
+// command rather than starting again at the ack.
+TEST(OffboardLink, AnAirborneReentryKeepsTheGraphsDeadlineRunningThroughTheArmsAck) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(1200 * kMs);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+  const std::uint64_t last_command = f.t;
+  f.t += 40 * kMs;
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
+  ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  f.tick_at(last_command + 55 * kMs);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
+}
+
+// Flying, the graph is watched as in flight: dead, it gets the fallback within the deadline.
+TEST(OffboardLink, ADeadGraphDuringAnAirborneReentryGetsTheFallback) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+  ASSERT_TRUE(f.link.flying_allowed());
+  f.fly_by_pilot(70 * kMs, Status::NAVIGATION_STATE_OFFBOARD, false);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_NAV_LAND);
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED) << "the re-entry, overtaken";
+}
+
+// Killed in the air, PX4 still saying armed in offboard is not flying: a new arm is no
+// re-entry, and nothing flies before PX4 accepts it.
+TEST(OffboardLink, AnArmAfterAKillPx4RefusedIsNoReentry) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
+                f.out);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  f.graph_flying();
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_FALSE(f.link.flying_allowed());
+}
+
+// On the ground the arm is no formality: an armed status ahead of its ack flies nothing.
+TEST(OffboardLink, OnTheGroundAnArmedStatusAheadOfTheArmsAckFliesNothing) {
+  Fixture f;
+  f.ready();
+  f.graph_flying();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+  EXPECT_FALSE(f.link.flying_allowed());
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,
+                f.out);
+  EXPECT_TRUE(f.link.flying_allowed());
 }
 
 // A re-entry PX4 switched to offboard but would not arm has nothing to fly it: the fallback.

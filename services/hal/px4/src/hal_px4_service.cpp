@@ -597,8 +597,8 @@ msg::HalStatus HalPx4Service::status(std::uint64_t now_ns) const {
   s.missed_steps = missed_steps_;
   s.on_ground = !link_.px4_armed();
   s.failsafe = link_.hal_failsafe();
-  if (s.failsafe == msg::FAILSAFE_NONE && link_.phase() == OffboardLink::Phase::kActive &&
-      !s.link_ok) {
+  if (s.failsafe == msg::FAILSAFE_NONE &&
+      (link_.phase() == OffboardLink::Phase::kActive || link_.flying_allowed()) && !s.link_ok) {
     s.failsafe = msg::FAILSAFE_LINK_LOST;
   }
   s.battery_v = battery_.voltage_v();

@@ -141,8 +141,14 @@ bool OffboardLink::stopped_setpoints_allowed() const {
          !flying_allowed() && (!armed_ || stopped_by_graph_);
 }
 
+bool OffboardLink::graph_flies(std::uint64_t now_ns) const {
+  return graph_armed_ && !watchdog_.stale(now_ns);
+}
+
 bool OffboardLink::flying_allowed() const {
-  return phase_ == Phase::kActive && armed_ && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
+  const bool flying_phase =
+      phase_ == Phase::kActive || (phase_ == Phase::kStarting && airborne_start_);
+  return flying_phase && armed_ && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
 }
 
 std::uint8_t OffboardLink::hal_failsafe() const {
@@ -233,7 +239,13 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
   if (pending_ && pending_->step == Step::kWarmUp &&
       heartbeat_age_s(now_ns) * 1e9 >= static_cast<double>(config.warmup_ns)) {
     // The link or PX4's imu may have gone during the warm-up.
-    if (const std::string why = not_ready_but_warm_up(now_ns); !why.empty()) {
+    std::string why = not_ready_but_warm_up(now_ns);
+    // The graph was flying when the arm came; disarmed or silent since, it has nothing to fly the
+    // airborne PX4 with.
+    if (why.empty() && airborne_start_ && !graph_flies(now_ns)) {
+      why = "the graph's actuator_command went disarmed or stale during the warm-up";
+    }
+    if (!why.empty()) {
       finish(msg::ACK_REJECTED, why, out);
       abandon_start(now_ns, out, false);
     } else {
@@ -250,13 +262,21 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
                               config.warmup_ns * 1e-9, wait_ns * 1e-9)
                 : fmt::format("no VehicleCommandAck for command {} within {:.1f} s",
                               pending_->px4_command, config.ack_timeout_ns * 1e-9);
-    out.events.push_back(what);
     const bool starting = phase_ == Phase::kStarting;
     const bool arming = pending_->step == Step::kArm;
-    finish(msg::ACK_FAILED, what, out);
-    if (starting) abandon_start(now_ns, out, arming);
+    if (starting && !warming && flying_allowed()) {
+      // An airborne re-entry that PX4 already flies in offboard is done, answered or not: the
+      // arm is a formality to an armed PX4, and the fallback would land a vehicle the graph flies.
+      out.events.push_back(what + "; PX4 is armed in offboard: taken as armed");
+      phase_ = Phase::kActive;
+      finish(msg::ACK_ACCEPTED, "armed in PX4 offboard (PX4's answer was lost)", out);
+    } else {
+      out.events.push_back(what);
+      finish(msg::ACK_FAILED, what, out);
+      if (starting) abandon_start(now_ns, out, arming);
+    }
   }
-  if (phase_ == Phase::kActive && flying_allowed() && watchdog_.stale(now_ns)) {
+  if (flying_allowed() && watchdog_.stale(now_ns)) {
     enter_fallback(now_ns, out, "actuator_command stale");
   }
 }
@@ -306,6 +326,16 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
           "PX4 left offboard (nav_state {}{}): setpoints stopped, re-entry needs CMD_ARM",
           nav_state_, failsafe_ ? ", PX4 failsafe" : ", pilot"));
     }
+  } else if (phase_ == Phase::kStarting && airborne_start_ && seen_offboard_ && !offboard) {
+    // The pilot switched back to offboard and away again during the re-entry (or PX4 left it
+    // after DO_SET_MODE): the re-entry ends as a takeover, not with PX4 pulled into offboard
+    // against the pilot a moment later.
+    finish(msg::ACK_FAILED, "PX4 left offboard during the re-entry", out);
+    stop_offering(Phase::kTakenOver);
+    out.events.push_back(fmt::format(
+        "PX4 left offboard during the re-entry (nav_state {}): setpoints stopped, re-entry "
+        "needs CMD_ARM",
+        nav_state_));
   } else if ((phase_ == Phase::kTakenOver || phase_ == Phase::kFallback) && was_armed && !armed_) {
     out.events.push_back("PX4 disarmed after " + std::string(to_string(phase_)));
     phase_ = Phase::kReady;
@@ -340,10 +370,13 @@ void OffboardLink::on_ack(const px4_msgs::msg::dds_::VehicleCommandAck_& ack, st
         abandon_start(now_ns, out, true);
         return;
       }
+      // The graph has the deadline from now on to answer, unless it flies PX4 already (an
+      // airborne re-entry): then its deadline runs on.
+      if (!flying_allowed()) {
+        watchdog_.reset();
+        watchdog_.on_command(now_ns);
+      }
       phase_ = Phase::kActive;
-      // The graph has the deadline from now on to answer.
-      watchdog_.reset();
-      watchdog_.on_command(now_ns);
       out.events.push_back("armed in offboard");
       finish(msg::ACK_ACCEPTED, "armed in PX4 offboard", out);
       return;
@@ -406,7 +439,7 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // PX4 armed, flown by itself or a pilot: in offboard the graph's commands would fly it, and
       // a graph whose commands say disarmed (its controller refused this arm) would stop the
       // motors in the air.
-      if (armed_ && !(graph_armed_ && !watchdog_.stale(now_ns))) {
+      if (armed_ && !graph_flies(now_ns)) {
         reason =
             "PX4 is armed and flying, and the graph's actuator_command is disarmed or stale: "
             "nothing would fly it in offboard";
@@ -414,6 +447,8 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       }
       const bool reentry = needs_reentry();
       start_from_ = phase_;
+      // Killed or disarmed by the graph, PX4 still saying armed is not flying.
+      airborne_start_ = armed_ && !stopped_by_graph_;
       phase_ = Phase::kStarting;
       stopped_by_graph_ = false;
       seen_offboard_ = false;

@@ -53,7 +53,9 @@ struct LinkConfig {
 //           flying it): no heartbeat either, so PX4 soon stops offering offboard (COM_OF_LOSS_T)
 //           and a pilot cannot switch into a mode no setpoint comes for. The CMD_ARM of a
 //           re-entry runs the heartbeat's warm-up again before DO_SET_MODE, and returns to the
-//           phase it came from if PX4 refuses or the link goes meanwhile.
+//           phase it came from if PX4 refuses or the link goes meanwhile. A re-entry of an
+//           airborne PX4 flies the graph's setpoints from the moment PX4 says offboard, whoever
+//           switched it: PX4 otherwise holds the last outputs it had until the arm's ack.
 class OffboardLink {
  public:
   enum class Phase : std::uint8_t {
@@ -133,7 +135,8 @@ class OffboardLink {
   bool stopped_setpoints_allowed() const;
   // The offboard_control_mode heartbeat is offered (see the phases above).
   bool offers_offboard() const;
-  // Setpoints may carry thrust: we are active and PX4 says armed in offboard.
+  // Setpoints may carry thrust: PX4 says armed in offboard, and we are active or re-entering
+  // a PX4 that was armed when the re-entry began.
   bool flying_allowed() const;
   bool px4_armed() const { return armed_; }
   std::uint8_t nav_state() const { return nav_state_; }
@@ -173,6 +176,8 @@ class OffboardLink {
   bool held_off() const;
   // The heartbeat is stopped (taken over, fallen back, held off): an arm re-enters, warm-up first.
   bool needs_reentry() const;
+  // The graph's newest actuator_command is armed and within its deadline: it could fly PX4.
+  bool graph_flies(std::uint64_t now_ns) const;
   // A start that failed returns to the phase it began in; `offboard_accepted`: PX4 accepted
   // DO_SET_MODE, so an armed PX4 is in offboard with nothing to fly it (then: the fallback).
   void abandon_start(std::uint64_t now_ns, Outbox& out, bool offboard_accepted);
@@ -185,6 +190,9 @@ class OffboardLink {
   // A kill, a forced disarm or a disarm PX4 accepted: NaN motors even while PX4 still says armed,
   // until PX4 says disarmed.
   bool stopped_by_graph_ = false;
+  // The current start began with PX4 armed (a re-entry in the air): the graph flies it as soon as
+  // PX4 is in offboard, before the arm's formality is answered.
+  bool airborne_start_ = false;
   bool graph_armed_ = false;  // the newest actuator_command's `armed`
   bool plausible_ = false;
   bool sensors_fresh_ = false;
