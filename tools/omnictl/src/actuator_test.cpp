@@ -30,7 +30,7 @@ CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& 
     if (std::abs(value) > 90.0) throw std::invalid_argument("a servo VALUE is a tilt in degrees");
     value *= std::numbers::pi / 180.0;
   }
-  if (!(a.duration_s > 0.0 && a.duration_s <= kActuatorTestMaxDurationS)) {
+  if (!(a.duration_s > 0.0 && a.duration_s <= msg::kActuatorTestMaxDurationS)) {
     throw std::invalid_argument("--duration must be in (0, 3] s");
   }
   CommandRequest r;

@@ -4,11 +4,9 @@
 #include <cmath>
 #include <limits>
 
-namespace omni::hal_sim {
+#include "omni/msg/command_check.hpp"
 
-namespace {
-constexpr double kMaxDurationS = 3.0;  // PX4 caps its test there (handleCommandActuatorTest)
-}
+namespace omni::hal_sim {
 
 std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
                                                       std::size_t rotor_count,
@@ -26,7 +24,7 @@ std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
     return refuse(fmt::format("no rotor {} in the vehicle file", index));
   }
   if (kind != 0.0 && kind != 1.0) return refuse("kind must be 0 (motor) or 1 (servo)");
-  if (!std::isfinite(duration) || duration <= 0.0 || duration > kMaxDurationS) {
+  if (!std::isfinite(duration) || duration <= 0.0 || duration > msg::kActuatorTestMaxDurationS) {
     return refuse("duration must be in (0, 3] s");
   }
   if (kind == 0.0 && !(std::isfinite(value) && value >= 0.0 && value <= 1.0)) {

@@ -8,6 +8,10 @@
 
 namespace omni::msg {
 
+// CMD_ACTUATOR_TEST's longest run (param[3], s): PX4 caps its own test there
+// (Commander::handleCommandActuatorTest), and the simulated HAL holds to the same.
+inline constexpr double kActuatorTestMaxDurationS = 3.0;
+
 inline bool known_command_kind(std::uint8_t kind) {
   return kind >= CMD_ARM && kind <= CMD_SIM_RUN_UNTIL;
 }

@@ -22,11 +22,10 @@
 
 #include "omni/ctl/command_verbs.hpp"
 #include "omni/msg/command.hpp"
+#include "omni/msg/command_check.hpp"
 #include "omni/msg/health.hpp"
 
 namespace omni::ctl {
-
-inline constexpr double kActuatorTestMaxDurationS = 3.0;  // where PX4 caps its test
 
 struct ActuatorTestArgs {
   bool props_off = false;
