@@ -524,6 +524,75 @@ TEST(OffboardLink, AnAirborneReentryWhoseArmAckIsLostIsTakenAsArmed) {
   EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED);
 }
 
+// DO_SET_MODE's answer lost, PX4 says it is in offboard and the graph flies it: the arm, a
+// formality, need not be sent. Not on a link gone quiet: then the old status proves nothing.
+TEST(OffboardLink, AnAirborneReentryWhoseOffboardAckIsLostIsTakenAsArmedOnlyWithPx4Heard) {
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+    f.fly_by_pilot(1200 * kMs);
+    ASSERT_EQ(f.out.commands.size(), 1u);
+    f.out.commands.clear();
+    f.fly_by_pilot(1200 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+    EXPECT_TRUE(f.out.commands.empty());
+    ASSERT_FALSE(f.out.acks.empty());
+    EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED);
+  }
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+    f.fly_by_pilot(300 * kMs, Status::NAVIGATION_STATE_OFFBOARD);  // the pilot's switch
+    ASSERT_TRUE(f.link.flying_allowed());
+    // PX4 silent from here: its status, and with it the link, goes stale before DO_SET_MODE (sent
+    // at the warm-up's end) times out.
+    for (int i = 0; i < 190; ++i) {
+      f.advance(10 * kMs);
+      f.graph_flying();
+    }
+    ASSERT_FALSE(f.out.commands.empty());
+    EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
+    EXPECT_NE(f.link.phase(), OffboardLink::Phase::kActive);
+    ASSERT_FALSE(f.out.acks.empty());
+    EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
+  }
+}
+
+// A plain disarm while the graph flies a re-entry is PX4's to judge, as in flight: the setpoints
+// flow until PX4 accepts it, and no fallback Land is sent.
+TEST(OffboardLink, APlainDisarmDuringAFlyingReentryIsJudgedAsInFlight) {
+  Fixture f;
+  ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+  f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+  ASSERT_TRUE(f.link.flying_allowed());
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_TRUE(f.link.flying_allowed());
+  ASSERT_EQ(f.out.commands.size(), 1u);
+  EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
+                f.out);
+  EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+  EXPECT_TRUE(f.link.flying_allowed()) << "a refused disarm in the air changes nothing";
+}
+
+// A re-entry from the fallback reads PX4 only from statuses heard since its arm: the one from
+// before may say offboard though PX4 has gone on to land.
+TEST(OffboardLink, AReentryDoesNotFlyOnAStatusFromBeforeItsArm) {
+  Fixture f;
+  f.ready();
+  f.arm();
+  f.advance(60 * kMs);  // the graph falls silent: the fallback's Land
+  ASSERT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
+  f.link.on_ack(ack(Cmd::VEHICLE_CMD_NAV_LAND, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  f.graph_flying();
+  std::string reason;
+  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  EXPECT_FALSE(f.link.flying_allowed()) << "on the status from before the fallback";
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD, 2), f.t, f.out);
+  EXPECT_TRUE(f.link.flying_allowed());
+}
+
 // The graph disarms during the warm-up: nothing would fly the airborne PX4 in offboard.
 TEST(OffboardLink, AGraphThatDisarmsDuringTheWarmUpEndsTheReentry) {
   Fixture f;

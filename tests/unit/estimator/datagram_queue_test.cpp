@@ -12,8 +12,10 @@
 namespace omni::estimator::natnet {
 namespace {
 
+// A datagram whose every byte after its number is known from that number and its position.
 std::vector<std::uint8_t> numbered(std::uint32_t n, std::size_t size = 8) {
-  std::vector<std::uint8_t> d(size, static_cast<std::uint8_t>(n));
+  std::vector<std::uint8_t> d(size);
+  for (std::size_t i = 0; i < size; ++i) d[i] = static_cast<std::uint8_t>(n * 31 + i * 7);
   std::memcpy(d.data(), &n, sizeof n);
   return d;
 }
@@ -25,6 +27,7 @@ std::uint32_t number_of(std::span<const std::uint8_t> d) {
 }
 
 struct Drained {
+  std::vector<std::vector<std::uint8_t>> bytes;
   std::vector<std::uint32_t> numbers;
   std::vector<std::uint64_t> arrivals;
   std::vector<std::size_t> sizes;
@@ -33,6 +36,7 @@ struct Drained {
 Drained drain(DatagramQueue& q) {
   Drained out;
   q.drain([&](std::span<const std::uint8_t> d, std::uint64_t arrival_ns) {
+    out.bytes.emplace_back(d.begin(), d.end());
     out.numbers.push_back(number_of(d));
     out.arrivals.push_back(arrival_ns);
     out.sizes.push_back(d.size());
@@ -48,6 +52,9 @@ TEST(DatagramQueue, HandsOnDatagramsOldestFirstWithTheirArrivalAndLength) {
   EXPECT_EQ(d.numbers, (std::vector<std::uint32_t>{1, 2}));
   EXPECT_EQ(d.arrivals, (std::vector<std::uint64_t>{100, 200}));
   EXPECT_EQ(d.sizes, (std::vector<std::size_t>{8, 300}));
+  ASSERT_EQ(d.bytes.size(), 2u);
+  EXPECT_EQ(d.bytes[0], numbered(1, 8));
+  EXPECT_EQ(d.bytes[1], numbered(2, 300)) << "every byte, not only the first few";
   EXPECT_TRUE(drain(*q).numbers.empty()) << "a drained datagram is not handed on again";
   EXPECT_EQ(q->dropped(), 0u);
 }
@@ -72,7 +79,9 @@ TEST(DatagramQueue, ADatagramLongerThanASlotIsCutToIt) {
   const Drained d = drain(*q);
   ASSERT_EQ(d.sizes.size(), 1u);
   EXPECT_EQ(d.sizes[0], DatagramQueue::kMaxBytes);
-  EXPECT_EQ(d.numbers[0], 3u);
+  std::vector<std::uint8_t> head = numbered(3, DatagramQueue::kMaxBytes + 100);
+  head.resize(DatagramQueue::kMaxBytes);
+  EXPECT_EQ(d.bytes[0], head);
 }
 
 // The client's thread pushes while the executor drains: every datagram is handed on in order or

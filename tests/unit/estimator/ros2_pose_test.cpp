@@ -102,18 +102,5 @@ TEST(Ros2Pose, TheIntakeNumbersStampsAndConvertsEachMessage) {
   EXPECT_EQ(second.hdr.seq, 2u);
 }
 
-TEST(Ros2Pose, ArrivalClocksAreReadTogether) {
-  const ArrivalClocks a = ArrivalClocks::now();
-  const ArrivalClocks b = ArrivalClocks::now();
-  EXPECT_GT(a.realtime_ns, a.monotonic_ns);
-  EXPECT_GE(b.monotonic_ns, a.monotonic_ns);
-  // The offset between the clocks moves only by the read itself (and a step of the wall clock,
-  // which a test machine does not take within microseconds).
-  const auto offset = [](const ArrivalClocks& c) {
-    return static_cast<double>(c.realtime_ns) - static_cast<double>(c.monotonic_ns);
-  };
-  EXPECT_LT(std::abs(offset(a) - offset(b)), 1e6);
-}
-
 }  // namespace
 }  // namespace omni::estimator

@@ -1,5 +1,7 @@
 #include "omni/ctl/actuator_test.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -31,7 +33,8 @@ CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& 
     value *= std::numbers::pi / 180.0;
   }
   if (!(a.duration_s > 0.0 && a.duration_s <= msg::kActuatorTestMaxDurationS)) {
-    throw std::invalid_argument("--duration must be in (0, 3] s");
+    throw std::invalid_argument(
+        fmt::format("--duration must be in (0, {}] s", msg::kActuatorTestMaxDurationS));
   }
   CommandRequest r;
   r.primary = hal;

@@ -146,8 +146,10 @@ bool OffboardLink::graph_flies(std::uint64_t now_ns) const {
 }
 
 bool OffboardLink::flying_allowed() const {
+  // A start reads PX4's state only from statuses heard since its CMD_ARM: one from before may be
+  // an offboard PX4 has already left (for the fallback's Land, say).
   const bool flying_phase =
-      phase_ == Phase::kActive || (phase_ == Phase::kStarting && airborne_start_);
+      phase_ == Phase::kActive || (phase_ == Phase::kStarting && airborne_start_ && seen_offboard_);
   return flying_phase && armed_ && nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
 }
 
@@ -264,7 +266,7 @@ void OffboardLink::on_tick(std::uint64_t now_ns, Outbox& out) {
                               pending_->px4_command, config.ack_timeout_ns * 1e-9);
     const bool starting = phase_ == Phase::kStarting;
     const bool arming = pending_->step == Step::kArm;
-    if (starting && !warming && flying_allowed()) {
+    if (starting && !warming && flying_allowed() && link_ok(now_ns)) {
       // An airborne re-entry that PX4 already flies in offboard is done, answered or not: the
       // arm is a formality to an armed PX4, and the fallback would land a vehicle the graph flies.
       out.events.push_back(what + "; PX4 is armed in offboard: taken as armed");
@@ -486,6 +488,10 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       if (kill) {
         if (phase_ == Phase::kStarting || phase_ == Phase::kActive) phase_ = Phase::kReady;
         stopped_by_graph_ = true;
+      } else if (phase_ == Phase::kStarting && flying_allowed()) {
+        // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
+        // setpoints flowing until PX4 accepts it, not answered with the fallback's Land.
+        phase_ = Phase::kActive;
       } else if (phase_ == Phase::kStarting) {
         // Overtaken, the start ends as if it had failed; PX4 judges the disarm.
         abandon_start(now_ns, out, arming);

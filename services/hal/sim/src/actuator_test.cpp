@@ -25,7 +25,7 @@ std::optional<ActuatorTestRequest> read_actuator_test(const msg::Command& cmd,
   }
   if (kind != 0.0 && kind != 1.0) return refuse("kind must be 0 (motor) or 1 (servo)");
   if (!std::isfinite(duration) || duration <= 0.0 || duration > msg::kActuatorTestMaxDurationS) {
-    return refuse("duration must be in (0, 3] s");
+    return refuse(fmt::format("duration must be in (0, {}] s", msg::kActuatorTestMaxDurationS));
   }
   if (kind == 0.0 && !(std::isfinite(value) && value >= 0.0 && value <= 1.0)) {
     return refuse("motor value must be a thrust fraction in 0..1");

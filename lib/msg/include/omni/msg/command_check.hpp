@@ -9,7 +9,8 @@
 namespace omni::msg {
 
 // CMD_ACTUATOR_TEST's longest run (param[3], s): PX4 caps its own test there
-// (Commander::handleCommandActuatorTest), and the simulated HAL holds to the same.
+// (Commander::handleCommandActuatorTest), and every HAL (read_actuator_test) and omnictl hold to
+// the same.
 inline constexpr double kActuatorTestMaxDurationS = 3.0;
 
 inline bool known_command_kind(std::uint8_t kind) {

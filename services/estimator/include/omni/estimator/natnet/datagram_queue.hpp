@@ -3,7 +3,8 @@
 
 // Motive's datagrams cross from the NatNet client's thread to the executor through a small fixed
 // ring, allocated once. When the executor falls behind, the oldest are dropped and counted: a
-// newer pose supersedes them, and the receiving thread must never wait on the filter.
+// newer pose supersedes them. One drainer at a time: the executor's dispatch lock serialises its
+// source's callback, whichever thread runs it (inline dispatch may run it on the client's).
 
 #include <array>
 #include <cstddef>
