@@ -550,9 +550,10 @@ TEST(OffboardLink, AnAirborneReentryWhoseOffboardAckIsLostIsTakenAsArmedOnlyWith
       f.advance(10 * kMs);
       f.graph_flying();
     }
-    ASSERT_FALSE(f.out.commands.empty());
+    ASSERT_EQ(f.out.commands.size(), 2u);
     EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_DO_SET_MODE);
-    EXPECT_NE(f.link.phase(), OffboardLink::Phase::kActive);
+    EXPECT_EQ(f.out.commands[1].command, Cmd::VEHICLE_CMD_NAV_LAND) << "PX4 in offboard, unheard";
+    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kFallback);
     ASSERT_FALSE(f.out.acks.empty());
     EXPECT_EQ(f.out.acks.back().result, msg::ACK_FAILED);
   }
@@ -568,12 +569,46 @@ TEST(OffboardLink, APlainDisarmDuringAFlyingReentryIsJudgedAsInFlight) {
   std::string reason;
   ASSERT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_IN_PROGRESS) << reason;
   EXPECT_TRUE(f.link.flying_allowed());
+  ASSERT_FALSE(f.out.acks.empty());
+  EXPECT_EQ(f.out.acks.back().result, msg::ACK_ACCEPTED) << "the re-entry: the graph flies PX4";
   ASSERT_EQ(f.out.commands.size(), 1u);
   EXPECT_EQ(f.out.commands[0].command, Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM);
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_DENIED), f.t,
                 f.out);
   EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
   EXPECT_TRUE(f.link.flying_allowed()) << "a refused disarm in the air changes nothing";
+}
+
+// While PX4 answers the re-entry's arm, a plain disarm waits: both are command 400, and the arm's
+// ACCEPTED read as the disarm's would stop the motors in the air. A kill does not wait.
+TEST(OffboardLink, APlainDisarmWaitsForTheAnswerToAFlyingReentrysArm) {
+  const auto arm_answer_awaited = [](Fixture& f) {
+    ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
+    f.fly_by_pilot(1200 * kMs);
+    f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+    f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+    ASSERT_TRUE(f.link.flying_allowed());
+    f.out = {};
+  };
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(arm_answer_awaited(f));
+    std::string reason;
+    EXPECT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_REJECTED);
+    EXPECT_NE(reason.find("busy"), std::string::npos) << reason;
+    EXPECT_TRUE(f.out.commands.empty());
+    f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED),
+                  f.t, f.out);
+    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
+    EXPECT_FALSE(f.link.stopped_setpoints_allowed());
+  }
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(arm_answer_awaited(f));
+    std::string reason;
+    EXPECT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
+    EXPECT_TRUE(f.link.stopped_setpoints_allowed()) << "a kill stops the motors at once";
+  }
 }
 
 // A re-entry from the fallback reads PX4 only from statuses heard since its arm: the one from
@@ -651,6 +686,7 @@ TEST(OffboardLink, AnArmAfterAKillPx4RefusedIsNoReentry) {
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
   f.graph_flying();
   ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+  f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD, 2), f.t, f.out);
   EXPECT_FALSE(f.link.flying_allowed());
 }
 

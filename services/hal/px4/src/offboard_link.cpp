@@ -484,14 +484,24 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
       // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
       const bool arming = pending_ && pending_->step == Step::kArm;
-      finish(msg::ACK_FAILED, "overtaken by a disarm", out);
+      // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
+      // setpoints flowing until PX4 accepts it, not answered with the fallback's Land. Not while
+      // PX4 is answering the arm: its ack has the disarm's command number, and an ACCEPTED taken
+      // for the disarm's would stop the motors in the air. That answer takes milliseconds.
+      const bool flying_start = !kill && phase_ == Phase::kStarting && flying_allowed();
+      if (flying_start && arming) {
+        reason = "busy: PX4 is answering the re-entry's arm; a kill stops at once";
+        return msg::ACK_REJECTED;
+      }
+      if (flying_start) {
+        finish(msg::ACK_ACCEPTED, "flying in PX4 offboard", out);
+        phase_ = Phase::kActive;
+      } else {
+        finish(msg::ACK_FAILED, "overtaken by a disarm", out);
+      }
       if (kill) {
         if (phase_ == Phase::kStarting || phase_ == Phase::kActive) phase_ = Phase::kReady;
         stopped_by_graph_ = true;
-      } else if (phase_ == Phase::kStarting && flying_allowed()) {
-        // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
-        // setpoints flowing until PX4 accepts it, not answered with the fallback's Land.
-        phase_ = Phase::kActive;
       } else if (phase_ == Phase::kStarting) {
         // Overtaken, the start ends as if it had failed; PX4 judges the disarm.
         abandon_start(now_ns, out, arming);
