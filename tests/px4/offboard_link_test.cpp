@@ -579,32 +579,53 @@ TEST(OffboardLink, APlainDisarmDuringAFlyingReentryIsJudgedAsInFlight) {
   EXPECT_TRUE(f.link.flying_allowed()) << "a refused disarm in the air changes nothing";
 }
 
-// While PX4 answers the re-entry's arm, a plain disarm waits: both are command 400, and the arm's
-// ACCEPTED read as the disarm's would stop the motors in the air. A kill does not wait.
-TEST(OffboardLink, APlainDisarmWaitsForTheAnswerToAFlyingReentrysArm) {
-  const auto arm_answer_awaited = [](Fixture& f) {
+// While PX4 answers an arm, a plain disarm waits: both are command 400, and the arm's ACCEPTED
+// read as the disarm's would report the vehicle disarmed and, in the air, stop its motors. The
+// answer takes milliseconds. A kill does not wait.
+TEST(OffboardLink, APlainDisarmWaitsForPx4sAnswerToTheArm) {
+  const auto refused_then_armed = [](Fixture& f, const char* when) {
+    std::string reason;
+    f.out = {};
+    EXPECT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_REJECTED) << when;
+    EXPECT_NE(reason.find("busy"), std::string::npos) << when << ": " << reason;
+    EXPECT_TRUE(f.out.commands.empty()) << when;
+    EXPECT_TRUE(f.out.acks.empty()) << when << ": the arm is not answered for it";
+    f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED),
+                  f.t, f.out);
+    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive) << when;
+    f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+    EXPECT_TRUE(f.link.flying_allowed()) << when << ": armed, not stopped by a misread answer";
+  };
+  const auto reentry_arm_awaited = [](Fixture& f, bool offboard_heard) {
     ASSERT_NO_FATAL_FAILURE(f.taken_over_and_reentering());
     f.fly_by_pilot(1200 * kMs);
     f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
-    f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
-    ASSERT_TRUE(f.link.flying_allowed());
-    f.out = {};
+    if (offboard_heard) f.fly_by_pilot(20 * kMs, Status::NAVIGATION_STATE_OFFBOARD);
+    ASSERT_EQ(f.link.flying_allowed(), offboard_heard);
   };
   {
     Fixture f;
-    ASSERT_NO_FATAL_FAILURE(arm_answer_awaited(f));
-    std::string reason;
-    EXPECT_EQ(f.command(msg::CMD_DISARM, reason), msg::ACK_REJECTED);
-    EXPECT_NE(reason.find("busy"), std::string::npos) << reason;
-    EXPECT_TRUE(f.out.commands.empty());
-    f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED),
-                  f.t, f.out);
-    EXPECT_EQ(f.link.phase(), OffboardLink::Phase::kActive);
-    EXPECT_FALSE(f.link.stopped_setpoints_allowed());
+    ASSERT_NO_FATAL_FAILURE(reentry_arm_awaited(f, true));
+    refused_then_armed(f, "a flying re-entry");
   }
   {
     Fixture f;
-    ASSERT_NO_FATAL_FAILURE(arm_answer_awaited(f));
+    ASSERT_NO_FATAL_FAILURE(reentry_arm_awaited(f, false));
+    refused_then_armed(f, "a re-entry before PX4's offboard status");
+  }
+  {
+    Fixture f;
+    f.ready();
+    f.graph_flying();
+    std::string reason;
+    ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+    f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+    f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
+    refused_then_armed(f, "on the ground");
+  }
+  {
+    Fixture f;
+    ASSERT_NO_FATAL_FAILURE(reentry_arm_awaited(f, true));
     std::string reason;
     EXPECT_EQ(f.command(msg::CMD_KILL, reason), msg::ACK_IN_PROGRESS) << reason;
     EXPECT_TRUE(f.link.stopped_setpoints_allowed()) << "a kill stops the motors at once";

@@ -483,16 +483,18 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
       // gone quiet (a saturated or one-way link) is no reason to keep them running. A plain
       // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
       // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
-      const bool arming = pending_ && pending_->step == Step::kArm;
-      // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
-      // setpoints flowing until PX4 accepts it, not answered with the fallback's Land. Not while
-      // PX4 is answering the arm: its ack has the disarm's command number, and an ACCEPTED taken
-      // for the disarm's would stop the motors in the air. That answer takes milliseconds.
-      const bool flying_start = !kill && phase_ == Phase::kStarting && flying_allowed();
-      if (flying_start && arming) {
-        reason = "busy: PX4 is answering the re-entry's arm; a kill stops at once";
+      // PX4 answers an arm and a disarm under one command number (400): the arm's ACCEPTED taken
+      // for a plain disarm's would report the vehicle disarmed and, in the air, stop its motors.
+      // That answer takes milliseconds, so a plain disarm waits for it; a kill does not.
+      if (!kill && pending_ && pending_->step == Step::kArm) {
+        reason =
+            "busy: PX4 is answering the arm, under a disarm's command number; a kill stops "
+            "at once";
         return msg::ACK_REJECTED;
       }
+      // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
+      // setpoints flowing until PX4 accepts it, not answered with the fallback's Land.
+      const bool flying_start = !kill && phase_ == Phase::kStarting && flying_allowed();
       if (flying_start) {
         finish(msg::ACK_ACCEPTED, "flying in PX4 offboard", out);
         phase_ = Phase::kActive;
@@ -503,8 +505,9 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
         if (phase_ == Phase::kStarting || phase_ == Phase::kActive) phase_ = Phase::kReady;
         stopped_by_graph_ = true;
       } else if (phase_ == Phase::kStarting) {
-        // Overtaken, the start ends as if it had failed; PX4 judges the disarm.
-        abandon_start(now_ns, out, arming);
+        // Overtaken before PX4 accepted offboard (the arm's step waits, above), the start ends
+        // as if it had failed; PX4 judges the disarm.
+        abandon_start(now_ns, out, false);
       }
       send(cmd, true, Step::kDisarm,
            make(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, 0.f, kill ? kForceDisarm : 0.f), now_ns,
