@@ -89,6 +89,14 @@ struct Fixture {
     out.commands.clear();
     out.acks.clear();
   }
+  // On the ground, an arm whose DO_SET_MODE PX4 accepted: the arm itself awaits PX4's answer.
+  void ground_arm_awaited() {
+    ready();
+    graph_flying();
+    std::string reason;
+    ASSERT_EQ(command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
+    link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), t, out);
+  }
   // One tick of the caller's timer at `at`, however late it comes.
   void tick_at(std::uint64_t at) {
     t = at;
@@ -615,11 +623,7 @@ TEST(OffboardLink, APlainDisarmWaitsForPx4sAnswerToTheArm) {
   }
   {
     Fixture f;
-    f.ready();
-    f.graph_flying();
-    std::string reason;
-    ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
-    f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+    ASSERT_NO_FATAL_FAILURE(f.ground_arm_awaited());
     f.link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
     refused_then_armed(f, "on the ground");
   }
@@ -714,11 +718,7 @@ TEST(OffboardLink, AnArmAfterAKillPx4RefusedIsNoReentry) {
 // On the ground the arm is no formality: an armed status ahead of its ack flies nothing.
 TEST(OffboardLink, OnTheGroundAnArmedStatusAheadOfTheArmsAckFliesNothing) {
   Fixture f;
-  f.ready();
-  f.graph_flying();
-  std::string reason;
-  ASSERT_EQ(f.command(msg::CMD_ARM, reason), msg::ACK_IN_PROGRESS) << reason;
-  f.link.on_ack(ack(Cmd::VEHICLE_CMD_DO_SET_MODE, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t, f.out);
+  ASSERT_NO_FATAL_FAILURE(f.ground_arm_awaited());
   f.link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), f.t, f.out);
   EXPECT_FALSE(f.link.flying_allowed());
   f.link.on_ack(ack(Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM, AckC::VEHICLE_CMD_RESULT_ACCEPTED), f.t,

@@ -318,26 +318,20 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
     if (offboard) seen_offboard_ = true;
     if (armed_) seen_armed_ = true;
   }
-  if (phase_ == Phase::kActive) {
-    if (seen_armed_ && !armed_) {
-      phase_ = Phase::kReady;
-      out.events.push_back("PX4 disarmed");
-    } else if (seen_offboard_ && !offboard) {
-      stop_offering(Phase::kTakenOver);
-      out.events.push_back(fmt::format(
-          "PX4 left offboard (nav_state {}{}): setpoints stopped, re-entry needs CMD_ARM",
-          nav_state_, failsafe_ ? ", PX4 failsafe" : ", pilot"));
-    }
-  } else if (phase_ == Phase::kStarting && airborne_start_ && seen_offboard_ && !offboard) {
-    // The pilot switched back to offboard and away again during the re-entry (or PX4 left it
-    // after DO_SET_MODE): the re-entry ends as a takeover, not with PX4 pulled into offboard
+  const bool reentering = phase_ == Phase::kStarting && airborne_start_;
+  if (phase_ == Phase::kActive && seen_armed_ && !armed_) {
+    phase_ = Phase::kReady;
+    out.events.push_back("PX4 disarmed");
+  } else if ((phase_ == Phase::kActive || reentering) && seen_offboard_ && !offboard) {
+    // Also during an airborne re-entry (the pilot switched back to offboard and away again, or
+    // PX4 left it after DO_SET_MODE): it ends as a takeover, not with PX4 pulled into offboard
     // against the pilot a moment later.
-    finish(msg::ACK_FAILED, "PX4 left offboard during the re-entry", out);
+    if (reentering) finish(msg::ACK_FAILED, "PX4 left offboard during the re-entry", out);
     stop_offering(Phase::kTakenOver);
     out.events.push_back(fmt::format(
-        "PX4 left offboard during the re-entry (nav_state {}): setpoints stopped, re-entry "
-        "needs CMD_ARM",
-        nav_state_));
+        "PX4 left offboard{} (nav_state {}{}): setpoints stopped, re-entry needs CMD_ARM",
+        reentering ? " during the re-entry" : "", nav_state_,
+        failsafe_ ? ", PX4 failsafe" : ", pilot"));
   } else if ((phase_ == Phase::kTakenOver || phase_ == Phase::kFallback) && was_armed && !armed_) {
     out.events.push_back("PX4 disarmed after " + std::string(to_string(phase_)));
     phase_ = Phase::kReady;
@@ -472,26 +466,23 @@ std::uint8_t OffboardLink::on_command(const msg::Command& cmd, std::uint64_t now
     case msg::CMD_DISARM:
     case msg::CMD_KILL: {
       const bool kill = cmd.kind == msg::CMD_KILL || cmd.param[0] == kForceDisarm;
-      // A disarm already on its way (a kill, most likely) is not overtaken by a plain one, which
-      // would answer it FAILED though PX4 was sent it, and take its force away.
-      if (!kill && pending_ && pending_->step == Step::kDisarm) {
-        reason = "busy: a disarm already waits for PX4's answer";
+      // A plain disarm waits while PX4 answers an earlier 400, a disarm's command number. A
+      // disarm already on its way (a kill, most likely) is not overtaken, which would answer it
+      // FAILED though PX4 was sent it, and take its force away. An arm's ACCEPTED taken for the
+      // disarm's would report the vehicle disarmed and, in the air, stop its motors; that answer
+      // takes milliseconds.
+      if (!kill && pending_ && pending_->px4_command == Cmd::VEHICLE_CMD_COMPONENT_ARM_DISARM) {
+        reason = pending_->step == Step::kDisarm
+                     ? "busy: a disarm already waits for PX4's answer"
+                     : "busy: PX4 is answering the arm, under a disarm's command number; a kill "
+                       "stops at once";
         return msg::ACK_REJECTED;
       }
-      // Neither waits on anything: an arm still in its handshake is overtaken, and a kill stops
-      // the motors (NaN) at once and tells PX4, whether or not it is heard: a vehicle_status
-      // gone quiet (a saturated or one-way link) is no reason to keep them running. A plain
-      // disarm in flight is PX4's to judge (commander refuses it unless landed), so the graph's
-      // setpoints flow until PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
-      // PX4 answers an arm and a disarm under one command number (400): the arm's ACCEPTED taken
-      // for a plain disarm's would report the vehicle disarmed and, in the air, stop its motors.
-      // That answer takes milliseconds, so a plain disarm waits for it; a kill does not.
-      if (!kill && pending_ && pending_->step == Step::kArm) {
-        reason =
-            "busy: PX4 is answering the arm, under a disarm's command number; a kill stops "
-            "at once";
-        return msg::ACK_REJECTED;
-      }
+      // A kill does not wait: it stops the motors (NaN) at once and tells PX4, whether or not it
+      // is heard: a vehicle_status gone quiet (a saturated or one-way link) is no reason to keep
+      // them running. An arm still in its DO_SET_MODE step is overtaken. A plain disarm in flight
+      // is PX4's to judge (commander refuses it unless landed), so the graph's setpoints flow until
+      // PX4 accepts it: cut at once, a refused disarm would drop the vehicle.
       // The graph already flies this airborne re-entry: the disarm is judged as in flight, the
       // setpoints flowing until PX4 accepts it, not answered with the fallback's Land.
       const bool flying_start = !kill && phase_ == Phase::kStarting && flying_allowed();
