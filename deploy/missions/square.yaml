@@ -19,7 +19,8 @@
 #     attitude          optional  level | fixed | min_tilt, overrides the mission's
 #     attitude_rp_deg   with fixed: [roll, pitch] in degrees, within +-30 (yaw is yaw_deg)
 # Every waypoint must lie inside the geofence and below failsafe.max_altitude_m, else the mission is
-# refused with the waypoint named. After the last hold the vehicle holds there (mission_complete).
+# refused with the waypoint named; so must the vehicle where it starts the mission. After the last
+# hold the vehicle holds there (mission_complete).
 name: square
 frame: takeoff
 speed_max_m_s: 1.0

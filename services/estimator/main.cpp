@@ -96,6 +96,7 @@ void add_natnet_flags(CLI::App& app, NatNetFlags& f) {
       ->capture_default_str();
   app.add_option("--natnet-yaw-offset-deg", f.yaw_offset_deg,
                  "turn Motive's ground plane about down by this much")
+      ->check(omni::runtime::finite_range(-360.0, 360.0))
       ->capture_default_str();
   app.add_option("--natnet-clock-hz", f.clock_hz,
                  "server clock rate; 0 takes it from the server info")
@@ -155,8 +156,10 @@ int main(int argc, char** argv) {
     return std::make_shared<estimator::EstimatorPipeline>(config, lockstep);
   });
   if (!pipeline) return runtime::ServiceMain::kBadConfig;
-  if (mocap_source == "natnet" && lockstep) {
-    spdlog::error("--mocap-source natnet streams in real time; it cannot run in lockstep");
+  // Their poses are stamped on this computer's clock, never on the lockstep HAL's sim time.
+  if (mocap_source != "topic" && lockstep) {
+    spdlog::error("--mocap-source {} streams in real time; it cannot run in lockstep",
+                  mocap_source);
     return runtime::ServiceMain::kBadConfig;
   }
   using Ros2PoseTopic = decltype(bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(""));
@@ -224,7 +227,7 @@ int main(int argc, char** argv) {
             "CLOCK_REALTIME: its arrival time is taken",
             m.header.stamp.sec, m.header.stamp.nanosec, ros2_max_age_ms);
       }
-      est.on_mocap(pose, sink);
+      est.on_local_pose(pose, sink);
     });
   } else {
     queue = std::make_unique<estimator::natnet::DatagramQueue>();
@@ -238,7 +241,7 @@ int main(int argc, char** argv) {
           // before the clock rate is known, is not, and is only logged.
           if (decoder->counters().malformed != malformed) svc.health().count_rejected();
           if (pose) {
-            est.on_mocap(*pose, sink);
+            est.on_local_pose(*pose, sink);
           } else if (why != nullptr) {
             natnet_log.warn("natnet: {}", why);
           }

@@ -129,16 +129,67 @@ TEST(FlySquare, AllocatorsSwapLiveWithoutABump) {
   }
 }
 
+// deploy/graphs/sim.yaml with `edit` made to its text: a graph file of the user's own.
+std::string sim_graph_with(const std::string& name,
+                           const std::vector<std::pair<std::string, std::string>>& edits) {
+  std::string text;
+  if (std::FILE* in =
+          std::fopen((std::string(OMNI_SOURCE_DIR) + "/deploy/graphs/sim.yaml").c_str(), "r")) {
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
+    std::fclose(in);
+  }
+  for (const auto& [from, to] : edits) {
+    const auto at = text.find(from);
+    if (at == std::string::npos) ADD_FAILURE() << "sim.yaml has no '" << from << "'";
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  const std::string path = ::testing::TempDir() + "/" + name + ".yaml";
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  std::fwrite(text.data(), 1, text.size(), out);
+  std::fclose(out);
+  return path;
+}
+
+// The lines a service logged in the flight's launch.log, by the launcher's name prefix.
+std::string logged_by(const Flight& f, const std::string& service) {
+  std::string out;
+  if (std::FILE* in = std::fopen((f.dir + "/launch.log").c_str(), "r")) {
+    char line[2048];
+    while (std::fgets(line, sizeof line, in)) {
+      if (std::string(line).find("[" + service + "]") != std::string::npos) out += line;
+    }
+    std::fclose(in);
+  }
+  return out;
+}
+
+// --dds puts every process on one backend, whatever the file says; without it, the file's
+// backends hold service by service, and the report says which ran where.
 TEST(FlySquare, OnCycloneDdsAndOnAMixedGraph) {
   const Flight cyclone = fly("cyclone", {"--dds", "cyclonedds"});
   ASSERT_TRUE(cyclone.report) << explain(cyclone);
   EXPECT_TRUE(cyclone.report["completed"].as<bool>()) << explain(cyclone);
   EXPECT_LE(num(cyclone, "attitude", "max_abs_roll_deg"), 1.0);
-  const Flight mixed =
-      fly("mixed", {"--launch-arg=--arg", "--launch-arg=estimator=--dds=cyclonedds",
-                    "--launch-arg=--arg", "--launch-arg=allocator=--dds=cyclonedds"});
+  EXPECT_EQ(cyclone.report["dds"].as<std::string>(), "cyclonedds");
+  EXPECT_NE(logged_by(cyclone, "hal-sim").find("on cyclonedds"), std::string::npos)
+      << explain(cyclone);
+  const std::string graph = sim_graph_with(
+      "mixed", {{"binary: omni-estimator", "binary: omni-estimator\n    dds: cyclonedds"},
+                {"binary: omni-allocator", "binary: omni-allocator\n    dds: cyclonedds"}});
+  const Flight mixed = fly("mixed", {"--graph", graph});
   ASSERT_TRUE(mixed.report) << explain(mixed);
   EXPECT_TRUE(mixed.report["completed"].as<bool>()) << explain(mixed);
+  EXPECT_EQ(mixed.report["dds"].as<std::string>(), "mixed");
+  EXPECT_EQ(mixed.report["dds_by_service"]["estimator"].as<std::string>(), "cyclonedds");
+  EXPECT_EQ(mixed.report["dds_by_service"]["controller"].as<std::string>(), "fastdds");
+  for (const char* s : {"estimator", "allocator"}) {
+    EXPECT_NE(logged_by(mixed, s).find("on cyclonedds"), std::string::npos) << s << explain(mixed);
+  }
+  for (const char* s : {"controller", "hal-sim"}) {
+    EXPECT_NE(logged_by(mixed, s).find("on fastdds"), std::string::npos) << s << explain(mixed);
+  }
 }
 
 // DESIGN.md §5 through every process: omni-fly pauses the lockstep HAL wherever it sends a
@@ -166,10 +217,24 @@ TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
   EXPECT_GT(num(a, "tracking", "samples"), 5000);
 }
 
-// Ctrl-C, or a supervisor's SIGTERM, in the middle of a flight: the graph goes down, every topic's
-// recording is flushed whole, and the report says why the flight did not complete.
-TEST(FlySquare, AnInterruptedFlightKeepsItsRecordingAndSaysWhy) {
-  const std::string dir = ::testing::TempDir() + "/fly-interrupted";
+std::string read_text(const std::string& path) {
+  std::string text;
+  if (std::FILE* in = std::fopen(path.c_str(), "r")) {
+    char buf[65536];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
+    std::fclose(in);
+  }
+  return text;
+}
+
+// Ctrl-C, a supervisor's SIGTERM or a hangup (the SSH session gone) in the middle of a flight: the
+// graph goes down, every topic's recording is flushed whole, and the report says why the flight
+// did not complete. What was recorded is on disk as the flight goes, so even a second signal
+// during the graph's stop, or SIGKILL, loses at most the last second.
+void interrupt_a_flight(int signo, const char* name) {
+  SCOPED_TRACE(name);
+  const std::string dir = ::testing::TempDir() + "/fly-interrupted-" + name;
   std::filesystem::remove_all(dir);
   Process fly({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out", dir, "--no-plots",
                "--timeout-s", "400"});
@@ -179,29 +244,43 @@ TEST(FlySquare, AnInterruptedFlightKeepsItsRecordingAndSaysWhy) {
     std::this_thread::sleep_for(100ms);
   }
   ASSERT_NE(fly.output().find("graph up"), std::string::npos) << fly.output();
-  std::this_thread::sleep_for(2s);  // arming, taking off
-  fly.signal(SIGINT);
+  std::this_thread::sleep_for(3s);  // arming, taking off
+  ASSERT_TRUE(fly.running()) << fly.output();
+  for (const char* topic : {"ground_truth", "health", "command", "clock"}) {
+    const std::string text = read_text(dir + "/" + topic + ".csv");
+    EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1)
+        << topic << ": on disk while omni-fly still flies";
+  }
+  fly.signal(signo);
   const auto code = fly.wait(90s);
   ASSERT_TRUE(code) << fly.output();
-  EXPECT_EQ(*code, 128 + SIGINT) << fly.output();
+  EXPECT_EQ(*code, 128 + signo) << fly.output();
   const YAML::Node report = YAML::LoadFile(dir + "/report.json");
   EXPECT_FALSE(report["completed"].as<bool>());
-  EXPECT_NE(report["failure"].as<std::string>().find("interrupted by signal 2"), std::string::npos)
+  const std::string why =
+      "interrupted by signal " + std::to_string(signo) + " (" + std::string(name) + ")";
+  EXPECT_NE(report["failure"].as<std::string>().find(why), std::string::npos)
       << report["failure"].as<std::string>();
-  for (const char* topic : {"ground_truth", "imu", "actuator_command", "hal_status", "health"}) {
-    std::string text;
-    if (std::FILE* in = std::fopen((dir + "/" + topic + ".csv").c_str(), "r")) {
-      char buf[65536];
-      std::size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) text.append(buf, n);
-      std::fclose(in);
-    }
+  for (const char* topic : {"ground_truth", "imu", "actuator_command", "hal_status", "health",
+                            "command", "command_ack", "clock"}) {
+    const std::string text = read_text(dir + "/" + topic + ".csv");
     const auto rows = std::count(text.begin(), text.end(), '\n');
     EXPECT_GT(rows, 1) << topic << ": a header and rows";
     EXPECT_TRUE(!text.empty() && text.back() == '\n') << topic << ": no row cut short";
   }
+  // No one sends an external reference in this flight: its file is there, a header alone.
+  const std::string external = read_text(dir + "/trajectory_setpoint.csv");
+  EXPECT_EQ(std::count(external.begin(), external.end(), '\n'), 1) << external;
   EXPECT_TRUE(std::filesystem::exists(dir + "/launch.log"));
   EXPECT_TRUE(fly.group_gone());
+}
+
+TEST(FlySquare, AnInterruptedFlightKeepsItsRecordingAndSaysWhy) {
+  interrupt_a_flight(SIGINT, "SIGINT");
+}
+
+TEST(FlySquare, AHangupEndsAFlightAsCtrlCDoes) {
+  interrupt_a_flight(SIGHUP, "SIGHUP");
 }
 
 // The mission's path travels in a command's text (128 characters): a longer one would reach the

@@ -39,6 +39,32 @@ TEST(ServiceFlags, ANatNetVersionTheDecoderCannotReadIsRejectedNamingTheFlag) {
   }
 }
 
+// A turn of NaN would rotate every pose into NaN, each then refused: the filter would never start.
+TEST(ServiceFlags, ANatNetYawOffsetThatIsNotANumberIsRejectedNamingTheFlag) {
+  for (const char* offset : {"nan", "inf", "720"}) {
+    const RunResult r = run({kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1",
+                             "--natnet-yaw-offset-deg", offset},
+                            10s);
+    ASSERT_TRUE(r.exit_code.has_value()) << offset;
+    EXPECT_EQ(*r.exit_code, 2) << offset << "\n" << r.output;
+    EXPECT_NE(r.output.find("--natnet-yaw-offset-deg"), std::string::npos) << r.output;
+  }
+}
+
+// Motive's and a ROS 2 node's poses are stamped on this computer's clock, never on a lockstep
+// HAL's sim time: every one would be refused, and the estimator hold the imus waiting for them.
+TEST(ServiceFlags, AMocapSourceInRealTimeIsRefusedInLockstep) {
+  for (const char* source : {"natnet", "ros2"}) {
+    const RunResult r = run({kEstimator, "--domain", std::to_string(test_domain()), "--qos-profile",
+                             "lockstep", "--mocap-source", source, "--natnet-rigid-body-id", "1"},
+                            20s);
+    ASSERT_TRUE(r.exit_code.has_value()) << source;
+    EXPECT_EQ(*r.exit_code, 2) << source << "\n" << r.output;
+    EXPECT_NE(r.output.find(std::string("--mocap-source ") + source), std::string::npos)
+        << r.output;
+  }
+}
+
 TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {
   const RunResult r = run({kEstimator}, 10s, {{"OMNI_DOMAIN", "banana"}});
   ASSERT_TRUE(r.exit_code.has_value());

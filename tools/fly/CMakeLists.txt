@@ -2,7 +2,7 @@
 add_library(omni_fly STATIC
   src/flight_metrics.cpp
   src/fly_session.cpp
-  src/hal_roles.cpp
+  src/graph_roles.cpp
   src/interrupt.cpp
   src/mission_watch.cpp
   src/plots.cpp

@@ -56,9 +56,9 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", o.scenario, "Scenario file for the simulated HAL")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", o.seed, "Seed of the simulation")->capture_default_str();
-  app.add_option("--dds", o.dds, "DDS backend of every process")
-      ->check(CLI::IsMember({"fastdds", "cyclonedds"}))
-      ->capture_default_str();
+  app.add_option("--dds", o.dds,
+                 "DDS backend of every process (default: the graph file's, service by service)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", o.domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();

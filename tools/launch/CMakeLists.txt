@@ -7,6 +7,7 @@ add_library(omni_launch_spec STATIC
   src/restart_tracker.cpp
   src/line_prefixer.cpp
   src/overrides.cpp
+  src/stop_budget.cpp
   src/binary_search.cpp)
 target_include_directories(omni_launch_spec PUBLIC include)
 target_link_libraries(omni_launch_spec PUBLIC yaml-cpp PRIVATE omni_model)

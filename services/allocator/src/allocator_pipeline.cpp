@@ -89,6 +89,15 @@ std::uint8_t AllocatorPipeline::request_swap(std::string_view name, const char*&
 
 void AllocatorPipeline::begin_blend_to(int index, bool rotors_running) {
   if (index == active_) return;
+  // Back to the allocator a blend is leaving: the same blend, run backwards from the weight it
+  // had reached, with both answers still live. Its allocator was run every step of the blend,
+  // so it is not reset.
+  if (blending_ && rotors_running && index == previous_) {
+    const std::uint64_t elapsed = std::min(last_stamp_ns_ - blend_start_ns_, blend_window_ns_);
+    std::swap(previous_, active_);
+    blend_start_ns_ = last_stamp_ns_ - (blend_window_ns_ - elapsed);
+    return;
+  }
   previous_ = active_;
   active_ = index;
   allocators_[static_cast<std::size_t>(active_)]->reset();
@@ -125,17 +134,22 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   out_.command.hdr = hdr;
   out_.status.hdr = hdr;
 
-  if (order_.started() && w.hdr.clock_id != clock_id_) {
-    // A new time base (DESIGN §2): start the stream over instead of rejecting it.
-    order_.restart();
-    blending_ = false;
-    for (auto& a : allocators_) a->reset();
-  }
+  const bool new_clock = order_.started() && w.hdr.clock_id != clock_id_;
   const char* reason = check_.reason_to_reject(w);
-  if (!reason) reason = msg::stamp_reason(order_.judge(w.hdr.stamp_ns), "stamp_ns went back");
+  // A new time base is a HAL swapped while disarmed (DESIGN.md §2). From rotors running to
+  // rotors running it is a second writer: refused, and nothing of the stream is started over.
+  if (!reason && new_clock && last_armed_ && w.armed)
+    reason = "clock_id changed while armed (a HAL is swapped disarmed)";
+  if (!reason && !new_clock)
+    reason = msg::stamp_reason(order_.judge(w.hdr.stamp_ns), "stamp_ns went back");
   if (reason) {
     answer_rejected(reason);
     return out_;
+  }
+  if (new_clock) {
+    order_.restart();
+    blending_ = false;
+    for (auto& a : allocators_) a->reset();
   }
   order_.take(w.hdr.stamp_ns);
   rejected_in_a_row_ = 0;
@@ -158,7 +172,12 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   }
   if (const char* why = allocators_[static_cast<std::size_t>(active_)]->refuses_mode(last_mode_)) {
     out_.fell_back_because = why;
-    begin_blend_to(index_of(kFallbackAllocator), last_armed_);
+    // During a blend the command in force is mostly the allocator being blended out: back to it
+    // if it flies this mode, the blend running back from where it stood. A blend from the
+    // active allocator's answer alone would start from one that never flew.
+    const bool back =
+        blending_ && !allocators_[static_cast<std::size_t>(previous_)]->refuses_mode(last_mode_);
+    begin_blend_to(back ? previous_ : index_of(kFallbackAllocator), last_armed_);
   }
 
   const model::WrenchVector demand = demand_of(w);
@@ -208,9 +227,10 @@ void AllocatorPipeline::forget_good_answer() {
 }
 
 void AllocatorPipeline::blend(std::uint64_t stamp_ns) {
-  const double alpha = std::clamp(
-      static_cast<double>(stamp_ns - blend_start_ns_) / static_cast<double>(blend_window_ns_), 0.0,
-      1.0);
+  // Signed: a blend run back (begin_blend_to) may start before the stream's first stamp.
+  const auto since = static_cast<std::int64_t>(stamp_ns - blend_start_ns_);
+  const double alpha =
+      std::clamp(static_cast<double>(since) / static_cast<double>(blend_window_ns_), 0.0, 1.0);
   if (alpha >= 1.0) blending_ = false;
   for (int i = 0; i < model_.rotor_count(); ++i) {
     const auto k = static_cast<std::size_t>(i);

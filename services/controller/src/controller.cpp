@@ -423,8 +423,14 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   out_.has_reference = false;
   out_.status_due = false;
   msg::WrenchSetpoint& w = out_.wrench;
-  const bool new_stream = !have_state_ || s.hdr.clock_id != last_hdr_.clock_id;
+  const bool new_clock = have_state_ && s.hdr.clock_id != last_hdr_.clock_id;
+  const bool new_stream = !have_state_ || new_clock;
   const char* bad = check_state(s);
+  // A new time base is a HAL swapped while disarmed (DESIGN.md §2). Armed, a state on another
+  // clock is a second writer, whose states would otherwise be flown interleaved with the
+  // first's, unjudged; a HAL that restarted says so, disarmed, on hal_status first.
+  if (!bad && new_clock && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED)
+    bad = "clock_id changed while armed (a HAL is swapped disarmed)";
   if (!bad && !new_stream)
     bad = msg::stamp_reason(order_.judge(s.hdr.stamp_ns), "stamp not increasing");
   if (bad) {
@@ -480,6 +486,14 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
       set_mode(msg::FLIGHT_DISARMED, "the HAL did not arm the motors");
   }
   evaluate_failsafes(s);
+  // A take-off asked before the HAL has armed the motors (hal-px4 takes up to 2 s) waits for
+  // them: the reference stays at the take-off point and the integrators at zero, so the motors
+  // start on a hover demand, not on a climb wound up against rotors that were not turning. Only
+  // a HAL heard saying so: a silent one may be flying, and its silence is the failsafe's.
+  if (mode_ == msg::FLIGHT_TAKEOFF && !hal_armed_since_arm_ && hal_fresh() && !hal_.armed) {
+    phase_start_s_ = now_s_;
+    cascade_.reset();
+  }
   update_reference();
 
   w.hdr = msg::answering(s.hdr, ++wrench_seq_);
@@ -745,6 +759,11 @@ std::uint8_t Controller::start_mission(const msg::Command& cmd, const char*& rea
     return reject_request(reason_buf_.c_str(), reason);
   }
   model::Geofence fence = m.geofence ? intersect(vehicle_fence_, *m.geofence) : vehicle_fence_;
+  // The flight starts where the vehicle is: a fence that leaves it out would be breached at the
+  // first state, and the mission acknowledged would become the failsafe's landing.
+  if (!fence.contains(hold_position_) || !fence.contains(est_.position_ned_m)) {
+    return reject_request("the vehicle is outside the mission's geofence", reason);
+  }
   MissionTrack track(m, hold_position_, hold_yaw_, takeoff_point_);
   for (std::size_t i = 0; i < track.waypoint_count(); ++i) {
     const Eigen::Vector3d& p = track.target(i);
@@ -786,7 +805,9 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
       return msg::ACK_ACCEPTED;
     }
     case msg::CMD_DISARM: {
-      const bool landed_now = mode_ == msg::FLIGHT_LAND && hal_heard_ && hal_.on_ground;
+      // The HAL's word only while it is heard, as for a touchdown: a status gone silent may still
+      // say "on the ground" from before the take-off, and this landing be its failsafe's.
+      const bool landed_now = mode_ == msg::FLIGHT_LAND && hal_fresh() && hal_.on_ground;
       if (mode_ == msg::FLIGHT_DISARMED) {
         reason = "already disarmed";
         return msg::ACK_ACCEPTED;

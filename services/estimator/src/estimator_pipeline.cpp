@@ -163,6 +163,15 @@ void EstimatorPipeline::on_mocap(const msg::MocapPose& pose, PipelineSink& sink)
   take_mocap(pose, sink);
 }
 
+void EstimatorPipeline::on_local_pose(msg::MocapPose pose, PipelineSink& sink) {
+  if (!have_clock_) {
+    ++counters_.local_before_imu;
+    return;
+  }
+  pose.hdr.clock_id = clock_id_;
+  on_mocap(pose, sink);
+}
+
 void EstimatorPipeline::take_mocap(const msg::MocapPose& pose, PipelineSink& sink) {
   // The imu names the pose by seq whatever its content, so a refused pose still counts as
   // arrived; otherwise its imu would wait for ever.

@@ -226,8 +226,9 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
         rejected_in_row_ > 0 &&
         (pose.position_ned_m - rejected_last_.position_ned_m).norm() <= config_.reset_agreement_m;
     rejected_in_row_ = same_jump ? rejected_in_row_ + 1 : 1;
+    if (rejected_in_row_ == 1) rejected_first_ = pose;
     rejected_last_ = pose;
-    if (rejected_in_row_ >= config_.reset_after_rejections) anchor(s, pose);
+    if (rejected_in_row_ >= config_.reset_after_rejections) anchor(s, pose, &rejected_first_);
     return;
   }
   apply_pose(s, innovation, config_.mocap);
@@ -236,13 +237,18 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
   rejected_in_row_ = 0;
 }
 
-void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose) {
+void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from) {
   using namespace block;
   // Velocity and biases stay (they were not what jumped); their trust, and every correlation
-  // with the old position and attitude, goes.
+  // with the old position and attitude, goes. After a gated run the poses themselves say how
+  // fast the vehicle goes: the coasted velocity may be what gated them.
   const FilterState fresh = initial_state(pose);
   s.x.position_ned_m = pose.position_ned_m;
   s.x.attitude = pose.attitude.normalized();
+  if (run_from && pose.stamp_ns > run_from->stamp_ns) {
+    s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) /
+                           seconds_between(run_from->stamp_ns, pose.stamp_ns);
+  }
   const Eigen::Matrix<double, 6, 6> biases = s.P.bottomRightCorner<6, 6>();
   s.P = fresh.P;
   s.P.bottomRightCorner<6, 6>() = biases;

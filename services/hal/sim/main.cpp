@@ -28,8 +28,7 @@ struct BusSink : hal_sim::SimDriver::Sink {
   bus::Publisher<msg::ActuatorFeedback> feedback;
   bus::Publisher<msg::GroundTruth> truth;
   bus::Publisher<msg::SimClock> clock;
-  // hal_status every 100 ms of sim time as well as of wall time: a lockstep run many times
-  // faster than real time must not look stale to consumers judging by data time.
+  // hal_status on sim time as well as wall time (SimHal::Outputs::status_due).
   std::function<void()> every_tenth_s;
   hal_sim::ImuPublications imu_sent;
 
@@ -43,7 +42,7 @@ struct BusSink : hal_sim::SimDriver::Sink {
   void publish(const hal_sim::SimHal::Outputs& out) override {
     // Status before the step's sensors: a consumer then sees it before anything computed
     // from them, in every run alike.
-    if (every_tenth_s && out.clock.sim_time_ns % 100'000'000 == 0) every_tenth_s();
+    if (every_tenth_s && out.status_due) every_tenth_s();
     // Mocap first: lockstep consumers wait for the pose the imu names, and the earlier it is
     // on the wire the shorter that wait.
     for (std::uint32_t i = 0; i < out.mocap_count; ++i) mocap.write(out.mocap[i]);

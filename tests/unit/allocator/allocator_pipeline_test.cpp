@@ -238,6 +238,84 @@ TEST(AllocatorPipeline, ASwapOvertakenByAModeItsAllocatorRefusesIsDroppedWithout
   }
 }
 
+// A swap still blending when the mode changes to one the new allocator refuses: the blend runs
+// back to the allocator it was leaving, from the weight it had reached. Falling back from the new
+// allocator's own answer, a command that never flew, jumped by most of the difference at once.
+TEST(AllocatorPipeline, AModeTheNewAllocatorRefusesDuringABlendRunsTheBlendBack) {
+  // Leaving the pseudo-inverse (the fallback itself) and leaving the constrained allocator (the
+  // fallback would be a third one, blended in from conventional's answer).
+  for (const char* from : {"pseudo_inverse", "constrained"}) {
+    SCOPED_TRACE(from);
+    const double window_s = 0.05;
+    const std::uint64_t period_ns = 4'000'000;
+    AllocatorPipeline alloc(testing::x500(), {.allocator = from, .blend_window_s = window_s});
+    model::WrenchVector v = hover(alloc.model());
+    v(kTauZ) = 0.3;
+    std::uint64_t k = 0;
+    msg::ActuatorCommand last{};
+    for (int n = 0; n < 5; ++n)
+      last = alloc.on_wrench(wrench_msg(v, ++k, period_ns, msg::CONTROL_MODE_CONVENTIONAL)).command;
+    const msg::ActuatorCommand first = last;
+    AllocatorPipeline reference(testing::x500(), {.allocator = "conventional"});
+    const msg::ActuatorCommand conv =
+        reference.on_wrench(wrench_msg(v, 1, period_ns, msg::CONTROL_MODE_CONVENTIONAL)).command;
+    double largest = 0.0;
+    for (int i = 0; i < 4; ++i)
+      largest = std::max(largest, std::abs(first.tilt_rad[i] - conv.tilt_rad[i]));
+    ASSERT_GT(largest, 0.01) << "the allocators agree; the test would prove nothing";
+
+    const char* reason = "";
+    ASSERT_EQ(alloc.request_swap("conventional", reason), msg::ACK_ACCEPTED) << reason;
+    const double steps_in_window = window_s * 1e9 / static_cast<double>(period_ns);
+    for (int n = 0; n < 30; ++n) {
+      // Two blended steps towards conventional, then the controller switches to omni.
+      const std::uint8_t mode = n < 2 ? msg::CONTROL_MODE_CONVENTIONAL : msg::CONTROL_MODE_OMNI;
+      const auto& out = alloc.on_wrench(wrench_msg(v, ++k, period_ns, mode));
+      if (n == 2) {
+        EXPECT_NE(out.fell_back_because, nullptr);
+      }
+      expect_within_limits(alloc, out.command);
+      for (int i = 0; i < 4; ++i) {
+        const double bound_t = std::abs(conv.thrust_n[i] - first.thrust_n[i]) / steps_in_window;
+        const double bound_b = std::abs(conv.tilt_rad[i] - first.tilt_rad[i]) / steps_in_window;
+        EXPECT_LE(std::abs(out.command.thrust_n[i] - last.thrust_n[i]), bound_t + 1e-9) << n;
+        EXPECT_LE(std::abs(out.command.tilt_rad[i] - last.tilt_rad[i]), bound_b + 1e-9) << n;
+      }
+      last = out.command;
+    }
+    EXPECT_EQ(last.allocator, from);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(last.thrust_n[i], first.thrust_n[i], 1e-9);
+      EXPECT_NEAR(last.tilt_rad[i], first.tilt_rad[i], 1e-9);
+    }
+  }
+}
+
+// A new time base is a HAL swapped while disarmed. Rotors running, a wrench on another clock is a
+// second writer: refused, and the blend under way goes on untouched.
+TEST(AllocatorPipeline, ArmedAWrenchOnAnotherClockIsRefusedAndRestartsNothing) {
+  AllocatorPipeline alloc(testing::x500(), {.allocator = "pseudo_inverse", .blend_window_s = 0.05});
+  model::WrenchVector v = hover(alloc.model());
+  v(kFx) = 2.0;
+  std::uint64_t k = 0;
+  for (int n = 0; n < 5; ++n) alloc.on_wrench(wrench_msg(v, ++k));
+  const char* reason = "";
+  ASSERT_EQ(alloc.request_swap("constrained", reason), msg::ACK_ACCEPTED) << reason;
+  alloc.on_wrench(wrench_msg(v, ++k));
+  ASSERT_TRUE(alloc.on_wrench(wrench_msg(v, ++k)).status.blending);
+  msg::WrenchSetpoint other = wrench_msg(v, ++k);
+  other.hdr.clock_id = 8;
+  const auto& refused = alloc.on_wrench(other);
+  EXPECT_NE(refused.rejected_because, nullptr);
+  EXPECT_STREQ(refused.rejected_because,
+               "clock_id changed while armed (a HAL is swapped disarmed)");
+  const auto& next = alloc.on_wrench(wrench_msg(v, ++k));
+  EXPECT_EQ(next.rejected_because, nullptr);
+  EXPECT_TRUE(next.status.blending) << "the blend goes on";
+  msg::WrenchSetpoint back = wrench_msg(v, k - 3);
+  EXPECT_NE(alloc.on_wrench(back).rejected_because, nullptr) << "and the stamp order with it";
+}
+
 TEST(AllocatorPipeline, OmniWrenchesMakeConventionalFallBackToThePseudoInverse) {
   AllocatorPipeline alloc(testing::x500(), {.allocator = "conventional"});
   const model::WrenchVector v = hover(alloc.model());
@@ -343,9 +421,14 @@ TEST(AllocatorPipeline, OneWrenchFromTheFarFutureIsRefusedAndTheNextOnesFlown) {
   EXPECT_EQ(alloc.rejected(), 1u);
 }
 
-TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
+// A HAL swapped on the ground: the new clock starts the stream over, whatever its first stamp, and
+// its first wrench may already be armed.
+TEST(AllocatorPipeline, ANewClockAfterADisarmedWrenchStartsTheStreamOver) {
   AllocatorPipeline alloc(testing::x500());
   alloc.on_wrench(wrench_msg(hover(alloc.model()), 100));
+  msg::WrenchSetpoint off = wrench_msg(hover(alloc.model()), 101);
+  off.armed = false;
+  alloc.on_wrench(off);
   msg::WrenchSetpoint w = wrench_msg(hover(alloc.model()), 1);
   w.hdr.clock_id = 8;
   EXPECT_EQ(alloc.on_wrench(w).rejected_because, nullptr);

@@ -374,6 +374,36 @@ TEST(Failsafe, ASideInputBackFromAGapIsTakenWhereTheStatesAre) {
   EXPECT_FALSE(h.ctl.check_allocator(late)) << "the refused new clock restarted nothing";
 }
 
+// Armed, a vehicle_state on another clock is a second writer (a second estimator, say), not a
+// swapped HAL: refused and counted, not flown unjudged between the first writer's states. Once
+// disarmed a new clock is taken, as for a HAL swapped on the ground.
+TEST(Failsafe, ArmedAStateOnAnotherClockIsRefused) {
+  Harness h;
+  h.fly_to_hold();
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
+  const msg::WrenchSetpoint before = h.step().wrench;
+  msg::VehicleState other = h.state;
+  other.hdr.clock_id = h.state.hdr.clock_id + 1;
+  other.hdr.stamp_ns += 1'000'000;
+  other.position_ned_m[0] += 4.0;
+  const msg::WrenchSetpoint& w = h.ctl.on_state(other, nullptr).wrench;
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 1);
+  EXPECT_TRUE(w.armed);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(w.force_frd_n[a], before.force_frd_n[a]) << a;
+  h.step(50);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD) << "the first writer flies on";
+  EXPECT_NEAR(h.step().wrench.force_frd_n[0], before.force_frd_n[0], 0.05);
+
+  Harness ground;
+  ASSERT_EQ(ground.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  const std::uint64_t refused = ground.ctl.rejected_inputs();
+  msg::VehicleState swapped = ground.state;
+  swapped.hdr.clock_id = 99;
+  swapped.hdr.stamp_ns = 5'000'000;
+  ground.ctl.on_state(swapped, nullptr);
+  EXPECT_EQ(ground.ctl.rejected_inputs(), refused) << "disarmed, a new HAL's clock starts over";
+}
+
 // hal-px4 in lockstep says its first status before PX4's first sample, stamped 0 ("no stamp"):
 // that is not the stream's last, so the first real stamp, seconds later, is no jump.
 TEST(Failsafe, AHalStatusWithoutAStampIsNotTheStreamsLast) {

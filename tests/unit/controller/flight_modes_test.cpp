@@ -354,6 +354,26 @@ TEST(FlightModes, AnArmTheHalDoesNotFollowIsTakenBack) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_ARMED_IDLE);
 }
 
+// A take-off asked before the HAL has armed (a client that does not wait for hal_status.armed;
+// hal-px4 takes up to 2 s) waits for the motors: started against still rotors, the climb's
+// integrators wound up, and the first demand once they turned was 1.4 times hover.
+TEST(FlightModes, ATakeoffWaitsForTheHalToArmTheMotors) {
+  Harness h;
+  h.hal_follows_arm = false;
+  ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+  ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+  const double hover_n = 2.045 * 9.80665;
+  h.seconds(2.5);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_TAKEOFF);
+  h.hal.armed = true;
+  h.ctl.on_hal_status(h.hal);
+  const double first = -h.step().wrench.force_frd_n[2];
+  EXPECT_LT(first, 1.1 * hover_n) << "a hover demand, not a wound-up climb";
+  EXPECT_GT(first, 0.9 * hover_n);
+  h.seconds(1.0);
+  EXPECT_GT(-h.step().wrench.force_frd_n[2], hover_n) << "then it climbs";
+}
+
 // Flying, a HAL that falls silent is not taken for one that refused the arm: its silence is
 // the HAL failsafe's, a landing, never motors stopped in the air.
 TEST(FlightModes, AHalSilentSinceTheArmBringsALandingNotADisarm) {
@@ -383,6 +403,10 @@ TEST(FlightModes, ASilentHalsLastOnTheGroundIsNoTouchdown) {
   h.seconds(2.8);  // the failsafe's landing from 2 s; a touchdown would take 0.5 s
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
   EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_HAL);
+  // Nor is it leave to disarm: a metre up, that would stop the motors.
+  EXPECT_EQ(h.command(msg::CMD_DISARM), msg::ACK_REJECTED);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_TRUE(h.step().wrench.armed);
 }
 
 TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {

@@ -211,6 +211,22 @@ TEST(Mission, AMissionsGeofenceEndsWithItsFlight) {
   EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
 }
 
+// A fence that leaves out where the vehicle is would be breached at once: the mission would be
+// acknowledged and the failsafe's landing flown instead.
+TEST(Mission, AMissionWhoseGeofenceLeavesTheVehicleOutIsRefused) {
+  Harness h;
+  h.fly_to_hold();
+  const std::string path = ::testing::TempDir() + "/fence-elsewhere.yaml";
+  std::ofstream(path) << "frame: takeoff\nspeed_max_m_s: 1\naccel_max_m_s2: 1\n"
+                         "geofence: {min_ned_m: [1, -5, -3], max_ned_m: [5, 5, 0.5]}\n"
+                         "waypoints:\n  - {position_ned_m: [2, 0, -1.5]}\n";
+  EXPECT_EQ(h.command(msg::CMD_MISSION, 0, path), msg::ACK_REJECTED);
+  EXPECT_NE(h.why().find("outside the mission's geofence"), std::string::npos) << h.why();
+  h.step();
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_NONE);
+}
+
 TEST(Mission, AMissionOutsideTheGeofenceIsRefusedAndTheHoldKept) {
   Harness h;
   h.fly_to_hold();

@@ -279,6 +279,27 @@ TEST(EstimatorPipeline, PosesBeforeTheFirstImuInitialiseOnIt) {
   EXPECT_NEAR(sink.states[0].position_ned_m[2], -1.0, 1e-9);
 }
 
+// Motive streaming before the HAL's first imu (the usual start on the vehicle): its poses, on this
+// computer's clock, have no clock_id to take yet. They are dropped and counted; they name no
+// clock, which had the first imu refuse every one of them as on another clock, and then the
+// poses after it take the imu's.
+TEST(EstimatorPipeline, LocalPosesBeforeTheFirstImuAreDroppedNotRefused) {
+  EstimatorPipeline est;
+  Collect sink;
+  for (std::uint64_t k = 1; k <= 3; ++k) est.on_local_pose(pose_at(k * kMs, k, 0.0, 0), sink);
+  EXPECT_EQ(est.counters().local_before_imu, 3u);
+  std::uint64_t pose_seq = 3;
+  for (std::uint64_t k = 4; k < 200; ++k) {
+    if (k % 8 == 0) est.on_local_pose(pose_at(k * kMs, ++pose_seq, 0.0, 0), sink);
+    est.on_imu(imu_at(k * kMs, k, 0), sink);
+  }
+  EXPECT_TRUE(sink.rejections.empty()) << sink.rejections.front();
+  EXPECT_EQ(est.counters().mocap_rejected, 0u);
+  EXPECT_EQ(est.counters().clock_changes, 0u);
+  EXPECT_EQ(est.clock_id(), kClock);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+}
+
 // The first sample of all names the clock; a pose that waits for its imu on a clock the imu then
 // does not name belonged to another time base and is refused, counted, not fused.
 TEST(EstimatorPipeline, APoseWaitingForAnImuOnAnotherClockIsRefused) {

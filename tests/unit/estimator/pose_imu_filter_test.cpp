@@ -178,6 +178,39 @@ TEST(PoseImuFilter, APersistentJumpReanchorsAfterTheConfiguredRejections) {
   EXPECT_EQ(f.status(), EstimateStatus::kOk);
 }
 
+// A minute without poses on the pad, the accelerometer off by 0.2 m/s^2 meanwhile (Motive
+// restarted, a warm IMU): the coasted velocity is some 12 m/s wrong when the poses come back.
+// Gated against it, the agreeing poses re-anchor the filter, and the velocity comes from them;
+// before, it stayed, and every pose was gated again, one re-anchor after another.
+TEST(PoseImuFilter, AfterALongOutageTheVelocityComesFromTheReturningPoses) {
+  PoseImuFilter f(quick_init());
+  std::uint64_t seq = 0;
+  const Eigen::Vector3d pad(0, 0, 0);
+  std::uint64_t ms = 0;
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, pad));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  ASSERT_EQ(f.status(), EstimateStatus::kOk);
+  for (; ms <= 61'000; ++ms) {
+    ImuInput in = rest_imu(ms * kMs);
+    in.accel_frd_m_s2.x() += 0.2;
+    f.add_imu(in);
+  }
+  ASSERT_EQ(f.status(), EstimateStatus::kLost);
+  ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 5.0) << "the outage's coasted velocity";
+  const std::uint64_t resets_before = f.counters().resets;
+  for (; ms <= 63'000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, pad));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  EXPECT_EQ(f.status(), EstimateStatus::kOk);
+  EXPECT_LT(f.current().x.velocity_ned_m_s.norm(), 0.1);
+  EXPECT_LT(f.current().x.position_ned_m.norm(), 0.05);
+  // The pose after LOST, then the one after the gated run; none since.
+  EXPECT_EQ(f.counters().resets - resets_before, 2u);
+}
+
 TEST(PoseImuFilter, AHoleInTheImuStreamStartsOver) {
   PoseImuFilter f(quick_init());
   f.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));

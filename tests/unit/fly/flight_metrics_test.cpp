@@ -45,6 +45,22 @@ TEST(FlightMetrics, TrackingAndAttitudeCountOnlyTheMissionPhase) {
   EXPECT_FALSE(m.crashed);
 }
 
+// A flight that failed during its mission (a crash, a timeout, Ctrl-C) is scored from the
+// mission's start to the end of what was recorded, not reported as perfect tracking.
+TEST(FlightMetrics, AMissionThatNeverEndedIsScoredToTheEndOfTheRecording) {
+  FlightRecord r;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    r.truth.push_back(truth_at(k, k < 200 ? 1.0 : 2.0, -1.0, k < 200 ? 0.0 : 0.2));
+    r.reference.push_back(reference_at(k, 1.0, -1.0));
+  }
+  r.mission_start_ns = 100 * kMs;
+  const FlightMetrics m = score(r);
+  EXPECT_EQ(m.tracked_samples, 200u);
+  EXPECT_NEAR(m.pos_max_m, 1.0, 1e-9);
+  EXPECT_NEAR(m.pos_rms_m, std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(m.max_abs_roll_deg, 0.2 * 180 / M_PI, 1e-9);
+}
+
 TEST(FlightMetrics, WithoutAMissionThereIsNothingToTrack) {
   FlightRecord r;
   r.truth.push_back(truth_at(0, 5.0, -1.0));

@@ -244,6 +244,32 @@ TEST(SimHal, MocapPosesAreNumberedInOrderAndTheImuNamesTheLast) {
   EXPECT_NEAR(poses, 120, 1);
 }
 
+// hal_status goes out every 100 ms of sim time, on the step that begins each tenth of a second:
+// on the multiples themselves at 1 ms, and as often with a step that does not divide 100 ms.
+TEST(SimHal, AStatusIsDueEveryTenthOfASecondOfSimTimeWhateverTheStep) {
+  for (const double dt : {1e-3, 1.0 / 600.0, 0.0033}) {
+    SCOPED_TRACE(dt);
+    SimHalOptions options;
+    options.lockstep = true;
+    options.scenario.physics.dt_s = dt;
+    SimHal hal(x500(), options);
+    std::vector<std::uint64_t> due_at;
+    while (hal.sense().clock.sim_time_ns < 2'000'000'000) {
+      if (hal.sense_outputs().status_due) due_at.push_back(hal.sense_outputs().clock.sim_time_ns);
+      hal.advance();
+    }
+    ASSERT_EQ(due_at.size(), 20u);
+    for (std::size_t i = 0; i < due_at.size(); ++i) {
+      const std::uint64_t tenth = i * 100'000'000;
+      EXPECT_GE(due_at[i], tenth);
+      EXPECT_LT(due_at[i], tenth + static_cast<std::uint64_t>(dt * 1e9) + 1);
+    }
+    if (dt == 1e-3) {
+      EXPECT_EQ(due_at[3], 300'000'000u);
+    }
+  }
+}
+
 // Same seed, same commands: the same flight to the last bit; another seed, other sensors.
 TEST(SimHal, TheSameSeedRepeatsBitForBit) {
   const auto flight = [](std::uint64_t seed) {

@@ -19,8 +19,10 @@ double wrap_deg(double a) {
 }
 
 bool in_mission(const FlightRecord& r, std::uint64_t stamp) {
-  return r.mission_end_ns > r.mission_start_ns && stamp >= r.mission_start_ns &&
-         stamp <= r.mission_end_ns;
+  if (r.mission_start_ns == 0 || stamp < r.mission_start_ns) return false;
+  // A mission that never ended (a crash, a timeout, an interrupt) is scored to the end of the
+  // recording: those are the flights whose figures matter most.
+  return r.mission_end_ns == 0 || stamp <= r.mission_end_ns;
 }
 
 Percentiles percentiles(std::vector<std::uint64_t> v) {

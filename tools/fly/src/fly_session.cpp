@@ -14,13 +14,15 @@
 #include <memory>
 #include <optional>
 
-#include "hal_roles.hpp"
+#include "graph_roles.hpp"
 #include "omni/bus/node.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/fly/csv_writer.hpp"
 #include "omni/fly/interrupt.hpp"
 #include "omni/fly/mission_watch.hpp"
+#include "omni/launch/graph_file.hpp"
 #include "omni/launch/launcher_child.hpp"
+#include "omni/launch/stop_budget.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
@@ -33,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 const std::array<const char*, 3> kServices = {"estimator", "controller", "allocator"};
+constexpr auto kFlushPeriod = std::chrono::seconds(1);
 
 // Wall-clock receipt of each imu, so the command answering it gives the pipeline's latency
 // whatever the time base (sim time in lockstep). A ring indexed by stamp: only the last few
@@ -66,46 +69,52 @@ std::unique_ptr<CsvWriter<T>> csv(const FlyOptions& o, const char* topic) {
 
 class Session {
  public:
-  explicit Session(const FlyOptions& o)
-      : o_(o), node_("fly", node_options(o)), command_pub_(node_.publish(bus::topics::command)) {
-    record(bus::topics::ground_truth, truth_csv_, [this](const msg::GroundTruth& t) {
+  Session(const FlyOptions& o, const std::string& dds)
+      : o_(o),
+        node_("fly", node_options(o, dds)),
+        command_pub_(node_.publish(bus::topics::command)) {
+    record(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
       rec_.truth.push_back(t);
-      sim_ns_ = std::max(sim_ns_, t.hdr.stamp_ns);
+      heard_sim_time(t.hdr.stamp_ns);
     });
-    record(bus::topics::trajectory_reference, reference_csv_,
+    record(bus::topics::trajectory_reference,
            [this](const msg::TrajectorySetpoint& r) { rec_.reference.push_back(r); });
-    record(bus::topics::allocator_status, allocator_csv_,
+    record(bus::topics::allocator_status,
            [this](const msg::AllocatorStatus& s) { rec_.allocator.push_back(s); });
-    record(bus::topics::imu, imu_csv_,
-           [this](const msg::Imu& i) { probe_.on_imu(i.hdr.stamp_ns); });
-    record(bus::topics::actuator_command, actuator_csv_, [this](const msg::ActuatorCommand& c) {
+    record(bus::topics::imu, [this](const msg::Imu& i) { probe_.on_imu(i.hdr.stamp_ns); });
+    record(bus::topics::actuator_command, [this](const msg::ActuatorCommand& c) {
       if (auto l = probe_.on_command(c.hdr.origin_ns)) rec_.latency_ns.push_back(*l);
       rec_.actuator.push_back(c);
       last_actuator_ns_ = std::max(last_actuator_ns_, c.hdr.origin_ns);
     });
-    record(bus::topics::vehicle_state, state_csv_, [](const msg::VehicleState&) {});
-    record(bus::topics::wrench_setpoint, wrench_csv_,
+    record(bus::topics::vehicle_state, [](const msg::VehicleState&) {});
+    record(bus::topics::wrench_setpoint,
            [this](const msg::WrenchSetpoint& w) { wrench_mode_ = w.control_mode; });
-    record(bus::topics::mocap_pose, mocap_csv_, [](const msg::MocapPose&) {});
-    record(bus::topics::actuator_feedback, feedback_csv_, [](const msg::ActuatorFeedback&) {});
-    record(bus::topics::estimator_status, estimator_csv_, [](const msg::EstimatorStatus&) {});
-    record(bus::topics::controller_status, controller_csv_,
+    record(bus::topics::mocap_pose, [](const msg::MocapPose&) {});
+    record(bus::topics::actuator_feedback, [](const msg::ActuatorFeedback&) {});
+    record(bus::topics::estimator_status, [](const msg::EstimatorStatus&) {});
+    record(bus::topics::controller_status,
            [this](const msg::ControllerStatus& s) { on_controller_status(s); });
-    record(bus::topics::hal_status, hal_csv_, [this](const msg::HalStatus& s) {
+    record(bus::topics::hal_status, [this](const msg::HalStatus& s) {
       hal_ = s;
       have_hal_ = true;
       // Latched: a HAL paused before we joined still tells us where it stands.
-      sim_ns_ = std::max(sim_ns_, s.hdr.stamp_ns);
+      heard_sim_time(s.hdr.stamp_ns);
     });
-    record(bus::topics::command_ack, ack_csv_,
+    record(bus::topics::command_ack,
            [this](const msg::CommandAck& a) { acks_[a.command_id].push_back(a); });
-    record(bus::topics::health, health_csv_,
+    record(bus::topics::health,
            [this](const msg::Health& h) { health_[std::string(h.service.view())] = h; });
+    // Recorded only: what was asked of the graph (this flight's commands and anyone else's), the
+    // simulation's clock, and an external offboard reference.
+    record(bus::topics::command, [](const msg::Command&) {});
+    record(bus::topics::clock, [](const msg::SimClock&) {});
+    record(bus::topics::trajectory_setpoint, [](const msg::TrajectorySetpoint&) {});
   }
 
-  static bus::NodeOptions node_options(const FlyOptions& o) {
+  static bus::NodeOptions node_options(const FlyOptions& o, const std::string& dds) {
     bus::NodeOptions n;
-    n.backend = o.dds == "cyclonedds" ? bus::Backend::kCycloneDds : bus::Backend::kFastDds;
+    n.backend = dds == "cyclonedds" ? bus::Backend::kCycloneDds : bus::Backend::kFastDds;
     n.domain = o.domain;
     n.profile = o.realtime ? bus::QosProfile::kRealtime : bus::QosProfile::kLockstep;
     // Two seconds of every 1 kHz stream: the recording keeps up through a slow disk.
@@ -127,6 +136,7 @@ class Session {
       }
       if (graph && !graph->pump()) return false;
       node_.spin_once(5ms);
+      flush_now_and_then();
     }
     return true;
   }
@@ -251,6 +261,8 @@ class Session {
         return false;
       }
     }
+    // Whether our own reader of `command` (the recording) counts differs by backend; a command
+    // is sent again until it is answered in any case.
     return command_pub_.matched() >= 3;
   }
 
@@ -264,6 +276,7 @@ class Session {
   }
   bool has_controller_status() const { return has_controller_; }
   std::uint64_t sim_ns() const { return sim_ns_; }
+  std::uint64_t first_sim_ns() const { return first_sim_ns_; }
   FlightRecord& record() { return rec_; }
   std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service() const {
     std::vector<std::pair<std::string, std::uint64_t>> out;
@@ -276,27 +289,29 @@ class Session {
   }
   std::uint64_t last_command_id() const { return last_command_id_; }
 
-  bool flush_all() {
-    bool ok = true;
-    const auto f = [&](auto& w) {
-      if (w) ok &= w->flush();
-    };
-    f(truth_csv_), f(reference_csv_), f(allocator_csv_), f(imu_csv_), f(actuator_csv_);
-    f(state_csv_), f(wrench_csv_), f(mocap_csv_), f(feedback_csv_), f(estimator_csv_);
-    f(controller_csv_), f(hal_csv_), f(ack_csv_), f(health_csv_);
-    return ok;
+  // Every file on disk as it stands; the ones that could not be written, or "".
+  std::string flush_all() {
+    std::string failed;
+    for (const auto& f : files_) {
+      if (!f->flush()) failed += (failed.empty() ? "" : ", ") + f->path();
+    }
+    return failed;
   }
 
  private:
   template <class T, class F>
-  void record(const bus::Topic<T>& topic, std::unique_ptr<CsvWriter<T>>& writer, F&& on) {
-    writer = csv<T>(o_, topic.name);
+  void record(const bus::Topic<T>& topic, F&& on) {
+    CsvWriter<T>* writer = nullptr;
+    if (auto w = csv<T>(o_, topic.name)) {
+      writer = w.get();
+      files_.push_back(std::move(w));
+    }
     // What the HAL and the stages say again when a step goes unanswered (qos::kLockstepChain,
     // and the poses sent with the imu): each has one writer.
     const bool repeated = topic.lockstep == bus::qos::kLockstepChain ||
                           topic.name == std::string_view(bus::topics::mocap_pose.name);
     auto& filter = repeat_filters_.emplace_back();
-    node_.subscribe(topic, [this, &writer, &filter, repeated,
+    node_.subscribe(topic, [this, writer, &filter, repeated,
                             on = std::forward<F>(on)](const T& sample) mutable {
       if constexpr (requires { sample.hdr; }) {
         if (repeated && filter.repeat(sample.hdr)) return;
@@ -306,10 +321,23 @@ class Session {
     });
   }
 
+  // What has been recorded is on disk within a second, whatever ends omni-fly: a hangup, a
+  // second Ctrl-C during the graph's stop, a crash or SIGKILL.
+  void flush_now_and_then() {
+    if (Clock::now() < next_flush_) return;
+    flush_all();
+    next_flush_ = Clock::now() + kFlushPeriod;
+  }
+
   // Long enough for the last step's other topics (sent before its actuator command, by other
   // writers) to land, and for a lost datagram to be repaired (10 ms heartbeat).
   void settle(launch::LauncherChild* graph) {
     wait([] { return false; }, 15ms, graph);
+  }
+
+  void heard_sim_time(std::uint64_t stamp) {
+    if (first_sim_ns_ == 0) first_sim_ns_ = stamp;
+    sim_ns_ = std::max(sim_ns_, stamp);
   }
 
   void on_controller_status(const msg::ControllerStatus& s) {
@@ -331,6 +359,7 @@ class Session {
   FlightRecord rec_;
   LatencyProbe probe_;
   std::uint64_t sim_ns_ = 0;
+  std::uint64_t first_sim_ns_ = 0;
   std::uint64_t last_actuator_ns_ = 0;
   bool have_hal_ = false;
   bool stepping_ = false;
@@ -346,20 +375,8 @@ class Session {
   Clock::time_point overall_deadline_ = Clock::time_point::max();
 
   std::deque<msg::RepeatFilter> repeat_filters_;  // one per recorded topic; never moved
-  std::unique_ptr<CsvWriter<msg::GroundTruth>> truth_csv_;
-  std::unique_ptr<CsvWriter<msg::TrajectorySetpoint>> reference_csv_;
-  std::unique_ptr<CsvWriter<msg::AllocatorStatus>> allocator_csv_;
-  std::unique_ptr<CsvWriter<msg::Imu>> imu_csv_;
-  std::unique_ptr<CsvWriter<msg::ActuatorCommand>> actuator_csv_;
-  std::unique_ptr<CsvWriter<msg::VehicleState>> state_csv_;
-  std::unique_ptr<CsvWriter<msg::WrenchSetpoint>> wrench_csv_;
-  std::unique_ptr<CsvWriter<msg::MocapPose>> mocap_csv_;
-  std::unique_ptr<CsvWriter<msg::ActuatorFeedback>> feedback_csv_;
-  std::unique_ptr<CsvWriter<msg::EstimatorStatus>> estimator_csv_;
-  std::unique_ptr<CsvWriter<msg::ControllerStatus>> controller_csv_;
-  std::unique_ptr<CsvWriter<msg::HalStatus>> hal_csv_;
-  std::unique_ptr<CsvWriter<msg::CommandAck>> ack_csv_;
-  std::unique_ptr<CsvWriter<msg::Health>> health_csv_;
+  std::vector<std::unique_ptr<CsvFile>> files_;   // one per recorded topic
+  Clock::time_point next_flush_ = Clock::now() + kFlushPeriod;
 };
 
 // Where a stepped flight first pauses: the estimate has settled on the ground by then.
@@ -371,13 +388,10 @@ bool can_step(const FlyOptions& o) {
 }
 
 std::vector<std::string> launch_args(const FlyOptions& o) {
-  std::vector<std::string> a{o.graph,
-                             "--dds",
-                             o.dds,
-                             "--domain",
-                             std::to_string(o.domain),
-                             "--qos-profile",
+  std::vector<std::string> a{o.graph, "--domain", std::to_string(o.domain), "--qos-profile",
                              o.realtime ? "realtime" : "lockstep"};
+  // Without --dds the graph file's backends hold, service by service.
+  if (!o.dds.empty()) a.insert(a.end(), {"--dds", o.dds});
   const auto arg = [&](const char* service, const std::string& flag) {
     a.push_back("--arg");
     a.push_back(std::string(service) + "=" + flag);
@@ -406,14 +420,18 @@ double seconds(std::uint64_t ns) {
 
 FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   FlyOptions o = options;
-  resolve_hal_roles(o.graph, o.hal, o.physics);
+  const launch::GraphSpec spec = launch::load_graph_file(o.graph);
+  resolve_hal_roles(spec, o.hal, o.physics);
   FlyResult r;
+  const GraphBackends backends = graph_backends(spec, o.dds);
+  r.dds = backends.label;
+  r.dds_by_service = backends.by_service;
   const auto wall0 = Clock::now();
   std::filesystem::create_directories(o.out);
-  Session s(o);
+  Session s(o, backends.graph);
   s.set_overall_deadline(wall0 + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3)));
   launch::LauncherChild graph(o.attach ? std::string() : o.launcher, launch_args(o),
-                              o.out + "/launch.log");
+                              o.out + "/launch.log", launch::stop_budget(spec));
   std::uint64_t sim0 = 0;
 
   const auto fail = [&](std::string why) {
@@ -433,7 +451,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
                         : "omni-launch exited with " + std::to_string(graph.exit_code()));
       return false;
     }
-    spdlog::info("graph up on {} domain {}", o.dds, o.domain);
+    spdlog::info("graph up on {} domain {}", r.dds, o.domain);
     if (can_step(o)) {
       if (!s.wait([&] { return s.have_hal(); }, 30s, &graph)) {
         fail("no hal_status from " + o.physics);
@@ -571,10 +589,12 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   };
 
   r.completed = fly_script();
+  // On disk before the graph's stop, which can take its services' stop timeouts: a second
+  // Ctrl-C then ends omni-fly at once.
+  s.flush_all();
   if (const int signo = interrupted()) {
     r.completed = false;
-    fail(fmt::format("interrupted by signal {} ({})", signo,
-                     signo == SIGINT ? "SIGINT" : "SIGTERM"));
+    fail(fmt::format("interrupted by signal {} ({})", signo, signal_name(signo)));
   }
   r.missed_steps = s.hal().missed_steps;
   r.repeated_samples = s.repeated_samples();
@@ -582,9 +602,10 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   for (const auto& [name, n] : r.rejected_by_service) r.rejected_inputs += n;
   graph.stop();
   s.drain(100ms);
-  if (!s.flush_all()) {
+  if (const std::string failed = s.flush_all(); !failed.empty()) {
     r.completed = false;
-    fail("writing the recording failed");
+    // Beside the flight's own failure, not over it.
+    fail((r.failure.empty() ? "" : r.failure + "; ") + "writing the recording failed: " + failed);
   }
   r.metrics = score(s.record());
   for (const auto& swap : swaps_taken) {
@@ -598,6 +619,9 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     r.completed = false;
     if (r.failure.empty()) fail("crashed: " + r.metrics.crash_reason);
   }
+  // From the arm; a flight that never armed, from its first sample (the HAL's time base is
+  // CLOCK_MONOTONIC in real time, not zero).
+  if (sim0 == 0) sim0 = s.first_sim_ns();
   r.sim_time_s = seconds(s.sim_ns() > sim0 ? s.sim_ns() - sim0 : 0);
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   r.mission_start_s = seconds(s.record().mission_start_ns);
@@ -626,6 +650,12 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
     windows += fmt::format("{}{:.6f}", i ? ", " : "", m.window_pos_max_m[i]);
   }
   windows += "]";
+  std::string dds_by_service = "{";
+  for (std::size_t i = 0; i < r.dds_by_service.size(); ++i) {
+    dds_by_service += fmt::format("{}{}: {}", i ? ", " : "", str(r.dds_by_service[i].first),
+                                  str(r.dds_by_service[i].second));
+  }
+  dds_by_service += "}";
   std::string by_service = "{";
   for (std::size_t i = 0; i < r.rejected_by_service.size(); ++i) {
     by_service += fmt::format("{}{}: {}", i ? ", " : "", str(r.rejected_by_service[i].first),
@@ -635,6 +665,7 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
   return fmt::format(
       "{{\n"
       "  \"vehicle\": {}, \"mission\": {}, \"mode\": {}, \"allocator\": {}, \"dds\": {},\n"
+      "  \"dds_by_service\": {},\n"
       "  \"seed\": {}, \"scenario\": {}, \"lockstep\": {},\n"
       "  \"completed\": {}, \"crashed\": {}, \"failure\": {},\n"
       "  \"sim_time_s\": {:.3f}, \"wall_time_s\": {:.3f}, \"realtime_factor\": {:.3f},\n"
@@ -649,8 +680,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       "  \"max_touchdown_speed_m_s\": {:.3f}, \"swaps\": {},\n"
       "  \"window_pos_max_m\": {}\n"
       "}}\n",
-      str(o.vehicle), str(o.mission), str(o.mode), str(o.allocator), str(o.dds), o.seed,
-      str(o.scenario), o.realtime ? "false" : "true", r.completed ? "true" : "false",
+      str(o.vehicle), str(o.mission), str(o.mode), str(o.allocator), str(r.dds), dds_by_service,
+      o.seed, str(o.scenario), o.realtime ? "false" : "true", r.completed ? "true" : "false",
       m.crashed ? "true" : "false", str(r.failure), r.sim_time_s, r.wall_time_s,
       r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
       m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,

@@ -12,13 +12,9 @@ volatile std::sig_atomic_t g_signal = 0;
 
 void on_signal(int signo) {
   if (g_signal == 0) g_signal = signo;
-  // Whichever comes next, SIGINT or SIGTERM, ends omni-fly at once. sigaction, not std::signal:
-  // only sigaction may change another signal's handler from inside a handler.
-  struct sigaction dfl {};
-  dfl.sa_handler = SIG_DFL;
-  sigemptyset(&dfl.sa_mask);
-  sigaction(SIGINT, &dfl, nullptr);
-  sigaction(SIGTERM, &dfl, nullptr);
+  // Whichever comes next ends omni-fly at once. sigaction, not std::signal: only sigaction may
+  // change another signal's handler from inside a handler.
+  bus::on_stop_signals(SIG_DFL, 0);
 }
 
 }  // namespace
@@ -29,6 +25,19 @@ void install_interrupt_handlers() {
 
 int interrupted() {
   return g_signal;
+}
+
+const char* signal_name(int signo) {
+  switch (signo) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    default:
+      return "a stop signal";
+  }
 }
 
 }  // namespace omni::fly

@@ -13,7 +13,8 @@
 namespace omni::launch {
 
 LauncherChild::LauncherChild(const std::string& launcher, const std::vector<std::string>& args,
-                             const std::string& log_path) {
+                             const std::string& log_path, std::chrono::milliseconds stop_budget)
+    : stop_budget_(stop_budget) {
   log_ = std::fopen(log_path.c_str(), "w");
   if (!log_) throw std::runtime_error("cannot write " + log_path);
   if (launcher.empty()) {
@@ -57,7 +58,7 @@ void LauncherChild::stop() {
   if (pid_ > 0) {
     ::kill(pid_, SIGTERM);
     // The launcher stops the services in reverse order; give it their stop timeouts.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    const auto deadline = std::chrono::steady_clock::now() + stop_budget_;
     while (pump() && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }

@@ -139,6 +139,11 @@ const SimHal::Outputs& SimHal::sense() {
   out_.clock.hdr = out_.truth.hdr;
   out_.clock.sim_time_ns = now - options_.epoch_ns;
   out_.clock.step = static_cast<std::uint64_t>(core_.step_count());
+  constexpr std::uint64_t kStatusPeriodNs = 100'000'000;
+  const std::uint64_t tenth = out_.clock.sim_time_ns / kStatusPeriodNs;
+  out_.status_due =
+      step_seq_ == 1 ? out_.clock.sim_time_ns % kStatusPeriodNs == 0 : tenth != status_tenth_;
+  status_tenth_ = tenth;
 
   const model::ActuatorState& a = core_.actuators();
   msg::ActuatorFeedback& fb = out_.feedback;

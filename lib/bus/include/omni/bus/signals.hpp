@@ -3,16 +3,18 @@
 
 namespace omni::bus {
 
-// Turns SIGINT and SIGTERM into a clean stop of every executor in the
+// Turns SIGINT, SIGTERM and SIGHUP into a clean stop of every executor in the
 // process: the handler only writes to an eventfd that each spin() also
-// watches, which is async-signal-safe. Idempotent.
+// watches, which is async-signal-safe. SIGHUP too, as omni-launch does: a
+// service run by hand from a terminal that goes away (an SSH session dropped)
+// stops cleanly rather than by the default action. Idempotent.
 void install_shutdown_handlers();
 bool shutdown_requested();
 // The eventfd the executors poll; -1 until install_shutdown_handlers().
 int shutdown_fd();
 // For tests: behaves as if a signal had arrived.
 void request_shutdown();
-// Sets `handler` for SIGINT and SIGTERM with `sa_flags`, for a program that ends its own way
+// Sets `handler` for those three signals with `sa_flags`, for a program that ends its own way
 // (omni-fly) instead of stopping its executors.
 void on_stop_signals(void (*handler)(int), int sa_flags);
 

@@ -62,9 +62,10 @@ struct PipelineCounters {
   std::uint64_t mocap_rejected = 0;     // bad values, non-monotonic stamps, a clock not the imu's
   std::uint64_t mocap_not_tracked = 0;  // tracking_valid = false: not fused, not an error
   std::uint64_t clock_changes = 0;
-  std::uint64_t held = 0;            // imu held in lockstep for its mocap_pose
-  std::uint64_t hold_overflows = 0;  // imu released without its mocap_pose
-  std::uint64_t repeats = 0;         // a sample said again by its writer: answered again
+  std::uint64_t held = 0;              // imu held in lockstep for its mocap_pose
+  std::uint64_t hold_overflows = 0;    // imu released without its mocap_pose
+  std::uint64_t repeats = 0;           // a sample said again by its writer: answered again
+  std::uint64_t local_before_imu = 0;  // on_local_pose before the first imu: dropped, not refused
 };
 
 class EstimatorPipeline {
@@ -75,6 +76,11 @@ class EstimatorPipeline {
 
   void on_imu(const msg::Imu& imu, PipelineSink& sink);
   void on_mocap(const msg::MocapPose& pose, PipelineSink& sink);
+  // A pose stamped on this computer's clock (NatNet, ROS 2; real time only): it is on the imu's
+  // time base, whatever clock_id the HAL gave that, and takes it. Before the first imu there is
+  // none: it is dropped and counted, not refused, and names no clock, which would otherwise
+  // have the first imu refuse every pose before it as on another clock.
+  void on_local_pose(msg::MocapPose pose, PipelineSink& sink);
 
   // Gate rejections included: the count for the health message.
   std::uint64_t rejected_total() const;

@@ -9,7 +9,9 @@
 //   instant), and the steps after it are re-propagated from the stored IMU samples.
 // - Poses wait in a FIFO until the IMU has reached their stamp; a caller in lockstep also caps
 //   which poses may be fused by seq, so the result never depends on arrival order.
-// - Innovation gating (NIS), counting, and a re-anchor when a jump persists.
+// - Innovation gating (NIS), counting, and a re-anchor when a jump persists. That re-anchor
+//   takes its velocity from the run of agreeing poses it was gated on: a coasted velocity gone
+//   wrong (a long outage) would otherwise gate every later pose, re-anchor after re-anchor.
 // - Initialisation from a few agreeing poses; OK / DEGRADED / LOST from the data time since the
 //   last fused pose. A pose after LOST re-anchors (the coasted estimate is not trusted).
 //
@@ -107,7 +109,9 @@ class PoseImuFilter {
   void try_initialise(const ImuInput& imu, std::uint64_t max_pose_seq);
   void fuse_ready(std::uint64_t max_pose_seq);
   void fuse_one(FilterState& s, const PoseInput& pose);
-  void anchor(FilterState& s, const PoseInput& pose);
+  // `run_from`: the first pose of the gated run that forced it, whose motion to `pose` gives
+  // the velocity; none, the velocity stays.
+  void anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from = nullptr);
   FilterState initial_state(const PoseInput& pose) const;
   void update_status();
 
@@ -130,6 +134,7 @@ class PoseImuFilter {
   std::uint32_t init_agreeing_ = 0;
   PoseInput init_last_;
   std::uint32_t rejected_in_row_ = 0;
+  PoseInput rejected_first_;
   PoseInput rejected_last_;
   PoseInnovation last_innovation_;
   FilterCounters counters_;

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -13,16 +14,45 @@
 
 namespace omni::fly {
 
+// One recorded file, whatever its topic: the session flushes them all alike.
+class CsvFile {
+ public:
+  explicit CsvFile(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
+    if (!file_) throw std::runtime_error("cannot write " + path);
+    std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+  }
+  virtual ~CsvFile() {
+    if (file_) std::fclose(file_);
+  }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+
+  bool flush() { return ok_ = ok_ && std::fflush(file_) == 0; }
+  bool ok() const { return ok_; }
+  std::uint64_t rows() const { return rows_; }
+  const std::string& path() const { return path_; }
+
+ protected:
+  void put(const std::string& text, bool row) {
+    ok_ = ok_ && std::fwrite(text.data(), 1, text.size(), file_) == text.size();
+    if (row) ++rows_;
+  }
+
+ private:
+  std::string path_;
+  std::FILE* file_;
+  bool ok_ = true;
+  std::uint64_t rows_ = 0;
+};
+
 // One topic into one CSV file: a header row from the IDL field names, then one row per sample
 // with every leaf field. Doubles are written in their shortest exact form, so a recording reads
 // back bit for bit. Buffered; the destructor flushes, and a write error is kept for the report
 // rather than thrown from a DDS callback.
 template <class T>
-class CsvWriter {
+class CsvWriter : public CsvFile {
  public:
-  explicit CsvWriter(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
-    if (!file_) throw std::runtime_error("cannot write " + path);
-    std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+  explicit CsvWriter(const std::string& path) : CsvFile(path) {
     std::string header;
     msg::visit_fields(T{}, "",
                       [&](std::string_view prefix, std::string_view name, int index, const auto&) {
@@ -32,13 +62,8 @@ class CsvWriter {
                         if (index >= 0) header += fmt::format("[{}]", index);
                       });
     header += '\n';
-    ok_ = std::fputs(header.c_str(), file_) >= 0;
+    put(header, false);
   }
-  ~CsvWriter() {
-    if (file_) std::fclose(file_);
-  }
-  CsvWriter(const CsvWriter&) = delete;
-  CsvWriter& operator=(const CsvWriter&) = delete;
 
   void write(const T& sample) {
     row_.clear();
@@ -49,13 +74,8 @@ class CsvWriter {
       append(v);
     });
     row_ += '\n';
-    ok_ = ok_ && std::fwrite(row_.data(), 1, row_.size(), file_) == row_.size();
-    ++rows_;
+    put(row_, true);
   }
-  bool flush() { return ok_ = ok_ && std::fflush(file_) == 0; }
-  bool ok() const { return ok_; }
-  std::uint64_t rows() const { return rows_; }
-  const std::string& path() const { return path_; }
 
  private:
   template <class V>
@@ -75,11 +95,7 @@ class CsvWriter {
     }
   }
 
-  std::string path_;
-  std::FILE* file_;
   std::string row_;
-  bool ok_ = true;
-  std::uint64_t rows_ = 0;
 };
 
 }  // namespace omni::fly

@@ -20,7 +20,8 @@ struct FlightRecord {
   std::vector<msg::ActuatorCommand> actuator;
   std::vector<std::uint64_t> latency_ns;  // imu receipt to its actuator_command's receipt
   // The mission phase, in data time: from the mission's acknowledged start to the end of the
-  // last waypoint's hold. Zero when the mission never started or never ended.
+  // last waypoint's hold. Zero when the mission never started or never ended; one that started
+  // and never ended is scored to the end of the recording.
   std::uint64_t mission_start_ns = 0;
   std::uint64_t mission_end_ns = 0;
   // Starts (data time) of 0.5 s windows to report the worst tracking error in, e.g. after

@@ -18,7 +18,8 @@ struct FlyOptions {
   std::string allocator = "pseudo_inverse";
   std::string scenario;  // empty: the calm default
   std::uint64_t seed = 1;
-  std::string dds = "fastdds";
+  std::string
+      dds;  // every process's backend; empty: the graph file's (or OMNI_DDS), as omni-launch
   int domain = 0;
   bool realtime = false;  // the HAL on the wall clock instead of lockstep
   // Lockstep: how long the physics (hal-sim or the PX4 emulator) waits for a step's command before
@@ -47,6 +48,9 @@ struct FlyOptions {
 
 struct FlyResult {
   bool completed = false;
+  // The backend the graph ran on ("mixed" when its services differ), and each service's.
+  std::string dds;
+  std::vector<std::pair<std::string, std::string>> dds_by_service;
   std::string failure;  // why not, for the report and the exit status
   FlightMetrics metrics;
   double sim_time_s = 0.0;

@@ -3,13 +3,15 @@
 
 namespace omni::fly {
 
-// SIGINT or SIGTERM ends a flight as a failure, not the process: the graph is stopped, the
-// recording flushed and the report written, as for any flight that did not complete. Only the
-// first signal is caught; a second one ends omni-fly at once (the launcher still stops the graph,
-// having been told to by its parent's death).
+// SIGINT, SIGTERM or SIGHUP (a terminal or SSH session gone) ends a flight as a failure, not the
+// process: the graph is stopped, the recording flushed and the report written, as for any flight
+// that did not complete. Only the first signal is caught; a second one ends omni-fly at once (the
+// recording is flushed before the graph's stop, and the launcher still stops the graph, having
+// been told to by its parent's death).
 void install_interrupt_handlers();
 // The signal that interrupted the flight, or 0.
 int interrupted();
+const char* signal_name(int signo);
 
 }  // namespace omni::fly
 

@@ -3,6 +3,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -17,8 +18,11 @@ namespace omni::launch {
 // or stopped, and pump() only reports that the graph is "up".
 class LauncherChild {
  public:
+  // stop() waits `stop_budget` for the launcher before it kills what is left: give it the
+  // graph's (stop_budget.hpp), or a service that ignores SIGTERM outlives them both.
   LauncherChild(const std::string& launcher, const std::vector<std::string>& args,
-                const std::string& log_path);
+                const std::string& log_path,
+                std::chrono::milliseconds stop_budget = std::chrono::seconds(30));
   ~LauncherChild();
   LauncherChild(const LauncherChild&) = delete;
   LauncherChild& operator=(const LauncherChild&) = delete;
@@ -36,6 +40,7 @@ class LauncherChild {
   std::FILE* log_ = nullptr;
   int exit_code_ = -1;
   bool attached_ = false;
+  std::chrono::milliseconds stop_budget_;
 };
 
 }  // namespace omni::launch

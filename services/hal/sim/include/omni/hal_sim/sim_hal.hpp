@@ -65,6 +65,10 @@ class SimHal {
     msg::GroundTruth truth;
     msg::SimClock clock;
     msg::ActuatorFeedback feedback;
+    // A tenth of a second of sim time begins at this step: hal_status goes out on sim time too,
+    // so that a lockstep run many times faster than real time does not look stale to consumers
+    // that judge by data time. Any physics step counts, 1 ms or one that does not divide 100 ms.
+    bool status_due = false;
   };
   // The sensors at the current time. Mocap frames come first and are numbered 1, 2, ... in
   // publication order; the imu names the last one in mocap_seq.
@@ -139,6 +143,7 @@ class SimHal {
   std::uint64_t missed_steps_ = 0;
   std::uint32_t consecutive_missed_ = 0;  // steps in a row without an accepted command
   std::uint64_t step_seq_ = 0;
+  std::uint64_t status_tenth_ = 0;  // the tenth of a second of sim time the last status was in
   double idle_on_ground_s_ = 0.0;
   bool armed_ = false;
   std::string last_event_;
