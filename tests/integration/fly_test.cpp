@@ -175,14 +175,17 @@ TEST(FlySquare, OnCycloneDdsAndOnAMixedGraph) {
   EXPECT_EQ(cyclone.report["dds"].as<std::string>(), "cyclonedds");
   EXPECT_NE(logged_by(cyclone, "hal-sim").find("on cyclonedds"), std::string::npos)
       << explain(cyclone);
+  // The estimator by the graph file, the allocator by its own flag through omni-launch: the
+  // report says what each service itself said it ran on.
   const std::string graph = sim_graph_with(
-      "mixed", {{"binary: omni-estimator", "binary: omni-estimator\n    dds: cyclonedds"},
-                {"binary: omni-allocator", "binary: omni-allocator\n    dds: cyclonedds"}});
-  const Flight mixed = fly("mixed", {"--graph", graph});
+      "mixed", {{"binary: omni-estimator", "binary: omni-estimator\n    dds: cyclonedds"}});
+  const Flight mixed = fly(
+      "mixed", {"--graph", graph, "--launch-arg=--arg", "--launch-arg=allocator=--dds=cyclonedds"});
   ASSERT_TRUE(mixed.report) << explain(mixed);
   EXPECT_TRUE(mixed.report["completed"].as<bool>()) << explain(mixed);
   EXPECT_EQ(mixed.report["dds"].as<std::string>(), "mixed");
   EXPECT_EQ(mixed.report["dds_by_service"]["estimator"].as<std::string>(), "cyclonedds");
+  EXPECT_EQ(mixed.report["dds_by_service"]["allocator"].as<std::string>(), "cyclonedds");
   EXPECT_EQ(mixed.report["dds_by_service"]["controller"].as<std::string>(), "fastdds");
   for (const char* s : {"estimator", "allocator"}) {
     EXPECT_NE(logged_by(mixed, s).find("on cyclonedds"), std::string::npos) << s << explain(mixed);
@@ -252,6 +255,11 @@ void interrupt_a_flight(int signo, const char* name) {
         << topic << ": on disk while omni-fly still flies";
   }
   fly.signal(signo);
+  if (signo == SIGHUP) {
+    // A terminal that goes away: the shell passes its SIGHUP on, then the session ends.
+    std::this_thread::sleep_for(100ms);
+    fly.signal(SIGHUP);
+  }
   const auto code = fly.wait(90s);
   ASSERT_TRUE(code) << fly.output();
   EXPECT_EQ(*code, 128 + signo) << fly.output();

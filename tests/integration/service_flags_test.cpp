@@ -2,6 +2,9 @@
 // vehicle file stops it with a message that names the culprit.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <thread>
+
 #include "graph_fixture.hpp"
 
 namespace omni::test {
@@ -63,6 +66,33 @@ TEST(ServiceFlags, AMocapSourceInRealTimeIsRefusedInLockstep) {
     EXPECT_NE(r.output.find(std::string("--mocap-source ") + source), std::string::npos)
         << r.output;
   }
+}
+
+// A terminal that goes away (an SSH session dropped) stops a service run by hand cleanly, as
+// SIGINT does; one started under nohup means to outlive it and does.
+TEST(ServiceFlags, AHangupStopsAServiceCleanlyUnlessItRunsUnderNohup) {
+  const std::vector<std::string> estimator{kEstimator, "--domain", std::to_string(test_domain())};
+  {
+    Process p(estimator);
+    std::this_thread::sleep_for(1500ms);
+    ASSERT_TRUE(p.running()) << p.output();
+    p.signal(SIGHUP);
+    const auto code = p.wait(10s);
+    ASSERT_TRUE(code) << p.output();
+    EXPECT_EQ(*code, 0) << "a clean stop\n" << p.output();
+  }
+  std::vector<std::string> nohup{"/usr/bin/nohup"};
+  nohup.insert(nohup.end(), estimator.begin(), estimator.end());
+  Process p(nohup);
+  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(p.running()) << p.output();
+  p.signal(SIGHUP);
+  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(p.running()) << "nohup's SIGHUP stays ignored\n" << p.output();
+  p.signal(SIGTERM);
+  const auto code = p.wait(10s);
+  ASSERT_TRUE(code) << p.output();
+  EXPECT_EQ(*code, 0) << p.output();
 }
 
 TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {

@@ -1,6 +1,6 @@
 omni_unit_test(test_launch_spec
   SOURCES graph_file_test.cpp start_order_test.cpp restart_tracker_test.cpp
-          line_prefixer_test.cpp overrides_test.cpp cpu_list_test.cpp
+          line_prefixer_test.cpp overrides_test.cpp cpu_list_test.cpp stop_budget_test.cpp
   LIBS omni_launch_spec)
 
 # omni-launch with the real services on real DDS.

@@ -134,12 +134,12 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   out_.command.hdr = hdr;
   out_.status.hdr = hdr;
 
+  // A new time base (DESIGN.md §2) starts the stream over, but only with a wrench that passes its
+  // checks: a bad one on another clock would otherwise end a blend or a warm start in flight.
+  // Which clock is the HAL's is the controller's to judge (it follows the HAL's hal_status);
+  // a second writer's commands stop at the HAL's own clock gate.
   const bool new_clock = order_.started() && w.hdr.clock_id != clock_id_;
   const char* reason = check_.reason_to_reject(w);
-  // A new time base is a HAL swapped while disarmed (DESIGN.md §2). From rotors running to
-  // rotors running it is a second writer: refused, and nothing of the stream is started over.
-  if (!reason && new_clock && last_armed_ && w.armed)
-    reason = "clock_id changed while armed (a HAL is swapped disarmed)";
   if (!reason && !new_clock)
     reason = msg::stamp_reason(order_.judge(w.hdr.stamp_ns), "stamp_ns went back");
   if (reason) {

@@ -426,11 +426,13 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   const bool new_clock = have_state_ && s.hdr.clock_id != last_hdr_.clock_id;
   const bool new_stream = !have_state_ || new_clock;
   const char* bad = check_state(s);
-  // A new time base is a HAL swapped while disarmed (DESIGN.md §2). Armed, a state on another
-  // clock is a second writer, whose states would otherwise be flown interleaved with the
-  // first's, unjudged; a HAL that restarted says so, disarmed, on hal_status first.
-  if (!bad && new_clock && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED)
-    bad = "clock_id changed while armed (a HAL is swapped disarmed)";
+  // A new time base is a new HAL (DESIGN.md §2). Armed, the states follow it only once the HAL
+  // itself speaks on that clock (a hal-px4 restarted with PX4 still armed says so on hal_status):
+  // a state on a clock the HAL is not on is a second writer, whose states would otherwise be
+  // flown interleaved with the first's, unjudged.
+  if (!bad && new_clock && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED &&
+      !(hal_heard_ && hal_.hdr.clock_id == s.hdr.clock_id))
+    bad = "clock_id changed while armed, and not to the HAL's";
   if (!bad && !new_stream)
     bad = msg::stamp_reason(order_.judge(s.hdr.stamp_ns), "stamp not increasing");
   if (bad) {
@@ -599,9 +601,13 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
   hal_heard_s_ = now_s_;
   if (hal.armed) hal_armed_since_arm_ = true;
   // The HAL owns the motors: once it has disarmed them (its fallback landing ended, a kill,
-  // PX4 or a pilot), flying on would only fight it, and the next arm must start from here.
-  if (hal_was_armed && !hal.armed && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED)
-    set_mode(msg::FLIGHT_DISARMED, "the HAL disarmed the motors");
+  // PX4 or a pilot), flying on would only fight it, and the next arm must start from here. A
+  // new HAL (restarted, swapped) that says disarmed has none of our arm, whether or not the old
+  // one had got round to saying armed.
+  if ((hal_was_armed || new_clock) && !hal.armed && mode_ != msg::FLIGHT_DISARMED &&
+      mode_ != msg::FLIGHT_KILLED)
+    set_mode(msg::FLIGHT_DISARMED,
+             new_clock ? "a new HAL says the motors are disarmed" : "the HAL disarmed the motors");
   return true;
 }
 

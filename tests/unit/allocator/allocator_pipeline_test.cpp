@@ -291,9 +291,9 @@ TEST(AllocatorPipeline, AModeTheNewAllocatorRefusesDuringABlendRunsTheBlendBack)
   }
 }
 
-// A new time base is a HAL swapped while disarmed. Rotors running, a wrench on another clock is a
-// second writer: refused, and the blend under way goes on untouched.
-TEST(AllocatorPipeline, ArmedAWrenchOnAnotherClockIsRefusedAndRestartsNothing) {
+// A wrench on another clock that fails its checks is refused like any bad wrench, and starts
+// nothing over: the blend under way, and the stream's stamp order, go on.
+TEST(AllocatorPipeline, ABadWrenchOnAnotherClockRestartsNothing) {
   AllocatorPipeline alloc(testing::x500(), {.allocator = "pseudo_inverse", .blend_window_s = 0.05});
   model::WrenchVector v = hover(alloc.model());
   v(kFx) = 2.0;
@@ -305,15 +305,13 @@ TEST(AllocatorPipeline, ArmedAWrenchOnAnotherClockIsRefusedAndRestartsNothing) {
   ASSERT_TRUE(alloc.on_wrench(wrench_msg(v, ++k)).status.blending);
   msg::WrenchSetpoint other = wrench_msg(v, ++k);
   other.hdr.clock_id = 8;
-  const auto& refused = alloc.on_wrench(other);
-  EXPECT_NE(refused.rejected_because, nullptr);
-  EXPECT_STREQ(refused.rejected_because,
-               "clock_id changed while armed (a HAL is swapped disarmed)");
+  other.force_frd_n[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(alloc.on_wrench(other).rejected_because, nullptr);
   const auto& next = alloc.on_wrench(wrench_msg(v, ++k));
   EXPECT_EQ(next.rejected_because, nullptr);
   EXPECT_TRUE(next.status.blending) << "the blend goes on";
-  msg::WrenchSetpoint back = wrench_msg(v, k - 3);
-  EXPECT_NE(alloc.on_wrench(back).rejected_because, nullptr) << "and the stamp order with it";
+  EXPECT_NE(alloc.on_wrench(wrench_msg(v, k - 3)).rejected_because, nullptr)
+      << "and the stamp order with it";
 }
 
 TEST(AllocatorPipeline, OmniWrenchesMakeConventionalFallBackToThePseudoInverse) {
@@ -421,14 +419,9 @@ TEST(AllocatorPipeline, OneWrenchFromTheFarFutureIsRefusedAndTheNextOnesFlown) {
   EXPECT_EQ(alloc.rejected(), 1u);
 }
 
-// A HAL swapped on the ground: the new clock starts the stream over, whatever its first stamp, and
-// its first wrench may already be armed.
-TEST(AllocatorPipeline, ANewClockAfterADisarmedWrenchStartsTheStreamOver) {
+TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
   AllocatorPipeline alloc(testing::x500());
   alloc.on_wrench(wrench_msg(hover(alloc.model()), 100));
-  msg::WrenchSetpoint off = wrench_msg(hover(alloc.model()), 101);
-  off.armed = false;
-  alloc.on_wrench(off);
   msg::WrenchSetpoint w = wrench_msg(hover(alloc.model()), 1);
   w.hdr.clock_id = 8;
   EXPECT_EQ(alloc.on_wrench(w).rejected_because, nullptr);

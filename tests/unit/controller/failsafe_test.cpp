@@ -394,6 +394,17 @@ TEST(Failsafe, ArmedAStateOnAnotherClockIsRefused) {
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD) << "the first writer flies on";
   EXPECT_NEAR(h.step().wrench.force_frd_n[0], before.force_frd_n[0], 0.05);
 
+  // A HAL restarted with the motors still armed (hal-px4, PX4 flying on) speaks on its new
+  // clock: the states follow it there.
+  h.hal.hdr.clock_id = h.state.hdr.clock_id + 1;
+  h.hal.hdr.stamp_ns = h.state.hdr.stamp_ns;
+  ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+  h.state.hdr.clock_id = h.hal.hdr.clock_id;
+  const std::uint64_t before_follow = h.ctl.rejected_inputs();
+  h.step(10);
+  EXPECT_EQ(h.ctl.rejected_inputs(), before_follow);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+
   Harness ground;
   ASSERT_EQ(ground.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   const std::uint64_t refused = ground.ctl.rejected_inputs();

@@ -357,6 +357,33 @@ TEST(FlightModes, AnArmTheHalDoesNotFollowIsTakenBack) {
 // A take-off asked before the HAL has armed (a client that does not wait for hal_status.armed;
 // hal-px4 takes up to 2 s) waits for the motors: started against still rotors, the climb's
 // integrators wound up, and the first demand once they turned was 1.4 times hover.
+// A HAL that restarts (a crash the launcher brings back) before it has said armed: the new one,
+// on a new clock, says disarmed. The controller disarms with it, rather than stay armed refusing
+// every state on the new clock, with no timer left running to end it.
+TEST(FlightModes, ANewHalThatSaysDisarmedDisarmsAnArmNotYetFollowed) {
+  for (const bool takeoff : {false, true}) {
+    SCOPED_TRACE(takeoff ? "taking off" : "armed idle");
+    Harness h;
+    h.hal_follows_arm = false;
+    ASSERT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << h.why();
+    if (takeoff) {
+      ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
+    }
+    h.seconds(0.5);
+    msg::HalStatus fresh = h.hal;
+    fresh.hdr.clock_id = h.hal.hdr.clock_id + 1;
+    fresh.hdr.stamp_ns = 1'000'000;
+    ASSERT_TRUE(h.ctl.on_hal_status(fresh));
+    EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+    h.hal = fresh;
+    h.state.hdr.clock_id = fresh.hdr.clock_id;
+    h.state.hdr.stamp_ns = 1'000'000;
+    const std::uint64_t rejected = h.ctl.rejected_inputs();
+    EXPECT_FALSE(h.step(5).wrench.armed);
+    EXPECT_EQ(h.ctl.rejected_inputs(), rejected) << "the new clock's states are taken";
+  }
+}
+
 TEST(FlightModes, ATakeoffWaitsForTheHalToArmTheMotors) {
   Harness h;
   h.hal_follows_arm = false;

@@ -211,6 +211,28 @@ TEST(PoseImuFilter, AfterALongOutageTheVelocityComesFromTheReturningPoses) {
   EXPECT_EQ(f.counters().resets - resets_before, 2u);
 }
 
+// Two gated poses 8 ms apart that agree within the 5 cm the re-anchor asks could say 6 m/s: a
+// run that short keeps the velocity it had.
+TEST(PoseImuFilter, AShortGatedRunReanchorsWithoutTakingItsVelocity) {
+  FilterConfig c = quick_init();
+  c.reset_after_rejections = 2;
+  PoseImuFilter f(c);
+  std::uint64_t seq = 0;
+  std::uint64_t ms = 0;
+  for (; ms <= 400; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d(0, 0, -1)));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  const std::uint64_t resets = f.counters().resets;
+  for (const double x : {2.0, 2.04}) {
+    f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d(x, 0, -1)));
+    for (std::uint64_t k = 0; k < 8; ++k) f.add_imu(rest_imu((ms + k) * kMs));
+    ms += 8;
+  }
+  ASSERT_EQ(f.counters().resets, resets + 1);
+  EXPECT_LT(f.current().x.velocity_ned_m_s.norm(), 0.5);
+}
+
 TEST(PoseImuFilter, AHoleInTheImuStreamStartsOver) {
   PoseImuFilter f(quick_init());
   f.add_pose(pose_at(0, 1, Eigen::Vector3d(0, 0, -1)));

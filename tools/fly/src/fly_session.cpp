@@ -278,6 +278,11 @@ class Session {
   std::uint64_t sim_ns() const { return sim_ns_; }
   std::uint64_t first_sim_ns() const { return first_sim_ns_; }
   FlightRecord& record() { return rec_; }
+  std::vector<std::pair<std::string, std::string>> backends_by_service() const {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& [name, h] : health_) out.emplace_back(name, std::string(h.backend.view()));
+    return out;
+  }
   std::vector<std::pair<std::string, std::uint64_t>> rejected_by_service() const {
     std::vector<std::pair<std::string, std::uint64_t>> out;
     for (const auto& [name, h] : health_) out.emplace_back(name, h.rejected_inputs);
@@ -423,12 +428,11 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   const launch::GraphSpec spec = launch::load_graph_file(o.graph);
   resolve_hal_roles(spec, o.hal, o.physics);
   FlyResult r;
-  const GraphBackends backends = graph_backends(spec, o.dds);
-  r.dds = backends.label;
-  r.dds_by_service = backends.by_service;
+  const GraphBackends backends =
+      graph_backends(spec, o.dds.empty() ? dds_in_launch_args(o.launch_args) : o.dds);
   const auto wall0 = Clock::now();
   std::filesystem::create_directories(o.out);
-  Session s(o, backends.graph);
+  Session s(o, backends.node);
   s.set_overall_deadline(wall0 + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1e3)));
   launch::LauncherChild graph(o.attach ? std::string() : o.launcher, launch_args(o),
                               o.out + "/launch.log", launch::stop_budget(spec));
@@ -451,7 +455,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
                         : "omni-launch exited with " + std::to_string(graph.exit_code()));
       return false;
     }
-    spdlog::info("graph up on {} domain {}", r.dds, o.domain);
+    spdlog::info("graph up on {} domain {}", backend_label(s.backends_by_service()), o.domain);
     if (can_step(o)) {
       if (!s.wait([&] { return s.have_hal(); }, 30s, &graph)) {
         fail("no hal_status from " + o.physics);
@@ -596,6 +600,11 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     r.completed = false;
     fail(fmt::format("interrupted by signal {} ({})", signo, signal_name(signo)));
   }
+  // What the services said they ran on (a service's own --dds, omni-launch's, an attached
+  // graph's), else what the graph file would have them on.
+  r.dds_by_service = s.backends_by_service();
+  if (r.dds_by_service.empty()) r.dds_by_service = backends.by_service;
+  r.dds = backend_label(r.dds_by_service);
   r.missed_steps = s.hal().missed_steps;
   r.repeated_samples = s.repeated_samples();
   r.rejected_by_service = s.rejected_by_service();

@@ -23,14 +23,29 @@ GraphBackends graph_backends(launch::GraphSpec graph, const std::string& dds_fla
   o.qos_profile = "realtime";
   launch::apply_overrides(graph, o, launch::process_env());
   GraphBackends b;
-  b.graph = graph.dds;
-  b.label = graph.dds;
-  for (const auto& s : graph.services) {
-    const std::string& dds = s.dds.empty() ? graph.dds : s.dds;
-    if (dds != graph.dds) b.label = "mixed";
-    b.by_service.emplace_back(s.name, dds);
-  }
+  for (const auto& s : graph.services)
+    b.by_service.emplace_back(s.name, s.dds.empty() ? graph.dds : s.dds);
+  const std::string one = backend_label(b.by_service);
+  b.node = one == "mixed" || one.empty() ? graph.dds : one;
   return b;
+}
+
+std::string dds_in_launch_args(const std::vector<std::string>& args) {
+  std::string dds;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--dds" && i + 1 < args.size()) dds = args[i + 1];
+    if (args[i].starts_with("--dds=")) dds = args[i].substr(6);
+  }
+  return dds;
+}
+
+std::string backend_label(const std::vector<std::pair<std::string, std::string>>& by_service) {
+  std::string label;
+  for (const auto& [name, dds] : by_service) {
+    if (label.empty()) label = dds;
+    if (dds != label) return "mixed";
+  }
+  return label;
 }
 
 }  // namespace omni::fly

@@ -15,14 +15,20 @@ namespace omni::fly {
 // `hal` / `physics` are kept.
 void resolve_hal_roles(const launch::GraphSpec& graph, std::string& hal, std::string& physics);
 
-// The backends the graph's services run on, as omni-launch will choose them: `dds_flag` when
+// The backends the graph's services will run on, as omni-launch chooses them: `dds_flag` when
 // given (it replaces every service's own), else OMNI_DDS, else the file's, service by service.
+// What they did run on is what their health says (backend_label); this is for before that.
 struct GraphBackends {
-  std::string graph;  // the graph's own backend: omni-fly's node joins on it
-  std::string label;  // for the report: that backend, or "mixed" when the services differ
+  std::string node;  // omni-fly's own node joins on it: the services' one backend, or the graph's
   std::vector<std::pair<std::string, std::string>> by_service;  // in file order
 };
 GraphBackends graph_backends(launch::GraphSpec graph, const std::string& dds_flag);
+
+// The value of a `--dds X` or `--dds=X` among omni-launch's own arguments, or "".
+std::string dds_in_launch_args(const std::vector<std::string>& args);
+
+// The report's `dds`: the one backend every service ran on, or "mixed".
+std::string backend_label(const std::vector<std::pair<std::string, std::string>>& by_service);
 
 }  // namespace omni::fly
 

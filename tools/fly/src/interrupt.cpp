@@ -12,9 +12,14 @@ volatile std::sig_atomic_t g_signal = 0;
 
 void on_signal(int signo) {
   if (g_signal == 0) g_signal = signo;
-  // Whichever comes next ends omni-fly at once. sigaction, not std::signal: only sigaction may
-  // change another signal's handler from inside a handler.
-  bus::on_stop_signals(SIG_DFL, 0);
+  // A second SIGINT or SIGTERM ends omni-fly at once. sigaction, not std::signal: only sigaction
+  // may change another signal's handler from inside a handler. SIGHUP stays caught: a terminal
+  // that goes away sends it twice (the shell passes its own on, then the session ends).
+  struct sigaction dfl {};
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(SIGINT, &dfl, nullptr);
+  sigaction(SIGTERM, &dfl, nullptr);
 }
 
 }  // namespace

@@ -7,7 +7,8 @@ namespace omni::bus {
 // process: the handler only writes to an eventfd that each spin() also
 // watches, which is async-signal-safe. SIGHUP too, as omni-launch does: a
 // service run by hand from a terminal that goes away (an SSH session dropped)
-// stops cleanly rather than by the default action. Idempotent.
+// stops cleanly rather than by the default action; one started under nohup
+// (SIGHUP ignored) keeps ignoring it. Idempotent.
 void install_shutdown_handlers();
 bool shutdown_requested();
 // The eventfd the executors poll; -1 until install_shutdown_handlers().
