@@ -31,27 +31,25 @@ TEST(ServiceFlags, AnUnknownBackendIsRejectedNamingTheFlag) {
   }
 }
 
-TEST(ServiceFlags, ANatNetVersionTheDecoderCannotReadIsRejectedNamingTheFlag) {
-  for (const char* version : {"2.9", "4", "four.one"}) {
-    const RunResult r = run({kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1",
-                             "--natnet-version", version},
-                            10s);
-    ASSERT_TRUE(r.exit_code.has_value()) << version;
-    EXPECT_EQ(*r.exit_code, 2) << version << "\n" << r.output;
-    EXPECT_NE(r.output.find("--natnet-version"), std::string::npos) << r.output;
+// omni-estimator on NatNet with `flag` set to each of `values`: refused (exit 2), naming the flag.
+void expect_natnet_flag_refused(const std::string& flag,
+                                std::initializer_list<const char*> values) {
+  for (const char* value : values) {
+    const RunResult r = run(
+        {kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1", flag, value}, 10s);
+    ASSERT_TRUE(r.exit_code.has_value()) << value;
+    EXPECT_EQ(*r.exit_code, 2) << value << "\n" << r.output;
+    EXPECT_NE(r.output.find(flag), std::string::npos) << r.output;
   }
+}
+
+TEST(ServiceFlags, ANatNetVersionTheDecoderCannotReadIsRejectedNamingTheFlag) {
+  expect_natnet_flag_refused("--natnet-version", {"2.9", "4", "four.one"});
 }
 
 // A turn of NaN would rotate every pose into NaN, each then refused: the filter would never start.
 TEST(ServiceFlags, ANatNetYawOffsetThatIsNotANumberIsRejectedNamingTheFlag) {
-  for (const char* offset : {"nan", "inf", "720"}) {
-    const RunResult r = run({kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1",
-                             "--natnet-yaw-offset-deg", offset},
-                            10s);
-    ASSERT_TRUE(r.exit_code.has_value()) << offset;
-    EXPECT_EQ(*r.exit_code, 2) << offset << "\n" << r.output;
-    EXPECT_NE(r.output.find("--natnet-yaw-offset-deg"), std::string::npos) << r.output;
-  }
+  expect_natnet_flag_refused("--natnet-yaw-offset-deg", {"nan", "inf", "720"});
 }
 
 // Motive's and a ROS 2 node's poses are stamped on this computer's clock, never on a lockstep

@@ -29,6 +29,19 @@ void expect_within_limits(const AllocatorPipeline& p, const msg::ActuatorCommand
   }
 }
 
+// No rotor's thrust or tilt moves further from `last` to `now` than one of `steps` steps of a
+// blend between the answers `a` and `b` does.
+void expect_no_step_beyond_blend(const msg::ActuatorCommand& now, const msg::ActuatorCommand& last,
+                                 const msg::ActuatorCommand& a, const msg::ActuatorCommand& b,
+                                 double steps, int n) {
+  for (int i = 0; i < 4; ++i) {
+    const double bound_t = std::abs(b.thrust_n[i] - a.thrust_n[i]) / steps;
+    const double bound_b = std::abs(b.tilt_rad[i] - a.tilt_rad[i]) / steps;
+    EXPECT_LE(std::abs(now.thrust_n[i] - last.thrust_n[i]), bound_t + 1e-9) << n << " rotor " << i;
+    EXPECT_LE(std::abs(now.tilt_rad[i] - last.tilt_rad[i]), bound_b + 1e-9) << n << " rotor " << i;
+  }
+}
+
 bool motors_safe(const msg::ActuatorCommand& c) {
   for (int i = 0; i < c.rotor_count; ++i) {
     if (c.thrust_n[i] != 0.0 || c.speed_rad_s[i] != 0.0 || c.tilt_rad[i] != 0.0) return false;
@@ -142,12 +155,7 @@ TEST(AllocatorPipeline, LiveSwapIsBumplessUnderASteadyWrench) {
     EXPECT_EQ(out.command.allocator, "constrained") << "not active from the next cycle";
     expect_within_limits(alloc, out.command);
     blended += out.status.blending;
-    for (int i = 0; i < 4; ++i) {
-      const double bound_t = std::abs(after.thrust_n[i] - before.thrust_n[i]) / steps_in_window;
-      const double bound_b = std::abs(after.tilt_rad[i] - before.tilt_rad[i]) / steps_in_window;
-      EXPECT_LE(std::abs(out.command.thrust_n[i] - last.thrust_n[i]), bound_t + 1e-9) << n;
-      EXPECT_LE(std::abs(out.command.tilt_rad[i] - last.tilt_rad[i]), bound_b + 1e-9) << n;
-    }
+    expect_no_step_beyond_blend(out.command, last, before, after, steps_in_window, n);
     last = out.command;
   }
   EXPECT_NEAR(blended, steps_in_window, 1.0);
@@ -275,12 +283,7 @@ TEST(AllocatorPipeline, AModeTheNewAllocatorRefusesDuringABlendRunsTheBlendBack)
         EXPECT_NE(out.fell_back_because, nullptr);
       }
       expect_within_limits(alloc, out.command);
-      for (int i = 0; i < 4; ++i) {
-        const double bound_t = std::abs(conv.thrust_n[i] - first.thrust_n[i]) / steps_in_window;
-        const double bound_b = std::abs(conv.tilt_rad[i] - first.tilt_rad[i]) / steps_in_window;
-        EXPECT_LE(std::abs(out.command.thrust_n[i] - last.thrust_n[i]), bound_t + 1e-9) << n;
-        EXPECT_LE(std::abs(out.command.tilt_rad[i] - last.tilt_rad[i]), bound_b + 1e-9) << n;
-      }
+      expect_no_step_beyond_blend(out.command, last, first, conv, steps_in_window, n);
       last = out.command;
     }
     EXPECT_EQ(last.allocator, from);
