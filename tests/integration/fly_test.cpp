@@ -291,6 +291,28 @@ TEST(FlySquare, AHangupEndsAFlightAsCtrlCDoes) {
   interrupt_a_flight(SIGHUP, "SIGHUP");
 }
 
+// Nothing the user recorded is lost: a second flight into the first one's directory is refused
+// before it opens a file there.
+TEST(FlySquare, AFlightIntoADirectoryThatHoldsOneIsRefused) {
+  const std::string dir = ::testing::TempDir() + "/fly-kept";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"report.json", "ground_truth.csv"}) {
+    std::FILE* out = std::fopen((dir + "/" + f).c_str(), "w");
+    std::fputs("the first flight\n", out);
+    std::fclose(out);
+  }
+  const RunResult r =
+      run({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out", dir}, 30s);
+  ASSERT_TRUE(r.exit_code) << r.output;
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out " + dir + " already holds a flight"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(read_text(dir + "/ground_truth.csv"), "the first flight\n");
+  EXPECT_EQ(read_text(dir + "/report.json"), "the first flight\n");
+  EXPECT_EQ(r.output.find("graph up"), std::string::npos) << "nothing was launched";
+}
+
 // The mission's path travels in a command's text (128 characters): a longer one would reach the
 // controller cut short, after the take-off. It is refused before anything starts.
 TEST(FlySquare, AMissionPathTooLongForACommandIsRefusedBeforeTheFlight) {

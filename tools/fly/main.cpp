@@ -104,6 +104,15 @@ int main(int argc, char** argv) {
                  "their reports side by side");
   CLI11_PARSE(app, argc, argv);
   if (!compare.empty()) return fly::compare_flights(compare, o.out);
+  // A flight opens every CSV for writing before anything starts: into a directory that holds one
+  // already, it would overwrite that recording, even if it then failed to launch.
+  for (const char* kept : {"report.json", "launch.log", "ground_truth.csv"}) {
+    if (std::filesystem::exists(std::filesystem::path(o.out) / kept)) {
+      std::cerr << "omni-fly: --out " << o.out << " already holds a flight (" << kept
+                << "); fly into another directory, or remove that one first\n";
+      return 2;
+    }
+  }
   if (o.launcher.empty()) o.launcher = find_launcher();
   for (std::string* p : {&o.graph, &o.vehicle, &o.mission, &o.scenario}) {
     if (!p->empty()) *p = std::filesystem::absolute(*p).string();

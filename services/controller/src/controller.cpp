@@ -214,6 +214,13 @@ bool Controller::hal_fresh() const {
          (config_.hal_timeout_s <= 0.0 || now_s_ - hal_heard_s_ <= config_.hal_timeout_s);
 }
 
+bool Controller::hal_says_on_ground() const {
+  // A status gone silent (a landing may be the HAL failsafe's) may still say "on the ground" from
+  // before the take-off; one that does not hear its vehicle (a hal-px4 just restarted, before
+  // PX4's first status) says its own default.
+  return hal_fresh() && hal_.link_ok && hal_.on_ground;
+}
+
 bool Controller::hal_failsafe_condition() const {
   if (config_.hal_timeout_s > 0.0 && !hal_fresh()) return true;
   if (!hal_heard_) return false;
@@ -287,9 +294,8 @@ bool Controller::touchdown() {
   const bool light =
       -cascade_.output().force_ned_n.z() < kTouchdownThrustFraction * limits_.hover_thrust_n;
   const bool settled = now_s_ - phase_start_s_ >= kTouchdownMinDescent_s;
-  // The HAL's word only while it is heard: a status gone silent (this landing may be the HAL
-  // failsafe's) may still say "on the ground" from before the take-off.
-  const bool touching = (hal_fresh() && hal_.on_ground) || (slow && blocked && light && settled);
+  // The HAL's word only while it is heard and hears its vehicle (hal_says_on_ground).
+  const bool touching = hal_says_on_ground() || (slow && blocked && light && settled);
   if (!touching) {
     touchdown_since_s_ = -1.0;
     return false;
@@ -595,19 +601,22 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
     return false;
   }
   take_side_stamp(hal_order_, hal.hdr, new_clock);
-  const bool hal_was_armed = hal_heard_ && hal_.armed;
+  // What the last status that heard its vehicle said, whichever HAL process sent it.
+  const bool vehicle_was_armed = vehicle_armed_;
+  if (hal.link_ok) vehicle_armed_ = hal.armed;
   hal_ = hal;
   hal_heard_ = true;
   hal_heard_s_ = now_s_;
   if (hal.armed) hal_armed_since_arm_ = true;
   // The HAL owns the motors: once it has disarmed them (its fallback landing ended, a kill,
-  // PX4 or a pilot), flying on would only fight it, and the next arm must start from here. A
-  // new HAL (restarted, swapped) that says disarmed has none of our arm, whether or not the old
-  // one had got round to saying armed.
-  if ((hal_was_armed || new_clock) && !hal.armed && mode_ != msg::FLIGHT_DISARMED &&
+  // PX4 or a pilot), flying on would only fight it, and the next arm must start from here. Only
+  // a HAL that hears its vehicle can say so: a hal-px4 just restarted says "disarmed" until
+  // PX4's first status, with PX4 flying on, and what PX4 says then is compared with what was
+  // last heard of it, by the old process or the new. (A HAL restarted before it said armed is
+  // followed onto its clock, and the arm it never followed is taken back after kHalArmWait_s.)
+  if (vehicle_was_armed && !hal.armed && hal.link_ok && mode_ != msg::FLIGHT_DISARMED &&
       mode_ != msg::FLIGHT_KILLED)
-    set_mode(msg::FLIGHT_DISARMED,
-             new_clock ? "a new HAL says the motors are disarmed" : "the HAL disarmed the motors");
+    set_mode(msg::FLIGHT_DISARMED, "the HAL disarmed the motors");
   return true;
 }
 
@@ -813,7 +822,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
     case msg::CMD_DISARM: {
       // The HAL's word only while it is heard, as for a touchdown: a status gone silent may still
       // say "on the ground" from before the take-off, and this landing be its failsafe's.
-      const bool landed_now = mode_ == msg::FLIGHT_LAND && hal_fresh() && hal_.on_ground;
+      const bool landed_now = mode_ == msg::FLIGHT_LAND && hal_says_on_ground();
       if (mode_ == msg::FLIGHT_DISARMED) {
         reason = "already disarmed";
         return msg::ACK_ACCEPTED;

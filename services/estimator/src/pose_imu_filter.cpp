@@ -245,9 +245,9 @@ void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInpu
   const FilterState fresh = initial_state(pose);
   s.x.position_ned_m = pose.position_ned_m;
   s.x.attitude = pose.attitude.normalized();
-  // Over a run this long the poses' agreement (reset_agreement_m) bounds the velocity's error to
-  // a few cm/s; a run of two or three poses (a small reset_after_rejections) would not.
-  constexpr double kMinRunForVelocity_s = 0.05;
+  // Over a run this long, pose noise costs the velocity a few cm/s even at 360 Hz (twelve poses
+  // span 31 ms); a run of two or three poses (a small reset_after_rejections) would not do.
+  constexpr double kMinRunForVelocity_s = 0.02;
   if (run_from && pose.stamp_ns > run_from->stamp_ns &&
       seconds_between(run_from->stamp_ns, pose.stamp_ns) >= kMinRunForVelocity_s) {
     s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) /

@@ -358,9 +358,9 @@ TEST(FlightModes, AnArmTheHalDoesNotFollowIsTakenBack) {
 // hal-px4 takes up to 2 s) waits for the motors: started against still rotors, the climb's
 // integrators wound up, and the first demand once they turned was 1.4 times hover.
 // A HAL that restarts (a crash the launcher brings back) before it has said armed: the new one,
-// on a new clock, says disarmed. The controller disarms with it, rather than stay armed refusing
-// every state on the new clock, with no timer left running to end it.
-TEST(FlightModes, ANewHalThatSaysDisarmedDisarmsAnArmNotYetFollowed) {
+// on a new clock, says disarmed. The controller follows it onto its clock, and takes back the
+// arm it never followed, rather than stay armed refusing every state on the new clock.
+TEST(FlightModes, ANewHalThatNeverArmedHasTheArmTakenBack) {
   for (const bool takeoff : {false, true}) {
     SCOPED_TRACE(takeoff ? "taking off" : "armed idle");
     Harness h;
@@ -370,18 +370,74 @@ TEST(FlightModes, ANewHalThatSaysDisarmedDisarmsAnArmNotYetFollowed) {
       ASSERT_EQ(h.command(msg::CMD_TAKEOFF, 1.5), msg::ACK_ACCEPTED) << h.why();
     }
     h.seconds(0.5);
-    msg::HalStatus fresh = h.hal;
-    fresh.hdr.clock_id = h.hal.hdr.clock_id + 1;
-    fresh.hdr.stamp_ns = 1'000'000;
-    ASSERT_TRUE(h.ctl.on_hal_status(fresh));
-    EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
-    h.hal = fresh;
-    h.state.hdr.clock_id = fresh.hdr.clock_id;
+    h.hal.hdr.clock_id += 1;
+    h.hal.hdr.stamp_ns = 1'000'000;
+    ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+    h.state.hdr.clock_id = h.hal.hdr.clock_id;
     h.state.hdr.stamp_ns = 1'000'000;
     const std::uint64_t rejected = h.ctl.rejected_inputs();
-    EXPECT_FALSE(h.step(5).wrench.armed);
+    h.seconds(2.4);
     EXPECT_EQ(h.ctl.rejected_inputs(), rejected) << "the new clock's states are taken";
+    EXPECT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED) << "within the arm's wait";
+    h.seconds(0.2);
+    EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+    EXPECT_FALSE(h.step().wrench.armed);
   }
+}
+
+// A restarted hal-px4 says "disarmed, on the ground" until PX4's first status, with its link not
+// yet up, while PX4 flies on: that is no disarm. Once it hears PX4 it says what PX4 says.
+TEST(FlightModes, AHalThatDoesNotHearItsVehicleCannotDisarmTheFlight) {
+  Harness h;
+  h.fly_to_hold();
+  msg::HalStatus restarted = h.hal;
+  restarted.hdr.clock_id += 1;
+  restarted.armed = false;
+  restarted.on_ground = true;
+  restarted.link_ok = false;
+  ASSERT_TRUE(h.ctl.on_hal_status(restarted));
+  EXPECT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  EXPECT_TRUE(h.step().wrench.armed);
+  // Its "on the ground" is no touchdown either, through the landing its silent link brings
+  // (0.5 s of it was one; the estimate's own touchdown needs a second of descent first).
+  h.hal = restarted;
+  h.state.hdr.clock_id = restarted.hdr.clock_id;
+  h.seconds(0.9);
+  ASSERT_EQ(h.ctl.flight_mode(), msg::FLIGHT_LAND);
+  EXPECT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED) << "a metre up";
+  EXPECT_TRUE(h.step().wrench.armed);
+
+  // Once it hears PX4, it says what PX4 says: still armed, and the flight goes on; had PX4
+  // disarmed meanwhile, the controller disarms with it.
+  msg::HalStatus heard = restarted;
+  heard.link_ok = true;
+  heard.armed = true;
+  heard.on_ground = false;
+  heard.hdr.stamp_ns = h.state.hdr.stamp_ns;
+  ASSERT_TRUE(h.ctl.on_hal_status(heard));
+  EXPECT_TRUE(h.step().wrench.armed);
+  heard.armed = false;
+  heard.hdr.stamp_ns = h.state.hdr.stamp_ns;
+  ASSERT_TRUE(h.ctl.on_hal_status(heard));
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+// PX4 disarmed while hal-px4 was down: the restarted one's first word that hears PX4 says so,
+// and the controller, last told armed by the old one, disarms.
+TEST(FlightModes, ADisarmWhileTheHalWasDownIsFollowedOnceTheNewOneHearsTheVehicle) {
+  Harness h;
+  h.fly_to_hold();
+  msg::HalStatus restarted = h.hal;
+  restarted.hdr.clock_id += 1;
+  restarted.armed = false;
+  restarted.on_ground = true;
+  restarted.link_ok = false;
+  ASSERT_TRUE(h.ctl.on_hal_status(restarted));
+  ASSERT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+  restarted.link_ok = true;  // PX4 heard: disarmed
+  restarted.hdr.stamp_ns += 1'000'000;
+  ASSERT_TRUE(h.ctl.on_hal_status(restarted));
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
 }
 
 TEST(FlightModes, ATakeoffWaitsForTheHalToArmTheMotors) {

@@ -137,6 +137,7 @@ class Controller {
   static void take_side_stamp(msg::StampOrder& order, const msg::StampHeader& hdr, bool new_clock);
   static constexpr std::uint64_t kSideStampLeadNs = 100'000'000;
   bool hal_failsafe_condition() const;
+  bool hal_says_on_ground() const;
 
   ControllerConfig config_;
   VehicleLimits limits_;
@@ -177,6 +178,7 @@ class Controller {
   // back (kHalArmWait_s).
   double armed_at_s_ = 0.0;
   bool hal_armed_since_arm_ = false;
+  bool vehicle_armed_ = false;  // the armed flag of the last hal_status with link_ok
   bool offboard_heard_ = false;
   Reference offboard_ref_;
   double offboard_heard_s_ = 0.0;
