@@ -387,14 +387,20 @@ TEST(FlightModes, ANewHalThatNeverArmedHasTheArmTakenBack) {
 
 // A restarted hal-px4 says "disarmed, on the ground" until PX4's first status, with its link not
 // yet up, while PX4 flies on: that is no disarm. Once it hears PX4 it says what PX4 says.
+// What a hal-px4 just restarted says until PX4's first status: its own defaults, on a new clock.
+msg::HalStatus restarted_hal_px4(const msg::HalStatus& before) {
+  msg::HalStatus s = before;
+  s.hdr.clock_id += 1;
+  s.armed = false;
+  s.on_ground = true;
+  s.link_ok = false;
+  return s;
+}
+
 TEST(FlightModes, AHalThatDoesNotHearItsVehicleCannotDisarmTheFlight) {
   Harness h;
   h.fly_to_hold();
-  msg::HalStatus restarted = h.hal;
-  restarted.hdr.clock_id += 1;
-  restarted.armed = false;
-  restarted.on_ground = true;
-  restarted.link_ok = false;
+  const msg::HalStatus restarted = restarted_hal_px4(h.hal);
   ASSERT_TRUE(h.ctl.on_hal_status(restarted));
   EXPECT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   EXPECT_TRUE(h.step().wrench.armed);
@@ -427,11 +433,7 @@ TEST(FlightModes, AHalThatDoesNotHearItsVehicleCannotDisarmTheFlight) {
 TEST(FlightModes, ADisarmWhileTheHalWasDownIsFollowedOnceTheNewOneHearsTheVehicle) {
   Harness h;
   h.fly_to_hold();
-  msg::HalStatus restarted = h.hal;
-  restarted.hdr.clock_id += 1;
-  restarted.armed = false;
-  restarted.on_ground = true;
-  restarted.link_ok = false;
+  msg::HalStatus restarted = restarted_hal_px4(h.hal);
   ASSERT_TRUE(h.ctl.on_hal_status(restarted));
   ASSERT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   restarted.link_ok = true;  // PX4 heard: disarmed
