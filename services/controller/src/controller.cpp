@@ -144,12 +144,11 @@ void Controller::set_mode(std::uint8_t mode, const char* why) {
   // its last, with mission_complete.
   if (mode_ == msg::FLIGHT_MISSION && mode != msg::FLIGHT_MISSION && !mission_complete_)
     waypoint_index_ = -1;
-  if (mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED ||
-      mode == msg::FLIGHT_ARMED_IDLE) {
+  if (motors_off(mode) || mode == msg::FLIGHT_ARMED_IDLE) {
     failsafe_ = msg::CONTROLLER_FAILSAFE_NONE;
     cascade_.reset();
   }
-  if (mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED) {
+  if (motors_off(mode)) {
     // A mission's fence was that flight's; the next one starts within the vehicle's own.
     fence_ = vehicle_fence_;
     // What a rejected state is answered with from here on: this mode's zero wrench, never a
@@ -202,6 +201,10 @@ void Controller::enter_land(const char* why, bool lost) {
   }
   set_mode(msg::FLIGHT_LAND, why);
   if (was_landing) land_start_z_ = est_.position_ned_m.z();
+}
+
+bool Controller::motors_off(std::uint8_t mode) {
+  return mode == msg::FLIGHT_DISARMED || mode == msg::FLIGHT_KILLED;
 }
 
 bool Controller::airborne_mode() const {
@@ -436,7 +439,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   // itself speaks on that clock (a hal-px4 restarted with PX4 still armed says so on hal_status):
   // a state on a clock the HAL is not on is a second writer, whose states would otherwise be
   // flown interleaved with the first's, unjudged.
-  if (!bad && new_clock && mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED &&
+  if (!bad && new_clock && !motors_off(mode_) &&
       !(hal_heard_ && hal_.hdr.clock_id == s.hdr.clock_id))
     bad = "clock_id changed while armed, and not to the HAL's";
   if (!bad && !new_stream)
@@ -546,7 +549,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   }
   last_wrench_ = w;
 
-  if (mode_ != msg::FLIGHT_DISARMED && mode_ != msg::FLIGHT_KILLED) {
+  if (!motors_off(mode_)) {
     fill_reference_msg(s);
     out_.has_reference = true;
   }
@@ -614,8 +617,7 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
   // PX4's first status, with PX4 flying on, and what PX4 says then is compared with what was
   // last heard of it, by the old process or the new. (A HAL restarted before it said armed is
   // followed onto its clock, and the arm it never followed is taken back after kHalArmWait_s.)
-  if (vehicle_was_armed && !hal.armed && hal.link_ok && mode_ != msg::FLIGHT_DISARMED &&
-      mode_ != msg::FLIGHT_KILLED)
+  if (vehicle_was_armed && !hal.armed && hal.link_ok && !motors_off(mode_))
     set_mode(msg::FLIGHT_DISARMED, "the HAL disarmed the motors");
   return true;
 }
@@ -834,7 +836,7 @@ std::uint8_t Controller::judge(const msg::Command& cmd, const char*& reason) {
       return reject("in flight: land first, or kill", reason);
     }
     case msg::CMD_KILL:
-      if (mode_ == msg::FLIGHT_KILLED || mode_ == msg::FLIGHT_DISARMED) {
+      if (motors_off(mode_)) {
         if (mode_ == msg::FLIGHT_KILLED) reason = "already killed";
         if (mode_ == msg::FLIGHT_DISARMED) reason = "disarmed: motors already off";
         return msg::ACK_ACCEPTED;

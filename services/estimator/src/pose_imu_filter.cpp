@@ -248,10 +248,9 @@ void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInpu
   // Over a run this long, pose noise costs the velocity a few cm/s even at 360 Hz (twelve poses
   // span 31 ms); a run of two or three poses (a small reset_after_rejections) would not do.
   constexpr double kMinRunForVelocity_s = 0.02;
-  if (run_from && pose.stamp_ns > run_from->stamp_ns &&
-      seconds_between(run_from->stamp_ns, pose.stamp_ns) >= kMinRunForVelocity_s) {
-    s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) /
-                           seconds_between(run_from->stamp_ns, pose.stamp_ns);
+  const double run_s = run_from ? seconds_between(run_from->stamp_ns, pose.stamp_ns) : 0.0;
+  if (run_s >= kMinRunForVelocity_s) {
+    s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) / run_s;
   }
   const Eigen::Matrix<double, 6, 6> biases = s.P.bottomRightCorner<6, 6>();
   s.P = fresh.P;

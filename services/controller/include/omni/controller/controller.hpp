@@ -115,6 +115,8 @@ class Controller {
   void evaluate_failsafes(const msg::VehicleState& s);
   void update_reference();
   bool touchdown();
+  // Disarmed or killed: the modes whose wrench is zero and unarmed.
+  static bool motors_off(std::uint8_t mode);
   bool airborne_mode() const;
   const char* arming_refusal();
   std::uint8_t reject(const char* why, const char*& reason);

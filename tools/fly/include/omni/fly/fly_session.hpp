@@ -18,8 +18,8 @@ struct FlyOptions {
   std::string allocator = "pseudo_inverse";
   std::string scenario;  // empty: the calm default
   std::uint64_t seed = 1;
-  std::string
-      dds;  // every process's backend; empty: the graph file's (or OMNI_DDS), as omni-launch
+  // Every process's backend; empty: the graph file's (or OMNI_DDS), as omni-launch reads it.
+  std::string dds;
   int domain = 0;
   bool realtime = false;  // the HAL on the wall clock instead of lockstep
   // Lockstep: how long the physics (hal-sim or the PX4 emulator) waits for a step's command before
