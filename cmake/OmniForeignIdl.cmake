@@ -24,7 +24,10 @@ function(omni_foreign_idl)
   # the file it runs on. Each file is therefore generated into a directory of its
   # own and only its own four files are copied out (if different): no two runs
   # write the same file, and a run never makes another file's outputs newer than
-  # its own, which left the set out of date after every build.
+  # its own, which left the set out of date after every build. Each run also has a
+  # temporary directory of its own (-t): fastddsgen preprocesses every file it reads
+  # into <temp>/<name>.idl.cc, and in the shared /tmp two runs that include the same
+  # file read each other's half-written copy (a NullPointerException, "project is null").
   foreach(rel IN LISTS ARG_FILES)
     list(APPEND abs_files "${ARG_ROOT}/${rel}")
     get_filename_component(dir "${rel}" DIRECTORY)
@@ -37,8 +40,9 @@ function(omni_foreign_idl)
     set(fout "${fdir}/${stem}.cxx" "${fdir}/${stem}PubSubTypes.cxx")
     add_custom_command(
       OUTPUT ${fout} "${fdir}/${stem}.h" "${fdir}/${stem}PubSubTypes.h"
-      COMMAND ${CMAKE_COMMAND} -E make_directory "${wdir}" "${fdir}"
-      COMMAND ${FASTDDSGEN} -replace -I "${ARG_ROOT}" -d "${wdir}" "${rel}" > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E make_directory "${wdir}/tmp" "${fdir}"
+      COMMAND ${FASTDDSGEN} -replace -I "${ARG_ROOT}" -d "${wdir}" -t "${wdir}/tmp" "${rel}"
+              > /dev/null
       COMMAND ${CMAKE_COMMAND} -E chdir "${wdir}" ${CMAKE_COMMAND} -E copy_if_different ${own}
               "${fdir}"
       WORKING_DIRECTORY "${ARG_ROOT}"

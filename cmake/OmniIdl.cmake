@@ -22,13 +22,22 @@ function(omni_generate_idl)
     get_filename_component(stem "${rel}" NAME_WE)
     list(APPEND plain_headers "${OMNI_GEN_DIR}/omni/types/${dir}/${stem}.hpp")
 
+    # Each run in a directory of its own, copying out only its own files, for the reasons
+    # OmniForeignIdl.cmake gives; and with a temporary directory of its own, since fastddsgen
+    # preprocesses every file it reads, included ones too, into <temp>/<name>.idl.cc, and two
+    # runs reading the same include in the default /tmp read each other's half-written copy.
     set(fdir "${OMNI_GEN_DIR}/fastdds/${dir}")
+    set(wdir "${OMNI_GEN_DIR}/fastdds-runs/${dir}/${stem}")
+    set(own "${stem}.cxx" "${stem}.h" "${stem}PubSubTypes.cxx" "${stem}PubSubTypes.h")
     set(fout "${fdir}/${stem}.cxx" "${fdir}/${stem}PubSubTypes.cxx")
     set(fhdr "${fdir}/${stem}.h" "${fdir}/${stem}PubSubTypes.h")
     add_custom_command(
       OUTPUT ${fout} ${fhdr}
-      COMMAND ${CMAKE_COMMAND} -E make_directory "${fdir}"
-      COMMAND ${FASTDDSGEN} -replace -I "${OMNI_IDL_ROOT}" -d "${fdir}" "${rel}" > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E make_directory "${wdir}/tmp" "${fdir}"
+      COMMAND ${FASTDDSGEN} -replace -I "${OMNI_IDL_ROOT}" -d "${wdir}" -t "${wdir}/tmp" "${rel}"
+              > /dev/null
+      COMMAND ${CMAKE_COMMAND} -E chdir "${wdir}" ${CMAKE_COMMAND} -E copy_if_different ${own}
+              "${fdir}"
       WORKING_DIRECTORY "${OMNI_IDL_ROOT}"
       DEPENDS "${OMNI_IDL_ROOT}/${rel}"
       COMMENT "fastddsgen ${rel}"

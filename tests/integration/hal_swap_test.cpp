@@ -91,16 +91,23 @@ class HalSwap : public ::testing::Test {
   void stop_hal_sim() {
     const pid_t hal = before_.at("omni-hal-sim");
     ASSERT_EQ(::kill(hal, SIGTERM), 0);
-    const auto deadline = std::chrono::steady_clock::now() + 15s;
-    while (alive(hal) && children_of(launcher_->pid()).count("omni-hal-sim") &&
-           std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(50ms);
-    }
-    ASSERT_FALSE(children_of(launcher_->pid()).count("omni-hal-sim")) << "hal-sim did not stop";
+    // The launcher's own word, not a look at /proc: a process that ended and was restarted
+    // between two looks would pass for one that never stopped.
+    const std::string ended = "hal-sim (pid " + std::to_string(hal) + ") ended";
+    const auto said_ended = [&] { return launcher_->output().find(ended) != std::string::npos; };
+    ASSERT_TRUE(wait_until(said_ended, 15s))
+        << "hal-sim (pid " << hal << (alive(hal) ? ", still running" : ", gone")
+        << ") did not stop:\n"
+        << file_tail_of_launcher();
+    const std::string log = launcher_->output();
+    const auto at = log.find(ended);
+    const std::string line = log.substr(at, log.find('\n', at) - at);
+    EXPECT_NE(line.find("exit code 0; stays down"), std::string::npos) << line;
     // Long enough for a restart under the graph's backoff (0.2 s) to have shown.
     std::this_thread::sleep_for(1500ms);
     ASSERT_FALSE(children_of(launcher_->pid()).count("omni-hal-sim"))
-        << "omni-launch restarted a HAL stopped on purpose";
+        << "omni-launch restarted a HAL stopped on purpose:\n"
+        << file_tail_of_launcher();
   }
 
   Process& start_hal(std::vector<std::string> argv) {
