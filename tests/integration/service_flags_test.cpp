@@ -98,6 +98,15 @@ TEST(ServiceFlags, ABadEnvironmentValueIsRejectedNamingTheVariable) {
   ASSERT_TRUE(r.exit_code.has_value());
   EXPECT_EQ(*r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("OMNI_DOMAIN"), std::string::npos) << r.output;
+  // The stop budget omni-launch passes (runtime::stop_budget_from_env), refused before the bus is
+  // joined.
+  for (const auto* bin : {&kEstimator, &kController, &kAllocator, &kHalSim}) {
+    const RunResult s = run({*bin, "--domain", std::to_string(test_domain())}, 10s,
+                            {{"OMNI_STOP_TIMEOUT_S", "5 s"}});
+    ASSERT_TRUE(s.exit_code.has_value()) << *bin;
+    EXPECT_EQ(*s.exit_code, 2) << *bin << "\n" << s.output;
+    EXPECT_NE(s.output.find("OMNI_STOP_TIMEOUT_S"), std::string::npos) << s.output;
+  }
 }
 
 TEST(ServiceFlags, ABadVehicleFileIsRejectedNamingTheField) {

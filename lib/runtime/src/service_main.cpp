@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 
@@ -23,7 +24,11 @@ ServiceMain::ServiceMain(std::string name, std::string description)
                 "start) without joining the bus");
 }
 
-ServiceMain::~ServiceMain() = default;
+ServiceMain::~ServiceMain() {
+  if (!stop_deadline_) return;
+  stop_deadline_->begin();
+  stop_deadline_->phase("tearing down the node");
+}
 
 const std::string& ServiceMain::add_vehicle_flag() {
   vehicle_file_ = data_path("vehicles/x500-gimbal.yaml");
@@ -45,6 +50,13 @@ std::optional<int> ServiceMain::parse(int argc, char** argv) {
     if (check_only_) return std::nullopt;
     const bus::NodeOptions& options = node_options_;
     bus::install_shutdown_handlers();
+    std::chrono::milliseconds budget;
+    try {
+      budget = stop_budget_from_env(std::getenv("OMNI_STOP_TIMEOUT_S"));
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(e.what());
+    }
+    stop_deadline_ = std::make_unique<StopDeadline>("omni-" + name_, budget, bus::shutdown_fd());
     node_ = std::make_unique<bus::Node>(name_, options);
     health_ = std::make_unique<HealthReporter>(*node_, name_);
     spdlog::info("pid {} on {} domain {} ({} QoS), schema {}", ::getpid(),
@@ -72,14 +84,19 @@ void ServiceMain::report_error(const char* what) const {
 }
 
 int ServiceMain::spin() {
+  stop_deadline_->phase("in a callback or the spin loop");
   try {
     node_->spin();
   } catch (const std::exception& e) {
+    stop_deadline_->begin();
+    stop_deadline_->phase("tearing down the service and its node after an error");
     spdlog::critical("stopping on an unhandled error: {}", e.what());
     health_->set_error(e.what());
     health_->set_state(msg::SERVICE_ERROR);
     return 1;
   }
+  stop_deadline_->begin();  // a spin may also end without a signal
+  stop_deadline_->phase("tearing down the service and its node");
   health_->set_state(msg::SERVICE_STOPPING);
   spdlog::info("stopped");
   return 0;

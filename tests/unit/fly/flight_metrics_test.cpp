@@ -61,6 +61,73 @@ TEST(FlightMetrics, AMissionThatNeverEndedIsScoredToTheEndOfTheRecording) {
   EXPECT_NEAR(m.max_abs_roll_deg, 0.2 * 180 / M_PI, 1e-9);
 }
 
+// Tracking, attitude and the crash check come from ground_truth: a mission it did not cover
+// (the recording matched the physics late, the stream was lost) is said to be unscored rather
+// than reported as flown cleanly.
+TEST(FlightMetrics, AMissionGroundTruthDidNotCoverIsUnscoredSayingWhere) {
+  FlightRecord r;
+  r.lossless = true;
+  for (std::uint64_t k = 0; k < 2000; ++k) r.reference.push_back(reference_at(k, 1.0, -1.0));
+  r.mission_start_ns = 100 * kMs;
+  r.mission_end_ns = 1900 * kMs;
+  EXPECT_EQ(score(r).unscored_reason, "no ground_truth over the mission");
+
+  // Heard only from 1.5 s on, as when the recorder matched late.
+  for (std::uint64_t k = 1500; k < 2000; ++k) r.truth.push_back(truth_at(k, 1.0, -1.0));
+  EXPECT_EQ(score(r).unscored_reason, "no ground_truth from 0.000 s to 1.400 s of the mission");
+
+  // Whole but for 300 ms in the middle.
+  r.truth.clear();
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    if (k < 1000 || k >= 1300) r.truth.push_back(truth_at(k, 1.0, -1.0));
+  }
+  EXPECT_EQ(score(r).unscored_reason, "no ground_truth from 0.899 s to 1.200 s of the mission");
+
+  // Gone before the mission's end.
+  r.truth.clear();
+  for (std::uint64_t k = 0; k < 1600; ++k) r.truth.push_back(truth_at(k, 1.0, -1.0));
+  EXPECT_EQ(score(r).unscored_reason, "no ground_truth from 1.499 s to 1.800 s of the mission");
+
+  // In real time a best-effort recorder may fall behind and lose samples the physics sent: a
+  // stretch without is no reason there, a mission with none at all still is.
+  r.lossless = false;
+  EXPECT_EQ(score(r).unscored_reason, "");
+  r.truth.clear();
+  EXPECT_EQ(score(r).unscored_reason, "no ground_truth over the mission");
+}
+
+TEST(FlightMetrics, AMissionWithNoReferenceToTrackIsUnscored) {
+  FlightRecord r;
+  r.lossless = true;
+  for (std::uint64_t k = 0; k < 2000; ++k) r.truth.push_back(truth_at(k, 1.0, -1.0));
+  r.mission_start_ns = 100 * kMs;
+  r.mission_end_ns = 1900 * kMs;
+  EXPECT_EQ(score(r).unscored_reason, "no trajectory_reference for the mission's ground_truth");
+  r.reference.push_back(reference_at(500, 1.0, -1.0));
+  EXPECT_EQ(score(r).unscored_reason, "");
+}
+
+TEST(FlightMetrics, AMissionCoveredAtAnyStepRateIsScored) {
+  FlightRecord r;
+  r.lossless = true;
+  // Every 4 ms (the PX4 emulator's 250 Hz), arriving out of order in pairs as best effort may.
+  for (std::uint64_t k = 0; k < 2000; k += 8) {
+    r.truth.push_back(truth_at(k + 4, 1.0, -1.0));
+    r.truth.push_back(truth_at(k, 1.0, -1.0));
+  }
+  for (std::uint64_t k = 0; k < 2000; ++k) r.reference.push_back(reference_at(k, 1.0, -1.0));
+  r.mission_start_ns = 100 * kMs;
+  r.mission_end_ns = 1900 * kMs;
+  EXPECT_EQ(score(r).unscored_reason, "");
+  // A mission that never ended is judged up to its last sample.
+  r.mission_end_ns = 0;
+  EXPECT_EQ(score(r).unscored_reason, "");
+  // No mission, nothing to cover.
+  r.mission_start_ns = 0;
+  r.truth.clear();
+  EXPECT_EQ(score(r).unscored_reason, "");
+}
+
 TEST(FlightMetrics, WithoutAMissionThereIsNothingToTrack) {
   FlightRecord r;
   r.truth.push_back(truth_at(0, 5.0, -1.0));

@@ -1,7 +1,9 @@
 #include "omni/fly/flight_metrics.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+
 #include <numbers>
 #include <unordered_map>
 
@@ -37,6 +39,30 @@ Percentiles percentiles(std::vector<std::uint64_t> v) {
   p.p99 = at(0.99);
   p.max = static_cast<double>(v.back()) * 1e-3;
   return p;
+}
+
+// The first stretch of a lossless mission longer than kMaxTruthGapNs with no ground_truth, as
+// a reason, or "". A mission that never ended is judged up to its last sample.
+std::string truth_gap(const FlightRecord& r) {
+  if (r.mission_start_ns == 0) return {};
+  std::vector<std::uint64_t> stamps;
+  for (const auto& t : r.truth) {
+    if (in_mission(r, t.hdr.stamp_ns)) stamps.push_back(t.hdr.stamp_ns);
+  }
+  if (stamps.empty()) return "no ground_truth over the mission";
+  if (!r.lossless) return {};
+  std::sort(stamps.begin(), stamps.end());  // arrival order, which a best-effort hop shuffles
+  if (r.mission_end_ns != 0) stamps.push_back(r.mission_end_ns);
+  std::uint64_t from = r.mission_start_ns;
+  for (const std::uint64_t stamp : stamps) {
+    if (stamp - from > kMaxTruthGapNs) {
+      return fmt::format("no ground_truth from {:.3f} s to {:.3f} s of the mission",
+                         static_cast<double>(from - r.mission_start_ns) * 1e-9,
+                         static_cast<double>(stamp - r.mission_start_ns) * 1e-9);
+    }
+    from = stamp;
+  }
+  return {};
 }
 
 }  // namespace
@@ -122,6 +148,10 @@ FlightMetrics score(const FlightRecord& r) {
   }
   if (in > 0) m.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(in);
   m.latency_us = percentiles(r.latency_ns);
+  m.unscored_reason = truth_gap(r);
+  if (m.unscored_reason.empty() && r.mission_start_ns != 0 && m.tracked_samples == 0) {
+    m.unscored_reason = "no trajectory_reference for the mission's ground_truth";
+  }
   return m;
 }
 

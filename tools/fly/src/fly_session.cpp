@@ -73,6 +73,7 @@ class Session {
       : o_(o),
         node_("fly", node_options(o, dds)),
         command_pub_(node_.publish(bus::topics::command)) {
+    rec_.lossless = !o.realtime;
     record(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
       rec_.truth.push_back(t);
       heard_sim_time(t.hdr.stamp_ns);
@@ -210,6 +211,7 @@ class Session {
     }
   }
   bool have_hal() const { return have_hal_; }
+  bool heard_truth() const { return !rec_.truth.empty(); }
 
   // Sends a command until `primary` (and every service in `also`) answers it: commands are
   // not latched, so one sent before a reader has matched is lost. The primary's ack, or
@@ -469,6 +471,15 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
         return false;
       }
     }
+    // The flight is scored, and its crash judged, from ground_truth, so it starts only once the
+    // recording hears it. A physics that steps by itself (the PX4 emulator) waits for no one,
+    // and on a loaded machine its writers have matched ours seconds after the graph was up:
+    // the whole square went unrecorded. Paused, hal-sim's history comes when they match.
+    if (!s.wait([&] { return s.heard_truth(); }, 30s, &graph)) {
+      fail(graph.pump() ? "no ground_truth from " + o.physics
+                        : "omni-launch exited with " + std::to_string(graph.exit_code()));
+      return false;
+    }
     const double mode =
         o.mode == "conventional" ? msg::CONTROL_MODE_CONVENTIONAL : msg::CONTROL_MODE_OMNI;
     // The allocator first when leaving omni for conventional (it refuses a tilt-locked
@@ -627,6 +638,11 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   if (r.metrics.crashed) {
     r.completed = false;
     if (r.failure.empty()) fail("crashed: " + r.metrics.crash_reason);
+  }
+  if (!r.metrics.unscored_reason.empty()) {
+    r.completed = false;
+    fail((r.failure.empty() ? "" : r.failure + "; ") +
+         "the mission cannot be scored: " + r.metrics.unscored_reason);
   }
   // From the arm; a flight that never armed, from its first sample (the HAL's time base is
   // CLOCK_MONOTONIC in real time, not zero).

@@ -9,6 +9,7 @@
 #include "omni/bus/node.hpp"
 #include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/health_reporter.hpp"
+#include "omni/runtime/stop_deadline.hpp"
 
 namespace omni::runtime {
 
@@ -22,6 +23,8 @@ namespace omni::runtime {
 class ServiceMain {
  public:
   ServiceMain(std::string name, std::string description);
+  // Begins the stop if spin() did not (a main that returns after parse()): what is left of
+  // the process, the node's teardown and exit(), is bounded by the stop budget.
   ~ServiceMain();
 
   CLI::App& app() { return app_; }
@@ -61,7 +64,9 @@ class ServiceMain {
   }
   static constexpr int kBadConfig = 2;
 
-  // Spins until SIGINT/SIGTERM, then reports STOPPING. Returns the exit code.
+  // Spins until SIGINT/SIGTERM, then reports STOPPING. Returns the exit code. From the signal
+  // on, the process has its stop budget (stop_budget_from_env(), StopDeadline) to end; past it, it
+  // says where it was stuck and exits with StopDeadline::kExitCode.
   int spin();
 
  private:
@@ -73,6 +78,8 @@ class ServiceMain {
   bool check_only_ = false;
   bus::NodeOptions node_options_;
   std::string vehicle_file_;
+  // Before the node, so that it outlives, and bounds, the node's teardown.
+  std::unique_ptr<StopDeadline> stop_deadline_;
   std::unique_ptr<bus::Node> node_;
   std::unique_ptr<HealthReporter> health_;
 };

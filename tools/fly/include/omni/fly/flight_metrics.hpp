@@ -27,6 +27,10 @@ struct FlightRecord {
   // Starts (data time) of 0.5 s windows to report the worst tracking error in, e.g. after
   // each live allocator swap.
   std::vector<std::uint64_t> window_start_ns;
+  // Recorded in lockstep, where the streams are reliable and kept until the recording has them:
+  // a stretch without ground_truth is then a loss, not the recorder falling behind a best-effort
+  // stream in real time.
+  bool lossless = false;
 };
 
 struct Percentiles {
@@ -51,7 +55,16 @@ struct FlightMetrics {
   std::string crash_reason;
   double max_touchdown_speed_m_s = 0.0;
   std::vector<double> window_pos_max_m;  // one per FlightRecord::window_start_ns
+  // Why the mission's figures cannot be trusted, or "": no ground_truth over it, or, lossless,
+  // a stretch of it without (a recorder that matched the physics late, a lost stream); or no
+  // trajectory_reference to track against. Tracking, attitude and the crash check all come
+  // from ground_truth, so such a flight would report a clean mission it never saw.
+  std::string unscored_reason;
 };
+
+// The longest stretch of a lossless mission ground_truth may leave uncovered: many steps at any
+// physics rate (250 Hz to 1 kHz), and far under a waypoint's hold.
+inline constexpr std::uint64_t kMaxTruthGapNs = 250'000'000;
 
 inline constexpr std::uint64_t kWindowNs = 500'000'000;
 
