@@ -61,15 +61,21 @@ TEST(FlightMetrics, AMissionThatNeverEndedIsScoredToTheEndOfTheRecording) {
   EXPECT_NEAR(m.max_abs_roll_deg, 0.2 * 180 / M_PI, 1e-9);
 }
 
+// A lockstep recording with a mission from 100 ms to 1.9 s, and nothing recorded yet.
+FlightRecord lossless_mission() {
+  FlightRecord r;
+  r.lossless = true;
+  r.mission_start_ns = 100 * kMs;
+  r.mission_end_ns = 1900 * kMs;
+  return r;
+}
+
 // Tracking, attitude and the crash check come from ground_truth: a mission it did not cover
 // (the recording matched the physics late, the stream was lost) is said to be unscored rather
 // than reported as flown cleanly.
 TEST(FlightMetrics, AMissionGroundTruthDidNotCoverIsUnscoredSayingWhere) {
-  FlightRecord r;
-  r.lossless = true;
+  FlightRecord r = lossless_mission();
   for (std::uint64_t k = 0; k < 2000; ++k) r.reference.push_back(reference_at(k, 1.0, -1.0));
-  r.mission_start_ns = 100 * kMs;
-  r.mission_end_ns = 1900 * kMs;
   EXPECT_EQ(score(r).unscored_reason, "no ground_truth over the mission");
 
   // Heard only from 1.5 s on, as when the recorder matched late.
@@ -97,27 +103,21 @@ TEST(FlightMetrics, AMissionGroundTruthDidNotCoverIsUnscoredSayingWhere) {
 }
 
 TEST(FlightMetrics, AMissionWithNoReferenceToTrackIsUnscored) {
-  FlightRecord r;
-  r.lossless = true;
+  FlightRecord r = lossless_mission();
   for (std::uint64_t k = 0; k < 2000; ++k) r.truth.push_back(truth_at(k, 1.0, -1.0));
-  r.mission_start_ns = 100 * kMs;
-  r.mission_end_ns = 1900 * kMs;
   EXPECT_EQ(score(r).unscored_reason, "no trajectory_reference for the mission's ground_truth");
   r.reference.push_back(reference_at(500, 1.0, -1.0));
   EXPECT_EQ(score(r).unscored_reason, "");
 }
 
 TEST(FlightMetrics, AMissionCoveredAtAnyStepRateIsScored) {
-  FlightRecord r;
-  r.lossless = true;
+  FlightRecord r = lossless_mission();
   // Every 4 ms (the PX4 emulator's 250 Hz), arriving out of order in pairs as best effort may.
   for (std::uint64_t k = 0; k < 2000; k += 8) {
     r.truth.push_back(truth_at(k + 4, 1.0, -1.0));
     r.truth.push_back(truth_at(k, 1.0, -1.0));
   }
   for (std::uint64_t k = 0; k < 2000; ++k) r.reference.push_back(reference_at(k, 1.0, -1.0));
-  r.mission_start_ns = 100 * kMs;
-  r.mission_end_ns = 1900 * kMs;
   EXPECT_EQ(score(r).unscored_reason, "");
   // A mission that never ended is judged up to its last sample.
   r.mission_end_ns = 0;
