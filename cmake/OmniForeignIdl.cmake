@@ -8,6 +8,7 @@
 # (OmniIdl.cmake, idlgen.py, the schema hash) is untouched by this.
 
 set(OMNI_FOREIGN_IDLGEN "${PROJECT_SOURCE_DIR}/cmake/foreign_idlgen.py")
+include(OmniIdlIncludes)
 
 # omni_foreign_idl(SET name ROOT dir FILES rel... TOP_MODULES mod...)
 #   ROOT         the include root of the set's IDL (#include paths are relative to it)
@@ -33,6 +34,7 @@ function(omni_foreign_idl)
     get_filename_component(dir "${rel}" DIRECTORY)
     get_filename_component(stem "${rel}" NAME_WE)
     list(APPEND plain_headers "${out}/types/${dir}/${stem}.hpp")
+    omni_idl_includes("${ARG_ROOT}" "${rel}" included)
 
     set(fdir "${out}/fastdds/${dir}")
     set(wdir "${out}/fastdds-runs/${dir}/${stem}")
@@ -46,7 +48,7 @@ function(omni_foreign_idl)
       COMMAND ${CMAKE_COMMAND} -E chdir "${wdir}" ${CMAKE_COMMAND} -E copy_if_different ${own}
               "${fdir}"
       WORKING_DIRECTORY "${ARG_ROOT}"
-      DEPENDS "${ARG_ROOT}/${rel}"
+      DEPENDS "${ARG_ROOT}/${rel}" ${included}
       COMMENT "fastddsgen ${rel}"
       VERBATIM)
     list(APPEND fast_sources ${fout})
@@ -57,7 +59,7 @@ function(omni_foreign_idl)
       OUTPUT ${cout} "${cdir}/${dir}/${stem}.h"
       COMMAND ${CMAKE_COMMAND} -E make_directory "${cdir}"
       COMMAND ${CYCLONE_IDLC} -b "${ARG_ROOT}" -I "${ARG_ROOT}" -o "${cdir}" "${ARG_ROOT}/${rel}"
-      DEPENDS "${ARG_ROOT}/${rel}"
+      DEPENDS "${ARG_ROOT}/${rel}" ${included}
       COMMENT "idlc ${rel}"
       VERBATIM)
     list(APPEND cyc_sources ${cout})

@@ -8,6 +8,7 @@
 set(OMNI_IDL_ROOT "${PROJECT_SOURCE_DIR}/idl")
 set(OMNI_GEN_DIR "${PROJECT_BINARY_DIR}/gen")
 set(OMNI_IDLGEN "${PROJECT_SOURCE_DIR}/cmake/idlgen.py")
+include(OmniIdlIncludes)
 
 function(omni_generate_idl)
   cmake_parse_arguments(ARG "" "" "FILES" ${ARGN})
@@ -21,6 +22,7 @@ function(omni_generate_idl)
     get_filename_component(dir "${rel}" DIRECTORY)
     get_filename_component(stem "${rel}" NAME_WE)
     list(APPEND plain_headers "${OMNI_GEN_DIR}/omni/types/${dir}/${stem}.hpp")
+    omni_idl_includes("${OMNI_IDL_ROOT}" "${rel}" included)
 
     # Each run in a directory of its own, copying out only its own files, for the reasons
     # OmniForeignIdl.cmake gives; and with a temporary directory of its own, since fastddsgen
@@ -39,7 +41,7 @@ function(omni_generate_idl)
       COMMAND ${CMAKE_COMMAND} -E chdir "${wdir}" ${CMAKE_COMMAND} -E copy_if_different ${own}
               "${fdir}"
       WORKING_DIRECTORY "${OMNI_IDL_ROOT}"
-      DEPENDS "${OMNI_IDL_ROOT}/${rel}"
+      DEPENDS "${OMNI_IDL_ROOT}/${rel}" ${included}
       COMMENT "fastddsgen ${rel}"
       VERBATIM)
     list(APPEND fast_sources ${fout})
@@ -52,7 +54,7 @@ function(omni_generate_idl)
       COMMAND ${CMAKE_COMMAND} -E make_directory "${cdir}"
       COMMAND ${CYCLONE_IDLC} -b "${OMNI_IDL_ROOT}" -I "${OMNI_IDL_ROOT}" -o "${cdir}"
               "${OMNI_IDL_ROOT}/${rel}"
-      DEPENDS "${OMNI_IDL_ROOT}/${rel}"
+      DEPENDS "${OMNI_IDL_ROOT}/${rel}" ${included}
       COMMENT "idlc ${rel}"
       VERBATIM)
     list(APPEND cyc_sources ${cout})

@@ -52,8 +52,9 @@ bool wait_readable(pollfd* fds, nfds_t count, int timeout_ms) {
 
 void StopDeadline::watch(const std::shared_ptr<State>& s, int stop_fd) {
   pollfd fds[2] = {{s->wake_fd, POLLIN, 0}, {stop_fd, POLLIN, 0}};
-  wait_readable(fds, stop_fd >= 0 ? 2 : 1, -1);
-  if (s->done.load()) return;
+  // A poll that fails (not a signal) is no stop: the deadline gives up rather than end a
+  // healthy process.
+  if (!wait_readable(fds, stop_fd >= 0 ? 2 : 1, -1) || s->done.load()) return;
   s->began.store(true);
   // The shutdown fd stays readable (nobody reads it): from here only the wake fd is watched.
   s->drain();

@@ -67,13 +67,20 @@ std::unique_ptr<CsvWriter<T>> csv(const FlyOptions& o, const char* topic) {
   return std::make_unique<CsvWriter<T>>(o.out + "/" + topic + ".csv");
 }
 
+// Only hal-sim pauses on CMD_SIM_RUN_UNTIL; another physics process steps freely.
+bool can_step(const FlyOptions& o) {
+  return !o.realtime && o.physics == "hal-sim";
+}
+
 class Session {
  public:
   Session(const FlyOptions& o, const std::string& dds)
       : o_(o),
         node_("fly", node_options(o, dds)),
         command_pub_(node_.publish(bus::topics::command)) {
-    rec_.lossless = !o.realtime;
+    // Only a flight stepped from here waits for its recording: the PX4 emulator steps as fast as
+    // hal-px4 answers, and a recorder more than a writer's history behind loses samples.
+    rec_.lossless = can_step(o);
     record(bus::topics::ground_truth, [this](const msg::GroundTruth& t) {
       rec_.truth.push_back(t);
       heard_sim_time(t.hdr.stamp_ns);
@@ -388,11 +395,6 @@ class Session {
 
 // Where a stepped flight first pauses: the estimate has settled on the ground by then.
 constexpr double kFirstPauseS = 1.0;
-
-// Only hal-sim pauses on CMD_SIM_RUN_UNTIL; another physics process steps freely.
-bool can_step(const FlyOptions& o) {
-  return !o.realtime && o.physics == "hal-sim";
-}
 
 std::vector<std::string> launch_args(const FlyOptions& o) {
   std::vector<std::string> a{o.graph, "--domain", std::to_string(o.domain), "--qos-profile",

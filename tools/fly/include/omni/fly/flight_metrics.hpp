@@ -27,9 +27,9 @@ struct FlightRecord {
   // Starts (data time) of 0.5 s windows to report the worst tracking error in, e.g. after
   // each live allocator swap.
   std::vector<std::uint64_t> window_start_ns;
-  // Recorded in lockstep, where the streams are reliable and kept until the recording has them:
-  // a stretch without ground_truth is then a loss, not the recorder falling behind a best-effort
-  // stream in real time.
+  // Stepped by the recorder itself (hal-sim in lockstep), so that every stream is kept until
+  // the recording has it: a stretch without ground_truth is then a loss, not the recorder
+  // falling behind a physics that does not wait for it.
   bool lossless = false;
 };
 
