@@ -1,5 +1,7 @@
 #include "omni/runtime/stop_deadline.hpp"
 
+#include "omni/runtime/common_flags.hpp"
+
 #include <fmt/format.h>
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -7,7 +9,6 @@
 
 #include <atomic>
 #include <cerrno>
-#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <system_error>
@@ -118,20 +119,12 @@ void StopDeadline::phase(const char* what) {
 
 std::chrono::milliseconds stop_budget_from_env(const char* stop_timeout_s) {
   if (stop_timeout_s == nullptr) return std::chrono::milliseconds(4000);
-  const std::string text(stop_timeout_s);
-  double seconds = 0.0;
-  std::size_t used = 0;
-  try {
-    seconds = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+  // The flags' own check (a whole, finite number within the bounds), for an environment value.
+  std::string text(stop_timeout_s);
+  if (const std::string error = finite_range(0.1, 600.0)(text); !error.empty()) {
+    throw std::invalid_argument("OMNI_STOP_TIMEOUT_S: " + error);
   }
-  if (used == 0 || used != text.size() || !std::isfinite(seconds) || seconds < 0.1 ||
-      seconds > 600.0) {
-    throw std::invalid_argument("OMNI_STOP_TIMEOUT_S: expected seconds in [0.1, 600], got '" +
-                                text + "'");
-  }
-  return std::chrono::milliseconds(static_cast<std::int64_t>(seconds * 0.8 * 1000.0));
+  return std::chrono::milliseconds(static_cast<std::int64_t>(std::stod(text) * 0.8 * 1000.0));
 }
 
 }  // namespace omni::runtime
