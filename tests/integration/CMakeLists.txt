@@ -66,3 +66,14 @@ target_compile_definitions(test_integration_crash_recovery PRIVATE
   OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
 add_dependencies(test_integration_crash_recovery omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)
+
+omni_unit_test(test_integration_second_hal
+  SOURCES second_hal_test.cpp
+  LIBS omni_test_support omni_runtime
+  LABEL integration TIMEOUT 180 SERIAL)
+target_compile_definitions(test_integration_second_hal PRIVATE
+  OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
+  OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
+  OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
+add_dependencies(test_integration_second_hal omni-launch omni-estimator omni-controller
+  omni-allocator omni-hal-sim)

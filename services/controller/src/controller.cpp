@@ -22,6 +22,8 @@ constexpr double kHashFresh_s = 5.0;
 // arm would find it mid-take-off. omni-hal-px4 arms PX4 in two steps of at most 1 s each, then
 // reports it at 10 Hz.
 constexpr double kHalArmWait_s = 3.0;
+// A second HAL's status seen this recently still refuses an arm: ten of its periods.
+constexpr double kOtherHalFresh_s = 1.0;
 constexpr double kFenceMargin_m = 0.2;
 // While landing, the height reference never leads the vehicle by more than
 // this, so a vehicle on the ground is pushed down gently, and a blocked
@@ -404,6 +406,7 @@ void Controller::shift_times(double d) {
   if (status_published_s_ >= 0.0) status_published_s_ += d;
   for (auto& h : hashes_) h.heard_s += d;
   if (unchecked_service_s_ >= 0.0) unchecked_service_s_ += d;
+  if (other_hal_heard_s_ >= 0.0) other_hal_heard_s_ += d;
 }
 
 void Controller::fill_reference_msg(const msg::VehicleState& s) {
@@ -598,6 +601,17 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
   // clock is a new HAL, swapped in while disarmed.
   const bool new_clock = hal_heard_ && hal.hdr.clock_id != hal_.hdr.clock_id;
   const char* bad = check_hal_status(hal);
+  // A second HAL on the domain speaks beside the followed one: followed, its "disarmed" would
+  // disarm a vehicle the first one is flying, and its clock have every state refused.
+  if (!bad && hal_heard_) {
+    const auto handover = hal_handover_.judge(hal_.hdr.clock_id, hal.hdr.clock_id);
+    if (handover == msg::ClockHandover::Verdict::kWaiting) {
+      other_hal_heard_s_ = now_s_;
+      bad = "another HAL's clock: followed once the current HAL falls silent";
+    } else if (handover == msg::ClockHandover::Verdict::kTakeOver) {
+      other_hal_heard_s_ = -1.0;
+    }
+  }
   if (!bad) bad = judge_side_stamp(hal_order_, hal.hdr, new_clock, "stamp before the previous");
   if (bad) {
     refuse_input("hal_status", bad);
@@ -733,6 +747,9 @@ const char* Controller::arming_refusal() {
   if (!hal_.ready) return "HAL not ready";
   if (!hal_.on_ground) return "vehicle not on the ground";
   if (!hal_.link_ok) return "HAL link not ok";
+  // Both would arm, and take the same commands: which one flies is then a matter of clocks.
+  if (other_hal_heard_s_ >= 0.0 && now_s_ - other_hal_heard_s_ <= kOtherHalFresh_s)
+    return "a second HAL is on the domain: stop one of them";
   if (hal_.battery_remaining >= 0.0 && hal_.battery_remaining < config_.battery_low)
     return "battery low";
   if (unchecked_service_s_ >= 0.0 && now_s_ - unchecked_service_s_ <= kHashFresh_s) {

@@ -22,6 +22,8 @@ std::uint8_t wire_status(EstimateStatus s) {
 }
 
 constexpr const char* kPoseTooFarAhead = "stamp too far ahead of the imu";
+constexpr const char* kImuOtherClock =
+    "clock_id not taken over: the current clock's imu still come, or too few of this one's yet";
 
 PoseInput pose_input(const msg::MocapPose& pose) {
   PoseInput in;
@@ -44,13 +46,16 @@ void put3(std::array<double, 3>& out, const Eigen::Vector3d& v) {
 }  // namespace
 
 EstimatorPipeline::EstimatorPipeline(const PipelineConfig& config, bool lockstep)
-    : config_(config), lockstep_(lockstep), filter_(config.filter) {
+    : config_(config),
+      lockstep_(lockstep),
+      filter_(config.filter),
+      handover_(config.clock_takeover_imu) {
   poses_before_imu_.reserve(config.filter.pending_poses);
 }
 
 std::uint64_t EstimatorPipeline::rejected_total() const {
-  return counters_.imu_rejected + counters_.mocap_rejected + filter_.counters().gated +
-         filter_.counters().stale;
+  return counters_.imu_rejected + counters_.imu_other_clock + counters_.mocap_rejected +
+         filter_.counters().gated + filter_.counters().stale;
 }
 
 bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink) {
@@ -87,6 +92,20 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   return true;
 }
 
+bool EstimatorPipeline::take_clock_of(const msg::Imu& imu, PipelineSink& sink) {
+  // A clock only a pose has named yet is no HAL's: the first imu of all moves it at once.
+  if (imu_named_clock_ &&
+      handover_.judge(clock_id_, imu.hdr.clock_id) == msg::ClockHandover::Verdict::kWaiting) {
+    ++counters_.imu_other_clock;
+    sink.rejected("imu", kImuOtherClock);
+    if (lockstep_) answer_unestimated(imu, sink);
+    return false;
+  }
+  follow_clock(imu.hdr.clock_id, sink);
+  imu_named_clock_ = true;
+  return true;
+}
+
 void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
   if (imu_heard_.repeat(imu.hdr)) {
     // Held, it is answered when its pose comes; run, its answer went out and is said again.
@@ -97,7 +116,7 @@ void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
   // An imu that fails its own checks names no time base: followed, one malformed sample on a
   // foreign clock would restart the filter in flight, and the next good imu restart it again.
   // It is refused in turn below, like any bad imu.
-  if (check_imu(imu, config_.limits) == nullptr) follow_clock(imu.hdr.clock_id, sink);
+  if (check_imu(imu, config_.limits) == nullptr && !take_clock_of(imu, sink)) return;
   if (lockstep_ && (held_count_ > 0 || imu.mocap_seq > newest_mocap_seq_)) {
     if (held_count_ == kHoldCapacity) {
       ++counters_.hold_overflows;
@@ -232,6 +251,17 @@ void EstimatorPipeline::release_held(PipelineSink& sink) {
     held_head_ = (held_head_ + 1) % kHoldCapacity;
     --held_count_;
   }
+}
+
+// Nothing of the filter, which runs on the other clock, goes into it.
+void EstimatorPipeline::answer_unestimated(const msg::Imu& imu, PipelineSink& sink) {
+  msg::VehicleState out{};
+  out.hdr = msg::answering(imu.hdr, ++state_seq_);
+  out.status = msg::ESTIMATE_UNINITIALISED;
+  out.attitude_wxyz[0] = 1.0;
+  sink.state(out);
+  last_answer_ = out;
+  have_answer_ = true;
 }
 
 void EstimatorPipeline::answer(const msg::Imu& imu, PipelineSink& sink) {

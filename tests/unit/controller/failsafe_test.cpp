@@ -398,7 +398,7 @@ TEST(Failsafe, ArmedAStateOnAnotherClockIsRefused) {
   // clock: the states follow it there.
   h.hal.hdr.clock_id = h.state.hdr.clock_id + 1;
   h.hal.hdr.stamp_ns = h.state.hdr.stamp_ns;
-  ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+  ASSERT_TRUE(h.take_over(h.hal));
   h.state.hdr.clock_id = h.hal.hdr.clock_id;
   const std::uint64_t before_follow = h.ctl.rejected_inputs();
   h.step(10);
@@ -422,7 +422,9 @@ TEST(Failsafe, AHalStatusWithoutAStampIsNotTheStreamsLast) {
   msg::HalStatus hal = h.hal;
   hal.hdr.clock_id = 42;  // a HAL that has just started
   hal.hdr.stamp_ns = 0;
-  ASSERT_TRUE(h.ctl.on_hal_status(hal));
+  for (std::uint32_t i = 0; i < Controller::kHalTakeoverStatuses; ++i) {
+    EXPECT_EQ(h.ctl.on_hal_status(hal), i + 1 == Controller::kHalTakeoverStatuses);
+  }
   hal.hdr.stamp_ns = 5'000'000'000;  // before any state on its clock
   EXPECT_TRUE(h.ctl.on_hal_status(hal));
   hal.hdr.stamp_ns = 0;

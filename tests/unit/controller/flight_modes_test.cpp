@@ -372,7 +372,7 @@ TEST(FlightModes, ANewHalThatNeverArmedHasTheArmTakenBack) {
     h.seconds(0.5);
     h.hal.hdr.clock_id += 1;
     h.hal.hdr.stamp_ns = 1'000'000;
-    ASSERT_TRUE(h.ctl.on_hal_status(h.hal));
+    ASSERT_TRUE(h.take_over(h.hal));
     h.state.hdr.clock_id = h.hal.hdr.clock_id;
     h.state.hdr.stamp_ns = 1'000'000;
     const std::uint64_t rejected = h.ctl.rejected_inputs();
@@ -400,8 +400,8 @@ msg::HalStatus restarted_hal_px4(const msg::HalStatus& before) {
 TEST(FlightModes, AHalThatDoesNotHearItsVehicleCannotDisarmTheFlight) {
   Harness h;
   h.fly_to_hold();
-  const msg::HalStatus restarted = restarted_hal_px4(h.hal);
-  ASSERT_TRUE(h.ctl.on_hal_status(restarted));
+  msg::HalStatus restarted = restarted_hal_px4(h.hal);
+  ASSERT_TRUE(h.take_over(restarted));
   EXPECT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   EXPECT_TRUE(h.step().wrench.armed);
   // Its "on the ground" is no touchdown either, through the landing its silent link brings
@@ -434,7 +434,7 @@ TEST(FlightModes, ADisarmWhileTheHalWasDownIsFollowedOnceTheNewOneHearsTheVehicl
   Harness h;
   h.fly_to_hold();
   msg::HalStatus restarted = restarted_hal_px4(h.hal);
-  ASSERT_TRUE(h.ctl.on_hal_status(restarted));
+  ASSERT_TRUE(h.take_over(restarted));
   ASSERT_NE(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
   restarted.link_ok = true;  // PX4 heard: disarmed
   restarted.hdr.stamp_ns += 1'000'000;
@@ -515,6 +515,42 @@ TEST(FlightModes, WhenTheHalDisarmsInFlightTheControllerDisarmsToo) {
   EXPECT_EQ(h.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << "a new arm works: " << h.why();
 }
 
+// A second HAL started on the flying one's domain (hal-sim run by hand beside the vehicle's) says
+// "disarmed, on the ground" on its own clock, between the first one's statuses. Followed, that
+// disarmed the flight in the air. It is refused and counted, the flight goes on, and no arm is
+// taken while it speaks; once it has been silent a second, arming works again.
+TEST(FlightModes, ASecondHalBesideTheFlyingOneIsRefusedAndCannotDisarmIt) {
+  Harness h;
+  h.fly_to_hold();
+  msg::HalStatus other = h.hal;
+  other.hdr.clock_id = h.hal.hdr.clock_id + 1;
+  other.armed = false;
+  other.on_ground = true;
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
+  for (int i = 0; i < 20; ++i) {
+    h.step(50);
+    other.hdr.stamp_ns = h.state.hdr.stamp_ns;  // between two of the first HAL's
+    EXPECT_FALSE(h.ctl.on_hal_status(other)) << i;
+    h.step(50);
+  }
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 20);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_TRUE(h.step().wrench.armed);
+
+  Harness ground;
+  other.hdr.clock_id = ground.hal.hdr.clock_id + 1;
+  for (int i = 0; i < 5; ++i) {
+    ground.step(50);
+    other.hdr.stamp_ns = ground.state.hdr.stamp_ns;
+    EXPECT_FALSE(ground.ctl.on_hal_status(other));
+    ground.step(50);
+  }
+  EXPECT_EQ(ground.command(msg::CMD_ARM), msg::ACK_REJECTED);
+  EXPECT_EQ(ground.why(), "a second HAL is on the domain: stop one of them");
+  ground.seconds(1.1);
+  EXPECT_EQ(ground.command(msg::CMD_ARM), msg::ACK_ACCEPTED) << ground.why();
+}
+
 // Stamps are monotonic for hal_status too: an old "disarmed, on the ground" that arrives late
 // must not disarm a flight. A new clock_id is a new HAL and starts over.
 TEST(FlightModes, AnOldHalStatusArrivingLateIsRefused) {
@@ -533,7 +569,7 @@ TEST(FlightModes, AnOldHalStatusArrivingLateIsRefused) {
 
   msg::HalStatus swapped = old;
   swapped.hdr.clock_id = h.hal.hdr.clock_id + 1;
-  EXPECT_TRUE(h.ctl.on_hal_status(swapped));
+  EXPECT_TRUE(h.take_over(swapped));
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED)
       << "a new HAL that says disarmed is believed";
 }

@@ -44,6 +44,17 @@ struct Harness {
     return *out;
   }
   void seconds(double s) { step(static_cast<int>(s * 1000.0)); }
+  // A HAL on a new clock, the old one silent: the statuses it takes to be followed
+  // (Controller::kHalTakeoverStatuses), 1 ms apart from `s`'s stamp. True once followed; `s` is
+  // then the last one sent.
+  bool take_over(msg::HalStatus& s) {
+    bool taken = false;
+    for (std::uint32_t i = 0; i < Controller::kHalTakeoverStatuses; ++i) {
+      if (i > 0) s.hdr.stamp_ns += 1'000'000;
+      taken = ctl.on_hal_status(s);
+    }
+    return taken;
+  }
   // One state 1 ms after the last, refused for its NaN position.
   const ControllerOutputs& bad_step() {
     state.hdr.stamp_ns += 1'000'000;

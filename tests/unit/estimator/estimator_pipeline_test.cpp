@@ -331,20 +331,60 @@ TEST(EstimatorPipeline, TrackingInvalidPosesAreNotFusedNorCountedAsErrors) {
   EXPECT_EQ(est.rejected_total(), 0u);
 }
 
-TEST(EstimatorPipeline, ANewClockIdStartsOver) {
+// A new HAL: its stamps restart near zero, which would otherwise be "going back". Its clock is
+// taken once clock_takeover_imu of its imu came with none on the old clock among them; the ones
+// before are refused, and in real time not answered.
+TEST(EstimatorPipeline, ANewClockIdStartsOverOnceItsImuComeAlone) {
   Fed f(100);
   ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
-  // A new HAL: its stamps restart near zero, which would otherwise be "going back".
-  f.est.on_imu(imu_at(1 * kMs, 1, 0, kClock + 1), f.sink);
+  const std::size_t answered = f.sink.states.size();
+  const std::uint32_t needed = PipelineConfig{}.clock_takeover_imu;
+  for (std::uint64_t k = 1; k < needed; ++k) {
+    f.est.on_imu(imu_at(k * kMs, k, 0, kClock + 1), f.sink);
+  }
+  EXPECT_EQ(f.sink.states.size(), answered);
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.est.counters().imu_other_clock, needed - 1);
+  EXPECT_EQ(f.est.rejected_total(), needed - 1);
+  f.est.on_imu(imu_at(needed * kMs, needed, 0, kClock + 1), f.sink);
+  EXPECT_EQ(f.est.counters().clock_changes, 1u);
+  ASSERT_EQ(f.sink.states.size(), answered + 1);
   EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
   EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
-  EXPECT_EQ(f.est.counters().clock_changes, 1u);
   EXPECT_EQ(f.est.counters().imu_rejected, 0u);
-  f.imu_seq = 1;
+  f.imu_seq = needed;
   f.pose_seq = 0;
-  f.more(2, 100, kClock + 1);
+  f.more(needed + 1, 100, kClock + 1);
   EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
   EXPECT_EQ(f.sink.states.back().reset_count, 2u);
+}
+
+// A second HAL started beside the flying one (hal-sim run by hand on the vehicle's domain): the
+// two interleave, so the second never has clock_takeover_imu imu in a row, even at 19 of its own
+// to each of the first's. Its imu are refused and counted, and the filter flies on the first's,
+// where it restarted at every switch between the two.
+TEST(EstimatorPipeline, ASecondHalsImuBesideTheFirstAreRefusedAndTheFilterFliesOn) {
+  Fed f(100);
+  ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  const std::uint32_t resets = f.sink.states.back().reset_count;
+  const std::uint64_t per_step = PipelineConfig{}.clock_takeover_imu - 1;
+  std::uint64_t other_seq = 0;
+  for (std::uint64_t t = 100; t < 300; ++t) {
+    for (std::uint64_t n = 0; n < per_step; ++n) {
+      ++other_seq;
+      f.est.on_imu(imu_at(other_seq * kMs / 4, other_seq, 0, kClock + 1), f.sink);
+    }
+    f.more(t, 1);
+  }
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.est.counters().imu_other_clock, other_seq);
+  EXPECT_EQ(f.sink.states.size(), 300u) << "one answer per imu of the followed HAL, none other";
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.sink.states.back().reset_count, resets);
+  ASSERT_FALSE(f.sink.rejections.empty());
+  EXPECT_EQ(f.sink.rejections.back().rfind("imu: clock_id not taken over", 0), 0u)
+      << f.sink.rejections.back();
 }
 
 // Nor does an imu that fails its own checks: on another clock it is refused like any bad imu, and
@@ -418,22 +458,32 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
   EXPECT_EQ(rt_sink.states.size(), 1u);
 }
 
-// A HAL swapped in lockstep: its first pose may overtake its first imu. The pose waits for the
-// imu that moves the pipeline to its clock, and the imu, which names it, is answered at once.
-TEST(EstimatorPipelineLockstep, ANewHalsFirstPoseMayComeBeforeItsFirstImu) {
+// A HAL swapped in lockstep: every imu of it is answered (rule 1), those before it is followed as
+// uninitialised states on its own clock, none held for its pose. Its first pose may overtake its
+// first imu: the pose waits for the imu that moves the pipeline to its clock, and that imu, which
+// names it, is answered at once.
+TEST(EstimatorPipelineLockstep, ANewHalIsAnsweredAtEveryImuAndFollowedOnceItsImuComeAlone) {
   Fed f(40, /*lockstep=*/true);
   ASSERT_EQ(f.sink.states.size(), 40u);
-  f.est.on_mocap(pose_at(0, 1, 0.0, kClock + 1), f.sink);
+  const std::uint32_t needed = PipelineConfig{}.clock_takeover_imu;
+  f.est.on_mocap(pose_at(needed * kMs, 1, 0.0, kClock + 1), f.sink);
+  for (std::uint64_t k = 1; k < needed; ++k) {
+    f.est.on_imu(imu_at(k * kMs, k, /*mocap_seq=*/1, kClock + 1), f.sink);
+    ASSERT_EQ(f.sink.states.size(), 40u + k) << "answered at once, not held";
+    EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
+    EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+    EXPECT_EQ(f.sink.states.back().position_ned_m[0], 0.0);
+  }
   EXPECT_EQ(f.est.counters().clock_changes, 0u);
-  f.est.on_imu(imu_at(0, 1, /*mocap_seq=*/1, kClock + 1), f.sink);
-  ASSERT_EQ(f.sink.states.size(), 41u) << "not held for a pose that already came";
+  f.est.on_imu(imu_at(needed * kMs, needed, 1, kClock + 1), f.sink);
+  ASSERT_EQ(f.sink.states.size(), 40u + needed) << "not held for a pose that already came";
   EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
   EXPECT_EQ(f.est.counters().clock_changes, 1u);
   EXPECT_EQ(f.est.counters().mocap_rejected, 0u);
-  f.imu_seq = 1;
+  f.imu_seq = needed;
   f.pose_seq = 1;
-  f.more(1, 100, kClock + 1);
-  EXPECT_EQ(f.sink.states.size(), 141u);
+  f.more(needed + 1, 100, kClock + 1);
+  EXPECT_EQ(f.sink.states.size(), 140u + needed);
   EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
   EXPECT_EQ(f.est.counters().hold_overflows, 0u);
 }

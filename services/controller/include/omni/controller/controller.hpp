@@ -36,6 +36,7 @@
 #include "omni/controller/vehicle_limits.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/allocator_status.hpp"
+#include "omni/msg/clock_handover.hpp"
 #include "omni/msg/command.hpp"
 #include "omni/msg/controller_status.hpp"
 #include "omni/msg/health.hpp"
@@ -65,6 +66,9 @@ struct ControllerOutputs {
 class Controller {
  public:
   static constexpr int kHoldRejectedStates = 50;
+  // hal_status on a new clock, in a row, with none from the followed HAL among them, before it is
+  // followed (msg::ClockHandover): 0.3 s of a 10 Hz status.
+  static constexpr std::uint32_t kHalTakeoverStatuses = 3;
 
   Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
              std::string own_schema_hash);
@@ -176,6 +180,9 @@ class Controller {
   msg::StampOrder allocator_order_{/*equal_allowed=*/true};
   std::uint32_t allocator_clock_id_ = 0;  // 0: none heard
   double hal_heard_s_ = 0.0;
+  msg::ClockHandover hal_handover_{kHalTakeoverStatuses};
+  // When a HAL on a clock not followed last spoke; -1 once it took over, or none was heard.
+  double other_hal_heard_s_ = -1.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken
   // back (kHalArmWait_s).
   double armed_at_s_ = 0.0;

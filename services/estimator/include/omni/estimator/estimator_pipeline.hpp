@@ -13,9 +13,13 @@
 // Only the imu, the HAL's own stream, moves the pipeline to a new clock_id (DESIGN.md §2): a
 // pose on another clock (a second mocap source, a process left from another run) is refused,
 // not taken as a new time base that would restart the filter in flight. The newest such pose
-// is kept, for a new HAL whose first pose overtakes its first imu. Poses on the imu's clock that
-// come before its first imu wait for it (as many as the filter queues), and that imu judges
-// them: nothing before it could tell a wrong clock's pose from a good one.
+// is kept, for a new HAL whose first pose overtakes its first imu. Nor does an imu on a new clock
+// move it at once: a second HAL started beside the flying one would restart the filter at every
+// switch between the two. The new clock is taken once `clock_takeover_imu` of its imu came with
+// none on the current clock among them (msg::ClockHandover); until then its imu are refused, and
+// in lockstep answered (rule 1), as uninitialised states on their own clock. Poses on the imu's
+// clock that come before its first imu wait for it (as many as the filter queues), and that imu
+// judges them: nothing before it could tell a wrong clock's pose from a good one.
 //
 // estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
 // in lockstep and costs nothing per sample.
@@ -28,6 +32,7 @@
 #include "omni/estimator/filter_config.hpp"
 #include "omni/estimator/input_checks.hpp"
 #include "omni/estimator/pose_imu_filter.hpp"
+#include "omni/msg/clock_handover.hpp"
 #include "omni/msg/imu.hpp"
 #include "omni/msg/mocap_pose.hpp"
 #include "omni/msg/repeat_filter.hpp"
@@ -45,6 +50,9 @@ struct PipelineConfig {
   // newest, since during an imu hole good poses lead by the hole; a hole longer than
   // max_imu_gap_s restarts the filter from them anyway.
   std::uint64_t max_pose_lead_ns = 100'000'000;
+  // 20 ms of a 1 kHz HAL, 80 ms at 250 Hz: a HAL swapped in waits that long; two HALs, whatever
+  // their rates within 20 to 1, never leave one of them that many imu in a row.
+  std::uint32_t clock_takeover_imu = 20;
 };
 
 // Where the pipeline's outputs go; main.cpp writes them to the bus, tests collect them.
@@ -62,6 +70,7 @@ struct PipelineCounters {
   std::uint64_t mocap_rejected = 0;     // bad values, non-monotonic stamps, a clock not the imu's
   std::uint64_t mocap_not_tracked = 0;  // tracking_valid = false: not fused, not an error
   std::uint64_t clock_changes = 0;
+  std::uint64_t imu_other_clock = 0;   // refused: a clock not (yet) taken over
   std::uint64_t held = 0;              // imu held in lockstep for its mocap_pose
   std::uint64_t hold_overflows = 0;    // imu released without its mocap_pose
   std::uint64_t repeats = 0;           // a sample said again by its writer: answered again
@@ -91,6 +100,8 @@ class EstimatorPipeline {
 
  private:
   bool follow_clock(std::uint32_t clock_id, PipelineSink& sink);
+  // False when the imu is on a clock not taken over (yet): refused, and answered in lockstep.
+  bool take_clock_of(const msg::Imu& imu, PipelineSink& sink);
   void take_mocap(const msg::MocapPose& pose, PipelineSink& sink);
   void process_imu(const msg::Imu& imu, PipelineSink& sink);
   void queue_pose(const PoseInput& pose, PipelineSink& sink);
@@ -99,6 +110,7 @@ class EstimatorPipeline {
   std::uint64_t pose_lead_limit_ns() const;
   void report_stale(PipelineSink& sink);
   void answer(const msg::Imu& imu, PipelineSink& sink);
+  void answer_unestimated(const msg::Imu& imu, PipelineSink& sink);
 
   PipelineConfig config_;
   bool lockstep_;
@@ -106,6 +118,8 @@ class EstimatorPipeline {
   PipelineCounters counters_;
   bool have_clock_ = false;
   std::uint32_t clock_id_ = 0;
+  msg::ClockHandover handover_;
+  bool imu_named_clock_ = false;  // an imu, not only a pose, is on clock_id_
   // The newest pose on a clock the imu has not named (yet): a new HAL's first pose may come
   // before its first imu, and is taken once that imu switches the clock.
   bool has_early_pose_ = false;

@@ -1,0 +1,59 @@
+// A second HAL started on the domain of a vehicle in a hover (omni-hal-sim run by hand beside the
+// graph's): its imu, hal_status and ground_truth interleave with the flying HAL's. Before, the
+// estimator restarted its filter at every switch between the two clocks, and the controller took
+// the newcomer's "disarmed" for the flying HAL's and cut the motors at 1.5 m. Now both stay on the
+// HAL they were following: the hover goes on, the newcomer's samples are refused and counted, and
+// no arm is taken while it speaks.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "domain_lease.hpp"
+#include "hover_observer.hpp"
+#include "process.hpp"
+
+namespace omni::test {
+namespace {
+
+TEST(SecondHal, AHalStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
+  const int domain = test_domain();
+  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
+  Observer o(domain);
+  ASSERT_TRUE(o.until([&] { return o.all_healthy() && o.watching_truth(); }, 60s))
+      << launcher.output();
+  ASSERT_TRUE(o.take_off()) << launcher.output();
+  o.until([] { return false; }, 1s);
+  o.followed_clock_ = o.hal_.hdr.clock_id;
+  ASSERT_NE(o.followed_clock_, 0u);
+  const std::uint64_t estimator_rejected = o.health_["estimator"].rejected_inputs;
+  const std::uint64_t controller_rejected = o.health_["controller"].rejected_inputs;
+  o.watch_truth_ = true;
+
+  Process second({OMNI_BIN_HAL_SIM, "--domain", std::to_string(domain), "--seed", "9"});
+  ASSERT_TRUE(o.until([&] { return o.other_hal_.hdr.clock_id != 0; }, 20s))
+      << "the second HAL never spoke\n"
+      << second.output();
+  o.until([] { return false; }, 3s);
+  o.watch_truth_ = false;
+
+  EXPECT_FALSE(o.left_hold_) << "flight mode " << int(o.controller_.flight_mode) << "\n"
+                             << launcher.output();
+  EXPECT_TRUE(o.hal_.armed) << "the flying HAL kept its motors";
+  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
+  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held";
+  EXPECT_LT(o.fastest_descent_, 0.3);
+  // What kept it there: the second HAL's imu and statuses were heard and refused.
+  EXPECT_GT(o.health_["estimator"].rejected_inputs, estimator_rejected + 100);
+  EXPECT_GT(o.health_["controller"].rejected_inputs, controller_rejected + 5);
+  EXPECT_EQ(o.controller_.flight_mode, msg::FLIGHT_HOLD);
+
+  second.signal(SIGTERM);
+  EXPECT_TRUE(second.wait(10s).has_value());
+  EXPECT_TRUE(o.command(msg::CMD_LAND, "controller", {"controller"}));
+  EXPECT_TRUE(o.until([&] { return !o.hal_.armed && o.hal_.on_ground; }, 30s)) << launcher.output();
+  launcher.signal(SIGTERM);
+  EXPECT_TRUE(launcher.wait(20s).has_value());
+}
+
+}  // namespace
+}  // namespace omni::test
