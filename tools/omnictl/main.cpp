@@ -95,7 +95,7 @@ struct VerbFlags {
 // answered (and a moment more for the others) or timeout.
 int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout_s) {
   using namespace omni;
-  ctl::AckCollector acks(req.command.command_id, req.primary);
+  ctl::AckCollector acks(req.command.command_id, req.primary, req.hal_answers);
   auto sub =
       node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) { acks.on_ack(a); });
   auto pub = node.publish(bus::topics::command);
@@ -118,16 +118,17 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.seq = 1;
   pub.write(req.command);
   // A reader discovered late misses the first write: re-send the same command
-  // until the primary answers at all. Every service answers a repeat with the
-  // answer it gave the first (runtime::CommandIntake), so none acts twice.
+  // until the primary (and a HAL, for arm, disarm and kill) answers at all. Every
+  // service answers a repeat with the answer it gave the first
+  // (runtime::CommandIntake), so none acts twice.
   auto resend = Clock::now() + std::chrono::seconds(1);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
-    if (!acks.primary_heard() && Clock::now() >= resend) {
+    if (!acks.everyone_heard() && Clock::now() >= resend) {
       pub.write(req.command);
       resend = Clock::now() + std::chrono::seconds(1);
     }
-    if (acks.primary_answered() && done == Clock::time_point{})
+    if (acks.everyone_answered() && done == Clock::time_point{})
       done = Clock::now() + std::chrono::milliseconds(300);
     // A responder still working (IN_PROGRESS) is waited for, up to the timeout.
     if (done != Clock::time_point{} && Clock::now() >= done && !acks.any_in_progress()) break;
@@ -246,7 +247,8 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     cmd->footer(
         "Exit status: 0 accepted by the primary responder (the controller; the allocator for "
-        "`allocator`) and refused by nobody, 1 refused, 2 bad arguments, 4 no answer in time.");
+        "`allocator`), and for arm, disarm and kill by a HAL too, and refused by nobody; 1 "
+        "refused, 2 bad arguments, 4 no answer in time.");
     verb_cmds.emplace_back(v.name, cmd);
   }
 

@@ -128,6 +128,39 @@ TEST(AckCollector, APrimaryInProgressHasHeardTheCommand) {
   EXPECT_FALSE(c.primary_answered());
 }
 
+// arm, disarm and kill: the HAL arms and stops the motors, so its silence is no success. A HAL
+// whose reader matched after the first send missed an arm the controller accepted, and omnictl
+// said 0 for a vehicle whose motors never armed.
+TEST(AckCollector, ForArmDisarmAndKillAHalMustAnswerToo) {
+  for (const char* verb : {"arm", "disarm", "kill"}) {
+    EXPECT_TRUE(make_request(verb, {}, 1).hal_answers) << verb;
+  }
+  EXPECT_FALSE(make_request("takeoff", {}, 1).hal_answers);
+  EXPECT_FALSE(make_request("allocator", {"constrained"}, 1).hal_answers);
+
+  AckCollector c(5, "controller", /*hal_answers=*/true);
+  c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED));
+  EXPECT_TRUE(c.primary_answered());
+  EXPECT_FALSE(c.everyone_heard()) << "sent again until a HAL hears it";
+  EXPECT_EQ(c.exit_code(), kNoAnswer);
+  EXPECT_NE(c.report().find("no answer from a HAL (hal-sim, hal-px4) (timed out)"),
+            std::string::npos)
+      << c.report();
+  c.on_ack(ack(5, "hal-px4", msg::ACK_IN_PROGRESS, "waiting for PX4"));
+  EXPECT_TRUE(c.everyone_heard());
+  EXPECT_FALSE(c.everyone_answered());
+  EXPECT_EQ(c.exit_code(), kNoAnswer);
+  c.on_ack(ack(5, "hal-px4", msg::ACK_ACCEPTED, "armed"));
+  EXPECT_TRUE(c.everyone_answered());
+  EXPECT_EQ(c.exit_code(), kAccepted);
+  EXPECT_EQ(c.report().find("no answer from a HAL"), std::string::npos) << c.report();
+
+  AckCollector allocator(6, "allocator");
+  allocator.on_ack(ack(6, "allocator", msg::ACK_ACCEPTED));
+  EXPECT_TRUE(allocator.everyone_answered()) << "no HAL is asked for what it does not answer";
+  EXPECT_EQ(allocator.exit_code(), kAccepted);
+}
+
 TEST(AckCollector, SilenceIsReportedAsATimeout) {
   AckCollector c(5, "allocator");
   EXPECT_EQ(c.exit_code(), kNoAnswer);

@@ -52,6 +52,7 @@ CommandRequest make_request(const std::string& verb, const std::vector<std::stri
     expect_args(verb, args, 0, 0, "");
     c.kind = verb == "arm" ? msg::CMD_ARM : verb == "disarm" ? msg::CMD_DISARM : msg::CMD_KILL;
     c.target.assign("");  // the HAL arms and stops its motors too
+    r.hal_answers = true;
   } else if (verb == "takeoff") {
     expect_args(verb, args, 0, 1, "[HEIGHT_M]");
     c.kind = msg::CMD_TAKEOFF;
@@ -127,6 +128,10 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
                        (ack.result == msg::ACK_UNSUPPORTED && ack.responder.view() == primary_);
   anyone_refused_ = anyone_refused_ || refused;
   if (ack.responder.view() == primary_) primary_heard_ = true;
+  if (ack.responder.view().starts_with("hal-")) {
+    hal_heard_ = true;
+    hal_answered_ = hal_answered_ || ack.result != msg::ACK_IN_PROGRESS;
+  }
   if (ack.responder.view() == primary_ && ack.result != msg::ACK_IN_PROGRESS) {
     primary_answered_ = true;
     primary_accepted_ = ack.result == msg::ACK_ACCEPTED;
@@ -143,7 +148,7 @@ bool AckCollector::any_in_progress() const {
 
 int AckCollector::exit_code() const {
   if (anyone_refused_) return kRefused;
-  if (!primary_answered_ || any_in_progress()) return kNoAnswer;
+  if (!everyone_answered() || any_in_progress()) return kNoAnswer;
   return primary_accepted_ ? kAccepted : kRefused;
 }
 
@@ -155,6 +160,7 @@ std::string AckCollector::report() const {
     out << "\n";
   }
   if (!primary_answered_) out << "no answer from " << primary_ << " (timed out)\n";
+  if (hal_answers_ && !hal_heard_) out << "no answer from a HAL (hal-sim, hal-px4) (timed out)\n";
   for (const auto& a : acks_) {
     if (a.result == msg::ACK_IN_PROGRESS) {
       out << "no final answer from " << a.responder.view() << " (still IN_PROGRESS; timed out)\n";

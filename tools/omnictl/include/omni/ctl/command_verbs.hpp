@@ -28,6 +28,10 @@ inline constexpr int kNoAnswer = 4;
 struct CommandRequest {
   msg::Command command{};
   std::string primary;  // the responder whose ack decides
+  // arm, disarm, kill: a HAL (hal-sim, hal-px4) answers too, and its silence is no success. A HAL
+  // whose reader matched after the first send missed it, and the arm looked done (the controller
+  // accepted) with the motors never armed; the controller then gave up the take-off.
+  bool hal_answers = false;
 };
 
 // Builds the request for a verb and its arguments; throws
@@ -44,14 +48,18 @@ double parse_number(const std::string& text, const char* what);
 // The acks of one command, as they come.
 class AckCollector {
  public:
-  AckCollector(std::uint64_t command_id, std::string primary)
-      : id_(command_id), primary_(std::move(primary)) {}
+  AckCollector(std::uint64_t command_id, std::string primary, bool hal_answers = false)
+      : id_(command_id), primary_(std::move(primary)), hal_answers_(hal_answers) {}
   // Returns false for an ack of another command.
   bool on_ack(const msg::CommandAck& ack);
   bool primary_answered() const { return primary_answered_; }
   // Anything from the primary, IN_PROGRESS included: a re-send from then on would reach a
   // service still working on the first (hal-px4 waiting for PX4) as a new command.
   bool primary_heard() const { return primary_heard_; }
+  // The primary and, for a command a HAL answers, a HAL have said anything: no more re-sends.
+  bool everyone_heard() const { return primary_heard_ && (!hal_answers_ || hal_heard_); }
+  // ... and given a final answer.
+  bool everyone_answered() const { return primary_answered_ && (!hal_answers_ || hal_answered_); }
   // A responder that said IN_PROGRESS and has not given its final answer yet.
   bool any_in_progress() const;
   // Success needs every IN_PROGRESS answered: one still open is no answer (kNoAnswer).
@@ -65,6 +73,9 @@ class AckCollector {
   std::string primary_;
   bool primary_answered_ = false;
   bool primary_heard_ = false;
+  bool hal_answers_;
+  bool hal_heard_ = false;
+  bool hal_answered_ = false;
   bool primary_accepted_ = false;
   bool anyone_refused_ = false;
   std::vector<msg::CommandAck> acks_;
