@@ -522,6 +522,11 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     for (int attempt = 0; attempt < 60; ++attempt) {
       armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {o.hal});
       if (armed && armed->result == msg::ACK_ACCEPTED && s.refusals().empty()) break;
+      // The HAL and the controller judge an arm apart: one may have armed while the other
+      // refused (the controller not yet hearing hal_status on a loaded machine). Left so, the HAL
+      // disarms its idle motors 2 s on, and an arm the controller takes by then is cut at
+      // take-off ("the HAL disarmed the motors"). Each attempt starts from both disarmed.
+      s.command(msg::CMD_DISARM, "", "controller", &graph, 0.0, {}, {o.hal});
       s.pass(250ms, &graph);
     }
     if (!armed || armed->result != msg::ACK_ACCEPTED || !s.refusals().empty()) {
