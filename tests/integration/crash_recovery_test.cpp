@@ -27,11 +27,8 @@ TEST_P(CrashRecovery, AKilledServiceLandsTheVehicleSoftlyAndComesBackToFlyAgain)
   const int domain = test_domain();
   Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
   Observer o(domain);
-  ASSERT_TRUE(o.until([&] { return o.all_healthy() && o.watching_truth(); }, 60s))
-      << launcher.output();
-  ASSERT_TRUE(o.take_off()) << launcher.output();
-  // A moment of steady hover, so the landing starts from the state the issue describes.
-  o.until([] { return false; }, 1s);
+  // From a steady hover, so the landing starts from the state the issue describes.
+  ASSERT_TRUE(o.hover()) << launcher.output();
   std::map<std::string, int> pids;
   for (const char* s : kServices) pids[s] = o.health_[s].pid;
 

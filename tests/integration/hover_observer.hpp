@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,12 +97,36 @@ class Observer {
         [&](auto pred, std::chrono::milliseconds each) { return until(pred, each); }, 500ms, 20s);
   }
 
+  // What `responder` answers a command, sent under a new id each time until it answers at all.
+  std::optional<msg::CommandAck> answer_of(std::uint8_t kind, const std::string& target,
+                                           const std::string& responder) {
+    std::optional<msg::CommandAck> got;
+    say_until_answered(
+        [&] { command_.write(runtime::make_command(++id_, "crash-test", target, kind, 0.0)); },
+        [&] {
+          for (const auto& a : acks_[id_]) {
+            if (a.responder.view() == responder) got = a;
+          }
+          return got.has_value();
+        },
+        [&](auto pred, std::chrono::milliseconds each) { return until(pred, each); }, 500ms, 20s);
+    return got;
+  }
+
   // hal-sim counts a loop for each actuator_command it hears. "Healthy" says each service is up,
   // not that the pipeline's writers have matched the HAL yet; an arm before they have is
   // refused by the HAL ("no recent actuator_command"), and the controller's taken back.
   bool pipeline_answers_the_hal() const {
     const auto it = health_.find("hal-sim");
     return it != health_.end() && it->second.loop_rate_hz > 100.0;
+  }
+
+  // The graph up (every service healthy, ground_truth matched), then taken off, and a second of
+  // steady hover: the state the hover tests start their fault from.
+  bool hover() {
+    if (!until([&] { return all_healthy() && watching_truth(); }, 60s) || !take_off()) return false;
+    until([] { return false; }, 1s);
+    return true;
   }
 
   bool take_off() {

@@ -3,10 +3,11 @@
 // estimator restarted its filter at every switch between the two clocks, and the controller took
 // the newcomer's "disarmed" for the flying HAL's and cut the motors at 1.5 m. Now both stay on the
 // HAL they were following: the hover goes on, the newcomer's samples are refused and counted, and
-// no arm is taken while it speaks.
+// once landed no arm is taken while it speaks.
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <string>
 
 #include "domain_lease.hpp"
 #include "hover_observer.hpp"
@@ -19,10 +20,7 @@ TEST(SecondHal, AHalStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
   const int domain = test_domain();
   Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
   Observer o(domain);
-  ASSERT_TRUE(o.until([&] { return o.all_healthy() && o.watching_truth(); }, 60s))
-      << launcher.output();
-  ASSERT_TRUE(o.take_off()) << launcher.output();
-  o.until([] { return false; }, 1s);
+  ASSERT_TRUE(o.hover()) << launcher.output();
   o.followed_clock_ = o.hal_.hdr.clock_id;
   ASSERT_NE(o.followed_clock_, 0u);
   const std::uint64_t estimator_rejected = o.health_["estimator"].rejected_inputs;
@@ -47,10 +45,15 @@ TEST(SecondHal, AHalStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
   EXPECT_GT(o.health_["controller"].rejected_inputs, controller_rejected + 5);
   EXPECT_EQ(o.controller_.flight_mode, msg::FLIGHT_HOLD);
 
-  second.signal(SIGTERM);
-  EXPECT_TRUE(second.wait(10s).has_value());
+  // Landed with the second HAL still speaking: no arm is taken while it does.
   EXPECT_TRUE(o.command(msg::CMD_LAND, "controller", {"controller"}));
   EXPECT_TRUE(o.until([&] { return !o.hal_.armed && o.hal_.on_ground; }, 30s)) << launcher.output();
+  const auto arm = o.answer_of(msg::CMD_ARM, "controller", "controller");
+  ASSERT_TRUE(arm.has_value());
+  EXPECT_EQ(arm->result, msg::ACK_REJECTED);
+  EXPECT_EQ(std::string(arm->reason.view()), "a second HAL is on the domain: stop one of them");
+  second.signal(SIGTERM);
+  EXPECT_TRUE(second.wait(10s).has_value());
   launcher.signal(SIGTERM);
   EXPECT_TRUE(launcher.wait(20s).has_value());
 }

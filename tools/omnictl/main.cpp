@@ -120,21 +120,32 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   // A reader discovered late misses the first write: re-send the same command
   // until the primary (and a HAL, for arm, disarm and kill) answers at all. Every
   // service answers a repeat with the answer it gave the first
-  // (runtime::CommandIntake), so none acts twice.
-  auto resend = Clock::now() + std::chrono::seconds(1);
+  // (runtime::CommandIntake), so none acts twice. For the HAL only within 2 s of
+  // the first: the controller takes back an arm its HAL has not followed in 3 s,
+  // and a HAL arming after that would be armed alone.
+  const auto sent = Clock::now();
+  auto resend = sent + std::chrono::milliseconds(500);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
-    if (!acks.everyone_heard() && Clock::now() >= resend) {
+    const auto now = Clock::now();
+    const bool hal_window = now < sent + std::chrono::seconds(2);
+    if (now >= resend && (!acks.primary_heard() || (acks.hal_unheard() && hal_window))) {
       pub.write(req.command);
-      resend = Clock::now() + std::chrono::seconds(1);
+      resend = now + std::chrono::milliseconds(500);
     }
-    if (acks.everyone_answered() && done == Clock::time_point{})
-      done = Clock::now() + std::chrono::milliseconds(300);
+    if (acks.settled() && done == Clock::time_point{}) done = now + std::chrono::milliseconds(300);
     // A responder still working (IN_PROGRESS) is waited for, up to the timeout.
-    if (done != Clock::time_point{} && Clock::now() >= done && !acks.any_in_progress()) break;
+    if (done != Clock::time_point{} && now >= done && !acks.any_in_progress()) break;
   }
   std::cout << acks.report() << std::flush;
-  return acks.exit_code();
+  const int code = acks.exit_code();
+  if (req.command.kind == msg::CMD_ARM && code != ctl::kAccepted && acks.hal_accepted()) {
+    // The HAL and the controller judge an arm apart; armed alone, the HAL idles its motors, or
+    // (hal-px4) holds PX4 armed in offboard, for a flight nobody will command.
+    std::cout << "the arm did not go through: taking the HAL's arm back\n";
+    deliver(node, ctl::make_request("disarm", {}, req.command.command_id + 1), 3.0);
+  }
+  return code;
 }
 
 // A verb's command, to the graph.

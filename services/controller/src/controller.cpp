@@ -438,6 +438,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   const bool new_clock = have_state_ && s.hdr.clock_id != last_hdr_.clock_id;
   const bool new_stream = !have_state_ || new_clock;
   const char* bad = check_state(s);
+  if (!bad) newest_state_clock_ = s.hdr.clock_id;
   // A new time base is a new HAL (DESIGN.md §2). Armed, the states follow it only once the HAL
   // itself speaks on that clock (a hal-px4 restarted with PX4 still armed says so on hal_status):
   // a state on a clock the HAL is not on is a second writer, whose states would otherwise be
@@ -604,7 +605,13 @@ bool Controller::on_hal_status(const msg::HalStatus& hal) {
   // A second HAL on the domain speaks beside the followed one: followed, its "disarmed" would
   // disarm a vehicle the first one is flying, and its clock have every state refused.
   if (!bad && hal_heard_) {
-    const auto handover = hal_handover_.judge(hal_.hdr.clock_id, hal.hdr.clock_id);
+    auto handover = hal_handover_.judge(hal_.hdr.clock_id, hal.hdr.clock_id, hal.hdr.stamp_ns);
+    // Armed, a HAL takes over only once the states are on its clock too: the estimator has then
+    // followed its imu, by the same rule on a far denser stream. A stall of the flying HAL's
+    // status alone, with a second HAL speaking, is then no takeover either.
+    if (handover == msg::ClockHandover::Verdict::kTakeOver && !motors_off(mode_) &&
+        newest_state_clock_ != hal.hdr.clock_id)
+      handover = msg::ClockHandover::Verdict::kWaiting;
     if (handover == msg::ClockHandover::Verdict::kWaiting) {
       other_hal_heard_s_ = now_s_;
       bad = "another HAL's clock: followed once the current HAL falls silent";

@@ -49,7 +49,7 @@ EstimatorPipeline::EstimatorPipeline(const PipelineConfig& config, bool lockstep
     : config_(config),
       lockstep_(lockstep),
       filter_(config.filter),
-      handover_(config.clock_takeover_imu) {
+      handover_(config.clock_takeover_imu, config.clock_takeover_span_ns) {
   poses_before_imu_.reserve(config.filter.pending_poses);
 }
 
@@ -66,11 +66,7 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   }
   if (clock_id == clock_id_) return false;
   // Whatever waits belongs to the old time base: answer it (rule 1), then start over.
-  while (held_count_ > 0) {
-    process_imu(held_[held_head_], sink);
-    held_head_ = (held_head_ + 1) % kHoldCapacity;
-    --held_count_;
-  }
+  answer_held(sink);
   ++counters_.clock_changes;
   clock_id_ = clock_id;
   filter_.restart();
@@ -92,13 +88,27 @@ bool EstimatorPipeline::follow_clock(std::uint32_t clock_id, PipelineSink& sink)
   return true;
 }
 
+void EstimatorPipeline::answer_held(PipelineSink& sink) {
+  while (held_count_ > 0) {
+    process_imu(held_[held_head_], sink);
+    held_head_ = (held_head_ + 1) % kHoldCapacity;
+    --held_count_;
+  }
+}
+
 bool EstimatorPipeline::take_clock_of(const msg::Imu& imu, PipelineSink& sink) {
   // A clock only a pose has named yet is no HAL's: the first imu of all moves it at once.
-  if (imu_named_clock_ &&
-      handover_.judge(clock_id_, imu.hdr.clock_id) == msg::ClockHandover::Verdict::kWaiting) {
+  if (imu_named_clock_ && handover_.judge(clock_id_, imu.hdr.clock_id, imu.hdr.stamp_ns) ==
+                              msg::ClockHandover::Verdict::kWaiting) {
     ++counters_.imu_other_clock;
     sink.rejected("imu", kImuOtherClock);
-    if (lockstep_) answer_unestimated(imu, sink);
+    if (lockstep_) {
+      // What the old clock left held (a HAL stopped before the pose its imu named) is answered
+      // first: held, it would also keep every repeat of this imu unanswered, and a new lockstep
+      // HAL that says its first step again and again would never step.
+      answer_held(sink);
+      answer_unestimated(imu, sink);
+    }
     return false;
   }
   follow_clock(imu.hdr.clock_id, sink);

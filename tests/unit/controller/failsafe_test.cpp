@@ -418,14 +418,10 @@ TEST(Failsafe, ArmedAStateOnAnotherClockIsRefused) {
 // hal-px4 in lockstep says its first status before PX4's first sample, stamped 0 ("no stamp"):
 // that is not the stream's last, so the first real stamp, seconds later, is no jump.
 TEST(Failsafe, AHalStatusWithoutAStampIsNotTheStreamsLast) {
-  Harness h;
+  Harness h;  // whose first status, from a HAL that has just started, is stamped 0
+  ASSERT_EQ(h.hal.hdr.stamp_ns, 0u);
   msg::HalStatus hal = h.hal;
-  hal.hdr.clock_id = 42;  // a HAL that has just started
-  hal.hdr.stamp_ns = 0;
-  for (std::uint32_t i = 0; i < Controller::kHalTakeoverStatuses; ++i) {
-    EXPECT_EQ(h.ctl.on_hal_status(hal), i + 1 == Controller::kHalTakeoverStatuses);
-  }
-  hal.hdr.stamp_ns = 5'000'000'000;  // before any state on its clock
+  hal.hdr.stamp_ns = 5'000'000'000;  // ahead of every state on its clock
   EXPECT_TRUE(h.ctl.on_hal_status(hal));
   hal.hdr.stamp_ns = 0;
   EXPECT_FALSE(h.ctl.on_hal_status(hal)) << "once stamped, 0 is a step back";

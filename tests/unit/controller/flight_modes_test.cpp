@@ -373,8 +373,7 @@ TEST(FlightModes, ANewHalThatNeverArmedHasTheArmTakenBack) {
     h.hal.hdr.clock_id += 1;
     h.hal.hdr.stamp_ns = 1'000'000;
     ASSERT_TRUE(h.take_over(h.hal));
-    h.state.hdr.clock_id = h.hal.hdr.clock_id;
-    h.state.hdr.stamp_ns = 1'000'000;
+    h.state.hdr.stamp_ns = h.hal.hdr.stamp_ns;
     const std::uint64_t rejected = h.ctl.rejected_inputs();
     h.seconds(2.4);
     EXPECT_EQ(h.ctl.rejected_inputs(), rejected) << "the new clock's states are taken";
@@ -534,6 +533,18 @@ TEST(FlightModes, ASecondHalBesideTheFlyingOneIsRefusedAndCannotDisarmIt) {
     h.step(50);
   }
   EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 20);
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_TRUE(h.step().wrench.armed);
+  // The flying HAL's status stands still for a second (a stall of that stream alone) while the
+  // second one's goes on: a run wide enough, but the states are still on the first HAL's clock.
+  h.send_hal = false;
+  for (int i = 0; i < 10; ++i) {
+    h.step(100);
+    other.hdr.stamp_ns = h.state.hdr.stamp_ns;
+    EXPECT_FALSE(h.ctl.on_hal_status(other)) << i;
+  }
+  h.send_hal = true;
+  h.step(200);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
   EXPECT_TRUE(h.step().wrench.armed);
 

@@ -44,16 +44,22 @@ struct Harness {
     return *out;
   }
   void seconds(double s) { step(static_cast<int>(s * 1000.0)); }
-  // A HAL on a new clock, the old one silent: the statuses it takes to be followed
-  // (Controller::kHalTakeoverStatuses), 1 ms apart from `s`'s stamp. True once followed; `s` is
-  // then the last one sent.
+  // A HAL on a new clock, the old one silent: its statuses, 100 ms apart from `s`'s stamp, as the
+  // HAL sends them, until one is followed (Controller::kHalTakeoverStatuses and
+  // kHalTakeoverSpanNs). True once followed; `s` is then the last one sent. First, as the
+  // estimator does once it has followed the new HAL's imu, a state on its clock (refused while
+  // armed, until the status is followed).
   bool take_over(msg::HalStatus& s) {
-    bool taken = false;
-    for (std::uint32_t i = 0; i < Controller::kHalTakeoverStatuses; ++i) {
-      if (i > 0) s.hdr.stamp_ns += 1'000'000;
-      taken = ctl.on_hal_status(s);
+    state.hdr.clock_id = s.hdr.clock_id;
+    state.hdr.stamp_ns += 1'000'000;
+    state.hdr.origin_ns = state.hdr.stamp_ns;
+    ++state.hdr.seq;
+    ctl.on_state(state, nullptr);
+    for (int i = 0; i < 10; ++i) {
+      if (i > 0) s.hdr.stamp_ns += 100'000'000;
+      if (ctl.on_hal_status(s)) return true;
     }
-    return taken;
+    return false;
   }
   // One state 1 ms after the last, refused for its NaN position.
   const ControllerOutputs& bad_step() {

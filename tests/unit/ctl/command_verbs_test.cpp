@@ -139,26 +139,53 @@ TEST(AckCollector, ForArmDisarmAndKillAHalMustAnswerToo) {
   EXPECT_FALSE(make_request("allocator", {"constrained"}, 1).hal_answers);
 
   AckCollector c(5, "controller", /*hal_answers=*/true);
+  EXPECT_TRUE(c.hal_unheard());
+  c.on_ack(ack(5, "allocator", msg::ACK_ACCEPTED));
+  EXPECT_TRUE(c.hal_unheard()) << "only a hal-* responder is a HAL";
   c.on_ack(ack(5, "controller", msg::ACK_ACCEPTED));
-  EXPECT_TRUE(c.primary_answered());
-  EXPECT_FALSE(c.everyone_heard()) << "sent again until a HAL hears it";
+  EXPECT_TRUE(c.hal_unheard()) << "sent again until a HAL hears it";
+  EXPECT_FALSE(c.settled());
   EXPECT_EQ(c.exit_code(), kNoAnswer);
   EXPECT_NE(c.report().find("no answer from a HAL (hal-sim, hal-px4) (timed out)"),
             std::string::npos)
       << c.report();
   c.on_ack(ack(5, "hal-px4", msg::ACK_IN_PROGRESS, "waiting for PX4"));
-  EXPECT_TRUE(c.everyone_heard());
-  EXPECT_FALSE(c.everyone_answered());
+  EXPECT_FALSE(c.hal_unheard());
+  EXPECT_FALSE(c.settled());
   EXPECT_EQ(c.exit_code(), kNoAnswer);
   c.on_ack(ack(5, "hal-px4", msg::ACK_ACCEPTED, "armed"));
-  EXPECT_TRUE(c.everyone_answered());
+  EXPECT_TRUE(c.settled());
+  EXPECT_TRUE(c.hal_accepted());
   EXPECT_EQ(c.exit_code(), kAccepted);
   EXPECT_EQ(c.report().find("no answer from a HAL"), std::string::npos) << c.report();
 
-  AckCollector allocator(6, "allocator");
-  allocator.on_ack(ack(6, "allocator", msg::ACK_ACCEPTED));
-  EXPECT_TRUE(allocator.everyone_answered()) << "no HAL is asked for what it does not answer";
+  AckCollector hal_refused(6, "controller", true);
+  hal_refused.on_ack(ack(6, "hal-sim", msg::ACK_REJECTED, "no recent actuator_command"));
+  hal_refused.on_ack(ack(6, "controller", msg::ACK_ACCEPTED));
+  EXPECT_TRUE(hal_refused.settled());
+  EXPECT_EQ(hal_refused.exit_code(), kRefused);
+
+  AckCollector allocator(7, "allocator");
+  allocator.on_ack(ack(7, "allocator", msg::ACK_ACCEPTED));
+  EXPECT_FALSE(allocator.hal_unheard()) << "no HAL is asked for what it does not answer";
+  EXPECT_TRUE(allocator.settled());
   EXPECT_EQ(allocator.exit_code(), kAccepted);
+}
+
+// An arm the controller refused is not sent again for a HAL that missed it: heard then, the HAL
+// would arm its motors alone. Nothing more decides, so the answer is final at once.
+TEST(AckCollector, AfterTheControllersRefusalNoHalIsWaitedFor) {
+  AckCollector c(5, "controller", /*hal_answers=*/true);
+  c.on_ack(ack(5, "controller", msg::ACK_REJECTED, "no hal_status received yet"));
+  EXPECT_FALSE(c.hal_unheard());
+  EXPECT_TRUE(c.settled());
+  EXPECT_EQ(c.exit_code(), kRefused);
+  EXPECT_FALSE(c.hal_accepted());
+  AckCollector split(6, "controller", true);
+  split.on_ack(ack(6, "hal-sim", msg::ACK_ACCEPTED, "armed"));
+  split.on_ack(ack(6, "controller", msg::ACK_REJECTED, "estimate not ok (uninitialised)"));
+  EXPECT_EQ(split.exit_code(), kRefused);
+  EXPECT_TRUE(split.hal_accepted()) << "the HAL armed alone: omnictl takes it back";
 }
 
 TEST(AckCollector, SilenceIsReportedAsATimeout) {

@@ -2,6 +2,7 @@
 // pairing by mocap_seq, and the status cadence.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -69,6 +70,13 @@ struct Fed {
     feed(est, sink, t0_ms, ms, imu_seq, pose_seq, clock);
   }
 };
+
+// How many imu of a new clock, 1 ms apart, it takes to be followed: a run clock_takeover_imu long
+// and clock_takeover_span_ns wide.
+std::uint64_t takeover_imu() {
+  const PipelineConfig c;
+  return std::max<std::uint64_t>(c.clock_takeover_imu, c.clock_takeover_span_ns / kMs + 1);
+}
 
 bool all_finite(const msg::VehicleState& s) {
   for (double v : s.position_ned_m)
@@ -338,7 +346,7 @@ TEST(EstimatorPipeline, ANewClockIdStartsOverOnceItsImuComeAlone) {
   Fed f(100);
   ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
   const std::size_t answered = f.sink.states.size();
-  const std::uint32_t needed = PipelineConfig{}.clock_takeover_imu;
+  const std::uint64_t needed = takeover_imu();
   for (std::uint64_t k = 1; k < needed; ++k) {
     f.est.on_imu(imu_at(k * kMs, k, 0, kClock + 1), f.sink);
   }
@@ -458,6 +466,40 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
   EXPECT_EQ(rt_sink.states.size(), 1u);
 }
 
+// The flying HAL stands still for 100 ms (a deschedule; hal-sim then catches up 50 steps at
+// once) while a second one goes on at 1 kHz: a run of 100 of the second's imu, but not a quarter
+// of a second wide. It is refused, and the first is followed again when it comes back.
+TEST(EstimatorPipeline, ASecondHalsBurstWhileTheFirstStallsIsNoTakeover) {
+  Fed f(100);
+  ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  for (std::uint64_t k = 1; k <= 100; ++k) {
+    f.est.on_imu(imu_at(k * kMs, k, 0, kClock + 1), f.sink);
+  }
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.est.counters().imu_other_clock, 100u);
+  f.more(200, 50);
+  EXPECT_EQ(f.est.counters().clock_changes, 0u);
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock);
+  EXPECT_NE(f.sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+}
+
+// A HAL stopped in lockstep with an imu still held (its pose never came: the writer went first).
+// The new HAL's first imu, refused, has that answered before its own answer; held, every repeat
+// of the new HAL's unanswered first step went unanswered too, and it never stepped.
+TEST(EstimatorPipelineLockstep, WhatTheOldHalLeftHeldIsAnsweredAtTheNewOnesFirstImu) {
+  Fed f(40, /*lockstep=*/true);
+  f.est.on_imu(imu_at(40 * kMs, ++f.imu_seq, f.pose_seq + 1), f.sink);
+  ASSERT_EQ(f.sink.states.size(), 40u) << "held for its pose";
+  msg::Imu first = imu_at(kMs, 1, 1, kClock + 1);
+  f.est.on_imu(first, f.sink);
+  ASSERT_EQ(f.sink.states.size(), 42u);
+  EXPECT_EQ(f.sink.states[40].hdr.clock_id, kClock) << "the old clock's first";
+  EXPECT_EQ(f.sink.states[41].hdr.clock_id, kClock + 1);
+  f.est.on_imu(first, f.sink);  // said again
+  ASSERT_EQ(f.sink.states.size(), 43u) << "a repeat is answered again";
+  EXPECT_EQ(f.sink.states.back().hdr.stamp_ns, first.hdr.stamp_ns);
+}
+
 // A HAL swapped in lockstep: every imu of it is answered (rule 1), those before it is followed as
 // uninitialised states on its own clock, none held for its pose. Its first pose may overtake its
 // first imu: the pose waits for the imu that moves the pipeline to its clock, and that imu, which
@@ -465,7 +507,7 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
 TEST(EstimatorPipelineLockstep, ANewHalIsAnsweredAtEveryImuAndFollowedOnceItsImuComeAlone) {
   Fed f(40, /*lockstep=*/true);
   ASSERT_EQ(f.sink.states.size(), 40u);
-  const std::uint32_t needed = PipelineConfig{}.clock_takeover_imu;
+  const std::uint64_t needed = takeover_imu();
   f.est.on_mocap(pose_at(needed * kMs, 1, 0.0, kClock + 1), f.sink);
   for (std::uint64_t k = 1; k < needed; ++k) {
     f.est.on_imu(imu_at(k * kMs, k, /*mocap_seq=*/1, kClock + 1), f.sink);

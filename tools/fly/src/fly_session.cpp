@@ -248,6 +248,14 @@ class Session {
     return std::nullopt;
   }
 
+  // Whether any responder took the last command (accepted it, or is working on it).
+  bool anyone_took_last() {
+    for (const auto& a : acks_[last_command_id_]) {
+      if (a.result == msg::ACK_ACCEPTED || a.result == msg::ACK_IN_PROGRESS) return true;
+    }
+    return false;
+  }
+
   // Every other responder's refusal of the last command, or empty.
   std::string refusals() {
     std::string out;
@@ -519,19 +527,23 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
     // The estimator needs its first poses before the controller lets it arm, and in real time
     // the HAL its first actuator_commands.
     std::optional<msg::CommandAck> armed;
-    for (int attempt = 0; attempt < 60; ++attempt) {
+    std::string refused;
+    constexpr int kArmAttempts = 60;
+    for (int attempt = 0; attempt < kArmAttempts; ++attempt) {
       armed = s.command(msg::CMD_ARM, "", "controller", &graph, 0.0, {}, {o.hal});
-      if (armed && armed->result == msg::ACK_ACCEPTED && s.refusals().empty()) break;
+      refused = s.refusals();
+      if (armed && armed->result == msg::ACK_ACCEPTED && refused.empty()) break;
       // The HAL and the controller judge an arm apart: one may have armed while the other
       // refused (the controller not yet hearing hal_status on a loaded machine). Left so, the HAL
       // disarms its idle motors 2 s on, and an arm the controller takes by then is cut at
       // take-off ("the HAL disarmed the motors"). Each attempt starts from both disarmed.
-      s.command(msg::CMD_DISARM, "", "controller", &graph, 0.0, {}, {o.hal});
+      if (attempt + 1 < kArmAttempts && s.anyone_took_last())
+        s.command(msg::CMD_DISARM, "", "controller", &graph, 0.0, {}, {o.hal});
       s.pass(250ms, &graph);
     }
-    if (!armed || armed->result != msg::ACK_ACCEPTED || !s.refusals().empty()) {
+    if (!armed || armed->result != msg::ACK_ACCEPTED || !refused.empty()) {
       fail("refused arm: " +
-           (armed ? std::string(armed->reason.view()) + "; " + s.refusals() : "no answer"));
+           (armed ? std::string(armed->reason.view()) + "; " + refused : "no answer"));
       return false;
     }
     if (!s.until([&] { return s.hal().armed; }, 10ms, 10s, &graph)) {

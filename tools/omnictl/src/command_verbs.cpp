@@ -131,12 +131,18 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
   if (ack.responder.view().starts_with("hal-")) {
     hal_heard_ = true;
     hal_answered_ = hal_answered_ || ack.result != msg::ACK_IN_PROGRESS;
+    hal_accepted_ = hal_accepted_ || ack.result == msg::ACK_ACCEPTED;
   }
   if (ack.responder.view() == primary_ && ack.result != msg::ACK_IN_PROGRESS) {
     primary_answered_ = true;
     primary_accepted_ = ack.result == msg::ACK_ACCEPTED;
   }
   return true;
+}
+
+bool AckCollector::settled() const {
+  if (!primary_answered_ || any_in_progress()) return false;
+  return !primary_accepted_ || !hal_answers_ || hal_answered_;
 }
 
 bool AckCollector::any_in_progress() const {
@@ -148,8 +154,9 @@ bool AckCollector::any_in_progress() const {
 
 int AckCollector::exit_code() const {
   if (anyone_refused_) return kRefused;
-  if (!everyone_answered() || any_in_progress()) return kNoAnswer;
-  return primary_accepted_ ? kAccepted : kRefused;
+  if (!primary_answered_ || any_in_progress()) return kNoAnswer;
+  if (!primary_accepted_) return kRefused;
+  return hal_answers_ && !hal_answered_ ? kNoAnswer : kAccepted;
 }
 
 std::string AckCollector::report() const {

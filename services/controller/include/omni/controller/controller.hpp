@@ -66,9 +66,11 @@ struct ControllerOutputs {
 class Controller {
  public:
   static constexpr int kHoldRejectedStates = 50;
-  // hal_status on a new clock, in a row, with none from the followed HAL among them, before it is
-  // followed (msg::ClockHandover): 0.3 s of a 10 Hz status.
+  // hal_status on a new clock, in a row, with none from the followed HAL among them, and as wide
+  // by their stamps, before it is followed (msg::ClockHandover): four of a 10 Hz status. Armed,
+  // the states must be on that clock too.
   static constexpr std::uint32_t kHalTakeoverStatuses = 3;
+  static constexpr std::uint64_t kHalTakeoverSpanNs = 250'000'000;
 
   Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
              std::string own_schema_hash);
@@ -180,7 +182,8 @@ class Controller {
   msg::StampOrder allocator_order_{/*equal_allowed=*/true};
   std::uint32_t allocator_clock_id_ = 0;  // 0: none heard
   double hal_heard_s_ = 0.0;
-  msg::ClockHandover hal_handover_{kHalTakeoverStatuses};
+  msg::ClockHandover hal_handover_{kHalTakeoverStatuses, kHalTakeoverSpanNs};
+  std::uint32_t newest_state_clock_ = 0;  // of the newest well-formed state, taken or not
   // When a HAL on a clock not followed last spoke; -1 once it took over, or none was heard.
   double other_hal_heard_s_ = -1.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken

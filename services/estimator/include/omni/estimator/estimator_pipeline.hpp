@@ -15,11 +15,12 @@
 // not taken as a new time base that would restart the filter in flight. The newest such pose
 // is kept, for a new HAL whose first pose overtakes its first imu. Nor does an imu on a new clock
 // move it at once: a second HAL started beside the flying one would restart the filter at every
-// switch between the two. The new clock is taken once `clock_takeover_imu` of its imu came with
-// none on the current clock among them (msg::ClockHandover); until then its imu are refused, and
-// in lockstep answered (rule 1), as uninitialised states on their own clock. Poses on the imu's
-// clock that come before its first imu wait for it (as many as the filter queues), and that imu
-// judges them: nothing before it could tell a wrong clock's pose from a good one.
+// switch between the two. The new clock is taken once a run of its imu with none on the current
+// clock among them is `clock_takeover_imu` long and `clock_takeover_span_ns` wide
+// (msg::ClockHandover); until then its imu are refused, and in lockstep answered (rule 1), as
+// uninitialised states on their own clock, after whatever the old clock left held. Poses on the
+// imu's clock that come before its first imu wait for it (as many as the filter queues), and that
+// imu judges them: nothing before it could tell a wrong clock's pose from a good one.
 //
 // estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
 // in lockstep and costs nothing per sample.
@@ -50,9 +51,13 @@ struct PipelineConfig {
   // newest, since during an imu hole good poses lead by the hole; a hole longer than
   // max_imu_gap_s restarts the filter from them anyway.
   std::uint64_t max_pose_lead_ns = 100'000'000;
-  // 20 ms of a 1 kHz HAL, 80 ms at 250 Hz: a HAL swapped in waits that long; two HALs, whatever
-  // their rates within 20 to 1, never leave one of them that many imu in a row.
+  // A HAL swapped in waits a quarter of a second of its own imu (it is on the ground, disarmed, or
+  // a hal-px4 restarted, whose new clock restarts the filter anyway). Two HALs speaking at once,
+  // whatever their rates within 20 to 1, never leave one of them 20 imu in a row, and a stall of
+  // the flying one (hal-sim reports one from 20 ms, and catches up 50 steps at most) is far from
+  // 250 ms of the other's.
   std::uint32_t clock_takeover_imu = 20;
+  std::uint64_t clock_takeover_span_ns = 250'000'000;
 };
 
 // Where the pipeline's outputs go; main.cpp writes them to the bus, tests collect them.
@@ -107,6 +112,8 @@ class EstimatorPipeline {
   void queue_pose(const PoseInput& pose, PipelineSink& sink);
   void refuse_pose(const char* reason, PipelineSink& sink);
   void release_held(PipelineSink& sink);
+  // Every held imu, whether its pose came or not.
+  void answer_held(PipelineSink& sink);
   std::uint64_t pose_lead_limit_ns() const;
   void report_stale(PipelineSink& sink);
   void answer(const msg::Imu& imu, PipelineSink& sink);

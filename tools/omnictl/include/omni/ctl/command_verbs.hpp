@@ -56,10 +56,17 @@ class AckCollector {
   // Anything from the primary, IN_PROGRESS included: a re-send from then on would reach a
   // service still working on the first (hal-px4 waiting for PX4) as a new command.
   bool primary_heard() const { return primary_heard_; }
-  // The primary and, for a command a HAL answers, a HAL have said anything: no more re-sends.
-  bool everyone_heard() const { return primary_heard_ && (!hal_answers_ || hal_heard_); }
-  // ... and given a final answer.
-  bool everyone_answered() const { return primary_answered_ && (!hal_answers_ || hal_answered_); }
+  // A command a HAL answers, that no HAL has heard yet, and that the primary has not refused: a
+  // re-send after a refusal would only have the HAL act alone (arm motors the controller will
+  // not fly).
+  bool hal_unheard() const {
+    return hal_answers_ && !hal_heard_ && !(primary_answered_ && !primary_accepted_);
+  }
+  // Every answer that decides is in: the primary's and, unless it refused, a HAL's; none of them
+  // still IN_PROGRESS.
+  bool settled() const;
+  // A HAL accepted: after a refused arm, its motors are armed alone.
+  bool hal_accepted() const { return hal_accepted_; }
   // A responder that said IN_PROGRESS and has not given its final answer yet.
   bool any_in_progress() const;
   // Success needs every IN_PROGRESS answered: one still open is no answer (kNoAnswer).
@@ -76,6 +83,7 @@ class AckCollector {
   bool hal_answers_;
   bool hal_heard_ = false;
   bool hal_answered_ = false;
+  bool hal_accepted_ = false;
   bool primary_accepted_ = false;
   bool anyone_refused_ = false;
   std::vector<msg::CommandAck> acks_;
