@@ -47,7 +47,13 @@ TEST(SecondHal, AHalStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
 
   // Landed with the second HAL still speaking: no arm is taken while it does.
   EXPECT_TRUE(o.command(msg::CMD_LAND, "controller", {"controller"}));
-  EXPECT_TRUE(o.until([&] { return !o.hal_.armed && o.hal_.on_ground; }, 30s)) << launcher.output();
+  EXPECT_TRUE(o.until(
+      [&] {
+        return !o.hal_.armed && o.hal_.on_ground &&
+               o.controller_.flight_mode == msg::FLIGHT_DISARMED;
+      },
+      30s))
+      << launcher.output();
   const auto arm = o.answer_of(msg::CMD_ARM, "controller", "controller");
   ASSERT_TRUE(arm.has_value());
   EXPECT_EQ(arm->result, msg::ACK_REJECTED);

@@ -120,15 +120,16 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   // A reader discovered late misses the first write: re-send the same command
   // until the primary (and a HAL, for arm, disarm and kill) answers at all. Every
   // service answers a repeat with the answer it gave the first
-  // (runtime::CommandIntake), so none acts twice. For the HAL only within 2 s of
-  // the first: the controller takes back an arm its HAL has not followed in 3 s,
-  // and a HAL arming after that would be armed alone.
+  // (runtime::CommandIntake), so none acts twice. An arm goes again for the HAL only
+  // within 2 s of the first: the controller takes back an arm its HAL has not
+  // followed in 3 s, and a HAL arming after that would be armed alone.
   const auto sent = Clock::now();
   auto resend = sent + std::chrono::milliseconds(500);
   Clock::time_point done{};
   while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
     const auto now = Clock::now();
-    const bool hal_window = now < sent + std::chrono::seconds(2);
+    const bool hal_window =
+        req.command.kind != msg::CMD_ARM || now < sent + std::chrono::seconds(2);
     if (now >= resend && (!acks.primary_heard() || (acks.hal_unheard() && hal_window))) {
       pub.write(req.command);
       resend = now + std::chrono::milliseconds(500);
@@ -139,11 +140,15 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   }
   std::cout << acks.report() << std::flush;
   const int code = acks.exit_code();
-  if (req.command.kind == msg::CMD_ARM && code != ctl::kAccepted && acks.hal_accepted()) {
+  if (req.command.kind == msg::CMD_ARM && code != ctl::kAccepted && !acks.hal_refused()) {
     // The HAL and the controller judge an arm apart; armed alone, the HAL idles its motors, or
-    // (hal-px4) holds PX4 armed in offboard, for a flight nobody will command.
-    std::cout << "the arm did not go through: taking the HAL's arm back\n";
-    deliver(node, ctl::make_request("disarm", {}, req.command.command_id + 1), 3.0);
+    // (hal-px4) holds PX4 armed in offboard, for a flight nobody will command. A HAL that said
+    // nothing, or IN_PROGRESS, may have armed too.
+    std::cout << "the arm did not go through: disarming, as the HAL may have armed alone\n";
+    if (deliver(node, ctl::make_request("disarm", {}, req.command.command_id + 1), 3.0) !=
+        ctl::kAccepted) {
+      std::cout << "the HAL may still be armed: run omnictl disarm\n";
+    }
   }
   return code;
 }

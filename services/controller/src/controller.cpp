@@ -438,7 +438,9 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   const bool new_clock = have_state_ && s.hdr.clock_id != last_hdr_.clock_id;
   const bool new_stream = !have_state_ || new_clock;
   const char* bad = check_state(s);
-  if (!bad) newest_state_clock_ = s.hdr.clock_id;
+  // Not from an uninitialised state: in lockstep the estimator answers a second HAL's imu with
+  // one on that HAL's clock, so those alone would meet the armed takeover's condition.
+  if (!bad && s.status != msg::ESTIMATE_UNINITIALISED) newest_state_clock_ = s.hdr.clock_id;
   // A new time base is a new HAL (DESIGN.md §2). Armed, the states follow it only once the HAL
   // itself speaks on that clock (a hal-px4 restarted with PX4 still armed says so on hal_status):
   // a state on a clock the HAL is not on is a second writer, whose states would otherwise be

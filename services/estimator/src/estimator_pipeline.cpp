@@ -102,13 +102,9 @@ bool EstimatorPipeline::take_clock_of(const msg::Imu& imu, PipelineSink& sink) {
                               msg::ClockHandover::Verdict::kWaiting) {
     ++counters_.imu_other_clock;
     sink.rejected("imu", kImuOtherClock);
-    if (lockstep_) {
-      // What the old clock left held (a HAL stopped before the pose its imu named) is answered
-      // first: held, it would also keep every repeat of this imu unanswered, and a new lockstep
-      // HAL that says its first step again and again would never step.
-      answer_held(sink);
-      answer_unestimated(imu, sink);
-    }
+    // What the followed clock holds stays held: answered now, without the poses they name, the
+    // run would depend on when a stray sample came.
+    if (lockstep_) answer_unestimated(imu, sink);
     return false;
   }
   follow_clock(imu.hdr.clock_id, sink);
@@ -120,7 +116,14 @@ void EstimatorPipeline::on_imu(const msg::Imu& imu, PipelineSink& sink) {
   if (imu_heard_.repeat(imu.hdr)) {
     // Held, it is answered when its pose comes; run, its answer went out and is said again.
     ++counters_.repeats;
-    if (held_count_ == 0 && have_answer_) sink.state(last_answer_);
+    // A refused imu's repeat has its own answer, whatever the followed clock holds: a new lockstep
+    // HAL says its unanswered first step again until it is answered, and would never step.
+    if (have_foreign_answer_ && imu.hdr.clock_id == foreign_answer_.hdr.clock_id &&
+        imu.hdr.clock_id != clock_id_) {
+      sink.state(foreign_answer_);
+    } else if (held_count_ == 0 && have_answer_) {
+      sink.state(last_answer_);
+    }
     return;
   }
   // An imu that fails its own checks names no time base: followed, one malformed sample on a
@@ -270,8 +273,8 @@ void EstimatorPipeline::answer_unestimated(const msg::Imu& imu, PipelineSink& si
   out.status = msg::ESTIMATE_UNINITIALISED;
   out.attitude_wxyz[0] = 1.0;
   sink.state(out);
-  last_answer_ = out;
-  have_answer_ = true;
+  foreign_answer_ = out;
+  have_foreign_answer_ = true;
 }
 
 void EstimatorPipeline::answer(const msg::Imu& imu, PipelineSink& sink) {

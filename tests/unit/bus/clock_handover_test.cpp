@@ -33,13 +33,19 @@ TEST(ClockHandover, TwoInterleavedClocksNeverHandOver) {
 // A burst of the other clock's samples while the followed HAL stands still is long but narrow.
 TEST(ClockHandover, ARunMustBeWideByItsOwnStamps) {
   ClockHandover h(3, 250 * kMs);
-  for (std::uint64_t k = 0; k < 100; ++k) EXPECT_EQ(h.judge(1, 2, k * kMs), V::kWaiting) << k;
+  for (std::uint64_t k = 1; k <= 100; ++k) EXPECT_EQ(h.judge(1, 2, k * kMs), V::kWaiting) << k;
   EXPECT_EQ(h.judge(1, 1, 0), V::kFollowed);
-  for (std::uint64_t k = 0; k < 250; ++k) EXPECT_EQ(h.judge(1, 2, k * kMs), V::kWaiting) << k;
-  EXPECT_EQ(h.judge(1, 2, 250 * kMs), V::kTakeOver);
+  for (std::uint64_t k = 1; k <= 250; ++k) EXPECT_EQ(h.judge(1, 2, k * kMs), V::kWaiting) << k;
+  EXPECT_EQ(h.judge(1, 2, 251 * kMs), V::kTakeOver);
   ClockHandover back(1, 250 * kMs);
   back.judge(1, 2, 500 * kMs);
   EXPECT_EQ(back.judge(1, 2, 100 * kMs), V::kWaiting) << "a stamp going back spans nothing";
+  // Stamp 0 is none yet: the width counts from the first stamp there is.
+  ClockHandover unstamped(3, 250 * kMs);
+  EXPECT_EQ(unstamped.judge(1, 2, 0), V::kWaiting);
+  EXPECT_EQ(unstamped.judge(1, 2, 300 * kMs), V::kWaiting);
+  EXPECT_EQ(unstamped.judge(1, 2, 400 * kMs), V::kWaiting) << "100 ms wide, not 400";
+  EXPECT_EQ(unstamped.judge(1, 2, 550 * kMs), V::kTakeOver);
 }
 
 TEST(ClockHandover, ARunCountsOneClockOnly) {

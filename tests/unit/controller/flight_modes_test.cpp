@@ -535,11 +535,23 @@ TEST(FlightModes, ASecondHalBesideTheFlyingOneIsRefusedAndCannotDisarmIt) {
   EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 20);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
   EXPECT_TRUE(h.step().wrench.armed);
-  // The flying HAL's status stands still for a second (a stall of that stream alone) while the
+  // The flying HAL's status stands still for 0.8 s (a stall of that stream alone) while the
   // second one's goes on: a run wide enough, but the states are still on the first HAL's clock.
   h.send_hal = false;
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < 4; ++i) {
     h.step(100);
+    other.hdr.stamp_ns = h.state.hdr.stamp_ns;
+    EXPECT_FALSE(h.ctl.on_hal_status(other)) << i;
+  }
+  // Nor when the estimator answers the second HAL's imu (lockstep) with uninitialised states on
+  // its clock: those carry no estimate, and are not the estimator following it.
+  for (int i = 0; i < 4; ++i) {
+    h.step(100);
+    msg::VehicleState unestimated{};
+    unestimated.hdr = {h.state.hdr.stamp_ns, h.state.hdr.stamp_ns, 1, other.hdr.clock_id};
+    unestimated.status = msg::ESTIMATE_UNINITIALISED;
+    unestimated.attitude_wxyz[0] = 1.0;
+    h.ctl.on_state(unestimated, nullptr);
     other.hdr.stamp_ns = h.state.hdr.stamp_ns;
     EXPECT_FALSE(h.ctl.on_hal_status(other)) << i;
   }

@@ -51,15 +51,16 @@ struct Harness {
   // armed, until the status is followed).
   bool take_over(msg::HalStatus& s) {
     state.hdr.clock_id = s.hdr.clock_id;
-    state.hdr.stamp_ns += 1'000'000;
-    state.hdr.origin_ns = state.hdr.stamp_ns;
-    ++state.hdr.seq;
-    ctl.on_state(state, nullptr);
-    for (int i = 0; i < 10; ++i) {
-      if (i > 0) s.hdr.stamp_ns += 100'000'000;
-      if (ctl.on_hal_status(s)) return true;
+    const bool sending = send_hal;
+    send_hal = false;
+    bool taken = false;
+    for (int i = 0; i < 10 && !taken; ++i) {
+      step(i == 0 ? 1 : 100);
+      s.hdr.stamp_ns = state.hdr.stamp_ns;
+      taken = ctl.on_hal_status(s);
     }
-    return false;
+    send_hal = sending;
+    return taken;
   }
   // One state 1 ms after the last, refused for its NaN position.
   const ControllerOutputs& bad_step() {

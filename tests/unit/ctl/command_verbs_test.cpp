@@ -155,7 +155,7 @@ TEST(AckCollector, ForArmDisarmAndKillAHalMustAnswerToo) {
   EXPECT_EQ(c.exit_code(), kNoAnswer);
   c.on_ack(ack(5, "hal-px4", msg::ACK_ACCEPTED, "armed"));
   EXPECT_TRUE(c.settled());
-  EXPECT_TRUE(c.hal_accepted());
+  EXPECT_FALSE(c.hal_refused());
   EXPECT_EQ(c.exit_code(), kAccepted);
   EXPECT_EQ(c.report().find("no answer from a HAL"), std::string::npos) << c.report();
 
@@ -163,6 +163,7 @@ TEST(AckCollector, ForArmDisarmAndKillAHalMustAnswerToo) {
   hal_refused.on_ack(ack(6, "hal-sim", msg::ACK_REJECTED, "no recent actuator_command"));
   hal_refused.on_ack(ack(6, "controller", msg::ACK_ACCEPTED));
   EXPECT_TRUE(hal_refused.settled());
+  EXPECT_TRUE(hal_refused.hal_refused()) << "nothing armed: nothing to take back";
   EXPECT_EQ(hal_refused.exit_code(), kRefused);
 
   AckCollector allocator(7, "allocator");
@@ -180,12 +181,12 @@ TEST(AckCollector, AfterTheControllersRefusalNoHalIsWaitedFor) {
   EXPECT_FALSE(c.hal_unheard());
   EXPECT_TRUE(c.settled());
   EXPECT_EQ(c.exit_code(), kRefused);
-  EXPECT_FALSE(c.hal_accepted());
+  EXPECT_FALSE(c.hal_refused()) << "a HAL that said nothing may have armed: taken back";
   AckCollector split(6, "controller", true);
   split.on_ack(ack(6, "hal-sim", msg::ACK_ACCEPTED, "armed"));
   split.on_ack(ack(6, "controller", msg::ACK_REJECTED, "estimate not ok (uninitialised)"));
   EXPECT_EQ(split.exit_code(), kRefused);
-  EXPECT_TRUE(split.hal_accepted()) << "the HAL armed alone: omnictl takes it back";
+  EXPECT_FALSE(split.hal_refused()) << "the HAL armed alone: omnictl takes it back";
 }
 
 TEST(AckCollector, SilenceIsReportedAsATimeout) {

@@ -466,38 +466,48 @@ TEST(EstimatorPipelineLockstep, AnImuWaitsForTheMocapPoseItNames) {
   EXPECT_EQ(rt_sink.states.size(), 1u);
 }
 
-// The flying HAL stands still for 100 ms (a deschedule; hal-sim then catches up 50 steps at
-// once) while a second one goes on at 1 kHz: a run of 100 of the second's imu, but not a quarter
-// of a second wide. It is refused, and the first is followed again when it comes back.
+// The flying HAL stands still for 90 ms (a deschedule; hal-sim then catches up 50 steps at once)
+// while a second one goes on at 1 kHz: a run of 90 of the second's imu, but not a quarter of a
+// second wide. It is refused, and the filter flies on when the first comes back.
 TEST(EstimatorPipeline, ASecondHalsBurstWhileTheFirstStallsIsNoTakeover) {
   Fed f(100);
   ASSERT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
-  for (std::uint64_t k = 1; k <= 100; ++k) {
+  const std::uint32_t resets = f.sink.states.back().reset_count;
+  for (std::uint64_t k = 1; k <= 90; ++k) {
     f.est.on_imu(imu_at(k * kMs, k, 0, kClock + 1), f.sink);
   }
   EXPECT_EQ(f.est.counters().clock_changes, 0u);
-  EXPECT_EQ(f.est.counters().imu_other_clock, 100u);
-  f.more(200, 50);
+  EXPECT_EQ(f.est.counters().imu_other_clock, 90u);
+  f.more(190, 50);
   EXPECT_EQ(f.est.counters().clock_changes, 0u);
   EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock);
-  EXPECT_NE(f.sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+  EXPECT_EQ(f.sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(f.sink.states.back().reset_count, resets) << "not started over";
 }
 
 // A HAL stopped in lockstep with an imu still held (its pose never came: the writer went first).
-// The new HAL's first imu, refused, has that answered before its own answer; held, every repeat
-// of the new HAL's unanswered first step went unanswered too, and it never stepped.
-TEST(EstimatorPipelineLockstep, WhatTheOldHalLeftHeldIsAnsweredAtTheNewOnesFirstImu) {
+// Every imu of the new HAL is answered, its repeats too, whatever the old clock holds: held, the
+// new HAL's unanswered first step, said again and again, would never have stepped. What the old
+// clock holds is answered at the takeover, before the takeover's own imu.
+TEST(EstimatorPipelineLockstep, ANewHalIsAnsweredWhateverTheOldOneLeftHeld) {
   Fed f(40, /*lockstep=*/true);
   f.est.on_imu(imu_at(40 * kMs, ++f.imu_seq, f.pose_seq + 1), f.sink);
   ASSERT_EQ(f.sink.states.size(), 40u) << "held for its pose";
-  msg::Imu first = imu_at(kMs, 1, 1, kClock + 1);
+  const msg::Imu first = imu_at(kMs, 1, 1, kClock + 1);
   f.est.on_imu(first, f.sink);
-  ASSERT_EQ(f.sink.states.size(), 42u);
-  EXPECT_EQ(f.sink.states[40].hdr.clock_id, kClock) << "the old clock's first";
-  EXPECT_EQ(f.sink.states[41].hdr.clock_id, kClock + 1);
+  ASSERT_EQ(f.sink.states.size(), 41u);
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
   f.est.on_imu(first, f.sink);  // said again
-  ASSERT_EQ(f.sink.states.size(), 43u) << "a repeat is answered again";
+  ASSERT_EQ(f.sink.states.size(), 42u) << "a repeat is answered again";
   EXPECT_EQ(f.sink.states.back().hdr.stamp_ns, first.hdr.stamp_ns);
+  const std::uint64_t needed = takeover_imu();
+  for (std::uint64_t k = 2; k <= needed; ++k) {
+    f.est.on_imu(imu_at(k * kMs, k, 0, kClock + 1), f.sink);
+  }
+  EXPECT_EQ(f.est.counters().clock_changes, 1u);
+  ASSERT_EQ(f.sink.states.size(), 42u + needed);
+  EXPECT_EQ(f.sink.states[f.sink.states.size() - 2].hdr.clock_id, kClock) << "the held one";
+  EXPECT_EQ(f.sink.states.back().hdr.clock_id, kClock + 1);
 }
 
 // A HAL swapped in lockstep: every imu of it is answered (rule 1), those before it is followed as

@@ -537,7 +537,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
       // refused (the controller not yet hearing hal_status on a loaded machine). Left so, the HAL
       // disarms its idle motors 2 s on, and an arm the controller takes by then is cut at
       // take-off ("the HAL disarmed the motors"). Each attempt starts from both disarmed.
-      if (attempt + 1 < kArmAttempts && s.anyone_took_last())
+      if (armed && s.anyone_took_last())
         s.command(msg::CMD_DISARM, "", "controller", &graph, 0.0, {}, {o.hal});
       s.pass(250ms, &graph);
     }

@@ -34,7 +34,11 @@ class ClockHandover {
       first_ns_ = stamp_ns;
     }
     ++run_;
-    const bool wide = stamp_ns >= first_ns_ && stamp_ns - first_ns_ >= min_span_ns_;
+    // Stamp 0 is none yet (hal-px4's first status, before PX4's first sample): no run is wide
+    // from it.
+    if (first_ns_ == 0) first_ns_ = stamp_ns;
+    const bool wide = min_span_ns_ == 0 || (first_ns_ != 0 && stamp_ns >= first_ns_ &&
+                                            stamp_ns - first_ns_ >= min_span_ns_);
     return run_ >= needed_ && wide ? Verdict::kTakeOver : Verdict::kWaiting;
   }
 

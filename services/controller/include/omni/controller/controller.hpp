@@ -183,7 +183,8 @@ class Controller {
   std::uint32_t allocator_clock_id_ = 0;  // 0: none heard
   double hal_heard_s_ = 0.0;
   msg::ClockHandover hal_handover_{kHalTakeoverStatuses, kHalTakeoverSpanNs};
-  std::uint32_t newest_state_clock_ = 0;  // of the newest well-formed state, taken or not
+  // Of the newest well-formed state with an estimate in it, taken or not.
+  std::uint32_t newest_state_clock_ = 0;
   // When a HAL on a clock not followed last spoke; -1 once it took over, or none was heard.
   double other_hal_heard_s_ = -1.0;
   // The last arm, and whether the HAL has said armed since: an arm it does not follow is taken

@@ -18,9 +18,10 @@
 // switch between the two. The new clock is taken once a run of its imu with none on the current
 // clock among them is `clock_takeover_imu` long and `clock_takeover_span_ns` wide
 // (msg::ClockHandover); until then its imu are refused, and in lockstep answered (rule 1), as
-// uninitialised states on their own clock, after whatever the old clock left held. Poses on the
-// imu's clock that come before its first imu wait for it (as many as the filter queues), and that
-// imu judges them: nothing before it could tell a wrong clock's pose from a good one.
+// uninitialised states on their own clock; what the old clock holds is answered at the takeover.
+// Poses on the imu's clock that come before its first imu wait for it (as many as the filter
+// queues), and that imu judges them: nothing before it could tell a wrong clock's pose from a good
+// one.
 //
 // estimator_status goes out every status_period_ns of imu (data) time, so it is reproducible
 // in lockstep and costs nothing per sample.
@@ -139,6 +140,9 @@ class EstimatorPipeline {
   msg::RepeatFilter pose_heard_;
   bool have_answer_ = false;
   msg::VehicleState last_answer_{};
+  // The answer to the newest imu refused for its clock (lockstep), for its repeats.
+  bool have_foreign_answer_ = false;
+  msg::VehicleState foreign_answer_{};
   msg::StampOrder imu_order_{/*equal_allowed=*/false};
   std::uint64_t newest_mocap_seq_ = 0;
   std::uint64_t stale_reported_ = 0;  // of the filter's stale count

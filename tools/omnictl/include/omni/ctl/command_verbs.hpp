@@ -65,8 +65,8 @@ class AckCollector {
   // Every answer that decides is in: the primary's and, unless it refused, a HAL's; none of them
   // still IN_PROGRESS.
   bool settled() const;
-  // A HAL accepted: after a refused arm, its motors are armed alone.
-  bool hal_accepted() const { return hal_accepted_; }
+  // A HAL refused: after a failed arm, its motors are not armed.
+  bool hal_refused() const { return hal_refused_; }
   // A responder that said IN_PROGRESS and has not given its final answer yet.
   bool any_in_progress() const;
   // Success needs every IN_PROGRESS answered: one still open is no answer (kNoAnswer).
@@ -83,7 +83,7 @@ class AckCollector {
   bool hal_answers_;
   bool hal_heard_ = false;
   bool hal_answered_ = false;
-  bool hal_accepted_ = false;
+  bool hal_refused_ = false;
   bool primary_accepted_ = false;
   bool anyone_refused_ = false;
   std::vector<msg::CommandAck> acks_;
