@@ -131,7 +131,7 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
   if (ack.responder.view().starts_with("hal-")) {
     hal_heard_ = true;
     hal_answered_ = hal_answered_ || ack.result != msg::ACK_IN_PROGRESS;
-    hal_refused_ = hal_refused_ || ack.result == msg::ACK_REJECTED || ack.result == msg::ACK_FAILED;
+    hal_refused_ = hal_refused_ || refused;
   }
   if (ack.responder.view() == primary_ && ack.result != msg::ACK_IN_PROGRESS) {
     primary_answered_ = true;

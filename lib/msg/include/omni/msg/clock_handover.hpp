@@ -31,14 +31,13 @@ class ClockHandover {
     if (clock_id != candidate_ || run_ == 0) {
       candidate_ = clock_id;
       run_ = 0;
-      first_ns_ = stamp_ns;
+      first_ns_ = 0;
     }
     ++run_;
-    // Stamp 0 is none yet (hal-px4's first status, before PX4's first sample): no run is wide
-    // from it.
+    // Stamp 0 is none yet (hal-px4's first status, before PX4's first sample): the width counts
+    // from the run's first stamp there is.
     if (first_ns_ == 0) first_ns_ = stamp_ns;
-    const bool wide = min_span_ns_ == 0 || (first_ns_ != 0 && stamp_ns >= first_ns_ &&
-                                            stamp_ns - first_ns_ >= min_span_ns_);
+    const bool wide = stamp_ns >= first_ns_ && stamp_ns - first_ns_ >= min_span_ns_;
     return run_ >= needed_ && wide ? Verdict::kTakeOver : Verdict::kWaiting;
   }
 
