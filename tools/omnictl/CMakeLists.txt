@@ -1,4 +1,4 @@
-add_library(omni_ctl STATIC src/command_verbs.cpp src/graph_status.cpp src/actuator_test.cpp)
+add_library(omni_ctl STATIC src/command_verbs.cpp src/command_delivery.cpp src/graph_status.cpp src/actuator_test.cpp)
 target_include_directories(omni_ctl PUBLIC include)
 target_link_libraries(omni_ctl PUBLIC omni_msg PRIVATE spdlog::spdlog)
 

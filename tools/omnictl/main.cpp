@@ -14,6 +14,7 @@
 #include "omni/bus/signals.hpp"
 #include "omni/bus/topics.hpp"
 #include "omni/ctl/actuator_test.hpp"
+#include "omni/ctl/command_delivery.hpp"
 #include "omni/ctl/command_verbs.hpp"
 #include "omni/ctl/graph_status.hpp"
 #include "omni/msg/schema.hpp"
@@ -91,18 +92,23 @@ struct VerbFlags {
   double timeout_s = 5.0;
 };
 
-// Sends one command once the graph can hear it, then collects acks until the primary responder
-// answered (and a moment more for the others) or timeout.
+// Sends one command once the graph can hear it, then says it again and collects the acks as
+// ctl::CommandDelivery decides.
 int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout_s) {
   using namespace omni;
-  ctl::AckCollector acks(req.command.command_id, req.primary, req.hal_answers);
-  auto sub =
-      node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) { acks.on_ack(a); });
+  std::optional<ctl::CommandDelivery> delivery;
+  auto ack_sub = node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) {
+    if (delivery) delivery->on_ack(a);
+  });
+  // Another terminal's command stops this one's re-sends (CommandDelivery::overtaken).
+  auto command_sub = node.subscribe(bus::topics::command, [&](const msg::Command& c) {
+    if (delivery) delivery->on_command(c);
+  });
   auto pub = node.publish(bus::topics::command);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(timeout_s));
   // Reliable delivery needs the endpoints matched first.
-  while (Clock::now() < deadline && (pub.matched() == 0 || sub.matched() == 0) &&
+  while (Clock::now() < deadline && (pub.matched() == 0 || ack_sub.matched() == 0) &&
          node.spin_once(std::chrono::milliseconds(20))) {
   }
   if (pub.matched() == 0) {
@@ -117,33 +123,15 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.origin_ns = req.command.hdr.stamp_ns;
   req.command.hdr.seq = 1;
   pub.write(req.command);
-  // A reader discovered late misses the first write: re-send the same command
-  // until the primary (and a HAL, for arm, disarm and kill) answers at all. Every
-  // service answers a repeat with the answer it gave the first
-  // (runtime::CommandIntake), so none acts twice. An arm goes again for the HAL only
-  // within 2 s of the first: the controller takes back an arm its HAL has not
-  // followed in 3 s, and a HAL arming after that would be armed alone.
-  const auto sent = Clock::now();
-  auto resend = sent + std::chrono::milliseconds(500);
-  Clock::time_point done{};
-  while (Clock::now() < deadline && node.spin_once(std::chrono::milliseconds(20))) {
+  delivery.emplace(req, Clock::now(), deadline);
+  while (node.spin_once(std::chrono::milliseconds(20))) {
     const auto now = Clock::now();
-    const bool hal_window =
-        req.command.kind != msg::CMD_ARM || now < sent + std::chrono::seconds(2);
-    if (now >= resend && (!acks.primary_heard() || (acks.hal_unheard() && hal_window))) {
-      pub.write(req.command);
-      resend = now + std::chrono::milliseconds(500);
-    }
-    if (acks.settled() && done == Clock::time_point{}) done = now + std::chrono::milliseconds(300);
-    // A responder still working (IN_PROGRESS) is waited for, up to the timeout.
-    if (done != Clock::time_point{} && now >= done && !acks.any_in_progress()) break;
+    if (delivery->resend_due(now)) pub.write(req.command);
+    if (delivery->finished(now)) break;
   }
-  std::cout << acks.report() << std::flush;
-  const int code = acks.exit_code();
-  if (req.command.kind == msg::CMD_ARM && code != ctl::kAccepted && !acks.hal_refused()) {
-    // The HAL and the controller judge an arm apart; armed alone, the HAL idles its motors, or
-    // (hal-px4) holds PX4 armed in offboard, for a flight nobody will command. A HAL that said
-    // nothing, or IN_PROGRESS, may have armed too.
+  std::cout << delivery->report() << std::flush;
+  const int code = delivery->exit_code();
+  if (delivery->take_back_arm()) {
     std::cout << "the arm did not go through: disarming, as the HAL may have armed alone\n";
     if (deliver(node, ctl::make_request("disarm", {}, req.command.command_id + 1), 3.0) !=
         ctl::kAccepted) {

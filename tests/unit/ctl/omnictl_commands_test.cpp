@@ -8,12 +8,19 @@
 #include <vector>
 
 #include "domain_lease.hpp"
+#include "omni/bus/node.hpp"
+#include "omni/bus/topics.hpp"
+#include "omni/runtime/command_ack.hpp"
+#include "omni/runtime/monotonic_clock.hpp"
 #include "process.hpp"
+#include "stand_in_node.hpp"
+#include "wait.hpp"
 
 namespace omni::test {
 namespace {
 
 using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
 
 std::vector<std::string> with_domain(std::vector<std::string> argv) {
   argv.insert(argv.begin() + 1, {"--domain", std::to_string(test_domain())});
@@ -78,6 +85,45 @@ TEST(OmnictlCommands, AFlagCli11RefusesExitsTwoNamingIt) {
   r = omnictl({"arm", "--help"});
   ASSERT_TRUE(r.exit_code.has_value());
   EXPECT_EQ(*r.exit_code, 0) << r.output;
+}
+
+// Another terminal's command stops this one's re-sends. The controller alone answers a disarm
+// ("already disarmed") and no HAL does, so omnictl says it again every half second until the
+// test sends a command of its own; an older command said again after a newer one would put it
+// back in front (an arm after another terminal's kill armed a HAL that had missed the first).
+TEST(OmnictlCommands, ANewerCommandFromAnotherSenderStopsTheResends) {
+  Process controller(with_domain({OMNI_BIN_CONTROLLER}));
+  bus::Node node("test", test_node_options());
+  std::vector<std::pair<Clock::time_point, std::uint64_t>> omnictl_writes;
+  auto sub = node.subscribe(bus::topics::command, [&](const msg::Command& c) {
+    if (c.sender.view() == "omnictl") omnictl_writes.emplace_back(Clock::now(), c.command_id);
+  });
+  auto pub = node.publish(bus::topics::command);
+  ASSERT_TRUE(spin_until([&] { return pub.matched() > 0; }, 30s, node)) << controller.output();
+  spin_for(1s, node);  // every reader there is to match
+  const int readers_before = pub.matched();
+
+  Process ctl(with_domain({OMNI_BIN_OMNICTL, "disarm", "--timeout", "8"}));
+  ASSERT_TRUE(spin_until([&] { return omnictl_writes.size() >= 2; }, 30s, node))
+      << "omnictl's disarm was not said again: " << ctl.output();
+  // The newer command must reach omnictl's own reader of `command`.
+  ASSERT_TRUE(spin_until([&] { return pub.matched() > readers_before; }, 10s, node));
+  msg::Command newer = runtime::make_command(42, "test", "nobody", msg::CMD_HOLD);
+  newer.hdr.stamp_ns = runtime::monotonic_ns();
+  pub.write(newer);
+  const auto written = Clock::now();
+  ASSERT_TRUE(spin_until([&] { return !ctl.running(); }, 30s, node)) << ctl.output();
+  const auto code = ctl.wait(1s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 4) << "no HAL answered: " << ctl.output();
+
+  int after = 0;
+  for (const auto& [at, id] : omnictl_writes) after += at > written + 100ms ? 1 : 0;
+  EXPECT_EQ(after, 0) << omnictl_writes.size() << " writes in all; " << ctl.output();
+  EXPECT_NE(ctl.output().find("a newer command came (hold from 'test'): this one was not said "
+                              "again after it"),
+            std::string::npos)
+      << ctl.output();
 }
 
 }  // namespace

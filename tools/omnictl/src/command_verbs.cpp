@@ -112,6 +112,35 @@ const char* ack_result_name(std::uint8_t result) {
   }
 }
 
+const char* verb_name(std::uint8_t kind) {
+  switch (kind) {
+    case msg::CMD_ARM:
+      return "arm";
+    case msg::CMD_DISARM:
+      return "disarm";
+    case msg::CMD_TAKEOFF:
+      return "takeoff";
+    case msg::CMD_LAND:
+      return "land";
+    case msg::CMD_HOLD:
+      return "hold";
+    case msg::CMD_MISSION:
+      return "mission";
+    case msg::CMD_SET_ALLOCATOR:
+      return "allocator";
+    case msg::CMD_SET_MODE:
+      return "mode";
+    case msg::CMD_KILL:
+      return "kill";
+    case msg::CMD_SET_PARAM:
+      return "param";
+    case msg::CMD_ACTUATOR_TEST:
+      return "actuator-test";
+    default:
+      return "command";
+  }
+}
+
 bool AckCollector::on_ack(const msg::CommandAck& ack) {
   if (ack.command_id != id_) return false;
   // A re-sent command may be answered twice; the first answer stands, except that a final

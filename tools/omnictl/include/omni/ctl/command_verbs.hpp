@@ -40,6 +40,9 @@ CommandRequest make_request(const std::string& verb, const std::vector<std::stri
                             std::uint64_t command_id);
 
 const char* ack_result_name(std::uint8_t result);
+// The verb that sends a command of `kind` ("arm", "actuator-test"), or "command" for a kind only
+// a tool sends (omni-fly's sim-run-until) or none knows.
+const char* verb_name(std::uint8_t kind);
 
 // A verb's numeric argument: the whole text a finite number, or std::invalid_argument naming
 // `what` ("height: not a finite number: 'x'").

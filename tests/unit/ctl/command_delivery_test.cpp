@@ -1,0 +1,154 @@
+#include "omni/ctl/command_delivery.hpp"
+
+#include <gtest/gtest.h>
+
+namespace omni::ctl {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = CommandDelivery::Clock;
+
+const Clock::time_point t0{std::chrono::seconds(100)};
+
+msg::CommandAck ack(std::uint64_t id, const char* who, std::uint8_t result, const char* why = "") {
+  msg::CommandAck a;
+  a.command_id = id;
+  a.responder.assign(who);
+  a.result = result;
+  a.reason.assign(why);
+  return a;
+}
+
+msg::Command other(std::uint64_t id, std::uint8_t kind) {
+  msg::Command c{};
+  c.command_id = id;
+  c.kind = kind;
+  c.sender.assign("omnictl");
+  c.hdr.stamp_ns = 5;
+  return c;
+}
+
+CommandRequest request(const char* verb, std::uint64_t id = 7) {
+  CommandRequest r = make_request(verb, {}, id);
+  r.command.hdr.stamp_ns = 1'000;
+  return r;
+}
+
+// The times at which a delivery left alone says its command again, up to `until`.
+int resends(CommandDelivery& d, Clock::time_point from, Clock::time_point until) {
+  int n = 0;
+  for (auto t = from; t < until; t += 20ms) n += d.resend_due(t) ? 1 : 0;
+  return n;
+}
+
+TEST(CommandDelivery, SaysItAgainEveryHalfSecondUntilThePrimaryHearsIt) {
+  CommandDelivery d(make_request("takeoff", {}, 7), t0, t0 + 5s);
+  EXPECT_FALSE(d.resend_due(t0 + 499ms));
+  EXPECT_TRUE(d.resend_due(t0 + 500ms));
+  EXPECT_FALSE(d.resend_due(t0 + 600ms)) << "one re-send per period";
+  EXPECT_TRUE(d.resend_due(t0 + 1000ms));
+  d.on_ack(ack(7, "controller", msg::ACK_IN_PROGRESS));
+  EXPECT_EQ(resends(d, t0 + 1s, t0 + 5s), 0)
+      << "heard, even IN_PROGRESS: a repeat would reach a service still working on the first";
+}
+
+TEST(CommandDelivery, AnArmGoesAgainForAMissingHalOnlyWithinTwoSeconds) {
+  CommandDelivery d(request("arm"), t0, t0 + 5s);
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  EXPECT_EQ(resends(d, t0, t0 + 5s), 3) << "at 0.5, 1.0 and 1.5 s; not after the 2 s window";
+  EXPECT_FALSE(d.finished(t0 + 4s)) << "the HAL's answer is still waited for";
+  EXPECT_TRUE(d.finished(t0 + 5s)) << "up to the deadline";
+  EXPECT_EQ(d.exit_code(), kNoAnswer);
+  EXPECT_TRUE(d.take_back_arm()) << "a HAL that said nothing may have armed";
+
+  CommandDelivery disarm(request("disarm"), t0, t0 + 5s);
+  disarm.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  EXPECT_EQ(resends(disarm, t0, t0 + 5s), 9) << "a disarm goes again up to the deadline";
+  EXPECT_FALSE(disarm.take_back_arm());
+}
+
+TEST(CommandDelivery, NothingGoesAgainAfterTheControllerRefused) {
+  CommandDelivery d(request("arm"), t0, t0 + 5s);
+  d.on_ack(ack(7, "controller", msg::ACK_REJECTED, "no hal_status received yet"));
+  EXPECT_EQ(resends(d, t0, t0 + 5s), 0) << "a HAL hearing it then would arm alone";
+  EXPECT_FALSE(d.finished(t0 + 100ms));
+  EXPECT_TRUE(d.finished(t0 + 100ms + CommandDelivery::kLinger));
+  EXPECT_EQ(d.exit_code(), kRefused);
+  EXPECT_TRUE(d.take_back_arm());
+}
+
+TEST(CommandDelivery, FinishesAMomentAfterEveryAnswerThatDecidesAndWaitsOutInProgress) {
+  CommandDelivery d(request("arm"), t0, t0 + 10s);
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  d.on_ack(ack(7, "hal-px4", msg::ACK_IN_PROGRESS, "waiting for PX4"));
+  EXPECT_FALSE(d.resend_due(t0 + 500ms)) << "the HAL heard it";
+  EXPECT_FALSE(d.finished(t0 + 1s));
+  EXPECT_FALSE(d.finished(t0 + 5s)) << "IN_PROGRESS is waited for";
+  d.on_ack(ack(7, "hal-px4", msg::ACK_ACCEPTED, "armed"));
+  EXPECT_FALSE(d.finished(t0 + 6s)) << "the others get a moment more";
+  EXPECT_TRUE(d.finished(t0 + 6s + CommandDelivery::kLinger));
+  EXPECT_EQ(d.exit_code(), kAccepted);
+  EXPECT_FALSE(d.take_back_arm());
+}
+
+TEST(CommandDelivery, AHalsRefusalLeavesNothingToTakeBack) {
+  CommandDelivery d(request("arm"), t0, t0 + 5s);
+  d.on_ack(ack(7, "hal-sim", msg::ACK_REJECTED, "no recent actuator_command"));
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  EXPECT_EQ(d.exit_code(), kRefused);
+  EXPECT_FALSE(d.take_back_arm());
+}
+
+// Another terminal killed the vehicle while this arm was still being said again for a HAL that
+// missed the first: said once more, the HAL took the old arm and armed its motors after the kill.
+TEST(CommandDelivery, ANewerCommandStopsTheRepeatsOfAnOlderOne) {
+  CommandDelivery d(request("arm"), t0, t0 + 5s);
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  d.on_command(request("arm").command);
+  EXPECT_FALSE(d.overtaken()) << "its own writes are not newer";
+  EXPECT_TRUE(d.resend_due(t0 + 500ms));
+  d.on_command(other(8, msg::CMD_KILL));
+  EXPECT_TRUE(d.overtaken());
+  EXPECT_EQ(resends(d, t0 + 520ms, t0 + 5s), 0);
+  EXPECT_EQ(d.exit_code(), kNoAnswer) << "no HAL answered";
+  EXPECT_FALSE(d.take_back_arm()) << "the newer command stands: a disarm of ours is not sent";
+  EXPECT_NE(d.report().find("a newer command came (kill from 'omnictl'): this one was not said "
+                            "again after it"),
+            std::string::npos)
+      << d.report();
+
+  CommandDelivery takeoff(make_request("takeoff", {}, 7), t0, t0 + 5s);
+  takeoff.on_command(other(8, msg::CMD_LAND));
+  EXPECT_EQ(resends(takeoff, t0, t0 + 5s), 0) << "a land is not followed by an older takeoff";
+}
+
+TEST(CommandDelivery, AKillIsSaidAgainWhateverCameAfterIt) {
+  CommandDelivery d(request("kill"), t0, t0 + 5s);
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  d.on_command(other(8, msg::CMD_ARM));
+  EXPECT_TRUE(d.overtaken());
+  EXPECT_GT(resends(d, t0, t0 + 5s), 0) << "a kill still has to reach a HAL that missed it";
+  EXPECT_NE(d.report().find("the kill was still said again"), std::string::npos) << d.report();
+}
+
+TEST(CommandDelivery, NothingGoesAfterTheDeadline) {
+  CommandDelivery d(make_request("land", {}, 7), t0, t0 + 1s);
+  EXPECT_TRUE(d.resend_due(t0 + 500ms));
+  EXPECT_FALSE(d.resend_due(t0 + 1s));
+  EXPECT_TRUE(d.finished(t0 + 1s));
+  EXPECT_EQ(d.exit_code(), kNoAnswer);
+  EXPECT_NE(d.report().find("no answer from controller (timed out)"), std::string::npos);
+}
+
+TEST(CommandVerbs, EveryVerbHasItsName) {
+  for (const char* verb : {"arm", "disarm", "kill", "takeoff", "land", "hold"}) {
+    EXPECT_STREQ(verb_name(make_request(verb, {}, 1).command.kind), verb);
+  }
+  EXPECT_STREQ(verb_name(make_request("allocator", {"qp"}, 1).command.kind), "allocator");
+  EXPECT_STREQ(verb_name(msg::CMD_ACTUATOR_TEST), "actuator-test");
+  EXPECT_STREQ(verb_name(msg::CMD_SIM_RUN_UNTIL), "command");
+  EXPECT_STREQ(verb_name(200), "command");
+}
+
+}  // namespace
+}  // namespace omni::ctl
