@@ -33,10 +33,11 @@ int main(int argc, char** argv) {
   const auto pipeline_ptr = svc.load([&] {
     allocator::PipelineOptions options;
     if (!config_file.empty()) options = allocator::load_allocator_config(config_file);
+    options.lockstep = svc.node_options().profile == bus::QosProfile::kLockstep;
     if (!allocator_flag.empty()) {
       try {
-        return std::make_shared<allocator::AllocatorPipeline>(
-            *loaded_vehicle, allocator::PipelineOptions{allocator_flag, options.blend_window_s});
+        options.allocator = allocator_flag;
+        return std::make_shared<allocator::AllocatorPipeline>(*loaded_vehicle, options);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--allocator: ") + e.what());
       }
@@ -66,9 +67,10 @@ int main(int argc, char** argv) {
     if (out.rejected_because) {
       svc.health().count_rejected();
       reject_log.warn("rejected wrench_setpoint seq {}: {}{}", w.hdr.seq, out.rejected_because,
-                      out.answer ? ""
-                                 : " (too many in a row while armed: not answered, so the "
-                                   "HAL's failsafe lands)");
+                      out.answer || out.other_source
+                          ? ""
+                          : " (too many in a row while armed: not answered, so the HAL's "
+                            "failsafe lands)");
     } else {
       svc.health().record_latency_ns(out.status.solve_time_ns);
     }

@@ -7,6 +7,7 @@
 #include "omni/controller/lockstep_gate.hpp"
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/schema.hpp"
+#include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/command_ack.hpp"
 #include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/data_path.hpp"
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   if (!config) return runtime::ServiceMain::kBadConfig;
   if (svc.checking()) return svc.checked();
 
-  controller::Controller ctl(*vehicle, *config, msg::schema_hash());
+  controller::Controller ctl(*vehicle, *config, msg::schema_hash(), runtime::fresh_clock_id());
   const double envelope = ctl.cascade().limits().level_lateral_accel_m_s2;
   if (config->omni_accel_xy_max_m_s2 > envelope) {
     spdlog::warn(

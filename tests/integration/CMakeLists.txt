@@ -67,13 +67,14 @@ target_compile_definitions(test_integration_crash_recovery PRIVATE
 add_dependencies(test_integration_crash_recovery omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)
 
-omni_unit_test(test_integration_second_hal
-  SOURCES second_hal_test.cpp
+omni_unit_test(test_integration_second_service
+  SOURCES second_service_test.cpp
   LIBS omni_test_support omni_runtime
   LABEL integration TIMEOUT 180 SERIAL)
-target_compile_definitions(test_integration_second_hal PRIVATE
+target_compile_definitions(test_integration_second_service PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
   OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
+  OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
   OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
-add_dependencies(test_integration_second_hal omni-launch omni-estimator omni-controller
+add_dependencies(test_integration_second_service omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)

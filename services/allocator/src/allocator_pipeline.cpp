@@ -27,7 +27,7 @@ model::WrenchVector demand_of(const msg::WrenchSetpoint& w) {
 }  // namespace
 
 AllocatorPipeline::AllocatorPipeline(const model::VehicleSpec& vehicle, PipelineOptions options)
-    : model_(vehicle), check_(model_) {
+    : model_(vehicle), check_(model_), lockstep_(options.lockstep) {
   if (!(options.blend_window_s >= 0.0 && options.blend_window_s <= 1.0)) {
     throw std::invalid_argument("blend_window_s must be within [0, 1] s");
   }
@@ -122,6 +122,14 @@ void AllocatorPipeline::answer_rejected(const char* reason) {
 }
 
 const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& w) {
+  // Before the repeat filter, which is for one writer's samples: two controllers started together
+  // answer a state under the same header.
+  if (source_followed_ && source_handover_.judge(source_id_, w.source_id, w.hdr.stamp_ns) ==
+                              msg::ClockHandover::Verdict::kWaiting) {
+    return answer_other_source(w);
+  }
+  source_followed_ = true;
+  source_id_ = w.source_id;
   // Run again, a repeat would not give its first answer: the seq moves on, and a blend or a
   // warm-started solver has moved with the first.
   out_.repeat = heard_.repeat(w.hdr);
@@ -218,6 +226,30 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   last_stamp_ns_ = w.hdr.stamp_ns;
   fill_outputs(demand, armed, solve_ns);
   return out_;
+}
+
+const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
+    const msg::WrenchSetpoint& w) {
+  ++other_source_;
+  ++rejected_;
+  // What the followed controller's last wrench was answered with, kept apart, so that its own
+  // repeat still gets that answer and its stream's bound on rejected wrenches is untouched.
+  other_out_ = out_;
+  other_out_.other_source = true;
+  other_out_.repeat = false;
+  other_out_.fell_back_because = nullptr;
+  other_out_.faulty_answer = nullptr;
+  other_out_.rejected_because =
+      "from a second controller on the domain (another source_id): not followed";
+  other_out_.answer = lockstep_ && out_.answer;
+  if (other_out_.answer) {
+    const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
+    other_out_.command.hdr = hdr;
+    other_out_.status.hdr = hdr;
+  }
+  other_out_.status.rejected_inputs = rejected_;
+  other_out_.status.solve_time_ns = 0;
+  return other_out_;
 }
 
 void AllocatorPipeline::forget_good_answer() {

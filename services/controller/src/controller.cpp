@@ -118,13 +118,14 @@ const char* failsafe_name(std::uint8_t failsafe) {
 }
 
 Controller::Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
-                       std::string own_schema_hash)
+                       std::string own_schema_hash, std::uint32_t source_id)
     : config_(config),
       limits_(derive_limits(vehicle)),
       vehicle_fence_(vehicle.geofence),
       fence_(vehicle.geofence),
       cascade_(limits_),
-      own_hash_(std::move(own_schema_hash)) {
+      own_hash_(std::move(own_schema_hash)),
+      source_id_(source_id) {
   hashes_.reserve(16);
   reason_buf_.reserve(128);
 }
@@ -460,6 +461,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
     w = last_wrench_;
     w.hdr = msg::answering(s.hdr, ++wrench_seq_);
     w.allocator_status_seq = allocator ? allocator->hdr.seq : 0;
+    w.source_id = source_id_;
     return out_;
   }
   const double stamp_s = static_cast<double>(s.hdr.stamp_ns) * 1e-9;
@@ -516,6 +518,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   w.hdr = msg::answering(s.hdr, ++wrench_seq_);
   w.control_mode = config_.control_mode;
   w.allocator_status_seq = allocator ? allocator->hdr.seq : 0;
+  w.source_id = source_id_;
   for (int i = 0; i < 3; ++i) w.force_frd_n[i] = w.torque_frd_nm[i] = 0.0;
   switch (mode_) {
     case msg::FLIGHT_DISARMED:

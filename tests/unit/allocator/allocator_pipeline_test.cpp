@@ -430,6 +430,101 @@ TEST(AllocatorPipeline, ANewClockStartsTheStreamOver) {
   EXPECT_EQ(alloc.on_wrench(w).rejected_because, nullptr);
 }
 
+// A second controller started beside the flying one answers the same states, disarmed: its zero
+// wrenches, allocated between the flying one's, had the HAL cut the motors of a hovering vehicle.
+msg::WrenchSetpoint from(msg::WrenchSetpoint w, std::uint32_t source) {
+  w.source_id = source;
+  return w;
+}
+
+msg::WrenchSetpoint disarmed(msg::WrenchSetpoint w) {
+  for (int a = 0; a < 3; ++a) w.force_frd_n[a] = w.torque_frd_nm[a] = 0.0;
+  w.armed = false;
+  w.status = msg::WRENCH_DISARMED;
+  return w;
+}
+
+TEST(AllocatorPipeline, ASecondControllersWrenchesAreRefusedAndTheFlyingOnesFlown) {
+  AllocatorPipeline alloc(testing::x500());
+  const model::WrenchVector v = hover(alloc.model());
+  std::uint64_t k = 0;
+  const msg::ActuatorCommand flying = alloc.on_wrench(from(wrench_msg(v, ++k), 11)).command;
+  ASSERT_TRUE(flying.armed);
+  EXPECT_EQ(alloc.followed_source(), 11u);
+  // A second for every state, for 2 s of stamps, in either order.
+  for (int n = 0; n < 500; ++n) {
+    const msg::WrenchSetpoint mine = from(wrench_msg(v, ++k), 11);
+    const msg::WrenchSetpoint other = from(disarmed(mine), 22);
+    for (int i = 0; i < 2; ++i) {
+      const bool other_first = (n % 2) == i;
+      const auto& out = alloc.on_wrench(other_first ? other : mine);
+      if (other_first) {
+        ASSERT_TRUE(out.other_source) << n;
+        ASSERT_NE(out.rejected_because, nullptr);
+        ASSERT_FALSE(out.answer) << "in real time the HAL is to get the flying one's answer";
+      } else {
+        ASSERT_FALSE(out.other_source) << n;
+        ASSERT_EQ(out.rejected_because, nullptr) << n << ": " << out.rejected_because;
+        ASSERT_TRUE(out.answer);
+        ASSERT_TRUE(out.command.armed) << n;
+        for (int r = 0; r < 4; ++r) ASSERT_NEAR(out.command.thrust_n[r], flying.thrust_n[r], 1e-9);
+      }
+    }
+  }
+  EXPECT_EQ(alloc.other_source(), 500u);
+  EXPECT_EQ(alloc.rejected(), 500u);
+  EXPECT_EQ(alloc.followed_source(), 11u);
+}
+
+TEST(AllocatorPipeline, InLockstepASecondControllersWrenchIsAnsweredWithTheCommandInForce) {
+  AllocatorPipeline alloc(testing::x500(), {.lockstep = true});
+  const model::WrenchVector v = hover(alloc.model());
+  std::uint64_t k = 0;
+  const msg::WrenchSetpoint mine = from(wrench_msg(v, ++k), 11);
+  const msg::ActuatorCommand flying = alloc.on_wrench(mine).command;
+  const auto& out = alloc.on_wrench(from(disarmed(mine), 22));
+  EXPECT_TRUE(out.other_source);
+  EXPECT_TRUE(out.answer) << "a lockstep HAL waits for an answer to every step";
+  EXPECT_TRUE(out.command.armed) << "the command in force, not the second one's motors off";
+  for (int r = 0; r < 4; ++r) EXPECT_EQ(out.command.thrust_n[r], flying.thrust_n[r]);
+  EXPECT_EQ(out.command.hdr.seq, flying.hdr.seq + 1) << "an answer of the allocator's own";
+  // The HAL says the step again: the flying controller's repeat still gets its own first answer.
+  const auto& again = alloc.on_wrench(mine);
+  EXPECT_TRUE(again.repeat);
+  EXPECT_FALSE(again.other_source);
+  EXPECT_EQ(again.command.hdr.seq, flying.hdr.seq);
+  EXPECT_EQ(alloc.rejected(), 1u);
+}
+
+// A controller restarted by the launcher after the first one fell silent: its run is long and
+// wide enough, and it is followed from the wrench that completes it.
+TEST(AllocatorPipeline, AControllerThatTookOverFromASilentOneIsFollowed) {
+  AllocatorPipeline alloc(testing::x500());
+  const model::WrenchVector v = hover(alloc.model());
+  const std::uint64_t period_ns = 1'000'000;
+  std::uint64_t k = 0;
+  for (int n = 0; n < 10; ++n) alloc.on_wrench(from(wrench_msg(v, ++k, period_ns), 11));
+  // A burst of the other's, 30 in 30 ms, then the first again: too narrow to be a takeover.
+  for (int n = 0; n < 30; ++n) {
+    ASSERT_TRUE(alloc.on_wrench(from(wrench_msg(v, ++k, period_ns), 22)).other_source);
+  }
+  EXPECT_FALSE(alloc.on_wrench(from(wrench_msg(v, ++k, period_ns), 11)).other_source);
+  const std::uint64_t first = k + 1;
+  int refused = 0;
+  while (alloc.on_wrench(from(disarmed(wrench_msg(v, ++k, period_ns)), 22)).other_source) {
+    ASSERT_LT(++refused, 1000);
+  }
+  EXPECT_EQ((k - first) * period_ns, AllocatorPipeline::kSourceTakeoverSpanNs)
+      << "taken at the first wrench 250 ms after the run's first";
+  EXPECT_EQ(alloc.followed_source(), 22u);
+  const auto& next = alloc.on_wrench(from(disarmed(wrench_msg(v, ++k, period_ns)), 22));
+  EXPECT_FALSE(next.other_source);
+  EXPECT_TRUE(next.answer);
+  EXPECT_FALSE(next.command.armed);
+  EXPECT_TRUE(alloc.on_wrench(from(wrench_msg(v, ++k, period_ns), 11)).other_source)
+      << "and the first one, speaking again, is now the second";
+}
+
 // And no allocator of the registry answers anything its own clamp had to make finite: the
 // pipeline would take that for a fault (allocator_fault_test.cpp).
 TEST(AllocatorPipeline, EveryCommandIsWithinLimitsWhateverTheWrench) {

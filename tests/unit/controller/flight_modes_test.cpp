@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "harness.hpp"
 #include "omni/controller/attitude_control.hpp"
@@ -121,6 +122,19 @@ TEST(FlightModes, DisarmFromIdleAndKillFromAnywhere) {
   EXPECT_EQ(h.command(msg::CMD_TAKEOFF, 1.0), msg::ACK_REJECTED);
   EXPECT_EQ(h.command(msg::CMD_DISARM), msg::ACK_ACCEPTED);
   EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_DISARMED);
+}
+
+// The allocator follows one controller by it (a second one started beside the flying one).
+TEST(FlightModes, EveryWrenchCarriesTheControllersSourceId) {
+  Harness h({}, 0xabcd);
+  EXPECT_EQ(h.step().wrench.source_id, 0xabcdu) << "disarmed";
+  h.fly_to_hold();
+  EXPECT_EQ(h.step().wrench.source_id, 0xabcdu) << "flying";
+  h.state.position_ned_m[0] = std::numeric_limits<double>::quiet_NaN();
+  const auto& held = h.step();
+  ASSERT_NE(h.ctl.last_rejection(), nullptr);
+  EXPECT_TRUE(held.wrench.armed) << "the last wrench, held";
+  EXPECT_EQ(held.wrench.source_id, 0xabcdu);
 }
 
 TEST(FlightModes, OffboardTakesOverAndFallsBackToHoldWhenItsSetpointStops) {

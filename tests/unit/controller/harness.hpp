@@ -15,7 +15,8 @@
 namespace omni::controller::test {
 
 struct Harness {
-  explicit Harness(ControllerConfig config = {}) : ctl(x500(), config, msg::schema_hash()) {
+  explicit Harness(ControllerConfig config = {}, std::uint32_t source_id = 0)
+      : ctl(x500(), config, msg::schema_hash(), source_id) {
     hal.ready = true;
     hal.link_ok = true;
     hal.on_ground = true;

@@ -27,6 +27,16 @@
 //   allocator failed, pseudo_inverse serves from the next wrench; if the one being blended out
 //   did, the blend ends and the active one stays. Neither is blended, since a blend would carry
 //   the faulty answer along.
+// - It follows one controller: the source_id of the first wrench it takes. A second controller
+//   started beside the flying one (disarmed, answering every state too) had its zero wrenches
+//   allocated between the flying one's, and the HAL took their motors-off commands: the vehicle
+//   fell from a hover. A wrench from another source is refused and counted until a run of them,
+//   with none from the followed source among them, is as long and as wide by its stamps as
+//   msg::ClockHandover asks, which is a controller restarted after the first fell silent. Refused,
+//   it is answered only in lockstep (a HAL there waits for an answer to every step), with the
+//   followed controller's last answer; in real time the followed controller's own answer is the
+//   one the HAL is to get. It touches neither the followed stream's repeat filter nor its bound
+//   on rejected wrenches.
 
 #include <cstdint>
 #include <functional>
@@ -41,6 +51,7 @@
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
+#include "omni/msg/clock_handover.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
@@ -56,12 +67,17 @@ struct PipelineOptions {
   // Allocators beside the registry's, swappable by their name like them (a method under
   // evaluation; the tests' faulty one).
   std::vector<AllocatorMaker> extra_allocators = {};
+  // Answer a wrench from a controller not followed (above).
+  bool lockstep = false;
 };
 
 class AllocatorPipeline {
  public:
   static constexpr int kHoldRejected = 50;
   static constexpr std::string_view kFallbackAllocator = "pseudo_inverse";
+  // A controller's source taken over (msg::ClockHandover): as the estimator takes a new HAL's imu.
+  static constexpr std::uint32_t kSourceTakeoverWrenches = 20;
+  static constexpr std::uint64_t kSourceTakeoverSpanNs = 250'000'000;
 
   // Throws std::invalid_argument naming the allocator and the known ones for an unknown name,
   // or for a blend window outside [0, 1] s.
@@ -74,6 +90,8 @@ class AllocatorPipeline {
     const char* fell_back_because = nullptr;  // set when this wrench forced a mode fallback
     const char* faulty_answer = nullptr;      // set when an allocator's answer was not finite
     bool answer = true;  // false: publish nothing for this wrench (the bound above)
+    // From a controller not followed: refused, and in real time not answered.
+    bool other_source = false;
     // The wrench was the one before said again (msg::same_sample, a lockstep step the HAL said
     // again): everything above is the first answer, unchanged, and nothing was run or counted.
     bool repeat = false;
@@ -90,6 +108,9 @@ class AllocatorPipeline {
   bool has_allocator(std::string_view name) const { return index_of(name) >= 0; }
   bool blending() const { return blending_; }
   std::uint64_t rejected() const { return rejected_; }
+  // Wrenches refused as another controller's, within rejected().
+  std::uint64_t other_source() const { return other_source_; }
+  std::uint32_t followed_source() const { return source_id_; }
   std::uint64_t faulty_answers() const { return faulty_answers_; }
   std::uint64_t repeats() const { return heard_.repeats(); }
   const AllocationModel& model() const { return model_; }
@@ -98,6 +119,7 @@ class AllocatorPipeline {
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
   void answer_rejected(const char* reason);
+  const Output& answer_other_source(const msg::WrenchSetpoint& w);
   void forget_good_answer();
   void blend(std::uint64_t stamp_ns);
   // active_faulty: the active allocator failed (else the one being blended out did).
@@ -116,6 +138,11 @@ class AllocatorPipeline {
 
   std::uint8_t last_mode_ = 0;  // CONTROL_MODE_OMNI until a wrench says otherwise
   std::uint32_t clock_id_ = 0;
+  bool lockstep_;
+  bool source_followed_ = false;
+  std::uint32_t source_id_ = 0;
+  msg::ClockHandover source_handover_{kSourceTakeoverWrenches, kSourceTakeoverSpanNs};
+  std::uint64_t other_source_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
   msg::StampOrder order_{/*equal_allowed=*/true};
   bool last_armed_ = false;
@@ -131,6 +158,7 @@ class AllocatorPipeline {
   std::string reason_;
   std::string fault_;
   Output out_{};
+  Output other_out_{};
 };
 
 }  // namespace omni::allocator

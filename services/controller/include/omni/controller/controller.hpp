@@ -72,8 +72,10 @@ class Controller {
   static constexpr std::uint32_t kHalTakeoverStatuses = 3;
   static constexpr std::uint64_t kHalTakeoverSpanNs = 250'000'000;
 
+  // `source_id` goes in every wrench: a second controller on the domain has its own, and the
+  // allocator follows one of them (runtime::fresh_clock_id, at the service's start).
   Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
-             std::string own_schema_hash);
+             std::string own_schema_hash, std::uint32_t source_id = 0);
 
   // One output set per state (DESIGN.md §5 rule 1), but for the bound on rejected states
   // (ControllerOutputs::answer). `allocator` is
@@ -153,6 +155,7 @@ class Controller {
   model::Geofence fence_;
   Cascade cascade_;
   std::string own_hash_;
+  std::uint32_t source_id_;
   ControllerOutputs out_;
 
   std::uint8_t mode_ = msg::FLIGHT_DISARMED;
