@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       status_pub.write(out.status);
     }
     if (out.repeat) return;
-    svc.health().count_loop();
+    if (!out.other_source) svc.health().count_loop();
     if (out.rejected_because) {
       svc.health().count_rejected();
       reject_log.warn("rejected wrench_setpoint seq {}: {}{}", w.hdr.seq, out.rejected_because,

@@ -42,7 +42,9 @@ int main(int argc, char** argv) {
   if (!config) return runtime::ServiceMain::kBadConfig;
   if (svc.checking()) return svc.checked();
 
-  controller::Controller ctl(*vehicle, *config, msg::schema_hash(), runtime::fresh_clock_id());
+  const bool lockstep = svc.node_options().profile == bus::QosProfile::kLockstep;
+  controller::Controller ctl(*vehicle, *config, msg::schema_hash(), runtime::fresh_clock_id(),
+                             lockstep);
   const double envelope = ctl.cascade().limits().level_lateral_accel_m_s2;
   if (config->omni_accel_xy_max_m_s2 > envelope) {
     spdlog::warn(
@@ -51,7 +53,6 @@ int main(int argc, char** argv) {
         config->omni_accel_xy_max_m_s2, envelope, vehicle->name);
   }
   auto& node = svc.node();
-  const bool lockstep = node.options().profile == bus::QosProfile::kLockstep;
   controller::LockstepGate gate(lockstep);
   auto wrench_pub = node.publish(bus::topics::wrench_setpoint);
   auto reference_pub = node.publish(bus::topics::trajectory_reference);
@@ -106,6 +107,12 @@ int main(int argc, char** argv) {
     }
   };
   node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
+    if (!ctl.follows(s)) {
+      const auto& out = ctl.on_other_source(s);
+      if (out.answer) wrench_pub.write(out.wrench);
+      after_input();
+      return;
+    }
     switch (gate.push(s)) {
       case controller::LockstepGate::Arrival::kRepeatRun:
       case controller::LockstepGate::Arrival::kRepeatQueued:

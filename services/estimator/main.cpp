@@ -16,6 +16,7 @@
 #include "omni/estimator/natnet/natnet_decoder.hpp"
 #include "omni/estimator/ros2_pose.hpp"
 #include "omni/foreign/ros2_msgs.hpp"
+#include "omni/runtime/clock_id.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"
 
@@ -150,9 +151,10 @@ int main(int argc, char** argv) {
 
   const bool lockstep = svc.node_options().profile == bus::QosProfile::kLockstep;
   const auto pipeline = svc.load([&] {
-    const estimator::PipelineConfig config = config_file.empty()
-                                                 ? estimator::PipelineConfig{}
-                                                 : estimator::load_estimator_config(config_file);
+    estimator::PipelineConfig config = config_file.empty()
+                                           ? estimator::PipelineConfig{}
+                                           : estimator::load_estimator_config(config_file);
+    config.source_id = runtime::fresh_clock_id();
     return std::make_shared<estimator::EstimatorPipeline>(config, lockstep);
   });
   if (!pipeline) return runtime::ServiceMain::kBadConfig;

@@ -75,6 +75,8 @@ target_compile_definitions(test_integration_second_service PRIVATE
   OMNI_BIN_LAUNCH="$<TARGET_FILE:omni-launch>"
   OMNI_BIN_HAL_SIM="$<TARGET_FILE:omni-hal-sim>"
   OMNI_BIN_CONTROLLER="$<TARGET_FILE:omni-controller>"
+  OMNI_BIN_ESTIMATOR="$<TARGET_FILE:omni-estimator>"
+  OMNI_BIN_ALLOCATOR="$<TARGET_FILE:omni-allocator>"
   OMNI_SIM_GRAPH="${CMAKE_SOURCE_DIR}/deploy/graphs/sim.yaml")
 add_dependencies(test_integration_second_service omni-launch omni-estimator omni-controller
   omni-allocator omni-hal-sim)

@@ -105,5 +105,70 @@ TEST(SecondController, AControllerStartedBesideTheFlyingOneDoesNotTakeTheVehicle
   EXPECT_TRUE(launcher.wait(20s).has_value());
 }
 
+// And with the estimator: a second omni-estimator answers the same imu, uninitialised until its
+// first poses and then from a filter of its own. The controller flew whichever state came first,
+// and landed the vehicle on the uninitialised ones. Now it follows the estimator it was following
+// (source_id), and refuses the other's.
+TEST(SecondEstimator, AnEstimatorStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
+  const int domain = test_domain();
+  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
+  Observer o(domain);
+  ASSERT_TRUE(o.hover()) << launcher.output();
+  const std::uint64_t controller_rejected = o.health_["controller"].rejected_inputs;
+  o.watch_truth_ = true;
+  Process second({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(domain)});
+  ASSERT_TRUE(o.until([&] { return o.health_["estimator"].pid == second.pid(); }, 20s))
+      << "the second estimator never spoke\n"
+      << second.output();
+  o.until([] { return false; }, 3s);
+  o.watch_truth_ = false;
+
+  EXPECT_FALSE(o.left_hold_) << "flight mode " << int(o.controller_.flight_mode) << "\n"
+                             << launcher.output();
+  EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
+  EXPECT_TRUE(o.hal_.armed);
+  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
+  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held";
+  EXPECT_LT(o.fastest_descent_, 0.3);
+  EXPECT_LT(o.max_tilt_deg_, 5.0);
+  // What kept it there: the second estimator's states were heard and refused.
+  EXPECT_TRUE(o.until(
+      [&] { return o.health_["controller"].rejected_inputs > controller_rejected + 1000; }, 5s))
+      << o.health_["controller"].rejected_inputs - controller_rejected;
+  second.signal(SIGTERM);
+  EXPECT_TRUE(second.wait(10s).has_value());
+  launcher.signal(SIGTERM);
+  EXPECT_TRUE(launcher.wait(20s).has_value());
+}
+
+// A second omni-allocator follows the flying controller's wrenches as the first does, so the two
+// answer each state alike and the HAL flies either: nothing of it reaches the rotors wrong.
+TEST(SecondAllocator, AnAllocatorStartedBesideTheFlyingOneLeavesTheHoverAlone) {
+  const int domain = test_domain();
+  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
+  Observer o(domain);
+  ASSERT_TRUE(o.hover()) << launcher.output();
+  o.watch_truth_ = true;
+  Process second({OMNI_BIN_ALLOCATOR, "--domain", std::to_string(domain)});
+  ASSERT_TRUE(o.until([&] { return o.health_["allocator"].pid == second.pid(); }, 20s))
+      << "the second allocator never spoke\n"
+      << second.output();
+  o.until([] { return false; }, 3s);
+  o.watch_truth_ = false;
+
+  EXPECT_FALSE(o.left_hold_) << "flight mode " << int(o.controller_.flight_mode) << "\n"
+                             << launcher.output();
+  EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
+  EXPECT_TRUE(o.hal_.armed);
+  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
+  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held";
+  EXPECT_LT(o.fastest_descent_, 0.3);
+  EXPECT_LT(o.max_tilt_deg_, 5.0);
+  second.signal(SIGTERM);
+  EXPECT_TRUE(second.wait(10s).has_value());
+  launcher.signal(SIGTERM);
+  EXPECT_TRUE(launcher.wait(20s).has_value());
+}
+
 }  // namespace
 }  // namespace omni::test

@@ -97,12 +97,17 @@ struct VerbFlags {
 int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout_s) {
   using namespace omni;
   std::optional<ctl::CommandDelivery> delivery;
+  std::vector<std::uint64_t> heard_before;
   auto ack_sub = node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) {
     if (delivery) delivery->on_ack(a);
   });
   // Another terminal's command stops this one's re-sends (CommandDelivery::overtaken).
   auto command_sub = node.subscribe(bus::topics::command, [&](const msg::Command& c) {
-    if (delivery) delivery->on_command(c);
+    if (delivery) {
+      delivery->on_command(c);
+    } else if (heard_before.size() < 64) {
+      heard_before.push_back(c.command_id);
+    }
   });
   auto pub = node.publish(bus::topics::command);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -124,6 +129,7 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.seq = 1;
   pub.write(req.command);
   delivery.emplace(req, Clock::now(), deadline);
+  for (const std::uint64_t id : heard_before) delivery->older(id);
   while (node.spin_once(std::chrono::milliseconds(20))) {
     const auto now = Clock::now();
     if (delivery->resend_due(now)) pub.write(req.command);

@@ -130,6 +130,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   }
   source_followed_ = true;
   source_id_ = w.source_id;
+  out_.other_source = false;
   // Run again, a repeat would not give its first answer: the seq moves on, and a blend or a
   // warm-started solver has moved with the first.
   out_.repeat = heard_.repeat(w.hdr);
@@ -231,24 +232,31 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
 const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
     const msg::WrenchSetpoint& w) {
   ++other_source_;
-  ++rejected_;
-  // What the followed controller's last wrench was answered with, kept apart, so that its own
-  // repeat still gets that answer and its stream's bound on rejected wrenches is untouched.
-  other_out_ = out_;
-  other_out_.other_source = true;
-  other_out_.repeat = false;
-  other_out_.fell_back_because = nullptr;
-  other_out_.faulty_answer = nullptr;
-  other_out_.rejected_because =
+  constexpr const char* kWhy =
       "from a second controller on the domain (another source_id): not followed";
-  other_out_.answer = lockstep_ && out_.answer;
-  if (other_out_.answer) {
+  // In lockstep, answered once the followed controller has missed a step: the other's wrench said
+  // again, with none of the followed one's since (a HAL that timed out says its step again), so
+  // that a controller swapped in keeps the HAL stepping. Answered before, the other's wrench could
+  // reach the HAL first and be flown: the command in force stamped as this step's answer, and
+  // which wrench came first is timing, not the seed. The answer is then a rejected wrench's of the
+  // followed stream: the held command within its bound, motors safe once disarmed.
+  const bool said_again = other_heard_.repeat(w.hdr);
+  if (lockstep_ && said_again && source_handover_.run() >= 2) {
+    out_.repeat = false;
+    out_.fell_back_because = nullptr;
+    out_.faulty_answer = nullptr;
     const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
-    other_out_.command.hdr = hdr;
-    other_out_.status.hdr = hdr;
+    out_.command.hdr = hdr;
+    out_.status.hdr = hdr;
+    answer_rejected(kWhy);
+    out_.other_source = true;
+    return out_;
   }
-  other_out_.status.rejected_inputs = rejected_;
-  other_out_.status.solve_time_ns = 0;
+  ++rejected_;
+  other_out_ = Output{};
+  other_out_.other_source = true;
+  other_out_.rejected_because = kWhy;
+  other_out_.answer = false;
   return other_out_;
 }
 

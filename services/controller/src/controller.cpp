@@ -118,14 +118,15 @@ const char* failsafe_name(std::uint8_t failsafe) {
 }
 
 Controller::Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
-                       std::string own_schema_hash, std::uint32_t source_id)
+                       std::string own_schema_hash, std::uint32_t source_id, bool lockstep)
     : config_(config),
       limits_(derive_limits(vehicle)),
       vehicle_fence_(vehicle.geofence),
       fence_(vehicle.geofence),
       cascade_(limits_),
       own_hash_(std::move(own_schema_hash)),
-      source_id_(source_id) {
+      source_id_(source_id),
+      lockstep_(lockstep) {
   hashes_.reserve(16);
   reason_buf_.reserve(128);
 }
@@ -436,6 +437,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
   out_.has_reference = false;
   out_.status_due = false;
   msg::WrenchSetpoint& w = out_.wrench;
+  out_.other_source = false;
   const bool new_clock = have_state_ && s.hdr.clock_id != last_hdr_.clock_id;
   const bool new_stream = !have_state_ || new_clock;
   const char* bad = check_state(s);
@@ -691,6 +693,43 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
   offboard_heard_ = true;
   offboard_heard_s_ = now_s_;
   return true;
+}
+
+bool Controller::follows(const msg::VehicleState& s) {
+  if (estimator_followed_ &&
+      estimator_handover_.judge(estimator_id_, s.source_id, s.hdr.stamp_ns) ==
+          msg::ClockHandover::Verdict::kWaiting) {
+    return false;
+  }
+  estimator_followed_ = true;
+  estimator_id_ = s.source_id;
+  return true;
+}
+
+const ControllerOutputs& Controller::on_other_source(const msg::VehicleState& s) {
+  out_.has_reference = false;
+  out_.status_due = false;
+  out_.other_source = true;
+  refuse_input("vehicle_state",
+               "from a second estimator on the domain (another source_id): not followed");
+  // Answered, the other's state could reach the allocator first and its wrench be flown, and
+  // which came first is timing, not the seed. In lockstep, once the followed estimator has missed
+  // a step (the other's state said again with none of the followed one's since: a HAL that timed
+  // out says its step again), it is answered as a rejected state is, so that an estimator swapped
+  // in keeps the HAL stepping.
+  const bool said_again = other_heard_.repeat(s.hdr);
+  if (!lockstep_ || !said_again || estimator_handover_.run() < 2) {
+    out_.answer = false;
+    return out_;
+  }
+  const bool holding = last_wrench_.armed && hal_heard_ && hal_.armed;
+  out_.answer = !holding || ++rejected_in_a_row_ <= kHoldRejectedStates;
+  msg::WrenchSetpoint& w = out_.wrench;
+  w = last_wrench_;
+  w.hdr = msg::answering(s.hdr, ++wrench_seq_);
+  w.allocator_status_seq = 0;
+  w.source_id = source_id_;
+  return out_;
 }
 
 void Controller::refuse_input(const char* input, const char* why) {

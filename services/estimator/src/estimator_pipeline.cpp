@@ -270,6 +270,7 @@ void EstimatorPipeline::release_held(PipelineSink& sink) {
 void EstimatorPipeline::answer_unestimated(const msg::Imu& imu, PipelineSink& sink) {
   msg::VehicleState out{};
   out.hdr = msg::answering(imu.hdr, ++state_seq_);
+  out.source_id = config_.source_id;
   out.status = msg::ESTIMATE_UNINITIALISED;
   out.attitude_wxyz[0] = 1.0;
   sink.state(out);
@@ -281,6 +282,7 @@ void EstimatorPipeline::answer(const msg::Imu& imu, PipelineSink& sink) {
   using namespace block;
   msg::VehicleState out{};
   out.hdr = msg::answering(imu.hdr, ++state_seq_);
+  out.source_id = config_.source_id;
   out.status = wire_status(filter_.status());
   out.reset_count = static_cast<std::uint32_t>(filter_.counters().resets);
   const ImuInput& last = filter_.last_imu();

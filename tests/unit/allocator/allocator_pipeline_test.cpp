@@ -476,24 +476,44 @@ TEST(AllocatorPipeline, ASecondControllersWrenchesAreRefusedAndTheFlyingOnesFlow
   EXPECT_EQ(alloc.followed_source(), 11u);
 }
 
-TEST(AllocatorPipeline, InLockstepASecondControllersWrenchIsAnsweredWithTheCommandInForce) {
+// In lockstep the HAL flies the first answer to its step: the other's wrench, answered, could come
+// first, and which one did would be timing, not the seed. Only once the followed controller has
+// missed a step (a controller swapped in, the HAL saying its step again) is the other answered,
+// so that the HAL keeps stepping.
+TEST(AllocatorPipeline,
+     InLockstepASecondControllersWrenchIsAnsweredOnlyOnceTheFollowedOneMissedAStep) {
   AllocatorPipeline alloc(testing::x500(), {.lockstep = true});
   const model::WrenchVector v = hover(alloc.model());
   std::uint64_t k = 0;
+  alloc.on_wrench(from(wrench_msg(v, ++k), 11));
+  for (int n = 0; n < 100; ++n) {
+    const msg::WrenchSetpoint mine = from(wrench_msg(v, ++k), 11);
+    const msg::WrenchSetpoint other = from(disarmed(mine), 22);
+    if (n % 2 == 0) {
+      ASSERT_FALSE(alloc.on_wrench(other).answer) << n;
+    }
+    ASSERT_TRUE(alloc.on_wrench(mine).answer) << n;
+    if (n % 2 == 1) {
+      ASSERT_FALSE(alloc.on_wrench(other).answer) << n;
+    }
+  }
   const msg::WrenchSetpoint mine = from(wrench_msg(v, ++k), 11);
   const msg::ActuatorCommand flying = alloc.on_wrench(mine).command;
-  const auto& out = alloc.on_wrench(from(disarmed(mine), 22));
+  // The followed controller falls silent: the other's wrenches of two steps in a row are not
+  // answered (nothing says the followed one will not come); the HAL says the second step again,
+  // and the other's wrench said again is.
+  EXPECT_FALSE(alloc.on_wrench(from(disarmed(wrench_msg(v, ++k)), 22)).answer);
+  const msg::WrenchSetpoint other = from(disarmed(wrench_msg(v, ++k)), 22);
+  EXPECT_FALSE(alloc.on_wrench(other).answer);
+  const auto& out = alloc.on_wrench(other);
   EXPECT_TRUE(out.other_source);
-  EXPECT_TRUE(out.answer) << "a lockstep HAL waits for an answer to every step";
-  EXPECT_TRUE(out.command.armed) << "the command in force, not the second one's motors off";
+  ASSERT_TRUE(out.answer) << "a lockstep HAL waits for an answer to every step";
+  EXPECT_TRUE(out.command.armed) << "the command in force, within the rejected wrenches' bound";
   for (int r = 0; r < 4; ++r) EXPECT_EQ(out.command.thrust_n[r], flying.thrust_n[r]);
+  EXPECT_EQ(out.command.hdr.origin_ns, other.hdr.origin_ns);
   EXPECT_EQ(out.command.hdr.seq, flying.hdr.seq + 1) << "an answer of the allocator's own";
-  // The HAL says the step again: the flying controller's repeat still gets its own first answer.
-  const auto& again = alloc.on_wrench(mine);
-  EXPECT_TRUE(again.repeat);
-  EXPECT_FALSE(again.other_source);
-  EXPECT_EQ(again.command.hdr.seq, flying.hdr.seq);
-  EXPECT_EQ(alloc.rejected(), 1u);
+  EXPECT_EQ(alloc.other_source(), 103u);
+  EXPECT_EQ(alloc.followed_source(), 11u);
 }
 
 // A controller restarted by the launcher after the first one fell silent: its run is long and

@@ -415,6 +415,83 @@ TEST(Failsafe, ArmedAStateOnAnotherClockIsRefused) {
   EXPECT_EQ(ground.ctl.rejected_inputs(), refused) << "disarmed, a new HAL's clock starts over";
 }
 
+// A second estimator started beside the flying one answers the same imu, uninitialised at first:
+// flown between the followed one's states, they had the controller land the vehicle.
+msg::VehicleState second_estimators(const msg::VehicleState& followed) {
+  msg::VehicleState s = followed;
+  s.source_id = 99;
+  s.status = msg::ESTIMATE_UNINITIALISED;
+  for (double& p : s.position_ned_m) p = 0.0;
+  return s;
+}
+
+TEST(Failsafe, ASecondEstimatorsStatesAreRefusedAndTheFollowedOneFlown) {
+  Harness h;
+  h.fly_to_hold();
+  const std::uint64_t rejected = h.ctl.rejected_inputs();
+  for (int n = 0; n < 2000; ++n) {
+    const bool other_first = n % 2 == 0;
+    if (other_first) {
+      // The same stamp as the followed state that comes next.
+      msg::VehicleState other = second_estimators(h.state);
+      other.hdr.stamp_ns += 1'000'000;
+      other.hdr.origin_ns = other.hdr.stamp_ns;
+      const auto& out = h.feed(other);
+      ASSERT_TRUE(out.other_source) << n;
+      ASSERT_FALSE(out.answer) << "in real time the followed estimator's state is answered";
+    }
+    const auto& mine = h.step();
+    ASSERT_FALSE(mine.other_source) << n;
+    ASSERT_TRUE(mine.answer);
+    ASSERT_TRUE(mine.wrench.armed);
+    if (!other_first) {
+      const auto& out = h.feed(second_estimators(h.state));
+      ASSERT_TRUE(out.other_source) << "after the followed one's, with its stamp: " << n;
+    }
+  }
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+  EXPECT_EQ(h.ctl.failsafe(), msg::CONTROLLER_FAILSAFE_NONE);
+  EXPECT_EQ(h.ctl.rejected_inputs(), rejected + 2000);
+  EXPECT_STREQ(h.ctl.last_rejection(),
+               "from a second estimator on the domain (another source_id): not followed");
+}
+
+// In lockstep only once the followed estimator has missed a step: answered before, the other's
+// state could be first at the allocator, and which one was would be timing, not the seed.
+TEST(Failsafe, InLockstepASecondEstimatorsStateIsAnsweredOnlyOnceTheFollowedOneMissedAStep) {
+  Harness h({}, 0, /*lockstep=*/true);
+  h.fly_to_hold();
+  const msg::WrenchSetpoint last = h.step().wrench;
+  msg::VehicleState other = second_estimators(h.state);
+  EXPECT_FALSE(h.feed(other).answer) << "beside a followed state of the same step";
+  other.hdr.stamp_ns += 1'000'000;
+  other.hdr.origin_ns = other.hdr.stamp_ns;
+  ++other.hdr.seq;
+  EXPECT_FALSE(h.feed(other).answer) << "the next step's, two in a row, is no missed step yet";
+  const auto& again = h.feed(other);  // the HAL said the step again: the followed one is silent
+  EXPECT_TRUE(again.other_source);
+  ASSERT_TRUE(again.answer) << "a lockstep HAL waits for an answer to every step";
+  EXPECT_TRUE(again.wrench.armed) << "the last wrench, held as for a rejected state";
+  EXPECT_EQ(again.wrench.force_frd_n[2], last.force_frd_n[2]);
+  EXPECT_EQ(again.wrench.hdr.seq, last.hdr.seq + 1);
+  EXPECT_EQ(again.wrench.hdr.origin_ns, other.hdr.origin_ns);
+  EXPECT_EQ(h.step().wrench.hdr.seq, last.hdr.seq + 2) << "and the followed one goes on";
+  EXPECT_EQ(h.ctl.flight_mode(), msg::FLIGHT_HOLD);
+}
+
+// A restarted estimator, the old one silent: followed once its run is 20 states and 250 ms wide.
+TEST(Failsafe, AnEstimatorThatTookOverFromASilentOneIsFollowed) {
+  Harness h;
+  h.step(10);
+  h.state.source_id = 5;
+  int refused = 0;
+  while (h.step().other_source) ASSERT_LT(++refused, 1000);
+  EXPECT_EQ(refused, 250) << "taken at the state 250 ms after the run's first";
+  EXPECT_FALSE(h.step().other_source);
+  h.state.source_id = 0;
+  EXPECT_TRUE(h.step().other_source) << "the first one, speaking again, is now the second";
+}
+
 // hal-px4 in lockstep says its first status before PX4's first sample, stamped 0 ("no stamp"):
 // that is not the stream's last, so the first real stamp, seconds later, is no jump.
 TEST(Failsafe, AHalStatusWithoutAStampIsNotTheStreamsLast) {

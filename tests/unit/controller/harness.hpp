@@ -15,8 +15,8 @@
 namespace omni::controller::test {
 
 struct Harness {
-  explicit Harness(ControllerConfig config = {}, std::uint32_t source_id = 0)
-      : ctl(x500(), config, msg::schema_hash(), source_id) {
+  explicit Harness(ControllerConfig config = {}, std::uint32_t source_id = 0, bool lockstep = false)
+      : ctl(x500(), config, msg::schema_hash(), source_id, lockstep) {
     hal.ready = true;
     hal.link_ok = true;
     hal.on_ground = true;
@@ -36,7 +36,7 @@ struct Harness {
       state.hdr.stamp_ns += 1'000'000;
       state.hdr.origin_ns = state.hdr.stamp_ns;
       ++state.hdr.seq;
-      out = &ctl.on_state(state, nullptr);
+      out = &feed(state);
       if (send_hal && state.hdr.stamp_ns % 100'000'000 == 0) {
         hal.hdr.stamp_ns = state.hdr.stamp_ns;
         ctl.on_hal_status(hal);
@@ -45,6 +45,10 @@ struct Harness {
     return *out;
   }
   void seconds(double s) { step(static_cast<int>(s * 1000.0)); }
+  // One state as the service hands it over: its source judged first.
+  const ControllerOutputs& feed(const msg::VehicleState& s) {
+    return ctl.follows(s) ? ctl.on_state(s, nullptr) : ctl.on_other_source(s);
+  }
   // A HAL on a new clock, the old one silent: its statuses, 100 ms apart from `s`'s stamp, as the
   // HAL sends them, until one is followed (Controller::kHalTakeoverStatuses and
   // kHalTakeoverSpanNs). True once followed; `s` is then the last one sent. First, as the

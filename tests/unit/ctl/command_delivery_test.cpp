@@ -122,6 +122,25 @@ TEST(CommandDelivery, ANewerCommandStopsTheRepeatsOfAnOlderOne) {
   EXPECT_EQ(resends(takeoff, t0, t0 + 5s), 0) << "a land is not followed by an older takeoff";
 }
 
+// What neither arms, disarms nor flies is no newer request of the same kind: omni-fly's run-until
+// every 100 ms, a parameter or an allocator from another terminal. Nor is another terminal's
+// command heard before this one was first written, however often it is said again after.
+TEST(CommandDelivery, OnlyANewerFlightCommandStopsTheRepeats) {
+  CommandDelivery d(request("arm"), t0, t0 + 5s);
+  d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
+  d.older(8);
+  d.on_command(other(8, msg::CMD_DISARM));
+  for (std::uint8_t kind : {msg::CMD_SIM_RUN_UNTIL, msg::CMD_SET_PARAM, msg::CMD_SET_ALLOCATOR,
+                            msg::CMD_ACTUATOR_TEST}) {
+    d.on_command(other(9, kind));
+  }
+  EXPECT_FALSE(d.overtaken());
+  EXPECT_EQ(resends(d, t0, t0 + 5s), 3);
+  EXPECT_TRUE(d.take_back_arm());
+  d.on_command(other(10, msg::CMD_DISARM));
+  EXPECT_TRUE(d.overtaken());
+}
+
 TEST(CommandDelivery, AKillIsSaidAgainWhateverCameAfterIt) {
   CommandDelivery d(request("kill"), t0, t0 + 5s);
   d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));

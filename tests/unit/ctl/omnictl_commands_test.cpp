@@ -108,7 +108,7 @@ TEST(OmnictlCommands, ANewerCommandFromAnotherSenderStopsTheResends) {
       << "omnictl's disarm was not said again: " << ctl.output();
   // The newer command must reach omnictl's own reader of `command`.
   ASSERT_TRUE(spin_until([&] { return pub.matched() > readers_before; }, 10s, node));
-  msg::Command newer = runtime::make_command(42, "test", "nobody", msg::CMD_HOLD);
+  msg::Command newer = runtime::make_command(42, "test", "controller", msg::CMD_HOLD);
   newer.hdr.stamp_ns = runtime::monotonic_ns();
   pub.write(newer);
   const auto written = Clock::now();
@@ -117,8 +117,9 @@ TEST(OmnictlCommands, ANewerCommandFromAnotherSenderStopsTheResends) {
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 4) << "no HAL answered: " << ctl.output();
 
+  // A write omnictl made just before it heard the hold may still be on its way: one period's grace.
   int after = 0;
-  for (const auto& [at, id] : omnictl_writes) after += at > written + 100ms ? 1 : 0;
+  for (const auto& [at, id] : omnictl_writes) after += at > written + 600ms ? 1 : 0;
   EXPECT_EQ(after, 0) << omnictl_writes.size() << " writes in all; " << ctl.output();
   EXPECT_NE(ctl.output().find("a newer command came (hold from 'test'): this one was not said "
                               "again after it"),

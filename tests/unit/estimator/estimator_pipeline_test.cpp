@@ -133,6 +133,22 @@ TEST(EstimatorPipeline, AnswersEveryImuCarryingItsOriginEvenUninitialised) {
   }
 }
 
+// The controller follows one estimator by it (a second one started beside the flying one).
+TEST(EstimatorPipeline, EveryStateCarriesTheEstimatorsSourceId) {
+  PipelineConfig config;
+  config.source_id = 0x1234;
+  EstimatorPipeline est(config);
+  Collect sink;
+  est.on_imu(imu_at(1000, 1), sink);
+  ASSERT_EQ(sink.states.size(), 1u);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_UNINITIALISED);
+  EXPECT_EQ(sink.states.back().source_id, 0x1234u);
+  std::uint64_t imu_seq = 1, pose_seq = 0;
+  feed(est, sink, 1, 200, imu_seq, pose_seq);
+  EXPECT_EQ(sink.states.back().status, msg::ESTIMATE_OK);
+  EXPECT_EQ(sink.states.back().source_id, 0x1234u);
+}
+
 TEST(EstimatorPipeline, InitialisesFromPosesAndReportsOk) {
   Fed f(100);
   const msg::VehicleState& s = f.sink.states.back();

@@ -1,5 +1,7 @@
 #include "omni/ctl/command_delivery.hpp"
 
+#include <algorithm>
+
 namespace omni::ctl {
 
 CommandDelivery::CommandDelivery(const CommandRequest& req, Clock::time_point sent,
@@ -10,11 +12,38 @@ CommandDelivery::CommandDelivery(const CommandRequest& req, Clock::time_point se
       deadline_(deadline),
       next_resend_(sent + kResendPeriod) {}
 
+namespace {
+bool arms_disarms_or_flies(std::uint8_t kind) {
+  switch (kind) {
+    case msg::CMD_ARM:
+    case msg::CMD_DISARM:
+    case msg::CMD_KILL:
+    case msg::CMD_TAKEOFF:
+    case msg::CMD_LAND:
+    case msg::CMD_HOLD:
+    case msg::CMD_MISSION:
+    case msg::CMD_OFFBOARD:
+    case msg::CMD_SET_MODE:
+      return true;
+    default:
+      return false;
+  }
+}
+}  // namespace
+
+void CommandDelivery::older(std::uint64_t command_id) {
+  // A handful at most: the other terminals' commands in the second before this one's write.
+  if (older_.size() < 64 && std::find(older_.begin(), older_.end(), command_id) == older_.end())
+    older_.push_back(command_id);
+}
+
 void CommandDelivery::on_command(const msg::Command& cmd) {
-  // Heard after the first write (omnictl hands none over before): the reader is volatile, so
-  // only one already in flight then could be older, and stopping for it is on the safe side.
-  // Stamps are not compared: another host's monotonic clock says nothing about this one's.
-  if (cmd.command_id == command_.command_id || overtaken_) return;
+  // Stamps are not compared: another host's monotonic clock says nothing about this one's. What
+  // was heard before the first write is older (omnictl hands it over through older()); what was
+  // in flight then and comes after counts as newer, which stops the re-sends, the safe side.
+  if (cmd.command_id == command_.command_id || overtaken_ || !arms_disarms_or_flies(cmd.kind))
+    return;
+  if (std::find(older_.begin(), older_.end(), cmd.command_id) != older_.end()) return;
   overtaken_ = true;
   overtaken_by_ =
       std::string(verb_name(cmd.kind)) + " from '" + std::string(cmd.sender.view()) + "'";

@@ -33,10 +33,10 @@
 //   fell from a hover. A wrench from another source is refused and counted until a run of them,
 //   with none from the followed source among them, is as long and as wide by its stamps as
 //   msg::ClockHandover asks, which is a controller restarted after the first fell silent. Refused,
-//   it is answered only in lockstep (a HAL there waits for an answer to every step), with the
-//   followed controller's last answer; in real time the followed controller's own answer is the
-//   one the HAL is to get. It touches neither the followed stream's repeat filter nor its bound
-//   on rejected wrenches.
+//   it is not answered: the followed controller's own answer is the one the HAL is to get. In
+//   lockstep, once the followed controller has missed a step (the other's wrench said again with
+//   none of the followed one's since), it is answered as a rejected wrench of the followed stream
+//   is, so that a controller swapped in keeps the HAL stepping.
 
 #include <cstdint>
 #include <functional>
@@ -142,6 +142,7 @@ class AllocatorPipeline {
   bool source_followed_ = false;
   std::uint32_t source_id_ = 0;
   msg::ClockHandover source_handover_{kSourceTakeoverWrenches, kSourceTakeoverSpanNs};
+  msg::RepeatFilter other_heard_;  // the other source's wrenches, said again
   std::uint64_t other_source_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
   msg::StampOrder order_{/*equal_allowed=*/true};

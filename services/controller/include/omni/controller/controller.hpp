@@ -40,6 +40,7 @@
 #include "omni/msg/command.hpp"
 #include "omni/msg/controller_status.hpp"
 #include "omni/msg/health.hpp"
+#include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/trajectory_setpoint.hpp"
 #include "omni/msg/vehicle_state.hpp"
@@ -57,6 +58,8 @@ struct ControllerOutputs {
   // missed steps) starts the HAL's own landing. Nothing here can fly the vehicle without a
   // state, and holding the last wrench on would fly it open loop.
   bool answer = true;
+  // The state came from an estimator not followed: refused, and answered only in lockstep.
+  bool other_source = false;
   bool has_reference = false;  // not while disarmed or killed
   msg::TrajectorySetpoint reference{};
   bool status_due = false;  // on a change, and at 10 Hz of data time
@@ -72,10 +75,17 @@ class Controller {
   static constexpr std::uint32_t kHalTakeoverStatuses = 3;
   static constexpr std::uint64_t kHalTakeoverSpanNs = 250'000'000;
 
+  // vehicle_state from another estimator's source_id than the followed one's, in a row and as
+  // wide by their stamps, before that estimator is followed: as the allocator takes a new
+  // controller's wrenches (a restarted estimator, the old one silent).
+  static constexpr std::uint32_t kEstimatorTakeoverStates = 20;
+  static constexpr std::uint64_t kEstimatorTakeoverSpanNs = 250'000'000;
+
   // `source_id` goes in every wrench: a second controller on the domain has its own, and the
-  // allocator follows one of them (runtime::fresh_clock_id, at the service's start).
+  // allocator follows one of them (runtime::fresh_clock_id, at the service's start). `lockstep`:
+  // see on_other_source.
   Controller(const model::VehicleSpec& vehicle, const ControllerConfig& config,
-             std::string own_schema_hash, std::uint32_t source_id = 0);
+             std::string own_schema_hash, std::uint32_t source_id = 0, bool lockstep = false);
 
   // One output set per state (DESIGN.md §5 rule 1), but for the bound on rejected states
   // (ControllerOutputs::answer). `allocator` is
@@ -83,6 +93,13 @@ class Controller {
   // the previous wrench), or nullptr.
   const ControllerOutputs& on_state(const msg::VehicleState& state,
                                     const msg::AllocatorStatus* allocator);
+  // Whether `state` comes from the estimator followed, or from one that takes over with it: judged
+  // before anything else, the lockstep gate included, which pairs one stream's states. A state it
+  // refuses goes to on_other_source instead of on_state.
+  bool follows(const msg::VehicleState& state);
+  // A second estimator's state: refused and counted, and answered only in lockstep once the
+  // followed estimator has missed a step (ControllerOutputs::answer).
+  const ControllerOutputs& on_other_source(const msg::VehicleState& state);
 
   // Side inputs; each returns false (and counts it) when rejected.
   bool on_hal_status(const msg::HalStatus& hal);
@@ -156,6 +173,13 @@ class Controller {
   Cascade cascade_;
   std::string own_hash_;
   std::uint32_t source_id_;
+  bool lockstep_;
+  // The estimator followed: a second one beside it answers the same imu, and its uninitialised
+  // states, flown between the followed one's, had the controller land the vehicle.
+  bool estimator_followed_ = false;
+  std::uint32_t estimator_id_ = 0;
+  msg::ClockHandover estimator_handover_{kEstimatorTakeoverStates, kEstimatorTakeoverSpanNs};
+  msg::RepeatFilter other_heard_;  // the other estimator's states, said again
   ControllerOutputs out_;
 
   std::uint8_t mode_ = msg::FLIGHT_DISARMED;

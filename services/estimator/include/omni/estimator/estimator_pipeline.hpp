@@ -59,6 +59,9 @@ struct PipelineConfig {
   // 250 ms of the other's.
   std::uint32_t clock_takeover_imu = 20;
   std::uint64_t clock_takeover_span_ns = 250'000'000;
+  // In every state: the controller follows one estimator by it (runtime::fresh_clock_id, at the
+  // service's start), so a second one started beside the flying one is not flown.
+  std::uint32_t source_id = 0;
 };
 
 // Where the pipeline's outputs go; main.cpp writes them to the bus, tests collect them.

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "omni/ctl/command_verbs.hpp"
 #include "omni/msg/command.hpp"
@@ -35,6 +36,9 @@ class CommandDelivery {
   void on_ack(const msg::CommandAck& ack) { acks_.on_ack(ack); }
   // Any command on the graph, this one's own writes included.
   void on_command(const msg::Command& cmd);
+  // A command heard before this one was first written: older, whenever it is said again (another
+  // terminal's command, still being re-sent).
+  void older(std::uint64_t command_id);
 
   // True when the command is to be written again now.
   bool resend_due(Clock::time_point now);
@@ -48,9 +52,11 @@ class CommandDelivery {
   // arm, or reach their HAL in flight).
   bool take_back_arm() const;
 
-  // Another command came after this one was first sent. From then on this one is not said again,
-  // kill apart: repeated, it would put an older request back in front of a newer one (an arm
-  // after another terminal's kill, to a HAL that missed the first arm, armed its motors again).
+  // Another operator command that arms, disarms or flies (not a parameter, an allocator, an
+  // actuator test or omni-fly's run-until) came after this one was first sent. From then on this
+  // one is not said again, kill apart: repeated, it would put an older request back in front of a
+  // newer one (an arm after another terminal's kill, to a HAL that missed the first arm, armed its
+  // motors again).
   bool overtaken() const { return overtaken_; }
   const AckCollector& acks() const { return acks_; }
   // The collector's report, and a line for a command that was overtaken.
@@ -66,6 +72,7 @@ class CommandDelivery {
   Clock::time_point linger_until_{};
   bool overtaken_ = false;
   std::string overtaken_by_;
+  std::vector<std::uint64_t> older_;
 };
 
 }  // namespace omni::ctl
