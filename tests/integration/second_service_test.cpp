@@ -9,7 +9,10 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "domain_lease.hpp"
 #include "hover_observer.hpp"
@@ -66,108 +69,112 @@ TEST(SecondHal, AHalStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
   EXPECT_TRUE(launcher.wait(20s).has_value());
 }
 
+// A graph hovering at 1.5 m, and a second copy of one of its services started beside it.
+class BesideTheHover : public ::testing::Test {
+ protected:
+  BesideTheHover()
+      : domain_(test_domain()),
+        launcher_({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain_)}),
+        o(domain_) {}
+
+  // Hovers, starts `binary` on the graph's domain, waits until `service`'s health is the
+  // newcomer's, and watches the hover for 3 s with both up. `before` is the health from before.
+  ::testing::AssertionResult hover_with_a_second(const char* binary, const std::string& service) {
+    if (!o.hover()) return ::testing::AssertionFailure() << "no hover\n" << launcher_.output();
+    before = o.health_;
+    o.watch_truth_ = true;
+    second_.emplace(std::vector<std::string>{binary, "--domain", std::to_string(domain_)});
+    if (!o.until([&] { return o.health_[service].pid == second_->pid(); }, 20s)) {
+      return ::testing::AssertionFailure() << "the second " << service << " never spoke\n"
+                                           << second_->output();
+    }
+    o.until([] { return false; }, 3s);
+    o.watch_truth_ = false;
+    return ::testing::AssertionSuccess();
+  }
+
+  void expect_the_hover_held() {
+    EXPECT_TRUE(o.hal_.armed) << "the HAL kept its motors";
+    EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
+    EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held\n" << launcher_.output();
+    EXPECT_LT(o.fastest_descent_, 0.3);
+    EXPECT_LT(o.max_tilt_deg_, 5.0);
+  }
+
+  // That the second one's inputs were heard and refused, by the service that follows one of them.
+  void expect_refused_by(const std::string& service) {
+    const std::uint64_t from = before[service].rejected_inputs;
+    EXPECT_TRUE(o.until([&] { return o.health_[service].rejected_inputs > from + 1000; }, 5s))
+        << o.health_[service].rejected_inputs - from;
+  }
+
+  void stop_the_second() {
+    second_->signal(SIGTERM);
+    EXPECT_TRUE(second_->wait(10s).has_value());
+    second_.reset();
+  }
+
+  void TearDown() override {
+    if (second_) stop_the_second();
+    launcher_.signal(SIGTERM);
+    EXPECT_TRUE(launcher_.wait(20s).has_value());
+  }
+
+  std::string launcher_output() const { return launcher_.output(); }
+
+ private:
+  int domain_;
+  Process launcher_;
+
+ protected:
+  Observer o;
+  std::map<std::string, msg::Health> before;
+
+ private:
+  std::optional<Process> second_;
+};
+
 // The same mistake with the controller: a second omni-controller, disarmed, answers every state
 // the flying one answers. The allocator allocated both wrench streams, and the HAL took the second
 // one's motors-off commands between the flying one's: the vehicle fell from 1.5 m at 4.7 m/s. Now
 // the allocator follows the controller it was following (source_id), and refuses the other's.
-TEST(SecondController, AControllerStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
-  const int domain = test_domain();
-  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
-  Observer o(domain);
-  ASSERT_TRUE(o.hover()) << launcher.output();
-  const std::uint64_t allocator_rejected = o.health_["allocator"].rejected_inputs;
-  o.watch_truth_ = true;
-  Process second({OMNI_BIN_CONTROLLER, "--domain", std::to_string(domain)});
-  ASSERT_TRUE(o.until([&] { return o.health_["controller"].pid == second.pid(); }, 20s))
-      << "the second controller never spoke\n"
-      << second.output();
-  o.until([] { return false; }, 3s);
-  o.watch_truth_ = false;
-
-  EXPECT_TRUE(o.hal_.armed) << "the HAL kept its motors";
-  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
-  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held\n" << launcher.output();
-  EXPECT_LT(o.fastest_descent_, 0.3);
-  EXPECT_LT(o.max_tilt_deg_, 5.0);
-  // What kept it there: the second controller's wrenches were heard and refused.
-  EXPECT_TRUE(o.until(
-      [&] { return o.health_["allocator"].rejected_inputs > allocator_rejected + 1000; }, 5s))
-      << o.health_["allocator"].rejected_inputs - allocator_rejected;
-  second.signal(SIGTERM);
-  EXPECT_TRUE(second.wait(10s).has_value());
+class SecondController : public BesideTheHover {};
+TEST_F(SecondController, AControllerStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
+  ASSERT_TRUE(hover_with_a_second(OMNI_BIN_CONTROLLER, "controller"));
+  expect_the_hover_held();
+  expect_refused_by("allocator");
+  stop_the_second();
   // Its statuses said DISARMED beside the flying one's; alone again, the flying one still holds.
   o.controller_ = {};
   EXPECT_TRUE(o.until([&] { return o.controller_.flight_mode == msg::FLIGHT_HOLD; }, 5s))
       << "flight mode " << int(o.controller_.flight_mode) << "\n"
-      << launcher.output();
+      << launcher_output();
   EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
-  launcher.signal(SIGTERM);
-  EXPECT_TRUE(launcher.wait(20s).has_value());
 }
 
 // And with the estimator: a second omni-estimator answers the same imu, uninitialised until its
 // first poses and then from a filter of its own. The controller flew whichever state came first,
 // and landed the vehicle on the uninitialised ones. Now it follows the estimator it was following
 // (source_id), and refuses the other's.
-TEST(SecondEstimator, AnEstimatorStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
-  const int domain = test_domain();
-  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
-  Observer o(domain);
-  ASSERT_TRUE(o.hover()) << launcher.output();
-  const std::uint64_t controller_rejected = o.health_["controller"].rejected_inputs;
-  o.watch_truth_ = true;
-  Process second({OMNI_BIN_ESTIMATOR, "--domain", std::to_string(domain)});
-  ASSERT_TRUE(o.until([&] { return o.health_["estimator"].pid == second.pid(); }, 20s))
-      << "the second estimator never spoke\n"
-      << second.output();
-  o.until([] { return false; }, 3s);
-  o.watch_truth_ = false;
-
+class SecondEstimator : public BesideTheHover {};
+TEST_F(SecondEstimator, AnEstimatorStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
+  ASSERT_TRUE(hover_with_a_second(OMNI_BIN_ESTIMATOR, "estimator"));
   EXPECT_FALSE(o.left_hold_) << "flight mode " << int(o.controller_.flight_mode) << "\n"
-                             << launcher.output();
+                             << launcher_output();
   EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
-  EXPECT_TRUE(o.hal_.armed);
-  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
-  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held";
-  EXPECT_LT(o.fastest_descent_, 0.3);
-  EXPECT_LT(o.max_tilt_deg_, 5.0);
-  // What kept it there: the second estimator's states were heard and refused.
-  EXPECT_TRUE(o.until(
-      [&] { return o.health_["controller"].rejected_inputs > controller_rejected + 1000; }, 5s))
-      << o.health_["controller"].rejected_inputs - controller_rejected;
-  second.signal(SIGTERM);
-  EXPECT_TRUE(second.wait(10s).has_value());
-  launcher.signal(SIGTERM);
-  EXPECT_TRUE(launcher.wait(20s).has_value());
+  expect_the_hover_held();
+  expect_refused_by("controller");
 }
 
 // A second omni-allocator follows the flying controller's wrenches as the first does, so the two
 // answer each state alike and the HAL flies either: nothing of it reaches the rotors wrong.
-TEST(SecondAllocator, AnAllocatorStartedBesideTheFlyingOneLeavesTheHoverAlone) {
-  const int domain = test_domain();
-  Process launcher({OMNI_BIN_LAUNCH, OMNI_SIM_GRAPH, "--domain", std::to_string(domain)});
-  Observer o(domain);
-  ASSERT_TRUE(o.hover()) << launcher.output();
-  o.watch_truth_ = true;
-  Process second({OMNI_BIN_ALLOCATOR, "--domain", std::to_string(domain)});
-  ASSERT_TRUE(o.until([&] { return o.health_["allocator"].pid == second.pid(); }, 20s))
-      << "the second allocator never spoke\n"
-      << second.output();
-  o.until([] { return false; }, 3s);
-  o.watch_truth_ = false;
-
+class SecondAllocator : public BesideTheHover {};
+TEST_F(SecondAllocator, AnAllocatorStartedBesideTheFlyingOneLeavesTheHoverAlone) {
+  ASSERT_TRUE(hover_with_a_second(OMNI_BIN_ALLOCATOR, "allocator"));
   EXPECT_FALSE(o.left_hold_) << "flight mode " << int(o.controller_.flight_mode) << "\n"
-                             << launcher.output();
+                             << launcher_output();
   EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
-  EXPECT_TRUE(o.hal_.armed);
-  EXPECT_EQ(o.hal_.failsafe, msg::FAILSAFE_NONE);
-  EXPECT_GT(o.lowest_m_, 1.3) << "the hover at 1.5 m held";
-  EXPECT_LT(o.fastest_descent_, 0.3);
-  EXPECT_LT(o.max_tilt_deg_, 5.0);
-  second.signal(SIGTERM);
-  EXPECT_TRUE(second.wait(10s).has_value());
-  launcher.signal(SIGTERM);
-  EXPECT_TRUE(launcher.wait(20s).has_value());
+  expect_the_hover_held();
 }
 
 }  // namespace

@@ -135,13 +135,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   // warm-started solver has moved with the first.
   out_.repeat = heard_.repeat(w.hdr);
   if (out_.repeat) return out_;
-  out_.rejected_because = nullptr;
-  out_.fell_back_because = nullptr;
-  out_.faulty_answer = nullptr;
-  out_.answer = true;
-  const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
-  out_.command.hdr = hdr;
-  out_.status.hdr = hdr;
+  begin_answer(w);
 
   // A new time base (DESIGN.md §2) starts the stream over, but only with a wrench that passes its
   // checks: a bad one on another clock would otherwise end a blend or a warm start in flight.
@@ -229,6 +223,16 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   return out_;
 }
 
+void AllocatorPipeline::begin_answer(const msg::WrenchSetpoint& w) {
+  out_.rejected_because = nullptr;
+  out_.fell_back_because = nullptr;
+  out_.faulty_answer = nullptr;
+  out_.answer = true;
+  const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
+  out_.command.hdr = hdr;
+  out_.status.hdr = hdr;
+}
+
 const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
     const msg::WrenchSetpoint& w) {
   ++other_source_;
@@ -243,11 +247,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
   const bool said_again = other_heard_.repeat(w.hdr);
   if (lockstep_ && said_again && source_handover_.run() >= 2) {
     out_.repeat = false;
-    out_.fell_back_because = nullptr;
-    out_.faulty_answer = nullptr;
-    const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
-    out_.command.hdr = hdr;
-    out_.status.hdr = hdr;
+    begin_answer(w);
     answer_rejected(kWhy);
     out_.other_source = true;
     return out_;

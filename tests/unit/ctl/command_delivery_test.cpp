@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "acks.hpp"
+
 namespace omni::ctl {
 namespace {
 
@@ -10,14 +12,7 @@ using Clock = CommandDelivery::Clock;
 
 const Clock::time_point t0{std::chrono::seconds(100)};
 
-msg::CommandAck ack(std::uint64_t id, const char* who, std::uint8_t result, const char* why = "") {
-  msg::CommandAck a;
-  a.command_id = id;
-  a.responder.assign(who);
-  a.result = result;
-  a.reason.assign(why);
-  return a;
-}
+using test::ack;
 
 msg::Command other(std::uint64_t id, std::uint8_t kind) {
   msg::Command c{};

@@ -4,19 +4,13 @@
 
 #include <filesystem>
 
+#include "acks.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
 namespace omni::ctl {
 namespace {
 
-msg::CommandAck ack(std::uint64_t id, const char* who, std::uint8_t result, const char* why = "") {
-  msg::CommandAck a;
-  a.command_id = id;
-  a.responder.assign(who);
-  a.result = result;
-  a.reason.assign(why);
-  return a;
-}
+using test::ack;
 
 TEST(CommandVerbs, EachVerbBuildsItsCommand) {
   auto r = make_request("arm", {}, 7);

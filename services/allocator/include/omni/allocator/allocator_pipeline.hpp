@@ -118,6 +118,8 @@ class AllocatorPipeline {
  private:
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
+  // out_ cleared of the last wrench's flags and headed as this one's answer.
+  void begin_answer(const msg::WrenchSetpoint& w);
   void answer_rejected(const char* reason);
   const Output& answer_other_source(const msg::WrenchSetpoint& w);
   void forget_good_answer();
