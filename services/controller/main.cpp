@@ -109,7 +109,13 @@ int main(int argc, char** argv) {
   node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
     if (!ctl.follows(s)) {
       const auto& out = ctl.on_other_source(s);
-      if (out.answer) wrench_pub.write(out.wrench);
+      if (out.answer) {
+        // The wrench in force for the gate too: the next state pairs with its status.
+        wrench_pub.write(out.wrench);
+        last_wrench = out.wrench;
+        sent_a_wrench = true;
+        gate.sent(out.wrench.hdr.origin_ns);
+      }
       after_input();
       return;
     }

@@ -104,8 +104,10 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   // Another terminal's command stops this one's re-sends (CommandDelivery::overtaken).
   auto command_sub = node.subscribe(bus::topics::command, [&](const msg::Command& c) {
     if (delivery) {
-      delivery->on_command(c);
-    } else if (heard_before.size() < 64) {
+      delivery->on_command(c, Clock::now());
+    } else if (ctl::CommandDelivery::overtakes(c.kind) && heard_before.size() < 64 &&
+               std::find(heard_before.begin(), heard_before.end(), c.command_id) ==
+                   heard_before.end()) {
       heard_before.push_back(c.command_id);
     }
   });
@@ -132,7 +134,10 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   for (const std::uint64_t id : heard_before) delivery->older(id);
   while (node.spin_once(std::chrono::milliseconds(20))) {
     const auto now = Clock::now();
-    if (delivery->resend_due(now)) pub.write(req.command);
+    if (delivery->resend_due(now)) {
+      ++req.command.hdr.seq;  // the count of writes, for another omnictl (on_command)
+      pub.write(req.command);
+    }
     if (delivery->finished(now)) break;
   }
   std::cout << delivery->report() << std::flush;

@@ -130,6 +130,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   }
   source_followed_ = true;
   source_id_ = w.source_id;
+  missed_.followed(w.hdr.stamp_ns);
   out_.other_source = false;
   // Run again, a repeat would not give its first answer: the seq moves on, and a blend or a
   // warm-started solver has moved with the first.
@@ -238,19 +239,18 @@ const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
   ++other_source_;
   constexpr const char* kWhy =
       "from a second controller on the domain (another source_id): not followed";
-  // In lockstep, answered once the followed controller has missed a step: the other's wrench said
-  // again, with none of the followed one's since (a HAL that timed out says its step again), so
-  // that a controller swapped in keeps the HAL stepping. Answered before, the other's wrench could
-  // reach the HAL first and be flown: the command in force stamped as this step's answer, and
-  // which wrench came first is timing, not the seed. The answer is then a rejected wrench's of the
-  // followed stream: the held command within its bound, motors safe once disarmed.
-  const bool said_again = other_heard_.repeat(w.hdr);
-  if (lockstep_ && said_again && source_handover_.run() >= 2) {
+  // In lockstep, answered once the followed controller has missed a step (msg::MissedStep), as a
+  // rejected wrench of the followed stream is: the held command within its bound, motors safe once
+  // disarmed. The answer is built apart: out_ stays the followed one's last, for its repeats.
+  if (lockstep_ && missed_.other(w.hdr.stamp_ns)) {
+    const Output followed = out_;
     out_.repeat = false;
     begin_answer(w);
     answer_rejected(kWhy);
     out_.other_source = true;
-    return out_;
+    other_out_ = out_;
+    out_ = followed;
+    return other_out_;
   }
   ++rejected_;
   other_out_ = Output{};

@@ -703,6 +703,7 @@ bool Controller::follows(const msg::VehicleState& s) {
   }
   estimator_followed_ = true;
   estimator_id_ = s.source_id;
+  missed_.followed(s.hdr.stamp_ns);
   return true;
 }
 
@@ -712,13 +713,9 @@ const ControllerOutputs& Controller::on_other_source(const msg::VehicleState& s)
   out_.other_source = true;
   refuse_input("vehicle_state",
                "from a second estimator on the domain (another source_id): not followed");
-  // Answered, the other's state could reach the allocator first and its wrench be flown, and
-  // which came first is timing, not the seed. In lockstep, once the followed estimator has missed
-  // a step (the other's state said again with none of the followed one's since: a HAL that timed
-  // out says its step again), it is answered as a rejected state is, so that an estimator swapped
-  // in keeps the HAL stepping.
-  const bool said_again = other_heard_.repeat(s.hdr);
-  if (!lockstep_ || !said_again || estimator_handover_.run() < 2) {
+  // In lockstep, answered once the followed estimator has missed a step the HAL gave up on
+  // (msg::MissedStep), as a rejected state is.
+  if (!lockstep_ || !missed_.other(s.hdr.stamp_ns)) {
     out_.answer = false;
     return out_;
   }

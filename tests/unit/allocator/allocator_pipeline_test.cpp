@@ -499,12 +499,13 @@ TEST(AllocatorPipeline,
   }
   const msg::WrenchSetpoint mine = from(wrench_msg(v, ++k), 11);
   const msg::ActuatorCommand flying = alloc.on_wrench(mine).command;
-  // The followed controller falls silent: the other's wrenches of two steps in a row are not
-  // answered (nothing says the followed one will not come); the HAL says the second step again,
-  // and the other's wrench said again is.
-  EXPECT_FALSE(alloc.on_wrench(from(disarmed(wrench_msg(v, ++k)), 22)).answer);
+  // The followed controller falls silent. The other's wrench for the next step is not answered,
+  // nor when the HAL says that step again (every few ms, the followed one may still come); once
+  // the HAL has given the step up, the other's wrench for the step after is.
+  const msg::WrenchSetpoint unanswered = from(disarmed(wrench_msg(v, ++k)), 22);
+  EXPECT_FALSE(alloc.on_wrench(unanswered).answer);
+  EXPECT_FALSE(alloc.on_wrench(unanswered).answer) << "said again";
   const msg::WrenchSetpoint other = from(disarmed(wrench_msg(v, ++k)), 22);
-  EXPECT_FALSE(alloc.on_wrench(other).answer);
   const auto& out = alloc.on_wrench(other);
   EXPECT_TRUE(out.other_source);
   ASSERT_TRUE(out.answer) << "a lockstep HAL waits for an answer to every step";
@@ -514,6 +515,11 @@ TEST(AllocatorPipeline,
   EXPECT_EQ(out.command.hdr.seq, flying.hdr.seq + 1) << "an answer of the allocator's own";
   EXPECT_EQ(alloc.other_source(), 103u);
   EXPECT_EQ(alloc.followed_source(), 11u);
+  // The followed controller's last wrench said again still gets its own first answer.
+  const auto& again = alloc.on_wrench(mine);
+  EXPECT_TRUE(again.repeat);
+  EXPECT_FALSE(again.other_source);
+  EXPECT_EQ(again.command.hdr.seq, flying.hdr.seq);
 }
 
 // A controller restarted by the launcher after the first one fell silent: its run is long and

@@ -1,7 +1,7 @@
 omni_unit_test(test_bus_executor SOURCES executor_test.cpp LIBS omni_bus)
 # Alone: a signal sets the process-wide shutdown flag.
 omni_unit_test(test_bus_signals SOURCES signals_test.cpp LIBS omni_bus)
-omni_unit_test(test_bus_options SOURCES options_test.cpp fixed_string_test.cpp qos_test.cpp repeat_filter_test.cpp stamp_order_test.cpp clock_handover_test.cpp LIBS omni_bus)
+omni_unit_test(test_bus_options SOURCES options_test.cpp fixed_string_test.cpp qos_test.cpp repeat_filter_test.cpp stamp_order_test.cpp clock_handover_test.cpp missed_step_test.cpp LIBS omni_bus)
 omni_unit_test(test_bus_pubsub SOURCES pubsub_test.cpp LIBS omni_bus omni_test_support)
 # A foreign Fast DDS writer sending bytes that will not decode, against a lib/bus node.
 omni_unit_test(test_bus_fastdds_undecodable SOURCES fastdds_undecodable_test.cpp

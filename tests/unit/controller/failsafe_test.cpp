@@ -467,8 +467,12 @@ TEST(Failsafe, InLockstepASecondEstimatorsStateIsAnsweredOnlyOnceTheFollowedOneM
   other.hdr.stamp_ns += 1'000'000;
   other.hdr.origin_ns = other.hdr.stamp_ns;
   ++other.hdr.seq;
-  EXPECT_FALSE(h.feed(other).answer) << "the next step's, two in a row, is no missed step yet";
-  const auto& again = h.feed(other);  // the HAL said the step again: the followed one is silent
+  EXPECT_FALSE(h.feed(other).answer) << "the next step's: the followed one may still come";
+  EXPECT_FALSE(h.feed(other).answer) << "said again, within the HAL's step timeout";
+  other.hdr.stamp_ns += 1'000'000;  // the HAL gave that step up and went on
+  other.hdr.origin_ns = other.hdr.stamp_ns;
+  ++other.hdr.seq;
+  const auto& again = h.feed(other);
   EXPECT_TRUE(again.other_source);
   ASSERT_TRUE(again.answer) << "a lockstep HAL waits for an answer to every step";
   EXPECT_TRUE(again.wrench.armed) << "the last wrench, held as for a rejected state";

@@ -99,10 +99,10 @@ TEST(CommandDelivery, AHalsRefusalLeavesNothingToTakeBack) {
 TEST(CommandDelivery, ANewerCommandStopsTheRepeatsOfAnOlderOne) {
   CommandDelivery d(request("arm"), t0, t0 + 5s);
   d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
-  d.on_command(request("arm").command);
+  d.on_command(request("arm").command, t0 + 100ms);
   EXPECT_FALSE(d.overtaken()) << "its own writes are not newer";
   EXPECT_TRUE(d.resend_due(t0 + 500ms));
-  d.on_command(other(8, msg::CMD_KILL));
+  d.on_command(other(8, msg::CMD_KILL), t0 + 100ms);
   EXPECT_TRUE(d.overtaken());
   EXPECT_EQ(resends(d, t0 + 520ms, t0 + 5s), 0);
   EXPECT_EQ(d.exit_code(), kNoAnswer) << "no HAL answered";
@@ -113,7 +113,7 @@ TEST(CommandDelivery, ANewerCommandStopsTheRepeatsOfAnOlderOne) {
       << d.report();
 
   CommandDelivery takeoff(make_request("takeoff", {}, 7), t0, t0 + 5s);
-  takeoff.on_command(other(8, msg::CMD_LAND));
+  takeoff.on_command(other(8, msg::CMD_LAND), t0 + 100ms);
   EXPECT_EQ(resends(takeoff, t0, t0 + 5s), 0) << "a land is not followed by an older takeoff";
 }
 
@@ -124,22 +124,39 @@ TEST(CommandDelivery, OnlyANewerFlightCommandStopsTheRepeats) {
   CommandDelivery d(request("arm"), t0, t0 + 5s);
   d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
   d.older(8);
-  d.on_command(other(8, msg::CMD_DISARM));
+  d.on_command(other(8, msg::CMD_DISARM), t0 + 100ms);
   for (std::uint8_t kind : {msg::CMD_SIM_RUN_UNTIL, msg::CMD_SET_PARAM, msg::CMD_SET_ALLOCATOR,
                             msg::CMD_ACTUATOR_TEST}) {
-    d.on_command(other(9, kind));
+    d.on_command(other(9, kind), t0 + 100ms);
   }
   EXPECT_FALSE(d.overtaken());
   EXPECT_EQ(resends(d, t0, t0 + 5s), 3);
   EXPECT_TRUE(d.take_back_arm());
-  d.on_command(other(10, msg::CMD_DISARM));
+  d.on_command(other(10, msg::CMD_DISARM), t0 + 100ms);
   EXPECT_TRUE(d.overtaken());
+}
+
+// Another omnictl counts its writes in hdr.seq: heard first as its third write 600 ms after this
+// one's first, it was first written at least a second before, so before this one: older.
+TEST(CommandDelivery, AnotherTerminalsCommandFirstHeardAsARepeatIsOlderByItsCount) {
+  CommandDelivery d(request("disarm"), t0, t0 + 5s);
+  msg::Command arm = other(8, msg::CMD_ARM);
+  arm.hdr.seq = 3;
+  d.on_command(arm, t0 + 600ms);
+  EXPECT_FALSE(d.overtaken()) << "an arm first written before this disarm";
+  arm.hdr.seq = 4;
+  d.on_command(arm, t0 + 1100ms);
+  EXPECT_FALSE(d.overtaken()) << "and said again since";
+  msg::Command later = other(9, msg::CMD_ARM);
+  later.hdr.seq = 2;
+  d.on_command(later, t0 + 600ms);
+  EXPECT_TRUE(d.overtaken()) << "first written no earlier than 100 ms after this one";
 }
 
 TEST(CommandDelivery, AKillIsSaidAgainWhateverCameAfterIt) {
   CommandDelivery d(request("kill"), t0, t0 + 5s);
   d.on_ack(ack(7, "controller", msg::ACK_ACCEPTED));
-  d.on_command(other(8, msg::CMD_ARM));
+  d.on_command(other(8, msg::CMD_ARM), t0 + 100ms);
   EXPECT_TRUE(d.overtaken());
   EXPECT_GT(resends(d, t0, t0 + 5s), 0) << "a kill still has to reach a HAL that missed it";
   EXPECT_NE(d.report().find("the kill was still said again"), std::string::npos) << d.report();

@@ -12,8 +12,7 @@ CommandDelivery::CommandDelivery(const CommandRequest& req, Clock::time_point se
       deadline_(deadline),
       next_resend_(sent + kResendPeriod) {}
 
-namespace {
-bool arms_disarms_or_flies(std::uint8_t kind) {
+bool CommandDelivery::overtakes(std::uint8_t kind) {
   switch (kind) {
     case msg::CMD_ARM:
     case msg::CMD_DISARM:
@@ -29,7 +28,6 @@ bool arms_disarms_or_flies(std::uint8_t kind) {
       return false;
   }
 }
-}  // namespace
 
 void CommandDelivery::older(std::uint64_t command_id) {
   // A handful at most: the other terminals' commands in the second before this one's write.
@@ -37,13 +35,18 @@ void CommandDelivery::older(std::uint64_t command_id) {
     older_.push_back(command_id);
 }
 
-void CommandDelivery::on_command(const msg::Command& cmd) {
+void CommandDelivery::on_command(const msg::Command& cmd, Clock::time_point now) {
   // Stamps are not compared: another host's monotonic clock says nothing about this one's. What
-  // was heard before the first write is older (omnictl hands it over through older()); what was
-  // in flight then and comes after counts as newer, which stops the re-sends, the safe side.
-  if (cmd.command_id == command_.command_id || overtaken_ || !arms_disarms_or_flies(cmd.kind))
-    return;
+  // was heard before the first write is older (omnictl hands it over through older()), and so is
+  // a re-send whose count says it was first written before; what was in flight then and comes
+  // after counts as newer, which stops the re-sends.
+  if (cmd.command_id == command_.command_id || overtaken_ || !overtakes(cmd.kind)) return;
   if (std::find(older_.begin(), older_.end(), cmd.command_id) != older_.end()) return;
+  const std::uint64_t writes = std::max<std::uint64_t>(cmd.hdr.seq, 1);
+  if (now - static_cast<std::int64_t>(writes - 1) * kResendPeriod <= sent_) {
+    older(cmd.command_id);
+    return;
+  }
   overtaken_ = true;
   overtaken_by_ =
       std::string(verb_name(cmd.kind)) + " from '" + std::string(cmd.sender.view()) + "'";

@@ -42,8 +42,6 @@ class ClockHandover {
   }
 
   std::uint32_t needed() const { return needed_; }
-  // The samples of the current run so far, the last judged included (0 after a followed one).
-  std::uint32_t run() const { return run_; }
 
  private:
   std::uint32_t needed_;

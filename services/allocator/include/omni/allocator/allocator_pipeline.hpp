@@ -34,9 +34,9 @@
 //   with none from the followed source among them, is as long and as wide by its stamps as
 //   msg::ClockHandover asks, which is a controller restarted after the first fell silent. Refused,
 //   it is not answered: the followed controller's own answer is the one the HAL is to get. In
-//   lockstep, once the followed controller has missed a step (the other's wrench said again with
-//   none of the followed one's since), it is answered as a rejected wrench of the followed stream
-//   is, so that a controller swapped in keeps the HAL stepping.
+//   lockstep, once the followed controller has missed a step the HAL gave up on
+//   (msg::MissedStep), it is answered as a rejected wrench of the followed stream is, so that a
+//   controller swapped in keeps the HAL stepping.
 
 #include <cstdint>
 #include <functional>
@@ -52,6 +52,7 @@
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
 #include "omni/msg/clock_handover.hpp"
+#include "omni/msg/missed_step.hpp"
 #include "omni/msg/repeat_filter.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
@@ -144,7 +145,7 @@ class AllocatorPipeline {
   bool source_followed_ = false;
   std::uint32_t source_id_ = 0;
   msg::ClockHandover source_handover_{kSourceTakeoverWrenches, kSourceTakeoverSpanNs};
-  msg::RepeatFilter other_heard_;  // the other source's wrenches, said again
+  msg::MissedStep missed_;
   std::uint64_t other_source_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
   msg::StampOrder order_{/*equal_allowed=*/true};

@@ -40,7 +40,7 @@
 #include "omni/msg/command.hpp"
 #include "omni/msg/controller_status.hpp"
 #include "omni/msg/health.hpp"
-#include "omni/msg/repeat_filter.hpp"
+#include "omni/msg/missed_step.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/trajectory_setpoint.hpp"
 #include "omni/msg/vehicle_state.hpp"
@@ -179,7 +179,7 @@ class Controller {
   bool estimator_followed_ = false;
   std::uint32_t estimator_id_ = 0;
   msg::ClockHandover estimator_handover_{kEstimatorTakeoverStates, kEstimatorTakeoverSpanNs};
-  msg::RepeatFilter other_heard_;  // the other estimator's states, said again
+  msg::MissedStep missed_;
   ControllerOutputs out_;
 
   std::uint8_t mode_ = msg::FLIGHT_DISARMED;

@@ -34,8 +34,14 @@ class CommandDelivery {
 
   // Any ack on the graph; those of other commands are ignored.
   void on_ack(const msg::CommandAck& ack) { acks_.on_ack(ack); }
-  // Any command on the graph, this one's own writes included.
-  void on_command(const msg::Command& cmd);
+  // Any command on the graph, this one's own writes included, heard at `now`. omnictl counts its
+  // writes of one command in hdr.seq (services match a repeat by id, kind and stamp): one heard
+  // first with seq n was first written at least (n - 1) re-send periods before, and if that was
+  // before this one's first write, it is older (another terminal's command, still being said again
+  // for a HAL, whose reader matched this one's writer late).
+  void on_command(const msg::Command& cmd, Clock::time_point now);
+  // The kinds that can overtake: an operator command that arms, disarms or flies.
+  static bool overtakes(std::uint8_t kind);
   // A command heard before this one was first written: older, whenever it is said again (another
   // terminal's command, still being re-sent).
   void older(std::uint64_t command_id);
