@@ -24,6 +24,20 @@ TEST(RestartTracker, OnFailureRestartsCrashesAndErrorsButNotACleanStop) {
   EXPECT_EQ(t.restarts(), 2);
 }
 
+// An operator's SIGTERM to a HAL being swapped out, its middleware teardown hung, its stop deadline
+// ended it: restarted, it came back beside the HAL swapped in (HalSwap, in CI).
+TEST(RestartTracker, OnFailureLeavesDownAStopAskedForThatRanLate) {
+  RestartTracker t(RestartPolicy::kOnFailure, {}, -1);
+  const ExitStatus late{kStoppedLateExitCode, 0};
+  EXPECT_TRUE(late.failed()) << "still reported as no clean stop";
+  EXPECT_TRUE(late.stopped_late());
+  EXPECT_FALSE(t.on_exit(late, 1.0));
+  EXPECT_FALSE((ExitStatus{0, kStoppedLateExitCode}).stopped_late())
+      << "signal 124 is no such exit";
+  RestartTracker always(RestartPolicy::kAlways, {}, -1);
+  EXPECT_TRUE(always.on_exit(late, 1.0));
+}
+
 TEST(RestartTracker, AlwaysRestartsACleanStopToo) {
   RestartTracker t(RestartPolicy::kAlways, {}, -1);
   EXPECT_TRUE(t.on_exit(kClean, 1.0));

@@ -8,10 +8,12 @@
 #include "omni/launch/cpu_list.hpp"
 #include "omni/launch/graph_file.hpp"
 #include "omni/launch/overrides.hpp"
+#include "omni/launch/restart_tracker.hpp"
 #include "omni/launch/service_check.hpp"
 #include "omni/launch/start_order.hpp"
 #include "omni/launch/supervisor.hpp"
 #include "omni/runtime/logging.hpp"
+#include "omni/runtime/stop_deadline.hpp"
 
 namespace {
 
@@ -44,6 +46,9 @@ void print_plan(const omni::launch::GraphSpec& g,
 }
 
 }  // namespace
+
+static_assert(omni::launch::kStoppedLateExitCode == omni::runtime::StopDeadline::kExitCode,
+              "the launcher reads the services' stop deadline by its exit code");
 
 int main(int argc, char** argv) {
   using namespace omni::launch;

@@ -24,6 +24,7 @@ struct StopDeadline::State {
   std::atomic<const char*> phase{"running"};
   std::atomic<bool> began{false};
   std::atomic<bool> done{false};
+  std::atomic<int> exit_code{StopDeadline::kExitCode};
 
   ~State() {
     if (wake_fd >= 0) ::close(wake_fd);
@@ -57,6 +58,8 @@ void StopDeadline::watch(const std::shared_ptr<State>& s, int stop_fd) {
   // healthy process.
   if (!wait_readable(fds, stop_fd >= 0 ? 2 : 1, -1) || s->done.load()) return;
   s->began.store(true);
+  const bool asked = stop_fd >= 0 && (fds[1].revents & POLLIN) != 0;
+  s->exit_code.store(asked ? StopDeadline::kExitCode : StopDeadline::kOwnStopExitCode);
   // The shutdown fd stays readable (nobody reads it): from here only the wake fd is watched.
   s->drain();
   const auto deadline = std::chrono::steady_clock::now() + s->budget;
@@ -68,7 +71,7 @@ void StopDeadline::watch(const std::shared_ptr<State>& s, int stop_fd) {
           fmt::format("{}: still not stopped {:.1f} s after its stop began ({}); ending "
                       "the process with exit code {}",
                       s->who, std::chrono::duration<double>(s->budget).count(), s->phase.load(),
-                      StopDeadline::kExitCode));
+                      s->exit_code.load()));
       return;
     }
     pollfd wake_only{s->wake_fd, POLLIN, 0};
@@ -86,10 +89,11 @@ StopDeadline::StopDeadline(std::string who, std::chrono::milliseconds budget, in
   if (state_->wake_fd < 0) throw std::system_error(errno, std::generic_category(), "eventfd");
   if (!state_->on_expiry) {
     // Straight to stderr: the hung thread may be the one holding the logger's lock.
-    state_->on_expiry = [](const std::string& why) {
+    // The watcher calls it holding its share of the state.
+    state_->on_expiry = [s = state_.get()](const std::string& why) {
       const std::string line = why + "\n";
       [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, line.data(), line.size());
-      ::_exit(kExitCode);
+      ::_exit(s->exit_code.load());
     };
   }
   watcher_ = std::thread([s = state_, stop_fd] { watch(s, stop_fd); });

@@ -147,6 +147,10 @@ TEST(CommandDelivery, AnotherTerminalsCommandFirstHeardAsARepeatIsOlderByItsCoun
   arm.hdr.seq = 4;
   d.on_command(arm, t0 + 1100ms);
   EXPECT_FALSE(d.overtaken()) << "and said again since";
+  msg::Command absurd = other(10, msg::CMD_ARM);
+  absurd.hdr.seq = ~0ULL;
+  d.on_command(absurd, t0 + 600ms);
+  EXPECT_FALSE(d.overtaken()) << "a count past any re-send's is older, and overflows nothing";
   msg::Command later = other(9, msg::CMD_ARM);
   later.hdr.seq = 2;
   d.on_command(later, t0 + 600ms);

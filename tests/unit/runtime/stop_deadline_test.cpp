@@ -95,6 +95,8 @@ TEST_F(StopDeadlineTest, BeginningAgainDoesNotRestartTheBudget) {
   EXPECT_EQ(expiries().size(), 1u);
 }
 
+// A stop the process began itself (an unhandled error) that hung is a failure: restarted by an
+// on-failure policy, as the error's own exit would have been.
 TEST(StopDeadlineDeathTest, ByDefaultAHungStopEndsTheProcessWithItsOwnExitCode) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
@@ -105,8 +107,25 @@ TEST(StopDeadlineDeathTest, ByDefaultAHungStopEndsTheProcessWithItsOwnExitCode) 
         std::this_thread::sleep_for(5s);
         ::_exit(0);
       },
-      ::testing::ExitedWithCode(StopDeadline::kExitCode),
-      "omni-test: still not stopped.*tearing down the node");
+      ::testing::ExitedWithCode(StopDeadline::kOwnStopExitCode),
+      "omni-test: still not stopped.*tearing down the node.*exit code 1");
+}
+
+// A stop asked of it (its shutdown fd: a SIGTERM from anyone) that hung ended with timeout(1)'s
+// code, which omni-launch's on-failure policy leaves down.
+TEST(StopDeadlineDeathTest, AHungStopThatWasAskedForEndsWithTheStoppedLateCode) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        const int fd = ::eventfd(0, EFD_CLOEXEC);
+        StopDeadline d("omni-test", 20ms, fd);
+        const std::uint64_t one = 1;
+        [[maybe_unused]] const ssize_t n = ::write(fd, &one, sizeof one);
+        d.begin();  // as ServiceMain does once its spin returns
+        std::this_thread::sleep_for(5s);
+        ::_exit(0);
+      },
+      ::testing::ExitedWithCode(StopDeadline::kExitCode), "exit code 124");
 }
 
 // Past the service's own teardown (ServiceMain, and with it this object, gone), exit() still
@@ -122,7 +141,7 @@ TEST(StopDeadlineDeathTest, ABegunStopIsWatchedAfterTheDeadlineItselfIsGone) {
         std::this_thread::sleep_for(5s);
         ::_exit(0);
       },
-      ::testing::ExitedWithCode(StopDeadline::kExitCode),
+      ::testing::ExitedWithCode(StopDeadline::kOwnStopExitCode),
       "exiting, after the service's own teardown");
 }
 

@@ -5,9 +5,14 @@
 
 namespace omni::launch {
 
+bool ExitStatus::stopped_late() const {
+  return signal == 0 && code == kStoppedLateExitCode;
+}
+
 std::optional<double> RestartTracker::on_exit(ExitStatus status, double ran_for_s) {
-  const bool wanted = policy_ == RestartPolicy::kAlways ||
-                      (policy_ == RestartPolicy::kOnFailure && status.failed());
+  const bool wanted =
+      policy_ == RestartPolicy::kAlways ||
+      (policy_ == RestartPolicy::kOnFailure && status.failed() && !status.stopped_late());
   if (!wanted) return std::nullopt;
   if (max_restarts_ >= 0 && restarts_ >= max_restarts_) {
     limit_reached_ = true;

@@ -31,6 +31,9 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 std::string describe(ExitStatus s) {
   if (s.signal != 0) return std::string("killed by signal ") + std::to_string(s.signal);
+  if (s.stopped_late()) {
+    return "exit code " + std::to_string(s.code) + " (asked to stop, its stop deadline ended it)";
+  }
   return "exit code " + std::to_string(s.code);
 }
 

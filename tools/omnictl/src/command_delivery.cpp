@@ -42,7 +42,8 @@ void CommandDelivery::on_command(const msg::Command& cmd, Clock::time_point now)
   // after counts as newer, which stops the re-sends.
   if (cmd.command_id == command_.command_id || overtaken_ || !overtakes(cmd.kind)) return;
   if (std::find(older_.begin(), older_.end(), cmd.command_id) != older_.end()) return;
-  const std::uint64_t writes = std::max<std::uint64_t>(cmd.hdr.seq, 1);
+  // Bounded: a seq from anything else on the graph must not overflow the arithmetic below.
+  const std::uint64_t writes = std::clamp<std::uint64_t>(cmd.hdr.seq, 1, 1000);
   if (now - static_cast<std::int64_t>(writes - 1) * kResendPeriod <= sent_) {
     older(cmd.command_id);
     return;

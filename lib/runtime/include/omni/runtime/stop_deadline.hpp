@@ -19,9 +19,14 @@ namespace omni::runtime {
 class StopDeadline {
  public:
   using Expiry = std::function<void(const std::string& why)>;
-  // What a process ended by its deadline exits with (timeout(1)'s): a hung stop is not a clean
-  // one, to a supervisor's restart policy or to systemd.
+  // What a process ended by its deadline exits with when the stop was asked of it (the shutdown
+  // fd; timeout(1)'s code): it was to stop, and did, late. omni-launch's on-failure policy leaves
+  // it down, as it does a clean stop: an operator's SIGTERM to a HAL being swapped out, whose
+  // middleware teardown then hung, had it restarted beside the HAL swapped in.
   static constexpr int kExitCode = 124;
+  // A stop the process began itself (begin(): an unhandled error) that hung: a failure, restarted
+  // under on-failure, as the error's own exit would have been.
+  static constexpr int kOwnStopExitCode = 1;
 
   // `stop_fd` is watched for readability (bus::shutdown_fd() in a service); -1 watches
   // nothing and only begin() starts the clock. The default expiry writes the reason to

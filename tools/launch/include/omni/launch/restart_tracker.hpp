@@ -7,11 +7,18 @@
 
 namespace omni::launch {
 
+// What a service exits with when its own stop deadline ended a stop asked of it
+// (runtime::StopDeadline::kExitCode; main.cpp checks the two agree).
+inline constexpr int kStoppedLateExitCode = 124;
+
 // How a child ended: an exit code, or the signal that killed it.
 struct ExitStatus {
   int code = 0;
   int signal = 0;
   bool failed() const { return code != 0 || signal != 0; }
+  // Asked to stop (by anyone: an operator's SIGTERM), it stopped, late: its own stop deadline
+  // ended it. Not restarted under on-failure, as a clean stop is not; still a failure to report.
+  bool stopped_late() const;
 };
 
 // Applies a service's restart policy and backoff to the ends of its runs.
