@@ -66,7 +66,8 @@ class ServiceMain {
 
   // Spins until SIGINT/SIGTERM, then reports STOPPING. Returns the exit code. From the signal
   // on, the process has its stop budget (stop_budget_from_env(), StopDeadline) to end; past it, it
-  // says where it was stuck and exits with StopDeadline::kExitCode.
+  // says where it was stuck and exits with StopDeadline::kExitCode (kOwnStopExitCode for a stop
+  // it began itself, after an unhandled error).
   int spin();
 
  private:

@@ -30,9 +30,9 @@ class StopDeadline {
 
   // `stop_fd` is watched for readability (bus::shutdown_fd() in a service); -1 watches
   // nothing and only begin() starts the clock. The default expiry writes the reason to
-  // stderr and _exit()s with kExitCode, and then the deadline also covers what runs after
-  // this object is gone (static destructors, exit()): a stop begun by then is watched to the
-  // process's end. A given expiry is never called after the destructor.
+  // stderr and _exit()s (kExitCode or kOwnStopExitCode), and then the deadline also covers what
+  // runs after this object is gone (static destructors, exit()): a stop begun by then is watched to
+  // the process's end. A given expiry is never called after the destructor.
   StopDeadline(std::string who, std::chrono::milliseconds budget, int stop_fd,
                Expiry on_expiry = {});
   ~StopDeadline();
