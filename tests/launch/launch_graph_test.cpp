@@ -173,9 +173,9 @@ TEST(LaunchSim, AProcessWithoutHealthIsReadyAfterItsDelayAndStoppedInOrder) {
   const std::string out = launch.output();
   EXPECT_LT(out.find("stopping estimator"), out.find("stopping agent")) << out;
   // sleep does not catch SIGTERM, and that is how it ended.
-  EXPECT_NE(
-      out.find("stopped agent (pid " + std::to_string(pids.at("agent")) + ", killed by signal 15)"),
-      std::string::npos)
+  EXPECT_NE(out.find("stopped agent (pid " + std::to_string(pids.at("agent")) +
+                     ", killed by signal 15 (asked to stop))"),
+            std::string::npos)
       << out;
   for (const auto& [name, pid] : pids) EXPECT_FALSE(pid_alive(pid)) << name << " survived";
 }

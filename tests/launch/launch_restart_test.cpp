@@ -86,15 +86,51 @@ TEST(LaunchRestart, AKilledServiceComesBackWithBackoffAndCountsItsRestarts) {
   EXPECT_TRUE(health.wait_for(third, 2, 30s)) << launch.output();
   EXPECT_NE(launch.output().find("restart 2 in 0.6 s"), std::string::npos) << launch.output();
 
-  // Stopped on purpose, it exits 0: on-failure leaves it down, and with
-  // nothing left to supervise the launcher ends, cleanly.
+  // Stopped on purpose, it exits 0, or 124 should its middleware teardown outrun its stop
+  // deadline (a hang seen twice in a hundred-odd runs, HalSwap): on-failure leaves it down either
+  // way, and with nothing left to supervise the launcher ends.
   ::kill(third, SIGTERM);
   const auto rc = launch.process().wait(30s);
   ASSERT_TRUE(rc.has_value()) << launch.output();
-  EXPECT_EQ(*rc, 0) << launch.output();
-  EXPECT_NE(launch.output().find("exit code 0; stays down (policy on-failure)"), std::string::npos)
-      << launch.output();
+  const std::string out = launch.output();
+  const bool clean = out.find("exit code 0; stays down (policy on-failure)") != std::string::npos;
+  const bool late = out.find(
+                        "exit code 124 (asked to stop, its stop deadline ended it); stays "
+                        "down (policy on-failure)") != std::string::npos;
+  EXPECT_TRUE(clean || late) << out;
+  if (clean) {
+    EXPECT_EQ(*rc, 0) << out;
+  }
   EXPECT_FALSE(pid_alive(third));
+}
+
+// What a program that is no omnirotor service exits with is its own: its 124 (timeout(1)'s) is
+// an error to restart. Killed by SIGTERM, as a service is that is asked to stop before its
+// handlers are in, it was asked to stop, and stays down.
+TEST(LaunchRestart, OnFailureRestartsAnotherPrograms124AndLeavesDownAProcessAskedToStop) {
+  TempFile graph(
+      "graph: programs\n"
+      "services:\n"
+      "  - {name: quits, binary: sh, args: ['-c', 'sleep 1; exit 124'], health: false,\n"
+      "     ready_after_s: 0.2, restart: on-failure, max_restarts: 1,\n"
+      "     backoff: {initial_s: 0.2, max_s: 1}}\n"
+      "  - {name: sleeper, binary: sleep, args: ['600'], health: false, ready_after_s: 0.2,\n"
+      "     restart: on-failure}\n");
+  Launch launch(graph.path());
+  ASSERT_TRUE(launch.wait_ready(2, 60s)) << launch.output();
+  const pid_t sleeper = launch.pids().at("sleeper");
+  ::kill(sleeper, SIGTERM);
+  // quits ends twice (its restart, then the limit); the launcher ends once nothing is left.
+  ASSERT_TRUE(launch.process().wait(60s).has_value()) << launch.output();
+  const std::string out = launch.output();
+  EXPECT_NE(
+      out.find("sleeper (pid " + std::to_string(sleeper) +
+               ") ended, killed by signal 15 (asked to stop); stays down (policy on-failure)"),
+      std::string::npos)
+      << out;
+  EXPECT_NE(out.find("exit code 124; restart 1 in 0.2 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("exit code 124; stays down (max_restarts reached)"), std::string::npos) << out;
+  EXPECT_FALSE(pid_alive(sleeper));
 }
 
 TEST(LaunchRestart, AKilledLauncherLeavesNoOrphans) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 namespace omni::launch {
 namespace {
 
@@ -36,6 +38,32 @@ TEST(RestartTracker, OnFailureLeavesDownAStopAskedForThatRanLate) {
       << "signal 124 is no such exit";
   RestartTracker always(RestartPolicy::kAlways, {}, -1);
   EXPECT_TRUE(always.on_exit(late, 1.0));
+}
+
+TEST(RestartTracker, AnotherProgramsExitCode124IsAFailureOfItsOwn) {
+  RestartTracker t(RestartPolicy::kOnFailure, {}, -1);
+  ExitStatus agent{kStoppedLateExitCode, 0};
+  agent.has_stop_deadline = false;  // timeout(1)'s code, or an agent's error
+  EXPECT_FALSE(agent.stopped_late());
+  EXPECT_TRUE(t.on_exit(agent, 1.0));
+}
+
+// A SIGTERM that comes before a service has its handlers in (its start-up) kills it by the signal,
+// where a moment later it would have exited 0: both are a stop asked for, as systemd counts them.
+TEST(RestartTracker, OnFailureLeavesDownAProcessKilledByASignalThatAsksItToStop) {
+  RestartTracker t(RestartPolicy::kOnFailure, {}, -1);
+  for (const int signal : {SIGTERM, SIGINT, SIGHUP}) {
+    const ExitStatus asked{0, signal};
+    EXPECT_TRUE(asked.failed());
+    EXPECT_TRUE(asked.asked_to_stop()) << signal;
+    EXPECT_FALSE(t.on_exit(asked, 1.0)) << signal;
+  }
+  for (const int signal : {SIGKILL, SIGSEGV, SIGABRT, SIGPIPE}) {
+    EXPECT_FALSE((ExitStatus{0, signal}).asked_to_stop()) << signal;
+    EXPECT_TRUE(t.on_exit(ExitStatus{0, signal}, 1.0)) << signal;
+  }
+  RestartTracker always(RestartPolicy::kAlways, {}, -1);
+  EXPECT_TRUE(always.on_exit(ExitStatus{0, SIGTERM}, 1.0));
 }
 
 TEST(RestartTracker, AlwaysRestartsACleanStopToo) {

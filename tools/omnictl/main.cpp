@@ -97,7 +97,7 @@ struct VerbFlags {
 int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout_s) {
   using namespace omni;
   std::optional<ctl::CommandDelivery> delivery;
-  std::vector<std::uint64_t> heard_before;
+  ctl::CommandIds heard_before;
   auto ack_sub = node.subscribe(bus::topics::command_ack, [&](const msg::CommandAck& a) {
     if (delivery) delivery->on_ack(a);
   });
@@ -105,10 +105,8 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   auto command_sub = node.subscribe(bus::topics::command, [&](const msg::Command& c) {
     if (delivery) {
       delivery->on_command(c, Clock::now());
-    } else if (ctl::CommandDelivery::overtakes(c.kind) && heard_before.size() < 64 &&
-               std::find(heard_before.begin(), heard_before.end(), c.command_id) ==
-                   heard_before.end()) {
-      heard_before.push_back(c.command_id);
+    } else if (ctl::CommandDelivery::overtakes(c.kind)) {
+      heard_before.add(c.command_id);
     }
   });
   auto pub = node.publish(bus::topics::command);
@@ -131,7 +129,7 @@ int deliver(omni::bus::Node& node, omni::ctl::CommandRequest req, double timeout
   req.command.hdr.seq = 1;
   pub.write(req.command);
   delivery.emplace(req, Clock::now(), deadline);
-  for (const std::uint64_t id : heard_before) delivery->older(id);
+  for (const std::uint64_t id : heard_before.ids()) delivery->older(id);
   while (node.spin_once(std::chrono::milliseconds(20))) {
     const auto now = Clock::now();
     if (delivery->resend_due(now)) {

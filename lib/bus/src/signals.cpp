@@ -15,13 +15,16 @@ std::atomic<int> g_fd{-1};
 std::atomic<bool> g_requested{false};
 
 void on_signal(int /*signo*/) {
-  g_requested.store(true);
+  // The fd first: a thread that sees the flag and begins the stop must find the fd readable, or
+  // the stop deadline takes a stop that was asked for as one the service began itself (exit 1,
+  // restarted under on-failure, instead of 124, left down).
   const int fd = g_fd.load();
   if (fd >= 0) {
     const std::uint64_t one = 1;
     // Nothing useful can be done about a failed write inside a handler.
     [[maybe_unused]] const ssize_t n = ::write(fd, &one, sizeof one);
   }
+  g_requested.store(true);
 }
 
 }  // namespace

@@ -106,37 +106,31 @@ void AllocatorPipeline::begin_blend_to(int index, bool rotors_running) {
   blend_start_ns_ = last_stamp_ns_;
 }
 
-void AllocatorPipeline::answer_rejected(const char* reason) {
+void AllocatorPipeline::answer_rejected(Output& out, const char* reason) {
   ++rejected_;
   ++rejected_in_a_row_;
-  out_.rejected_because = reason;
+  out.rejected_because = reason;
   const bool hold = last_armed_ && rejected_in_a_row_ <= kHoldRejected;
-  out_.answer = !last_armed_ || hold;
+  out.answer = !last_armed_ || hold;
   if (!last_armed_) {
     blending_ = false;
     for (auto& a : allocators_) a->reset();
   }
   // rotors_ still holds the last good answer. The rejected demand itself means nothing, so
   // the status reports the held command's own wrench as its demand: nothing unallocated.
-  fill_outputs(model_.wrench(rotors_), hold, 0);
+  fill_outputs(out, model_.wrench(rotors_), hold, 0);
 }
 
 const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchSetpoint& w) {
   // Before the repeat filter, which is for one writer's samples: two controllers started together
   // answer a state under the same header.
-  if (source_followed_ && source_handover_.judge(source_id_, w.source_id, w.hdr.stamp_ns) ==
-                              msg::ClockHandover::Verdict::kWaiting) {
-    return answer_other_source(w);
-  }
-  source_followed_ = true;
-  source_id_ = w.source_id;
-  missed_.followed(w.hdr.stamp_ns);
+  if (!source_.follows(w.source_id, w.hdr.clock_id, w.hdr.stamp_ns)) return answer_other_source(w);
   out_.other_source = false;
   // Run again, a repeat would not give its first answer: the seq moves on, and a blend or a
   // warm-started solver has moved with the first.
   out_.repeat = heard_.repeat(w.hdr);
   if (out_.repeat) return out_;
-  begin_answer(w);
+  begin_answer(out_, w);
 
   // A new time base (DESIGN.md §2) starts the stream over, but only with a wrench that passes its
   // checks: a bad one on another clock would otherwise end a blend or a warm start in flight.
@@ -147,7 +141,7 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   if (!reason && !new_clock)
     reason = msg::stamp_reason(order_.judge(w.hdr.stamp_ns), "stamp_ns went back");
   if (reason) {
-    answer_rejected(reason);
+    answer_rejected(out_, reason);
     return out_;
   }
   if (new_clock) {
@@ -220,18 +214,18 @@ const AllocatorPipeline::Output& AllocatorPipeline::on_wrench(const msg::WrenchS
   }
   last_armed_ = armed;
   last_stamp_ns_ = w.hdr.stamp_ns;
-  fill_outputs(demand, armed, solve_ns);
+  fill_outputs(out_, demand, armed, solve_ns);
   return out_;
 }
 
-void AllocatorPipeline::begin_answer(const msg::WrenchSetpoint& w) {
-  out_.rejected_because = nullptr;
-  out_.fell_back_because = nullptr;
-  out_.faulty_answer = nullptr;
-  out_.answer = true;
+void AllocatorPipeline::begin_answer(Output& out, const msg::WrenchSetpoint& w) {
+  out.rejected_because = nullptr;
+  out.fell_back_because = nullptr;
+  out.faulty_answer = nullptr;
+  out.answer = true;
   const msg::StampHeader hdr = msg::answering(w.hdr, ++seq_);
-  out_.command.hdr = hdr;
-  out_.status.hdr = hdr;
+  out.command.hdr = hdr;
+  out.status.hdr = hdr;
 }
 
 const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
@@ -242,19 +236,14 @@ const AllocatorPipeline::Output& AllocatorPipeline::answer_other_source(
   // In lockstep, answered once the followed controller has missed a step (msg::MissedStep), as a
   // rejected wrench of the followed stream is: the held command within its bound, motors safe once
   // disarmed. The answer is built apart: out_ stays the followed one's last, for its repeats.
-  if (lockstep_ && missed_.other(w.hdr.stamp_ns)) {
-    const Output followed = out_;
-    out_.repeat = false;
-    begin_answer(w);
-    answer_rejected(kWhy);
-    out_.other_source = true;
-    other_out_ = out_;
-    out_ = followed;
+  other_out_ = Output{};
+  other_out_.other_source = true;
+  if (lockstep_ && source_.answer_refused(w.hdr.clock_id, w.hdr.stamp_ns)) {
+    begin_answer(other_out_, w);
+    answer_rejected(other_out_, kWhy);
     return other_out_;
   }
   ++rejected_;
-  other_out_ = Output{};
-  other_out_.other_source = true;
   other_out_.rejected_because = kWhy;
   other_out_.answer = false;
   return other_out_;
@@ -307,10 +296,10 @@ void AllocatorPipeline::hold_after_fault(bool active_faulty) {
   out_.faulty_answer = fault_.c_str();
 }
 
-void AllocatorPipeline::fill_outputs(const model::WrenchVector& demand, bool armed,
+void AllocatorPipeline::fill_outputs(Output& out, const model::WrenchVector& demand, bool armed,
                                      std::uint64_t solve_ns) {
-  msg::ActuatorCommand& cmd = out_.command;
-  msg::AllocatorStatus& status = out_.status;
+  msg::ActuatorCommand& cmd = out.command;
+  msg::AllocatorStatus& status = out.status;
   const int n = model_.rotor_count();
   const std::string_view name = active_allocator();
   cmd.rotor_count = static_cast<std::uint8_t>(n);

@@ -455,15 +455,7 @@ const ControllerOutputs& Controller::on_state(const msg::VehicleState& s,
     bad = msg::stamp_reason(order_.judge(s.hdr.stamp_ns), "stamp not increasing");
   if (bad) {
     refuse_input("vehicle_state", bad);
-    // Keep the last valid behaviour: the last wrench (zero once disarmed or killed, set_mode).
-    // The silence past the bound is for a flight to hand over: with motors the HAL has not armed
-    // (an arm it refused, or not yet followed) there is none, and the wrench goes on.
-    const bool holding = last_wrench_.armed && hal_heard_ && hal_.armed;
-    out_.answer = !holding || ++rejected_in_a_row_ <= kHoldRejectedStates;
-    w = last_wrench_;
-    w.hdr = msg::answering(s.hdr, ++wrench_seq_);
-    w.allocator_status_seq = allocator ? allocator->hdr.seq : 0;
-    w.source_id = source_id_;
+    hold_last_wrench(s.hdr, allocator ? allocator->hdr.seq : 0);
     return out_;
   }
   const double stamp_s = static_cast<double>(s.hdr.stamp_ns) * 1e-9;
@@ -696,15 +688,7 @@ bool Controller::on_trajectory_setpoint(const msg::TrajectorySetpoint& sp) {
 }
 
 bool Controller::follows(const msg::VehicleState& s) {
-  if (estimator_followed_ &&
-      estimator_handover_.judge(estimator_id_, s.source_id, s.hdr.stamp_ns) ==
-          msg::ClockHandover::Verdict::kWaiting) {
-    return false;
-  }
-  estimator_followed_ = true;
-  estimator_id_ = s.source_id;
-  missed_.followed(s.hdr.stamp_ns);
-  return true;
+  return estimator_.follows(s.source_id, s.hdr.clock_id, s.hdr.stamp_ns);
 }
 
 const ControllerOutputs& Controller::on_other_source(const msg::VehicleState& s) {
@@ -715,18 +699,25 @@ const ControllerOutputs& Controller::on_other_source(const msg::VehicleState& s)
                "from a second estimator on the domain (another source_id): not followed");
   // In lockstep, answered once the followed estimator has missed a step the HAL gave up on
   // (msg::MissedStep), as a rejected state is.
-  if (!lockstep_ || !missed_.other(s.hdr.stamp_ns)) {
+  if (!lockstep_ || !estimator_.answer_refused(s.hdr.clock_id, s.hdr.stamp_ns)) {
     out_.answer = false;
     return out_;
   }
+  hold_last_wrench(s.hdr, 0);
+  return out_;
+}
+
+void Controller::hold_last_wrench(const msg::StampHeader& state_hdr, std::uint64_t allocator_seq) {
+  // Keep the last valid behaviour: the last wrench (zero once disarmed or killed, set_mode).
+  // The silence past the bound is for a flight to hand over: with motors the HAL has not armed
+  // (an arm it refused, or not yet followed) there is none, and the wrench goes on.
   const bool holding = last_wrench_.armed && hal_heard_ && hal_.armed;
   out_.answer = !holding || ++rejected_in_a_row_ <= kHoldRejectedStates;
   msg::WrenchSetpoint& w = out_.wrench;
   w = last_wrench_;
-  w.hdr = msg::answering(s.hdr, ++wrench_seq_);
-  w.allocator_status_seq = 0;
+  w.hdr = msg::answering(state_hdr, ++wrench_seq_);
+  w.allocator_status_seq = allocator_seq;
   w.source_id = source_id_;
-  return out_;
 }
 
 void Controller::refuse_input(const char* input, const char* why) {

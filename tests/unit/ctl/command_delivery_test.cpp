@@ -175,6 +175,18 @@ TEST(CommandDelivery, NothingGoesAfterTheDeadline) {
   EXPECT_NE(d.report().find("no answer from controller (timed out)"), std::string::npos);
 }
 
+TEST(CommandIds, KeepsEachIdOnceUpToItsBound) {
+  CommandIds ids;
+  ids.add(5);
+  ids.add(5);
+  EXPECT_EQ(ids.ids().size(), 1u);
+  for (std::uint64_t id = 100; id < 100 + 2 * CommandIds::kMax; ++id) ids.add(id);
+  EXPECT_EQ(ids.ids().size(), CommandIds::kMax);
+  EXPECT_TRUE(ids.contains(5));
+  EXPECT_TRUE(ids.contains(100));
+  EXPECT_FALSE(ids.contains(100 + 2 * CommandIds::kMax - 1)) << "past the bound";
+}
+
 TEST(CommandVerbs, EveryVerbHasItsName) {
   for (const char* verb : {"arm", "disarm", "kill", "takeoff", "land", "hold"}) {
     EXPECT_STREQ(verb_name(make_request(verb, {}, 1).command.kind), verb);

@@ -2,17 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 
 namespace omni::launch {
 
 bool ExitStatus::stopped_late() const {
-  return signal == 0 && code == kStoppedLateExitCode;
+  return has_stop_deadline && signal == 0 && code == kStoppedLateExitCode;
+}
+
+bool ExitStatus::stopped_by_signal() const {
+  return signal == SIGTERM || signal == SIGINT || signal == SIGHUP;
 }
 
 std::optional<double> RestartTracker::on_exit(ExitStatus status, double ran_for_s) {
   const bool wanted =
       policy_ == RestartPolicy::kAlways ||
-      (policy_ == RestartPolicy::kOnFailure && status.failed() && !status.stopped_late());
+      (policy_ == RestartPolicy::kOnFailure && status.failed() && !status.asked_to_stop());
   if (!wanted) return std::nullopt;
   if (max_restarts_ >= 0 && restarts_ >= max_restarts_) {
     limit_reached_ = true;

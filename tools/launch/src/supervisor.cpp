@@ -30,6 +30,9 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 std::string describe(ExitStatus s) {
+  if (s.stopped_by_signal()) {
+    return "killed by signal " + std::to_string(s.signal) + " (asked to stop)";
+  }
   if (s.signal != 0) return std::string("killed by signal ") + std::to_string(s.signal);
   if (s.stopped_late()) {
     return "exit code " + std::to_string(s.code) + " (asked to stop, its stop deadline ended it)";
@@ -262,7 +265,9 @@ void Supervisor::reap() {
     if (pid <= 0) return;
     for (auto& s : services_) {
       if (s.pid == pid) {
-        on_exit(s, exit_status_from_wait(status));
+        ExitStatus ended = exit_status_from_wait(status);
+        ended.has_stop_deadline = s.spec->health;
+        on_exit(s, ended);
         break;
       }
     }

@@ -29,10 +29,16 @@ bool CommandDelivery::overtakes(std::uint8_t kind) {
   }
 }
 
+void CommandIds::add(std::uint64_t id) {
+  if (ids_.size() < kMax && !contains(id)) ids_.push_back(id);
+}
+
+bool CommandIds::contains(std::uint64_t id) const {
+  return std::find(ids_.begin(), ids_.end(), id) != ids_.end();
+}
+
 void CommandDelivery::older(std::uint64_t command_id) {
-  // A handful at most: the other terminals' commands in the second before this one's write.
-  if (older_.size() < 64 && std::find(older_.begin(), older_.end(), command_id) == older_.end())
-    older_.push_back(command_id);
+  older_.add(command_id);
 }
 
 void CommandDelivery::on_command(const msg::Command& cmd, Clock::time_point now) {
@@ -41,7 +47,7 @@ void CommandDelivery::on_command(const msg::Command& cmd, Clock::time_point now)
   // a re-send whose count says it was first written before; what was in flight then and comes
   // after counts as newer, which stops the re-sends.
   if (cmd.command_id == command_.command_id || overtaken_ || !overtakes(cmd.kind)) return;
-  if (std::find(older_.begin(), older_.end(), cmd.command_id) != older_.end()) return;
+  if (older_.contains(cmd.command_id)) return;
   // Bounded: a seq from anything else on the graph must not overflow the arithmetic below.
   const std::uint64_t writes = std::clamp<std::uint64_t>(cmd.hdr.seq, 1, 1000);
   if (now - static_cast<std::int64_t>(writes - 1) * kResendPeriod <= sent_) {

@@ -12,22 +12,26 @@ namespace omni::msg {
 // (its step timeout; it says a step again every few ms before that) shows the followed source is
 // gone: the other's samples are then answered, so that a source swapped in keeps the HAL stepping.
 // A step the followed source answered before the other's sample came is no such step, whatever
-// the order of the two streams' next samples.
+// the order of the two streams' next samples. Stamps compare only on one clock: on a clock the
+// followed source has not answered on (a HAL swapped in), it has answered no step yet.
 class MissedStep {
  public:
-  // The followed source's sample, stamped `stamp_ns`.
-  void followed(std::uint64_t stamp_ns) {
+  // The followed source's sample, of HAL clock `clock_id`, stamped `stamp_ns`.
+  void followed(std::uint32_t clock_id, std::uint64_t stamp_ns) {
+    clock_id_ = clock_id;
     followed_ns_ = stamp_ns;
     unanswered_ns_ = 0;
   }
   // The other source's sample; true when it is to be answered.
-  bool other(std::uint64_t stamp_ns) {
+  bool other(std::uint32_t clock_id, std::uint64_t stamp_ns) {
+    if (clock_id != clock_id_) followed(clock_id, 0);
     if (unanswered_ns_ != 0 && stamp_ns > unanswered_ns_) return true;
     if (stamp_ns > followed_ns_ && unanswered_ns_ == 0) unanswered_ns_ = stamp_ns;
     return false;
   }
 
  private:
+  std::uint32_t clock_id_ = 0;
   std::uint64_t followed_ns_ = 0;
   std::uint64_t unanswered_ns_ = 0;  // a step the followed source had not answered (0: none)
 };

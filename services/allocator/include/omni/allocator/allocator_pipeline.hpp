@@ -51,9 +51,8 @@
 #include "omni/model/vehicle.hpp"
 #include "omni/msg/actuator_command.hpp"
 #include "omni/msg/allocator_status.hpp"
-#include "omni/msg/clock_handover.hpp"
-#include "omni/msg/missed_step.hpp"
 #include "omni/msg/repeat_filter.hpp"
+#include "omni/msg/source_follower.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
@@ -111,7 +110,7 @@ class AllocatorPipeline {
   std::uint64_t rejected() const { return rejected_; }
   // Wrenches refused as another controller's, within rejected().
   std::uint64_t other_source() const { return other_source_; }
-  std::uint32_t followed_source() const { return source_id_; }
+  std::uint32_t followed_source() const { return source_.source_id(); }
   std::uint64_t faulty_answers() const { return faulty_answers_; }
   std::uint64_t repeats() const { return heard_.repeats(); }
   const AllocationModel& model() const { return model_; }
@@ -119,15 +118,16 @@ class AllocatorPipeline {
  private:
   int index_of(std::string_view name) const;
   void begin_blend_to(int index, bool rotors_running);
-  // out_ cleared of the last wrench's flags and headed as this one's answer.
-  void begin_answer(const msg::WrenchSetpoint& w);
-  void answer_rejected(const char* reason);
+  // `out` cleared of the last wrench's flags and headed as this one's answer.
+  void begin_answer(Output& out, const msg::WrenchSetpoint& w);
+  void answer_rejected(Output& out, const char* reason);
   const Output& answer_other_source(const msg::WrenchSetpoint& w);
   void forget_good_answer();
   void blend(std::uint64_t stamp_ns);
   // active_faulty: the active allocator failed (else the one being blended out did).
   void hold_after_fault(bool active_faulty);
-  void fill_outputs(const model::WrenchVector& demand, bool armed, std::uint64_t solve_ns);
+  void fill_outputs(Output& out, const model::WrenchVector& demand, bool armed,
+                    std::uint64_t solve_ns);
 
   AllocationModel model_;
   WrenchCheck check_;
@@ -142,10 +142,7 @@ class AllocatorPipeline {
   std::uint8_t last_mode_ = 0;  // CONTROL_MODE_OMNI until a wrench says otherwise
   std::uint32_t clock_id_ = 0;
   bool lockstep_;
-  bool source_followed_ = false;
-  std::uint32_t source_id_ = 0;
-  msg::ClockHandover source_handover_{kSourceTakeoverWrenches, kSourceTakeoverSpanNs};
-  msg::MissedStep missed_;
+  msg::SourceFollower source_{kSourceTakeoverWrenches, kSourceTakeoverSpanNs};
   std::uint64_t other_source_ = 0;
   std::uint64_t last_stamp_ns_ = 0;
   msg::StampOrder order_{/*equal_allowed=*/true};

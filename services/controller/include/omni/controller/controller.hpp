@@ -40,7 +40,7 @@
 #include "omni/msg/command.hpp"
 #include "omni/msg/controller_status.hpp"
 #include "omni/msg/health.hpp"
-#include "omni/msg/missed_step.hpp"
+#include "omni/msg/source_follower.hpp"
 #include "omni/msg/stamp_order.hpp"
 #include "omni/msg/trajectory_setpoint.hpp"
 #include "omni/msg/vehicle_state.hpp"
@@ -133,6 +133,8 @@ class Controller {
 
  private:
   void refuse_input(const char* input, const char* why);
+  // A refused state's answer: the last wrench, within the bound on how many in a row are held.
+  void hold_last_wrench(const msg::StampHeader& state_hdr, std::uint64_t allocator_seq);
   void set_mode(std::uint8_t mode, const char* why);
   void trigger_failsafe(std::uint8_t failsafe, std::uint8_t mode, const char* why);
   void enter_hold(const Eigen::Vector3d& position, double yaw, const char* why);
@@ -176,10 +178,7 @@ class Controller {
   bool lockstep_;
   // The estimator followed: a second one beside it answers the same imu, and its uninitialised
   // states, flown between the followed one's, had the controller land the vehicle.
-  bool estimator_followed_ = false;
-  std::uint32_t estimator_id_ = 0;
-  msg::ClockHandover estimator_handover_{kEstimatorTakeoverStates, kEstimatorTakeoverSpanNs};
-  msg::MissedStep missed_;
+  msg::SourceFollower estimator_{kEstimatorTakeoverStates, kEstimatorTakeoverSpanNs};
   ControllerOutputs out_;
 
   std::uint8_t mode_ = msg::FLIGHT_DISARMED;

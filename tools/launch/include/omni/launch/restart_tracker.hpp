@@ -15,10 +15,19 @@ inline constexpr int kStoppedLateExitCode = 124;
 struct ExitStatus {
   int code = 0;
   int signal = 0;
+  // The child is an omnirotor service (it reports health), whose 124 is its stop deadline's.
+  // Another program's 124 is its own (timeout(1)'s, a DDS agent's error).
+  bool has_stop_deadline = true;
   bool failed() const { return code != 0 || signal != 0; }
   // Asked to stop (by anyone: an operator's SIGTERM), it stopped, late: its own stop deadline
   // ended it. Not restarted under on-failure, as a clean stop is not; still a failure to report.
   bool stopped_late() const;
+  // Killed by a signal that asks a process to stop (SIGTERM, SIGINT, SIGHUP), which is how a
+  // service ends that is asked before its handlers are in (its start-up), and how any other
+  // program ends that has none. Counted as systemd's on-failure counts it: no failure to restart.
+  bool stopped_by_signal() const;
+  // Asked to stop by anyone, and stopped: on-failure leaves it down.
+  bool asked_to_stop() const { return stopped_late() || stopped_by_signal(); }
 };
 
 // Applies a service's restart policy and backoff to the ends of its runs.

@@ -6,6 +6,7 @@
 // own, so every decision can be tested as it is made.
 
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +15,19 @@
 #include "omni/msg/command.hpp"
 
 namespace omni::ctl {
+
+// Commands known by id, a handful at most (the other terminals' commands in the second before a
+// first write): bounded, so that a flood of them on the graph costs nothing past the bound.
+class CommandIds {
+ public:
+  static constexpr std::size_t kMax = 64;
+  void add(std::uint64_t id);
+  bool contains(std::uint64_t id) const;
+  const std::vector<std::uint64_t>& ids() const { return ids_; }
+
+ private:
+  std::vector<std::uint64_t> ids_;
+};
 
 class CommandDelivery {
  public:
@@ -78,7 +92,7 @@ class CommandDelivery {
   Clock::time_point linger_until_{};
   bool overtaken_ = false;
   std::string overtaken_by_;
-  std::vector<std::uint64_t> older_;
+  CommandIds older_;
 };
 
 }  // namespace omni::ctl
