@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       svc.health().set_state(msg::SERVICE_DEGRADED, out.faulty_answer);
       svc.health().set_error(out.faulty_answer);
       faulted = true;
-    } else if (faulted && !out.command.armed) {
+    } else if (faulted && !out.other_source && !out.command.armed) {
       // Down and disarmed, the next flight starts on an allocator that has not failed it.
       faulted = false;
       spdlog::info("disarmed after an allocator fault; allocator {}", pipeline.active_allocator());

@@ -100,6 +100,8 @@ TEST(LaunchRestart, AKilledServiceComesBackWithBackoffAndCountsItsRestarts) {
   EXPECT_TRUE(clean || late) << out;
   if (clean) {
     EXPECT_EQ(*rc, 0) << out;
+  } else {
+    EXPECT_EQ(*rc, 3) << "a stop that ran late is a failure to report\n" << out;
   }
   EXPECT_FALSE(pid_alive(third));
 }

@@ -51,6 +51,15 @@ TEST(MissedStep, StampsOfAnotherClockAreNotComparedWithTheFollowedOnes) {
   EXPECT_FALSE(m.other(kClock + 1, 3'000));
 }
 
+TEST(MissedStep, AStaleSampleOfTheOldClockDoesNotForgetWhatTheFollowedSourceAnswered) {
+  MissedStep m;
+  m.followed(kClock + 1, 2'000);
+  EXPECT_FALSE(m.other(kClock, 9'000'000)) << "the old HAL's last step, late";
+  EXPECT_FALSE(m.other(kClock + 1, 2'000)) << "answered by the followed source";
+  EXPECT_FALSE(m.other(kClock + 1, 3'000)) << "the followed source may still answer it";
+  EXPECT_TRUE(m.other(kClock + 1, 4'000));
+}
+
 TEST(SourceFollower, FollowsTheFirstSourceAndTakesOverOnlyFromASilentOne) {
   SourceFollower f(3, 20);
   EXPECT_TRUE(f.follows(1, kClock, 10));

@@ -204,7 +204,8 @@ void Supervisor::on_exit(Service& s, ExitStatus status) {
   s.fd = -1;
   const pid_t old = s.pid;
   s.pid = -1;
-  s.last_failed = status.failed();
+  // Killed by a stop signal it was asked to stop: the graph's end is no failure for it.
+  s.last_failed = status.failed() && !status.stopped_by_signal();
   if (stopping_) {
     s.state = State::kStopped;
     spdlog::info("stopped {} (pid {}, {})", s.spec->name, old, describe(status));

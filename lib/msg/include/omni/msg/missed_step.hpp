@@ -20,19 +20,26 @@ class MissedStep {
   void followed(std::uint32_t clock_id, std::uint64_t stamp_ns) {
     clock_id_ = clock_id;
     followed_ns_ = stamp_ns;
+    unanswered_clock_id_ = clock_id;
     unanswered_ns_ = 0;
   }
-  // The other source's sample; true when it is to be answered.
+  // The other source's sample; true when it is to be answered. Only followed() moves what the
+  // followed source answered: a stale sample of another clock in between must not forget it.
   bool other(std::uint32_t clock_id, std::uint64_t stamp_ns) {
-    if (clock_id != clock_id_) followed(clock_id, 0);
+    const std::uint64_t answered_ns = clock_id == clock_id_ ? followed_ns_ : 0;
+    if (clock_id != unanswered_clock_id_) {
+      unanswered_clock_id_ = clock_id;
+      unanswered_ns_ = 0;
+    }
     if (unanswered_ns_ != 0 && stamp_ns > unanswered_ns_) return true;
-    if (stamp_ns > followed_ns_ && unanswered_ns_ == 0) unanswered_ns_ = stamp_ns;
+    if (stamp_ns > answered_ns && unanswered_ns_ == 0) unanswered_ns_ = stamp_ns;
     return false;
   }
 
  private:
   std::uint32_t clock_id_ = 0;
   std::uint64_t followed_ns_ = 0;
+  std::uint32_t unanswered_clock_id_ = 0;
   std::uint64_t unanswered_ns_ = 0;  // a step the followed source had not answered (0: none)
 };
 

@@ -24,7 +24,8 @@ struct ExitStatus {
   bool stopped_late() const;
   // Killed by a signal that asks a process to stop (SIGTERM, SIGINT, SIGHUP), which is how a
   // service ends that is asked before its handlers are in (its start-up), and how any other
-  // program ends that has none. Counted as systemd's on-failure counts it: no failure to restart.
+  // program ends that has none: no failure, to restart or to report. systemd counts SIGPIPE so
+  // too; here it is a failure (a service has no pipe to lose but its log, and that is an error).
   bool stopped_by_signal() const;
   // Asked to stop by anyone, and stopped: on-failure leaves it down.
   bool asked_to_stop() const { return stopped_late() || stopped_by_signal(); }
