@@ -8,6 +8,7 @@ add_library(omni_runtime STATIC
   src/logging.cpp
   src/stall_report.cpp
   src/service_main.cpp
+  src/source_log.cpp
   src/stop_deadline.cpp
   src/monotonic_clock.cpp)
 target_include_directories(omni_runtime PUBLIC include)

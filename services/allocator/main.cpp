@@ -13,6 +13,7 @@
 #include "omni/runtime/command_intake.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/service_main.hpp"
+#include "omni/runtime/source_log.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
@@ -56,8 +57,10 @@ int main(int argc, char** argv) {
   runtime::RateLimitedLog fault_log;
   runtime::RateLimitedLog refusal_log;
   bool faulted = false;
+  runtime::SourceLog sources("controller", bus::topics::wrench_setpoint.name);
   svc.node().subscribe(bus::topics::wrench_setpoint, [&](const msg::WrenchSetpoint& w) {
     const auto& out = pipeline.on_wrench(w);
+    sources.update(pipeline.followed_source(), pipeline.refused_source());
     if (out.answer) {
       cmd_pub.write(out.command);
       status_pub.write(out.status);

@@ -14,6 +14,7 @@
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
 #include "omni/runtime/service_main.hpp"
+#include "omni/runtime/source_log.hpp"
 
 int main(int argc, char** argv) {
   using namespace omni;
@@ -106,8 +107,11 @@ int main(int argc, char** argv) {
       after_input();
     }
   };
+  runtime::SourceLog sources("estimator", bus::topics::vehicle_state.name);
   node.subscribe(bus::topics::vehicle_state, [&](const msg::VehicleState& s) {
-    if (!ctl.follows(s)) {
+    const bool followed = ctl.follows(s);
+    sources.update(ctl.followed_estimator(), ctl.refused_estimator());
+    if (!followed) {
       const auto& out = ctl.on_other_source(s);
       if (out.answer) {
         // The wrench in force for the gate too: the next state pairs with its status.

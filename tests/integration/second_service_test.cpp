@@ -101,11 +101,13 @@ class BesideTheHover : public ::testing::Test {
     EXPECT_LT(o.max_tilt_deg_, 5.0);
   }
 
-  // That the second one's inputs were heard and refused, by the service that follows one of them.
-  void expect_refused_by(const std::string& service) {
+  // That the second one's inputs were heard and refused, by the service that follows one of them,
+  // and that it said so in a line of its own (runtime::SourceLog).
+  void expect_refused_by(const std::string& service, const std::string& said) {
     const std::uint64_t from = before[service].rejected_inputs;
     EXPECT_TRUE(o.until([&] { return o.health_[service].rejected_inputs > from + 1000; }, 5s))
         << o.health_[service].rejected_inputs - from;
+    EXPECT_NE(launcher_.output().find(said), std::string::npos) << launcher_.output();
   }
 
   void stop_the_second() {
@@ -142,7 +144,7 @@ class SecondController : public BesideTheHover {};
 TEST_F(SecondController, AControllerStartedBesideTheFlyingOneDoesNotTakeTheVehicle) {
   ASSERT_TRUE(hover_with_a_second(OMNI_BIN_CONTROLLER, "controller"));
   expect_the_hover_held();
-  expect_refused_by("allocator");
+  expect_refused_by("allocator", "wrench_setpoint: another controller (source_id");
   stop_the_second();
   // Its statuses said DISARMED beside the flying one's; alone again, the flying one still holds.
   o.controller_ = {};
@@ -163,7 +165,7 @@ TEST_F(SecondEstimator, AnEstimatorStartedBesideTheFlyingOneDoesNotTakeTheVehicl
                              << launcher_output();
   EXPECT_EQ(o.controller_.failsafe, msg::CONTROLLER_FAILSAFE_NONE);
   expect_the_hover_held();
-  expect_refused_by("controller");
+  expect_refused_by("controller", "vehicle_state: another estimator (source_id");
 }
 
 // A second omni-allocator follows the flying controller's wrenches as the first does, so the two

@@ -64,12 +64,14 @@ TEST(SourceFollower, FollowsTheFirstSourceAndTakesOverOnlyFromASilentOne) {
   SourceFollower f(3, 20);
   EXPECT_TRUE(f.follows(1, kClock, 10));
   EXPECT_EQ(f.source_id(), 1u);
+  EXPECT_EQ(f.refused_source_id(), 0u);
   // Interleaved with the followed source, another never gets its run.
   for (std::uint64_t t = 11; t < 60; t += 2) {
     EXPECT_FALSE(f.follows(2, kClock, t));
     EXPECT_TRUE(f.follows(1, kClock, t + 1));
   }
   EXPECT_EQ(f.source_id(), 1u);
+  EXPECT_EQ(f.refused_source_id(), 2u);
   // Alone, three samples 20 ns wide take it over.
   EXPECT_FALSE(f.follows(2, kClock, 100));
   EXPECT_FALSE(f.follows(2, kClock, 110));

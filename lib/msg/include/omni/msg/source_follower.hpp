@@ -24,6 +24,7 @@ class SourceFollower {
   bool follows(std::uint32_t source_id, std::uint32_t clock_id, std::uint64_t stamp_ns) {
     if (followed_ &&
         handover_.judge(source_id_, source_id, stamp_ns) == ClockHandover::Verdict::kWaiting) {
+      refused_id_ = source_id;
       return false;
     }
     followed_ = true;
@@ -36,12 +37,15 @@ class SourceFollower {
     return missed_.other(clock_id, stamp_ns);
   }
   std::uint32_t source_id() const { return source_id_; }
+  // The source of the last sample refused (0: none yet), for the service to name a second writer.
+  std::uint32_t refused_source_id() const { return refused_id_; }
 
  private:
   ClockHandover handover_;
   MissedStep missed_;
   bool followed_ = false;
   std::uint32_t source_id_ = 0;
+  std::uint32_t refused_id_ = 0;
 };
 
 }  // namespace omni::msg

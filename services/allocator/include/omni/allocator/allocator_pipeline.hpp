@@ -111,6 +111,7 @@ class AllocatorPipeline {
   // Wrenches refused as another controller's, within rejected().
   std::uint64_t other_source() const { return other_source_; }
   std::uint32_t followed_source() const { return source_.source_id(); }
+  std::uint32_t refused_source() const { return source_.refused_source_id(); }
   std::uint64_t faulty_answers() const { return faulty_answers_; }
   std::uint64_t repeats() const { return heard_.repeats(); }
   const AllocationModel& model() const { return model_; }

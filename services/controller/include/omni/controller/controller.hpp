@@ -97,6 +97,8 @@ class Controller {
   // before anything else, the lockstep gate included, which pairs one stream's states. A state it
   // refuses goes to on_other_source instead of on_state.
   bool follows(const msg::VehicleState& state);
+  std::uint32_t followed_estimator() const { return estimator_.source_id(); }
+  std::uint32_t refused_estimator() const { return estimator_.refused_source_id(); }
   // A second estimator's state: refused and counted, and answered only in lockstep once the
   // followed estimator has missed a step (ControllerOutputs::answer).
   const ControllerOutputs& on_other_source(const msg::VehicleState& state);
