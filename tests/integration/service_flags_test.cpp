@@ -31,6 +31,21 @@ TEST(ServiceFlags, AnUnknownBackendIsRejectedNamingTheFlag) {
   }
 }
 
+// omnictl tells a HAL's answer by its name's prefix: a HAL named otherwise had its accepted arm
+// taken back as one no HAL answered.
+TEST(ServiceFlags, AHalNamedWithoutTheHalPrefixIsRejectedNamingTheFlag) {
+  const RunResult bad = run({kHalSim, "--name", "left", "--check"}, 10s);
+  ASSERT_TRUE(bad.exit_code.has_value());
+  EXPECT_EQ(*bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--name"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("'hal-'"), std::string::npos) << bad.output;
+  for (const auto& [bin, name] : {std::pair{&kHalSim, "hal-left"}, {&kEstimator, "estimator-2"}}) {
+    const RunResult good = run({*bin, "--name", name, "--check"}, 10s);
+    ASSERT_TRUE(good.exit_code.has_value()) << name;
+    EXPECT_EQ(*good.exit_code, 0) << name << "\n" << good.output;
+  }
+}
+
 // omni-estimator on NatNet with `flag` set to each of `values`: refused (exit 2), naming the flag.
 void expect_natnet_flag_refused(const std::string& flag,
                                 std::initializer_list<const char*> values) {

@@ -10,6 +10,7 @@
 #include "omni/bus/signals.hpp"
 #include "omni/msg/health.hpp"
 #include "omni/msg/schema.hpp"
+#include "omni/msg/service_names.hpp"
 #include "omni/runtime/data_path.hpp"
 #include "omni/runtime/logging.hpp"
 
@@ -18,7 +19,18 @@ namespace omni::runtime {
 ServiceMain::ServiceMain(std::string name, std::string description)
     : name_(std::move(name)), app_(std::move(description), "omni-" + name_) {
   add_common_flags(app_, flags_);
-  app_.add_option("--name", name_, "Service name in health (default: " + name_ + ")");
+  auto* name_flag =
+      app_.add_option("--name", name_, "Service name in health (default: " + name_ + ")");
+  // omnictl knows a HAL's answers by the prefix (it re-sends an arm until a HAL has it, then takes
+  // back an arm no HAL answered): a HAL named otherwise had its accepted arm taken back.
+  if (name_.starts_with(msg::kHalNamePrefix)) {
+    name_flag->check([](const std::string& v) {
+      return v.starts_with(msg::kHalNamePrefix) && v.size() > msg::kHalNamePrefix.size()
+                 ? std::string()
+                 : std::string("a HAL's name begins with '") + std::string(msg::kHalNamePrefix) +
+                       "' (omnictl knows a HAL's answers by it): " + v;
+    });
+  }
   app_.add_flag("--check", check_only_,
                 "Check the flags, the environment and the files, then exit (0: they would "
                 "start) without joining the bus");

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "omni/msg/service_names.hpp"
 #include "omni/msg/wrench_setpoint.hpp"
 
 namespace omni::ctl {
@@ -157,7 +158,7 @@ bool AckCollector::on_ack(const msg::CommandAck& ack) {
                        (ack.result == msg::ACK_UNSUPPORTED && ack.responder.view() == primary_);
   anyone_refused_ = anyone_refused_ || refused;
   if (ack.responder.view() == primary_) primary_heard_ = true;
-  if (ack.responder.view().starts_with("hal-")) {
+  if (ack.responder.view().starts_with(msg::kHalNamePrefix)) {
     hal_heard_ = true;
     hal_answered_ = hal_answered_ || ack.result != msg::ACK_IN_PROGRESS;
     hal_refused_ = hal_refused_ || refused;
