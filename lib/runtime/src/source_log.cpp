@@ -7,8 +7,8 @@
 
 namespace omni::runtime {
 
-SourceLog::SourceLog(std::string writer, std::string topic)
-    : writer_(std::move(writer)), topic_(std::move(topic)) {}
+SourceLog::SourceLog(std::string writer, std::string topic, std::chrono::nanoseconds period)
+    : writer_(std::move(writer)), topic_(std::move(topic)), refusals_(period) {}
 
 std::string SourceLog::update(std::uint32_t followed, std::uint32_t refused) {
   std::string line;
@@ -23,16 +23,25 @@ std::string SourceLog::update(std::uint32_t followed, std::uint32_t refused) {
       spdlog::warn("{}", line);
     }
     followed_ = followed;
+    named_.fill(0);  // the one followed before may come back as the other
   }
-  if (refused != refused_ && refused != 0 && refused != followed) {
-    refused_ = refused;
-    line = fmt::format(
-        "{}: another {} (source_id {}) beside the one followed (source_id {}): refused while the "
-        "followed one writes, taken over only once it falls silent (a restart)",
-        topic_, writer_, refused, followed);
-    refusals_.warn("{}", line);
+  if (refused == 0 || refused == followed || named(refused)) return line;
+  named_[next_] = refused;
+  next_ = (next_ + 1) % named_.size();
+  constexpr const char* kRefused =
+      "{}: another {} (source_id {}) beside the one followed (source_id {}): refused while the "
+      "followed one writes, taken over only once it falls silent (a restart)";
+  if (refusals_.warn(kRefused, topic_, writer_, refused, followed)) {
+    line = fmt::format(kRefused, topic_, writer_, refused, followed);
   }
   return line;
+}
+
+bool SourceLog::named(std::uint32_t refused) const {
+  for (const std::uint32_t id : named_) {
+    if (id == refused) return true;
+  }
+  return false;
 }
 
 }  // namespace omni::runtime

@@ -23,19 +23,21 @@ class RateLimitedLog {
   explicit RateLimitedLog(std::chrono::nanoseconds period = std::chrono::seconds(1))
       : period_(period) {}
 
+  // True when it printed (false: counted among the suppressed).
   template <class... Args>
-  void warn(spdlog::format_string_t<Args...> fmt, Args&&... args) {
+  bool warn(spdlog::format_string_t<Args...> fmt, Args&&... args) {
     const auto now = std::chrono::steady_clock::now();
     ++total_;
     if (logged_once_ && now - last_ < period_) {
       ++suppressed_;
-      return;
+      return false;
     }
     spdlog::warn(fmt, std::forward<Args>(args)...);
     if (suppressed_ > 0) spdlog::warn("  ({} similar messages suppressed)", suppressed_);
     suppressed_ = 0;
     last_ = now;
     logged_once_ = true;
+    return true;
   }
   std::uint64_t total() const { return total_; }
 
