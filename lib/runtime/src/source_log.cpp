@@ -26,15 +26,15 @@ std::string SourceLog::update(std::uint32_t followed, std::uint32_t refused) {
     named_.fill(0);  // the one followed before may come back as the other
   }
   if (refused == 0 || refused == followed || named(refused)) return line;
-  named_[next_] = refused;
-  next_ = (next_ + 1) % named_.size();
   constexpr const char* kRefused =
       "{}: another {} (source_id {}) beside the one followed (source_id {}): refused while the "
       "followed one writes, taken over only once it falls silent (a restart)";
-  if (refusals_.warn(kRefused, topic_, writer_, refused, followed)) {
-    line = fmt::format(kRefused, topic_, writer_, refused, followed);
-  }
-  return line;
+  // Named only once its line is out: one the rate limit held back (a second controller just after
+  // a restart's line) is tried again with its next sample, not left for ever unnamed.
+  if (!refusals_.warn(kRefused, topic_, writer_, refused, followed)) return line;
+  named_[next_] = refused;
+  next_ = (next_ + 1) % named_.size();
+  return fmt::format(kRefused, topic_, writer_, refused, followed);
 }
 
 bool SourceLog::named(std::uint32_t refused) const {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 namespace omni::runtime {
 namespace {
 
@@ -61,6 +63,19 @@ TEST(SourceLog, NewOtherSourcesAreNamedAtALimitedRate) {
   int lines = 0;
   for (std::uint32_t id = 2; id < 1000; ++id) lines += log.update(1, id).empty() ? 0 : 1;
   EXPECT_EQ(lines, 1);
+}
+
+// One the limit held back (a second controller just after a restart's line) is named once it
+// allows, not left unnamed.
+TEST(SourceLog, AnOtherSourceHeldBackByTheRateLimitIsNamedLater) {
+  SourceLog log("controller", "wrench_setpoint", std::chrono::milliseconds(200));
+  log.update(1, 0);
+  EXPECT_NE(log.update(1, 2), "");
+  EXPECT_EQ(log.update(1, 3), "") << "held back";
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  const std::string later = log.update(1, 3);
+  EXPECT_TRUE(has(later, "another controller (source_id 3)")) << later;
+  EXPECT_EQ(log.update(1, 2), "") << "2 was named";
 }
 
 }  // namespace

@@ -24,9 +24,10 @@ class SourceLog {
 
   // After each sample, with what the follower says now. Returns what it logged ("" when nothing
   // changed): the first source, each takeover, and each other source refused that it has not named
-  // since the last takeover (rate-limited): a restarted writer's first samples, refused until its
-  // takeover, as a second writer's are. Nothing is formatted unless it is logged: this runs once a
-  // sample, and two other writers alternate their refused samples.
+  // since the last takeover (rate-limited, and one held back is named once the limit allows): a
+  // restarted writer's first samples, refused until its takeover, as a second writer's are. Nothing
+  // is formatted unless it is logged: this runs once a sample, and two other writers alternate
+  // their refused samples.
   std::string update(std::uint32_t followed, std::uint32_t refused);
 
  private:
