@@ -30,10 +30,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }
 
 std::string describe(ExitStatus s) {
-  if (s.stopped_by_signal()) {
-    return "killed by signal " + std::to_string(s.signal) + " (asked to stop)";
+  if (s.signal != 0) {
+    return "killed by signal " + std::to_string(s.signal) +
+           (s.stopped_by_signal() ? " (asked to stop)" : "");
   }
-  if (s.signal != 0) return std::string("killed by signal ") + std::to_string(s.signal);
   if (s.stopped_late()) {
     return "exit code " + std::to_string(s.code) + " (asked to stop, its stop deadline ended it)";
   }
