@@ -15,6 +15,8 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -69,6 +71,7 @@ struct Rig {
   bus::Publisher<msg::ActuatorCommand> actuator_pub = node.publish(bus::topics::actuator_command);
   std::vector<bus::Subscription> subs;
   std::uint64_t next_id = 1;
+  std::string hal_name = "hal-px4";  // its --name: the commands' target
 
   // The emulator stays on Fast DDS, as PX4's agent is; the HAL may use either backend.
   explicit Rig(std::vector<std::string> emulator_extra = {}, const std::string& hal_dds = "fastdds",
@@ -139,13 +142,13 @@ struct Rig {
     spin_until([] { return false; }, d);
   }
 
-  std::uint64_t send(std::uint8_t kind, double param1 = 0.0) {
+  std::uint64_t send(std::uint8_t kind, double param1 = 0.0, std::string_view target = {}) {
     msg::Command c{};
     c.command_id = next_id++;
     c.kind = kind;
     c.param[1] = param1;
     c.sender.assign("px4-test");
-    c.target.assign("hal-px4");
+    c.target.assign(target.empty() ? std::string_view(hal_name) : target);
     command_pub.write(c);
     return c.command_id;
   }
@@ -239,8 +242,7 @@ struct Rig {
 
   // omnictl's actuator test of a motor at 0.2 of thrust_max; the HAL's final answer.
   std::optional<msg::CommandAck> motor_test(double duration_s, double rotor = 0) {
-    msg::Command c =
-        runtime::make_command(next_id++, "px4-test", "hal-px4", msg::CMD_ACTUATOR_TEST);
+    msg::Command c = runtime::make_command(next_id++, "px4-test", hal_name, msg::CMD_ACTUATOR_TEST);
     c.param[0] = rotor;  // rotor 0: the vehicle file's motor output 0, PX4's Motor1
     c.param[1] = 0.2;
     c.param[2] = 0;  // a motor
@@ -533,6 +535,27 @@ TEST(HalPx4Emulator, CommandsAnsweringAnOldSampleAreStaleThoughTheyKeepComing) {
 // omnictl says a command again, unchanged, until its primary responder answers. To the HAL the
 // repeat is the same arm: answered as the first was, and not sent to PX4 again. Before, it was a
 // second arm, refused as busy while PX4 answered the first.
+// Two hal-px4 processes (two vehicles' links on one companion computer) are told apart by their
+// --name: each takes the commands addressed to it and answers under it, as hal-sim does.
+TEST(HalPx4Emulator, ARenamedHalTakesTheCommandsForItsNameAndAnswersUnderIt) {
+  Rig rig({}, "fastdds", kDeadlineMs, {"--name", "hal-px4-left"});
+  rig.hal_name = "hal-px4-left";
+  ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());
+  rig.streaming = true;
+  const std::uint64_t not_ours = rig.send(msg::CMD_ARM, 0.0, "hal-px4");
+  rig.spin_for(1500ms);
+  EXPECT_TRUE(std::none_of(rig.acks.begin(), rig.acks.end(),
+                           [&](const msg::CommandAck& a) { return a.command_id == not_ours; }))
+      << "an arm for another hal-px4 was answered\n"
+      << rig.logs();
+  EXPECT_FALSE(rig.status->armed);
+
+  const auto ack = rig.arm();
+  ASSERT_TRUE(ack) << rig.logs();
+  EXPECT_EQ(ack->result, msg::ACK_ACCEPTED) << ack->reason.view() << "\n" << rig.logs();
+  EXPECT_EQ(std::string(ack->responder.view()), "hal-px4-left");
+}
+
 TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
   Rig rig;
   ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());

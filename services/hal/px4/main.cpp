@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     options.mocap_limits = config->limits.pose;
     options.max_pose_lead_ns = config->max_pose_lead_ns;
   }
+  options.name = svc.name();
   options.clock_id = runtime::fresh_clock_id();
   options.link.heartbeat_period_ns = static_cast<std::uint64_t>(1e9 / heartbeat_hz);
   options.link.command_deadline_ns = static_cast<std::uint64_t>(deadline_ms * 1e6);

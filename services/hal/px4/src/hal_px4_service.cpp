@@ -67,7 +67,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       options_(std::move(options)),
       mapping_(vehicle),
       gate_(vehicle),
-      link_(ticked(options_.link, options_.lockstep), "hal-px4"),
+      link_(ticked(options_.link, options_.lockstep), options_.name),
       topics_(options_.px4_namespace),
       heartbeat_pub_(node.publish(topics_.offboard_control_mode)),
       motors_pub_(node.publish(topics_.actuator_motors)),
@@ -78,7 +78,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
       feedback_pub_(node.publish(bus::topics::actuator_feedback)),
       status_pub_(node.publish(bus::topics::hal_status)),
       ack_pub_(node.publish(bus::topics::command_ack)),
-      commands_("hal-px4", &health) {
+      commands_(options_.name, &health) {
   node.subscribe(topics_.sensor_combined,
                  [this](const px4::SensorCombined_& s) { on_sensor_combined(s); });
   node.subscribe(topics_.vehicle_status,
@@ -100,7 +100,7 @@ HalPx4Service::HalPx4Service(bus::Node& node, runtime::HealthReporter& health,
           a.result == px4_msgs::msg::VehicleCommandAck_Constants::VEHICLE_CMD_RESULT_ACCEPTED;
       if (ok) note_test_running(*actuator_test_, now, true);
       out.acks.push_back(runtime::make_ack(
-          actuator_test_->cmd, "hal-px4", ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
+          actuator_test_->cmd, options_.name, ok ? msg::ACK_ACCEPTED : msg::ACK_REJECTED,
           ok ? "" : std::string("PX4: ") + px4_result_name(a.result)));
       actuator_test_.reset();
       return flush(out, now);
@@ -212,8 +212,8 @@ void HalPx4Service::on_tick() {
     publish_setpoints(motors, servos, now);
   }
   if (actuator_test_ && now > actuator_test_->sent_ns + options_.link.ack_timeout_ns) {
-    out.acks.push_back(
-        runtime::make_ack(actuator_test_->cmd, "hal-px4", msg::ACK_FAILED, "PX4 did not answer"));
+    out.acks.push_back(runtime::make_ack(actuator_test_->cmd, options_.name, msg::ACK_FAILED,
+                                         "PX4 did not answer"));
     // Its ack may be what was lost: held as running, so an arm waits and a kill releases it.
     note_test_running(*actuator_test_, now, false);
     actuator_test_.reset();
@@ -403,12 +403,13 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
   const auto send = [&](const msg::CommandAck& a) { ack_pub_.write(a); };
   if (commands_.repeats(cmd, send) || commands_.refuses(cmd, send)) return;
   if (cmd.kind == msg::CMD_ACTUATOR_TEST && on_actuator_test(cmd, now)) return;
-  if (cmd.kind == msg::CMD_ARM && runtime::addressed_to(cmd, "hal-px4") &&
+  if (cmd.kind == msg::CMD_ARM && runtime::addressed_to(cmd, options_.name) &&
       actuator_test_running(now)) {
-    send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_REJECTED, hal_sim::kArmDuringActuatorTest));
+    send_ack(
+        runtime::make_ack(cmd, options_.name, msg::ACK_REJECTED, hal_sim::kArmDuringActuatorTest));
     return;
   }
-  if (cmd.kind == msg::CMD_KILL && runtime::addressed_to(cmd, "hal-px4")) {
+  if (cmd.kind == msg::CMD_KILL && runtime::addressed_to(cmd, options_.name)) {
     release_actuator_tests(now);
   }
   OffboardLink::Outbox out;
@@ -419,7 +420,7 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
     r = reason.c_str();
     return result;
   };
-  if (auto ack = runtime::answer_command(cmd, "hal-px4", judge)) send_ack(*ack);
+  if (auto ack = runtime::answer_command(cmd, options_.name, judge)) send_ack(*ack);
   if (!link_.flying_allowed()) gate_.reset();
   flush(out, now);
 }
@@ -435,9 +436,9 @@ void HalPx4Service::on_command(const msg::Command& cmd) {
 // mapping as flight. Refused while flying or about to: PX4 itself refuses it armed. False when
 // the command is not addressed to this HAL (another service answers it).
 bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now) {
-  if (!runtime::addressed_to(cmd, "hal-px4")) return true;
+  if (!runtime::addressed_to(cmd, options_.name)) return true;
   const auto answer = [&](std::uint8_t result, const std::string& why) {
-    send_ack(runtime::make_ack(cmd, "hal-px4", result, why));
+    send_ack(runtime::make_ack(cmd, options_.name, result, why));
     return true;
   };
   // The vehicle's state first: "disarm first" matters more than what is wrong with the request.
@@ -477,7 +478,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
                                static_cast<std::uint64_t>(std::llround(request->duration_s * 1e9))};
   spdlog::info("actuator test: {} {} (output function {}) = {} for {} s",
                request->servo ? "servo" : "motor", rotor, function, control, request->duration_s);
-  send_ack(runtime::make_ack(cmd, "hal-px4", msg::ACK_IN_PROGRESS, "sent to PX4"));
+  send_ack(runtime::make_ack(cmd, options_.name, msg::ACK_IN_PROGRESS, "sent to PX4"));
   return true;
 }
 
@@ -522,7 +523,7 @@ void HalPx4Service::release_actuator_tests(std::uint64_t now) {
   // PX4 may accept a test still on its way, so its output is released too.
   if (actuator_test_) {
     note_test_running(*actuator_test_, now, false);
-    send_ack(runtime::make_ack(actuator_test_->cmd, "hal-px4", msg::ACK_FAILED,
+    send_ack(runtime::make_ack(actuator_test_->cmd, options_.name, msg::ACK_FAILED,
                                "stopped by a kill before PX4 answered"));
     actuator_test_.reset();
   }

@@ -29,6 +29,9 @@
 namespace omni::hal_px4 {
 
 struct HalPx4Options {
+  // The service's --name: the commands it takes and the name its acks carry, so that omnictl
+  // tells two hal-px4 processes apart.
+  std::string name = "hal-px4";
   std::string px4_namespace;  // "" = rt/fmu/..., else rt/<ns>/fmu/...
   LinkConfig link;
   std::uint32_t clock_id = 1;
