@@ -99,8 +99,10 @@ struct Rig {
     auto h = base_args(OMNI_BIN_HAL_PX4, hal_dds);
     h.insert(h.end(), {"--command-deadline-ms", std::to_string(deadline_ms)});
     h.insert(h.end(), hal_extra.begin(), hal_extra.end());
+    hal_args = h;
     hal = std::make_unique<Process>(h);
   }
+  std::vector<std::string> hal_args;
 
   std::string logs() const {
     return "---- emulator\n" + emulator->output() + "---- hal-px4\n" + hal->output();
@@ -356,6 +358,39 @@ TEST(HalPx4Emulator, ArmsInOffboardThenFallsBackToLandWhenCommandsStop) {
 
 TEST(HalPx4Emulator, SameWithTheHalOnCycloneDds) {
   arm_fly_and_fall_back("cyclonedds");
+}
+
+// hal-px4 killed in flight and started again at once, as omni-launch's restart: always does. The
+// new one fed PX4's offboard heartbeat from its start, so PX4's own offboard-loss failsafe
+// (COM_OF_LOSS_T) never came and it flew on the dead HAL's last outputs. Now the new HAL finds
+// PX4 armed in a flight it did not start and commands the fallback's Land itself.
+TEST(HalPx4Emulator, AHalRestartedInFlightLandsPx4) {
+  Rig rig;
+  ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
+  rig.stream(600ms, 6.5);
+  rig.hal->signal(SIGKILL);
+  ASSERT_TRUE(rig.hal->wait(10s).has_value());
+  rig.commands.clear();
+  rig.status.reset();
+  rig.hal = std::make_unique<Process>(rig.hal_args);
+  // The graph goes on commanding, as the allocator would.
+  rig.streaming = true;
+  ASSERT_TRUE(rig.spin_until(
+      [&] {
+        return std::any_of(rig.commands.begin(), rig.commands.end(), [](const Observed& c) {
+          return c.command == Cmd::VEHICLE_CMD_NAV_LAND;
+        });
+      },
+      15s))
+      << "the restarted HAL left PX4 in offboard\n"
+      << rig.logs();
+  EXPECT_TRUE(rig.spin_until(
+      [&] { return rig.status && rig.status->failsafe == msg::FAILSAFE_FALLBACK_LAND; }, 5s))
+      << rig.logs();
+  EXPECT_NE(rig.hal->output().find("a flight this HAL did not start"), std::string::npos)
+      << rig.logs();
+  // PX4 lands and disarms, and the HAL reports it.
+  EXPECT_TRUE(rig.spin_until([&] { return rig.status && !rig.status->armed; }, 20s)) << rig.logs();
 }
 
 TEST(HalPx4Emulator, PilotTakeoverStopsSetpointsAtOnce) {

@@ -786,6 +786,59 @@ TEST(OffboardLink, AfterTheFallbackTheHeartbeatStopsAndItsWarmUpRunsAgainOnTheGr
   EXPECT_EQ(f.link.not_ready(f.t), "");
 }
 
+// A hal-px4 restarted in the air (omni-launch's restart: always) found PX4 armed in offboard and
+// fed its heartbeat at once: PX4's offboard-loss failsafe never came, and it held the dead HAL's
+// last motor outputs with nothing to change them. Now the link says nothing until PX4's state is
+// known, and a flight it did not start gets the fallback.
+TEST(OffboardLink, AHalRestartedInFlightFeedsNoHeartbeatAndGivesPx4TheFallbackAtOnce) {
+  for (const StaleFallback fallback : {StaleFallback::kLand, StaleFallback::kHold}) {
+    LinkConfig config;
+    config.fallback = fallback;
+    OffboardLink link(config);
+    OffboardLink::Outbox out;
+    link.plausible();
+    link.set_sensors_fresh(true);
+    std::uint64_t t = 0;
+    for (; t < 300 * kMs; t += kMs) {
+      EXPECT_FALSE(link.heartbeat_due(t)) << "a heartbeat before PX4's state is known, t=" << t;
+      link.on_tick(t, out);
+    }
+    link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD), t, out);
+    EXPECT_EQ(link.phase(), OffboardLink::Phase::kFallback);
+    ASSERT_EQ(out.commands.size(), 1u);
+    EXPECT_EQ(out.commands[0].command, fallback == StaleFallback::kLand
+                                           ? Cmd::VEHICLE_CMD_NAV_LAND
+                                           : Cmd::VEHICLE_CMD_DO_SET_MODE);
+    EXPECT_FALSE(link.flying_allowed());
+    EXPECT_FALSE(link.setpoints_allowed());
+    for (const std::uint64_t end = t + 2000 * kMs; t < end; t += 10 * kMs) {
+      EXPECT_FALSE(link.heartbeat_due(t)) << "t=" << t;
+      link.on_tick(t, out);
+      link.on_vehicle_status(status(true, Status::NAVIGATION_STATE_OFFBOARD, t / 1000), t, out);
+    }
+    // The graph, still flying, may take it back as after any fallback: an airborne re-entry.
+    link.set_graph_armed(true);
+    link.on_actuator_command(t);
+    std::string reason;
+    EXPECT_EQ(link.on_command(graph_command(msg::CMD_ARM), t, reason, out), msg::ACK_IN_PROGRESS)
+        << reason;
+    EXPECT_TRUE(link.heartbeat_due(t));
+  }
+}
+
+// The same start with PX4 on the ground: no fallback, and the heartbeat starts with its status.
+TEST(OffboardLink, AHalStartedBesideADisarmedPx4StartsItsHeartbeatWithPx4sStatus) {
+  OffboardLink link(LinkConfig{});
+  OffboardLink::Outbox out;
+  link.plausible();
+  link.set_sensors_fresh(true);
+  EXPECT_FALSE(link.heartbeat_due(0));
+  link.on_vehicle_status(status(false, Status::NAVIGATION_STATE_OFFBOARD), 0, out);
+  EXPECT_EQ(link.phase(), OffboardLink::Phase::kReady);
+  EXPECT_TRUE(out.commands.empty());
+  EXPECT_TRUE(link.heartbeat_due(0));
+}
+
 // PX4 takes actuator_motors from the bus in any mode, beside its own allocator's: a pilot flying
 // in position mode with the HAL up must get no stopped motors from it.
 TEST(OffboardLink, StoppedMotorsGoOnlyToADisarmedPx4InOffboard) {

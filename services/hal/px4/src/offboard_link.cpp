@@ -74,7 +74,9 @@ bool OffboardLink::heartbeat_due(std::uint64_t now_ns) const {
 }
 
 bool OffboardLink::offers_offboard() const {
-  return setpoints_allowed() && !held_off();
+  // Not before PX4's state is known: a HAL restarted in flight would otherwise feed the heartbeat
+  // of a flight it does not fly, and PX4's own offboard-loss failsafe (COM_OF_LOSS_T) never come.
+  return phase_ != Phase::kConnecting && setpoints_allowed() && !held_off();
 }
 
 bool OffboardLink::needs_reentry() const {
@@ -309,11 +311,18 @@ const char* OffboardLink::on_vehicle_status(const px4_msgs::msg::dds_::VehicleSt
   if (!armed_) stopped_by_graph_ = false;
   nav_state_ = s.nav_state;
   failsafe_ = s.failsafe;
+  const bool offboard = nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
   if (phase_ == Phase::kConnecting && plausible_) {
     phase_ = Phase::kReady;
     out.events.push_back("PX4 connected");
+    // Armed in offboard before this link sent anything: a flight this HAL did not start (it was
+    // restarted in the air), whose setpoints PX4 holds with no one to change them. PX4 is given
+    // the fallback's mode at once; an arm re-enters (an airborne re-entry) as after any fallback.
+    if (armed_ && offboard) {
+      enter_fallback(now_ns, out,
+                     "PX4 connected armed in offboard, a flight this HAL did not start");
+    }
   }
-  const bool offboard = nav_state_ == Status::NAVIGATION_STATE_OFFBOARD;
   if (phase_ == Phase::kStarting || phase_ == Phase::kActive) {
     if (offboard) seen_offboard_ = true;
     if (armed_) seen_armed_ = true;

@@ -43,6 +43,8 @@ struct LinkConfig {
 // (the graph clock): no DDS, so every rule is testable with made-up times.
 //
 //   connecting --status+plausible--> ready --CMD_ARM--> starting
+//   connecting: no heartbeat yet. A PX4 found armed in offboard there (the HAL restarted in the
+//             air) goes at once to fallback.
 //   starting: DO_SET_MODE offboard (176, p1 1, p2 6), then ARM (400, p1 1),
 //             each awaiting its VehicleCommandAck --> active
 //   active: setpoints flow. PX4 leaves offboard (pilot, PX4 failsafe) -->
