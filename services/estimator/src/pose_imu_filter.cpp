@@ -213,8 +213,12 @@ void PoseImuFilter::fuse_ready(std::uint64_t max_pose_seq) {
 }
 
 void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
+  // Back after an outage, the coasted velocity is dead reckoning's drift (metres a second after a
+  // minute): anchored on the first pose back it read OK at once, and the controller flew on it.
+  // The returning poses are a run as a persistent jump's are, and the estimate stays LOST until
+  // their motion gives the velocity.
   if (seconds_between(last_fused_stamp_ns_, pose.stamp_ns) > config_.lost_after_s) {
-    anchor(s, pose);
+    extend_run(s, pose, /*after_outage=*/true);
     return;
   }
   const PoseInnovation innovation =
@@ -222,13 +226,7 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
   last_innovation_ = innovation;
   if (innovation.nis > config_.gate_nis) {
     ++counters_.gated;
-    const bool same_jump =
-        rejected_in_row_ > 0 &&
-        (pose.position_ned_m - rejected_last_.position_ned_m).norm() <= config_.reset_agreement_m;
-    rejected_in_row_ = same_jump ? rejected_in_row_ + 1 : 1;
-    if (rejected_in_row_ == 1) rejected_first_ = pose;
-    rejected_last_ = pose;
-    if (rejected_in_row_ >= config_.reset_after_rejections) anchor(s, pose, &rejected_first_);
+    extend_run(s, pose, /*after_outage=*/false);
     return;
   }
   apply_pose(s, innovation, config_.mocap);
@@ -237,7 +235,23 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
   rejected_in_row_ = 0;
 }
 
-void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from) {
+void PoseImuFilter::extend_run(FilterState& s, const PoseInput& pose, bool after_outage) {
+  // One run is poses that agree, none an outage apart: a run begun before an outage is not
+  // continued by the poses after it.
+  const bool same_jump =
+      rejected_in_row_ > 0 &&
+      seconds_between(rejected_last_.stamp_ns, pose.stamp_ns) <= config_.lost_after_s &&
+      (pose.position_ned_m - rejected_last_.position_ned_m).norm() <= config_.reset_agreement_m;
+  rejected_in_row_ = same_jump ? rejected_in_row_ + 1 : 1;
+  if (rejected_in_row_ == 1) rejected_first_ = pose;
+  rejected_last_ = pose;
+  if (rejected_in_row_ >= config_.reset_after_rejections) {
+    anchor(s, pose, &rejected_first_, after_outage);
+  }
+}
+
+void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from,
+                           bool velocity_unknown) {
   using namespace block;
   // Velocity and biases stay (they were not what jumped); their trust, and every correlation
   // with the old position and attitude, goes. After a gated run the poses themselves say how
@@ -251,6 +265,9 @@ void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInpu
   const double run_s = run_from ? seconds_between(run_from->stamp_ns, pose.stamp_ns) : 0.0;
   if (run_s >= kMinRunForVelocity_s) {
     s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) / run_s;
+  } else if (velocity_unknown) {
+    // A run too short to say (a small reset_after_rejections): at rest is nearer than the drift.
+    s.x.velocity_ned_m_s.setZero();
   }
   const Eigen::Matrix<double, 6, 6> biases = s.P.bottomRightCorner<6, 6>();
   s.P = fresh.P;

@@ -1,6 +1,8 @@
 // PoseImuFilter: latency compensation by replay, queue rules, initialisation, re-anchoring.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "omni/estimator/pose_imu_filter.hpp"
 
 namespace omni::estimator {
@@ -200,15 +202,56 @@ TEST(PoseImuFilter, AfterALongOutageTheVelocityComesFromTheReturningPoses) {
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 5.0) << "the outage's coasted velocity";
   const std::uint64_t resets_before = f.counters().resets;
+  // Never OK with the drift's velocity: LOST until the returning poses' run gives it.
+  std::uint32_t poses_back = 0;
+  std::uint32_t poses_back_at_ok = 0;
+  double worst_ok_speed = 0.0;
   for (; ms <= 63'000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, pad));
+    if (ms % 8 == 0) {
+      f.add_pose(pose_at(ms * kMs, ++seq, pad));
+      ++poses_back;
+    }
     f.add_imu(rest_imu(ms * kMs));
+    if (f.status() == EstimateStatus::kOk) {
+      if (poses_back_at_ok == 0) poses_back_at_ok = poses_back;
+      worst_ok_speed = std::max(worst_ok_speed, f.current().x.velocity_ned_m_s.norm());
+    } else {
+      EXPECT_EQ(poses_back_at_ok, 0u) << "not OK again at ms " << ms;
+    }
   }
   EXPECT_EQ(f.status(), EstimateStatus::kOk);
-  EXPECT_LT(f.current().x.velocity_ned_m_s.norm(), 0.1);
+  EXPECT_EQ(poses_back_at_ok, quick_init().reset_after_rejections);
+  EXPECT_LT(worst_ok_speed, 0.1) << "OK with a velocity the vehicle at rest does not have";
   EXPECT_LT(f.current().x.position_ned_m.norm(), 0.05);
-  // The pose after LOST, then the one after the gated run; none since.
-  EXPECT_EQ(f.counters().resets - resets_before, 2u);
+  // The one after the returning poses' run; none since.
+  EXPECT_EQ(f.counters().resets - resets_before, 1u);
+  EXPECT_EQ(f.counters().gated, 0u) << "the returning poses are no jump the gate refused";
+}
+
+// A run too short to give a velocity (a small reset_after_rejections) does not keep the drift's.
+TEST(PoseImuFilter, AfterAnOutageARunTooShortForAVelocityStartsAtRest) {
+  FilterConfig c = quick_init();
+  c.reset_after_rejections = 2;
+  PoseImuFilter f(c);
+  std::uint64_t seq = 0;
+  std::uint64_t ms = 0;
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  for (; ms <= 11'000; ++ms) {
+    ImuInput in = rest_imu(ms * kMs);
+    in.accel_frd_m_s2.x() += 0.5;
+    f.add_imu(in);
+  }
+  ASSERT_EQ(f.status(), EstimateStatus::kLost);
+  ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 4.0);
+  for (int k = 0; k < 2; ++k, ms += 8) {
+    f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    for (std::uint64_t j = 0; j < 8; ++j) f.add_imu(rest_imu((ms + j) * kMs));
+  }
+  ASSERT_EQ(f.status(), EstimateStatus::kOk);
+  EXPECT_LT(f.current().x.velocity_ned_m_s.norm(), 0.1);
 }
 
 // Two gated poses 8 ms apart that agree within the 5 cm the re-anchor asks could say 6 m/s: a

@@ -13,7 +13,8 @@
 //   takes its velocity from the run of agreeing poses it was gated on: a coasted velocity gone
 //   wrong (a long outage) would otherwise gate every later pose, re-anchor after re-anchor.
 // - Initialisation from a few agreeing poses; OK / DEGRADED / LOST from the data time since the
-//   last fused pose. A pose after LOST re-anchors (the coasted estimate is not trusted).
+//   last fused pose. After LOST the returning poses re-anchor as a gated run does, velocity from
+//   their motion (the coasted estimate is not trusted); until then the estimate stays LOST.
 //
 // Stamps are integers in ns of one clock; the caller (EstimatorPipeline) has checked inputs
 // for finiteness, ranges and monotonicity. Nothing here allocates after construction.
@@ -109,9 +110,12 @@ class PoseImuFilter {
   void try_initialise(const ImuInput& imu, std::uint64_t max_pose_seq);
   void fuse_ready(std::uint64_t max_pose_seq);
   void fuse_one(FilterState& s, const PoseInput& pose);
-  // `run_from`: the first pose of the gated run that forced it, whose motion to `pose` gives
-  // the velocity; none, the velocity stays.
-  void anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from = nullptr);
+  // A pose gated, or back after an outage: one more of a run that re-anchors once long enough.
+  void extend_run(FilterState& s, const PoseInput& pose, bool after_outage);
+  // `run_from`: the first pose of the run that forced it, whose motion to `pose` gives the
+  // velocity; a run too short to say keeps the velocity, or zeroes it if `velocity_unknown`.
+  void anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from,
+              bool velocity_unknown);
   FilterState initial_state(const PoseInput& pose) const;
   void update_status();
 
