@@ -96,6 +96,16 @@ TEST(NatNetPackets, ZUpAndYawOffsetConvertAsRotations) {
               0.0, 1e-6);
 }
 
+// The norm Motive sent reaches the estimator's check: normalised here, a corrupt (0.5, 0, 0, 0)
+// became a level attitude that no check could refuse.
+TEST(NatNetPackets, AnUnnormalisedQuaternionKeepsItsNormForTheEstimatorsCheck) {
+  RigidBody b;
+  b.orientation_xyzw = {0.0f, 0.0f, 0.0f, 0.5f};
+  for (const FrameConversion c : {FrameConversion{}, FrameConversion{UpAxis::kZ, 0.3}}) {
+    EXPECT_NEAR(to_ned(b, c).attitude.norm(), 0.5, 1e-9);
+  }
+}
+
 TEST(NatNetPackets, TheRealServerInfoGivesTheClockRateAndTheLatencyIsFivePointFiveMs) {
   ServerInfo info;
   ASSERT_EQ(parse_server_info(packet("serverinfo_packet_v3.bin"), info), nullptr);

@@ -18,11 +18,13 @@ NedPose to_ned(const RigidBody& body, const FrameConversion& conversion) {
   NedPose out;
   out.position_ned_m = C * p;
   const Eigen::Vector3d cv = C * v;
-  out.attitude = Eigen::Quaterniond(w, cv.x(), cv.y(), cv.z()).normalized();
+  // Not normalised: C and the yaw keep Motive's norm, so a corrupt quaternion (0.5, 0, 0, 0) is
+  // refused by the estimator's norm check as any other source's is, not made a level attitude.
+  out.attitude = Eigen::Quaterniond(w, cv.x(), cv.y(), cv.z());
   if (conversion.yaw_offset_rad != 0.0) {
     const Eigen::AngleAxisd yaw(conversion.yaw_offset_rad, Eigen::Vector3d::UnitZ());
     out.position_ned_m = yaw * out.position_ned_m;
-    out.attitude = (Eigen::Quaterniond(yaw) * out.attitude).normalized();
+    out.attitude = Eigen::Quaterniond(yaw) * out.attitude;
   }
   if (out.attitude.w() < 0.0) out.attitude.coeffs() = -out.attitude.coeffs();
   return out;
