@@ -11,13 +11,23 @@ FLY=$BUILD_DIR/tools/fly/omni-fly
 RUNS=runs
 mkdir -p "$RUNS"
 
+# Each run's flights go into a directory of their own, and latest-NAME points at the newest: an
+# earlier run's recordings are kept (remove old runs/ directories by hand).
+STAMP=$(date -u +%Y%m%dT%H%M%SZ)
+
 fly() {
-  local name=$1 mode=$2 allocator=$3
-  echo "== $name: mode $mode, allocator $allocator, $DDS, domain $DOMAIN, seed $SEED"
-  rm -rf "$RUNS/latest-$name"
+  local name=$1 mode=$2 allocator=$3 rc=0
+  local dir="$STAMP-$name"
+  echo "== $name: mode $mode, allocator $allocator, $DDS, domain $DOMAIN, seed $SEED -> $RUNS/$dir"
   "$FLY" --graph deploy/graphs/sim.yaml --vehicle deploy/vehicles/x500-gimbal.yaml \
     --mission deploy/missions/square.yaml --mode "$mode" --allocator "$allocator" \
-    --dds "$DDS" --domain "$DOMAIN" --seed "$SEED" --out "$RUNS/latest-$name" > /dev/null
+    --dds "$DDS" --domain "$DOMAIN" --seed "$SEED" --out "$RUNS/$dir" > /dev/null || rc=$?
+  # A latest-NAME that is a directory (make sim before it kept its runs) is kept under its time.
+  if [ -d "$RUNS/latest-$name" ] && [ ! -L "$RUNS/latest-$name" ]; then
+    mv "$RUNS/latest-$name" "$RUNS/before-$STAMP-$name"
+  fi
+  ln -sfn "$dir" "$RUNS/latest-$name"
+  return $rc
 }
 
 status=0

@@ -204,8 +204,8 @@ TEST(FlySquare, TheSameSeedFliesTheSameFlightThroughTheWholeGraph) {
   ASSERT_TRUE(b.report) << explain(b);
   ASSERT_TRUE(a.report["completed"].as<bool>()) << explain(a);
   ASSERT_TRUE(b.report["completed"].as<bool>()) << explain(b);
-  const std::set<std::string> machine_dependent{"wall_time_s", "realtime_factor", "latency_us",
-                                                "repeated_samples"};
+  const std::set<std::string> machine_dependent{
+      "wall_time_s", "flight_wall_time_s", "realtime_factor", "latency_us", "repeated_samples"};
   std::size_t compared = 0;
   for (const auto& kv : a.report) {
     const auto key = kv.first.as<std::string>();
@@ -289,6 +289,63 @@ TEST(FlySquare, AnInterruptedFlightKeepsItsRecordingAndSaysWhy) {
 
 TEST(FlySquare, AHangupEndsAFlightAsCtrlCDoes) {
   interrupt_a_flight(SIGHUP, "SIGHUP");
+}
+
+// A failsafe ends a mission for good: a mocap outage of 0.6 s in the square (under the
+// estimator's 1 s to LOST) holds the vehicle once its estimate has been DEGRADED for 0.2 s.
+// omni-fly waited for the mission's end until --timeout-s, recording a hover, and said only "did
+// not complete". It now stops at once and names the failsafe.
+TEST(FlySquare, AMissionCutShortByAFailsafeEndsTheFlightAtOnceNamingIt) {
+  const std::string scenario = ::testing::TempDir() + "/fly-outage.yaml";
+  {
+    std::FILE* out = std::fopen(scenario.c_str(), "w");
+    ASSERT_NE(out, nullptr);
+    std::fputs("mocap:\n  dropouts: [{t0_s: 14.0, t1_s: 14.6}]\n", out);
+    std::fclose(out);
+  }
+  const Flight f = fly("cut-short", {"--scenario", scenario});
+  ASSERT_TRUE(f.report) << explain(f);
+  ASSERT_TRUE(f.run.exit_code) << explain(f);
+  EXPECT_EQ(*f.run.exit_code, 1) << explain(f);
+  EXPECT_FALSE(f.report["completed"].as<bool>());
+  EXPECT_FALSE(f.report["crashed"].as<bool>()) << explain(f);
+  const std::string why = f.report["failure"].as<std::string>();
+  EXPECT_NE(why.find("the mission did not complete (flight mode 3, controller failsafe 1)"),
+            std::string::npos)
+      << why;
+  // The square's mission starts about 7 s in: stopped soon after the outage, not at the timeout.
+  EXPECT_LT(num(f, "sim_time_s"), 20.0) << why;
+}
+
+// omni-fly's own limit is named as the reason: before, the step it cut short said "no answer", as
+// if a service had not answered.
+TEST(FlySquare, AFlightOutOfTimeSaysItWasItsTimeout) {
+  Flight f;
+  f.dir = ::testing::TempDir() + "/fly-timeout";
+  std::filesystem::remove_all(f.dir);
+  f.run = run({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out", f.dir,
+               "--no-plots", "--timeout-s", "10"},
+              120s);
+  f.report = YAML::LoadFile(f.dir + "/report.json");
+  ASSERT_TRUE(f.report) << explain(f);
+  ASSERT_TRUE(f.run.exit_code) << explain(f);
+  EXPECT_EQ(*f.run.exit_code, 1) << explain(f);
+  EXPECT_EQ(f.report["failure"].as<std::string>().rfind("timeout: --timeout-s 10 ran out (at: ", 0),
+            0u)
+      << f.report["failure"].as<std::string>();
+}
+
+// An --out that cannot even be looked at is a clear error, not an abort.
+TEST(FlySquare, AnOutDirectoryThatCannotBeReadIsAClearError) {
+  const std::string loop = ::testing::TempDir() + "/fly-loop";
+  std::filesystem::remove(loop);
+  std::filesystem::create_symlink(loop, loop);
+  const RunResult r =
+      run({OMNI_BIN_FLY, "--domain", std::to_string(test_domain()), "--out", loop + "/x"}, 30s);
+  std::filesystem::remove(loop);
+  ASSERT_TRUE(r.exit_code) << r.output;
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("omni-fly: --out " + loop + "/x: "), std::string::npos) << r.output;
 }
 
 // Nothing the user recorded is lost: a second flight into the first one's directory is refused

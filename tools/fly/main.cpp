@@ -107,7 +107,13 @@ int main(int argc, char** argv) {
   // A flight opens every CSV for writing before anything starts: into a directory that holds one
   // already, it would overwrite that recording, even if it then failed to launch.
   for (const char* kept : {"report.json", "launch.log", "ground_truth.csv"}) {
-    if (std::filesystem::exists(std::filesystem::path(o.out) / kept)) {
+    std::error_code ec;
+    const bool there = std::filesystem::exists(std::filesystem::path(o.out) / kept, ec);
+    if (ec) {
+      std::cerr << "omni-fly: --out " << o.out << ": " << ec.message() << "\n";
+      return 2;
+    }
+    if (there) {
       std::cerr << "omni-fly: --out " << o.out << " already holds a flight (" << kept
                 << "); fly into another directory, or remove that one first\n";
       return 2;

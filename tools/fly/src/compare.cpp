@@ -16,12 +16,13 @@ int compare_flights(const std::vector<std::string>& dirs, const std::string& out
   for (const auto& d : dirs) {
     try {
       reports.push_back(YAML::LoadFile(d + "/report.json"));
+      labels.push_back(reports.back()["mode"].as<std::string>() + " / " +
+                       reports.back()["allocator"].as<std::string>());
     } catch (const std::exception& e) {
-      std::cerr << "omni-fly: cannot read " << d << "/report.json: " << e.what() << "\n";
+      std::cerr << "omni-fly: cannot read " << d << "/report.json (mode, allocator): " << e.what()
+                << "\n";
       return 1;
     }
-    labels.push_back(reports.back()["mode"].as<std::string>() + " / " +
-                     reports.back()["allocator"].as<std::string>());
   }
   struct Row {
     const char* label;

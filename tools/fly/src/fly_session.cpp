@@ -158,6 +158,7 @@ class Session {
   }
 
   void set_overall_deadline(Clock::time_point t) { overall_deadline_ = t; }
+  bool past_overall_deadline() const { return Clock::now() > overall_deadline_; }
 
   // Stepping: the HAL pauses wherever the flight has something to decide or send, so every
   // command takes effect at the same step in every run with the same seed (DESIGN.md §5),
@@ -449,8 +450,16 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   launch::LauncherChild graph(o.attach ? std::string() : o.launcher, launch_args(o),
                               o.out + "/launch.log", launch::stop_budget(spec));
   std::uint64_t sim0 = 0;
+  Clock::time_point wall_armed = wall0;
 
+  // A step that gave up because omni-fly's own --timeout-s ran out, or because the graph is gone,
+  // says so first: "allocator refused: no answer" would blame a service for either.
   const auto fail = [&](std::string why) {
+    if (s.past_overall_deadline()) {
+      why = fmt::format("timeout: --timeout-s {} ran out (at: {})", o.timeout_s, why);
+    } else if (!o.attach && !graph.pump() && why.find("omni-launch exited") == std::string::npos) {
+      why = fmt::format("omni-launch exited with {} (at: {})", graph.exit_code(), why);
+    }
     r.failure = std::move(why);
     spdlog::error("{}", r.failure);
   };
@@ -551,6 +560,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
       return false;
     }
     sim0 = s.sim_ns();
+    wall_armed = Clock::now();
     const auto takeoff =
         s.command(msg::CMD_TAKEOFF, "controller", "controller", &graph, o.takeoff_m);
     if (!takeoff || takeoff->result != msg::ACK_ACCEPTED) {
@@ -600,9 +610,16 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
           ack ? (ack->result == msg::ACK_ACCEPTED ? "accepted" : std::string(ack->reason.view()))
               : "no answer"));
     }
-    if (!s.until([&] { return s.record().mission_end_ns != 0; }, 100ms, 900s, &graph)) {
-      fail("the mission did not complete (flight mode " +
-           std::to_string(s.controller().flight_mode) + ")");
+    // A mission the controller left unfinished (a failsafe's hold or landing, a HAL's fallback)
+    // does not resume: waited for, it ran to --timeout-s, recording the vehicle on the ground.
+    const auto cut_short = [&] {
+      return s.controller().flight_mode != msg::FLIGHT_MISSION && !s.controller().mission_complete;
+    };
+    if (!s.until([&] { return s.record().mission_end_ns != 0 || cut_short(); }, 100ms, 900s,
+                 &graph) ||
+        s.record().mission_end_ns == 0) {
+      fail(fmt::format("the mission did not complete (flight mode {}, controller failsafe {})",
+                       s.controller().flight_mode, s.controller().failsafe));
       return false;
     }
     const auto land = s.command(msg::CMD_LAND, "controller", "controller", &graph);
@@ -623,6 +640,8 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   };
 
   r.completed = fly_script();
+  const std::uint64_t sim_end = s.sim_ns();
+  const auto wall_end = Clock::now();
   // On disk before the graph's stop, which can take its services' stop timeouts: a second
   // Ctrl-C then ends omni-fly at once.
   s.flush_all();
@@ -666,8 +685,9 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   // From the arm; a flight that never armed, from its first sample (the HAL's time base is
   // CLOCK_MONOTONIC in real time, not zero).
   if (sim0 == 0) sim0 = s.first_sim_ns();
-  r.sim_time_s = seconds(s.sim_ns() > sim0 ? s.sim_ns() - sim0 : 0);
+  r.sim_time_s = seconds(sim_end > sim0 ? sim_end - sim0 : 0);
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  r.flight_wall_time_s = std::chrono::duration<double>(wall_end - wall_armed).count();
   r.mission_start_s = seconds(s.record().mission_start_ns);
   r.mission_end_s = seconds(s.record().mission_end_ns);
   if (keep) *keep = std::move(s.record());
@@ -679,8 +699,15 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
   const auto str = [](const std::string& v) {
     std::string out = "\"";
     for (char c : v) {
-      if (c == '"' || c == '\\') out += '\\';
-      out += c;
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += c;
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        // A path or a service's reason with a tab or a newline in it stays one JSON string.
+        out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+      } else {
+        out += c;
+      }
     }
     return out + "\"";
   };
@@ -712,7 +739,8 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       "  \"dds_by_service\": {},\n"
       "  \"seed\": {}, \"scenario\": {}, \"lockstep\": {},\n"
       "  \"completed\": {}, \"crashed\": {}, \"failure\": {},\n"
-      "  \"sim_time_s\": {:.3f}, \"wall_time_s\": {:.3f}, \"realtime_factor\": {:.3f},\n"
+      "  \"sim_time_s\": {:.3f}, \"wall_time_s\": {:.3f}, \"flight_wall_time_s\": {:.3f},\n"
+      "  \"realtime_factor\": {:.3f},\n"
       "  \"mission_start_s\": {:.3f}, \"mission_end_s\": {:.3f},\n"
       "  \"tracking\": {{\"pos_rms_m\": {:.6f}, \"pos_max_m\": {:.6f}, \"samples\": {}}},\n"
       "  \"attitude\": {{\"max_abs_roll_deg\": {:.4f}, \"max_abs_pitch_deg\": {:.4f}, "
@@ -727,11 +755,11 @@ std::string report_json(const FlyOptions& o, const FlyResult& r) {
       str(o.vehicle), str(o.mission), str(o.mode), str(o.allocator), str(r.dds), dds_by_service,
       o.seed, str(o.scenario), o.realtime ? "false" : "true", r.completed ? "true" : "false",
       m.crashed ? "true" : "false", str(r.failure), r.sim_time_s, r.wall_time_s,
-      r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0, r.mission_start_s, r.mission_end_s,
-      m.pos_rms_m, m.pos_max_m, m.tracked_samples, m.max_abs_roll_deg, m.max_abs_pitch_deg,
-      m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50, m.latency_us.p99, m.latency_us.max,
-      r.missed_steps, r.repeated_samples, r.rejected_inputs, by_service, m.saturated_fraction,
-      m.max_touchdown_speed_m_s, swaps, windows);
+      r.flight_wall_time_s, r.flight_wall_time_s > 0 ? r.sim_time_s / r.flight_wall_time_s : 0.0,
+      r.mission_start_s, r.mission_end_s, m.pos_rms_m, m.pos_max_m, m.tracked_samples,
+      m.max_abs_roll_deg, m.max_abs_pitch_deg, m.rms_tilt_deg, m.yaw_rms_deg, m.latency_us.p50,
+      m.latency_us.p99, m.latency_us.max, r.missed_steps, r.repeated_samples, r.rejected_inputs,
+      by_service, m.saturated_fraction, m.max_touchdown_speed_m_s, swaps, windows);
 }
 
 }  // namespace omni::fly

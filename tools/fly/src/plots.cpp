@@ -13,8 +13,21 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
+// Text inside a single-quoted string: gnuplot writes a quote in one as two, the shell as '\''.
+// An --out or an --allocator with a quote in it broke the script, or ran what followed it.
+std::string gq(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out;
+}
+std::string sh(const std::string& text) {
+  std::string out;
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out;
+}
+
 std::string run_gnuplot(const std::string& script_path) {
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
+  const std::string cmd = "gnuplot '" + sh(script_path) + "' 2>&1";
   std::FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return "cannot run gnuplot";
   std::string out;
@@ -80,13 +93,13 @@ std::string plot_flight(const FlightRecord& r, const model::VehicleSpec& v, cons
   const std::string gp = dir + "/plots.gp";
   {
     std::ofstream f(gp);
-    f << kStyle << "cd '" << dir << "'\n";
-    f << "set output 'attitude.png'\nset title '" << title << ": attitude'\n"
+    f << kStyle << "cd '" << gq(dir) << "'\n";
+    f << "set output 'attitude.png'\nset title '" << gq(title) << ": attitude'\n"
       << "set xlabel 'time (s)'\nset ylabel 'angle (deg)'\n"
       << "plot 'plot_attitude.csv' every ::1 using 1:2 with lines title 'roll', "
          "'' every ::1 using 1:3 with lines title 'pitch', "
          "'' every ::1 using 1:4 with lines title 'yaw'\n";
-    f << "set output 'actuators.png'\nset multiplot layout 2,1 title '" << title
+    f << "set output 'actuators.png'\nset multiplot layout 2,1 title '" << gq(title)
       << ": actuator inputs'\nset ylabel 'rotor speed / max'\nplot ";
     for (std::size_t i = 0; i < n; ++i) {
       f << (i ? ", " : "") << "'plot_actuators.csv' every ::1 using 1:" << i + 2
@@ -98,7 +111,7 @@ std::string plot_flight(const FlightRecord& r, const model::VehicleSpec& v, cons
         << " with lines title 'rotor " << i + 1 << "'";
     }
     f << "\nunset multiplot\n";
-    f << "set output 'track.png'\nset title '" << title << ": XY track'\nset size ratio -1\n"
+    f << "set output 'track.png'\nset title '" << gq(title) << ": XY track'\nset size ratio -1\n"
       << "set xlabel 'east (m)'\nset ylabel 'north (m)'\n"
       << "plot 'plot_reference.csv' every ::1 using 3:2 with lines dt 2 lw 2 title 'reference', "
          "'plot_attitude.csv' every ::1 using 6:5 with lines title 'true'\n";
@@ -112,22 +125,22 @@ std::string plot_comparison(const std::vector<std::string>& dirs,
   std::ofstream f(gp);
   f << kStyle << "set xlabel 'time (s)'\n";
   const auto overlay = [&](const char* png, const char* title, const char* ylabel, int col) {
-    f << "set output '" << dir << "/" << png << "'\nset title '" << title << "'\nset ylabel '"
+    f << "set output '" << gq(dir) << "/" << png << "'\nset title '" << title << "'\nset ylabel '"
       << ylabel << "'\nplot ";
     for (std::size_t i = 0; i < dirs.size(); ++i) {
-      f << (i ? ", " : "") << "'" << dirs[i] << "/plot_attitude.csv' every ::1 using 1:" << col
-        << " with lines title '" << labels[i] << "'";
+      f << (i ? ", " : "") << "'" << gq(dirs[i]) << "/plot_attitude.csv' every ::1 using 1:" << col
+        << " with lines title '" << gq(labels[i]) << "'";
     }
     f << "\n";
   };
   overlay("compare_roll.png", "roll during the square", "roll (deg)", 2);
   overlay("compare_pitch.png", "pitch during the square", "pitch (deg)", 3);
-  f << "set output '" << dir << "/compare_track.png'\nset title 'XY track'\nset size ratio -1\n"
-    << "set xlabel 'east (m)'\nset ylabel 'north (m)'\nplot '" << dirs[0]
+  f << "set output '" << gq(dir) << "/compare_track.png'\nset title 'XY track'\nset size ratio -1\n"
+    << "set xlabel 'east (m)'\nset ylabel 'north (m)'\nplot '" << gq(dirs[0])
     << "/plot_reference.csv' every ::1 using 3:2 with lines dt 2 lw 2 title 'reference'";
   for (std::size_t i = 0; i < dirs.size(); ++i) {
-    f << ", '" << dirs[i] << "/plot_attitude.csv' every ::1 using 6:5 with lines title '"
-      << labels[i] << "'";
+    f << ", '" << gq(dirs[i]) << "/plot_attitude.csv' every ::1 using 6:5 with lines title '"
+      << gq(labels[i]) << "'";
   }
   f << "\n";
   f.close();

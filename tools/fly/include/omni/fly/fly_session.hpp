@@ -53,8 +53,11 @@ struct FlyResult {
   std::vector<std::pair<std::string, std::string>> dds_by_service;
   std::string failure;  // why not, for the report and the exit status
   FlightMetrics metrics;
-  double sim_time_s = 0.0;
-  double wall_time_s = 0.0;
+  double sim_time_s = 0.0;   // from the arm to the flight's end
+  double wall_time_s = 0.0;  // the whole run, graph start and stop included
+  // The wall time of sim_time_s's own span, over which realtime_factor is taken: the graph's
+  // start-up and stop are no part of how fast it flies.
+  double flight_wall_time_s = 0.0;
   std::uint64_t missed_steps = 0;
   // Samples heard again because the HAL said an unanswered step again (repeat_filter.hpp): kept
   // out of the recording and the metrics, and a count of losses on the pipeline's hops.
