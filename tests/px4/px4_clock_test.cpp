@@ -10,6 +10,7 @@ px4_msgs::msg::dds_::TimesyncStatus_ sync(std::int64_t offset_us) {
   px4_msgs::msg::dds_::TimesyncStatus_ t{};
   t.estimated_offset = offset_us;
   t.round_trip_time = 400;
+  t.source_protocol = px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS;
   return t;
 }
 
@@ -26,6 +27,23 @@ TEST(Px4Clock, TimesyncGivesTheGraphTimeOfAPx4Stamp) {
   const std::uint64_t wire_us = kRealtimeMinusMonotonicNs / 1000 + 6'000'000;  // graph 6 s
   EXPECT_EQ(c.to_graph_ns(wire_us), 6'000'000'000u);
   EXPECT_EQ(c.to_px4_us(6'000'000'000), wire_us);
+}
+
+// A MAVLink link's time sync on the same topic is not the DDS client's: the clock stays on
+// arrival times, as with UXRCE_DDS_SYNCT=0.
+TEST(Px4Clock, AMavlinkTimesyncIsNotTheBridgesClock) {
+  Px4Clock c;
+  for (const std::uint8_t protocol :
+       {px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_MAVLINK,
+        px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_UNKNOWN}) {
+    auto t = sync(600'000'000 - kRealtimeMinusMonotonicNs / 1000);
+    t.source_protocol = protocol;
+    c.on_timesync(t, kRealtimeMinusMonotonicNs);
+    EXPECT_EQ(c.method(), Px4Clock::Method::kNone);
+  }
+  c.on_arrival(600'000'000, 5'000'000'000);
+  EXPECT_EQ(c.method(), Px4Clock::Method::kArrival);
+  EXPECT_EQ(c.to_graph_ns(600'000'000), 5'000'000'000u);
 }
 
 // The offset PX4 reports is what it has already applied: taking it again (as this HAL once did)

@@ -5,6 +5,10 @@ namespace omni::hal_px4 {
 void Px4Clock::on_timesync(const px4_msgs::msg::dds_::TimesyncStatus_& ts,
                            std::int64_t realtime_minus_monotonic_ns) {
   if (method_ == Method::kLockstep) return;
+  // PX4's MAVLink time sync (MAVROS or MAVSDK beside the graph) publishes the same uORB topic: it
+  // says nothing of the uXRCE-DDS client's stamps, and taken, it would read PX4's boot-time stamps
+  // as this host's realtime clock, every imu stamped 0.
+  if (ts.source_protocol != px4_msgs::msg::TimesyncStatus_Constants::SOURCE_PROTOCOL_DDS) return;
   // PX4 publishes zero offsets until its first round trip completes. It synchronises before it
   // creates its writers, so its stamps are on the agent's clock from the first.
   if (ts.estimated_offset == 0 && ts.round_trip_time == 0) return;
