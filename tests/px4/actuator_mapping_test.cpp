@@ -91,6 +91,21 @@ TEST(ActuatorMapping, RangesAreClamped) {
   EXPECT_EQ(ActuatorMapping::usable_battery_scale(1.1), 1.1);
 }
 
+// An asymmetric range: the half range is the larger side, and a tilt within it but past the
+// smaller side is no tilt the servo is to be tested at.
+TEST(ActuatorMapping, ATiltPastTheVehicleFilesRangeIsNotWithinIt) {
+  auto v = x500();
+  v.rotors[0].tilt_min_rad = -0.5;
+  v.rotors[0].tilt_max_rad = 0.7;
+  const ActuatorMapping map(v);
+  EXPECT_NEAR(map.servo_half_range_rad(0), 0.7, 1e-12);
+  EXPECT_TRUE(map.tilt_within_range(0, 0.7));
+  EXPECT_TRUE(map.tilt_within_range(0, -0.5));
+  EXPECT_FALSE(map.tilt_within_range(0, -0.6));
+  EXPECT_FALSE(map.tilt_within_range(0, 0.71));
+  EXPECT_FALSE(map.tilt_within_range(0, std::nan("")));
+}
+
 TEST(ActuatorMapping, TrimAndDirectionFromTheVehicleFile) {
   auto v = x500();
   v.rotors[1].servo_trim_rad = 0.1;

@@ -467,7 +467,7 @@ bool HalPx4Service::on_actuator_test(const msg::Command& cmd, std::uint64_t now)
     control = static_cast<float>(request->value);
     function = kPx4OwnFunction + 101 + mapping_.motor_output(rotor);
   } else {
-    if (std::abs(request->value) > mapping_.servo_half_range_rad(rotor) + 1e-9) {
+    if (!mapping_.tilt_within_range(rotor, request->value)) {
       return bad_request("tilt beyond the servo range of the vehicle file");
     }
     control = mapping_.servo_control(rotor, request->value);

@@ -49,6 +49,12 @@ class ActuatorMapping {
   double thrust_from_motor_control(std::size_t rotor, float control, double battery_scale) const;
   double tilt_from_servo_control(std::size_t rotor, float control) const;
   double servo_half_range_rad(std::size_t rotor) const { return rotors_.at(rotor).half_range; }
+  // Within the vehicle file's [tilt_min, tilt_max]: an actuator test beyond it is refused, as
+  // hal-sim refuses it, not clamped by servo_control without a word.
+  bool tilt_within_range(std::size_t rotor, double tilt_rad) const {
+    const Rotor& r = rotors_.at(rotor);
+    return tilt_rad >= r.tilt_min_rad - 1e-9 && tilt_rad <= r.tilt_max_rad + 1e-9;
+  }
   int motor_output(std::size_t rotor) const { return rotors_.at(rotor).motor_output; }
   int servo_output(std::size_t rotor) const { return rotors_.at(rotor).servo_output; }
 
