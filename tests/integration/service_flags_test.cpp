@@ -67,6 +67,26 @@ TEST(ServiceFlags, ANatNetYawOffsetThatIsNotANumberIsRejectedNamingTheFlag) {
   expect_natnet_flag_refused("--natnet-yaw-offset-deg", {"nan", "inf", "720"});
 }
 
+// Motive tells its clock rate only when asked: a receiver that only listens and was not given it
+// could stamp no frame, and said nothing but "waiting for mocap".
+TEST(ServiceFlags, ListeningOnlyToNatNetWithoutItsClockRateIsRefusedNamingTheFlag) {
+  const RunResult r =
+      run({kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id", "1", "--check"}, 10s);
+  ASSERT_TRUE(r.exit_code.has_value());
+  EXPECT_EQ(*r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--natnet-clock-hz: listening only"), std::string::npos) << r.output;
+  for (const std::vector<std::string>& fix :
+       {std::vector<std::string>{"--natnet-clock-hz", "1000000"},
+        std::vector<std::string>{"--natnet-server", "127.0.0.1"}}) {
+    std::vector<std::string> argv{kEstimator, "--mocap-source", "natnet", "--natnet-rigid-body-id",
+                                  "1",        "--check"};
+    argv.insert(argv.end(), fix.begin(), fix.end());
+    const RunResult ok = run(argv, 10s);
+    ASSERT_TRUE(ok.exit_code.has_value()) << fix[0];
+    EXPECT_EQ(*ok.exit_code, 0) << fix[0] << "\n" << ok.output;
+  }
+}
+
 // Motive's and a ROS 2 node's poses are stamped on this computer's clock, never on a lockstep
 // HAL's sim time: every one would be refused, and the estimator hold the imus waiting for them.
 TEST(ServiceFlags, AMocapSourceInRealTimeIsRefusedInLockstep) {
