@@ -26,7 +26,8 @@ fly() {
   if [ -d "$RUNS/latest-$name" ] && [ ! -L "$RUNS/latest-$name" ]; then
     mv "$RUNS/latest-$name" "$RUNS/before-$STAMP-$name"
   fi
-  ln -sfn "$dir" "$RUNS/latest-$name"
+  # A flight refused before it wrote anything leaves the last good link as it was.
+  if [ -d "$RUNS/$dir" ]; then ln -sfn "$dir" "$RUNS/latest-$name"; fi
   return $rc
 }
 

@@ -164,15 +164,6 @@ int main(int argc, char** argv) {
                   mocap_source);
     return runtime::ServiceMain::kBadConfig;
   }
-  // Listening only, nothing asks Motive for its server info: without the clock rate every frame
-  // was dropped as unstamped, with the service healthy and "waiting for mocap" for good.
-  if (mocap_source == "natnet" && natnet_flags.client.server_address.empty() &&
-      natnet_flags.clock_hz == 0) {
-    spdlog::error(
-        "--natnet-clock-hz: listening only (no --natnet-server), nothing asks Motive for its clock "
-        "rate, and no frame can be stamped without it: give the rate, or --natnet-server");
-    return runtime::ServiceMain::kBadConfig;
-  }
   using Ros2PoseTopic = decltype(bus::ros2_topic<geometry_msgs::msg::dds_::PoseStamped_>(""));
   std::optional<Ros2PoseTopic> ros2_pose_topic;
   if (mocap_source == "ros2") {
@@ -195,6 +186,15 @@ int main(int argc, char** argv) {
           decoder = std::make_unique<estimator::natnet::NatNetDecoder>(dc);
           return true;
         })) {
+      return runtime::ServiceMain::kBadConfig;
+    }
+    // Listening only, nothing asks Motive for its server info: without the clock rate every frame
+    // was dropped as unstamped, with the service healthy and "waiting for mocap" for good.
+    if (natnet_flags.client.server_address.empty() && natnet_flags.clock_hz == 0) {
+      spdlog::error(
+          "--natnet-clock-hz: listening only (no --natnet-server), nothing asks Motive for its "
+          "clock "
+          "rate, and no frame can be stamped without it: give the rate, or --natnet-server");
       return runtime::ServiceMain::kBadConfig;
     }
   }

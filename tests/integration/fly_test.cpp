@@ -335,6 +335,25 @@ TEST(FlySquare, AFlightOutOfTimeSaysItWasItsTimeout) {
       << f.report["failure"].as<std::string>();
 }
 
+// A scenario file hal-sim refuses takes the graph down before the flight; the reason names the
+// field on omni-fly's own output, not only in launch.log.
+TEST(FlySquare, AScenarioTheHalRefusesIsNamedInTheFlightsReason) {
+  const std::string scenario = ::testing::TempDir() + "/fly-bad-scenario.yaml";
+  {
+    std::FILE* out = std::fopen(scenario.c_str(), "w");
+    ASSERT_NE(out, nullptr);
+    std::fputs("mocap:\n  dropout_probability: 2.0\n", out);
+    std::fclose(out);
+  }
+  const Flight f = fly("bad-scenario", {"--scenario", scenario});
+  ASSERT_TRUE(f.report) << explain(f);
+  EXPECT_FALSE(f.report["completed"].as<bool>());
+  const std::string why = f.report["failure"].as<std::string>();
+  EXPECT_NE(why.find("omni-launch exited with"), std::string::npos) << why;
+  EXPECT_NE(why.find("dropout_probability"), std::string::npos) << why << "\n" << explain(f);
+  EXPECT_NE(f.run.output.find("dropout_probability"), std::string::npos) << f.run.output;
+}
+
 // An --out that cannot even be looked at is a clear error, not an abort.
 TEST(FlySquare, AnOutDirectoryThatCannotBeReadIsAClearError) {
   const std::string loop = ::testing::TempDir() + "/fly-loop";

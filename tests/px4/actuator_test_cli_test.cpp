@@ -74,6 +74,12 @@ TEST(ActuatorTestRequest, RefusedWhileArmedOrNotReady) {
   EXPECT_EQ(ctl::hal_name(s), "hal-px4");
   s.hal_kind = msg::HAL_SIM;
   EXPECT_EQ(ctl::hal_name(s), "hal-sim");
+  // A HAL renamed with --name: by the kind its name begins with, else any.
+  EXPECT_TRUE(ctl::may_be_hal(s, ""));
+  EXPECT_TRUE(ctl::may_be_hal(s, "hal-sim-left"));
+  EXPECT_FALSE(ctl::may_be_hal(s, "hal-px4-left"));
+  EXPECT_FALSE(ctl::may_be_hal(s, "hal-px4"));
+  EXPECT_TRUE(ctl::may_be_hal(s, "hal-left"));
 }
 
 RunResult omnictl(std::vector<std::string> a) {
@@ -112,6 +118,25 @@ TEST(ActuatorTestCli, MotorAndServoReachPx4sActuatorTestOnTheVehicleFilesOutputs
   EXPECT_NE(log.find("actuator test: motor 1 = 0.2"), std::string::npos) << log;
   EXPECT_NE(log.find("actuator test: servo 2"), std::string::npos) << log;
   EXPECT_EQ(log.find("actuator test: servo 2 = 1"), std::string::npos) << "60 deg got through";
+}
+
+// A hal-px4 given its own --name answers only commands for that name: omnictl reaches it by it.
+TEST(ActuatorTestCli, ARenamedHalPx4IsTestedByItsName) {
+  const std::string d = std::to_string(test_domain());
+  Process emulator({OMNI_BIN_PX4_EMULATOR, "--domain", d});
+  Process hal({OMNI_BIN_HAL_PX4, "--domain", d, "--name", "hal-px4-left"});
+  RunResult r;
+  for (int i = 0; i < 40; ++i) {
+    r = omnictl({"actuator-test", "--props-off", "--hal", "hal-px4-left", "motor", "0", "0.2",
+                 "--duration", "1", "--timeout", "5"});
+    if (r.exit_code == 0) break;
+    std::this_thread::sleep_for(500ms);
+  }
+  ASSERT_EQ(r.exit_code, 0) << r.output << hal.output();
+  EXPECT_NE(r.output.find("hal-px4-left: ACCEPTED"), std::string::npos) << r.output;
+  r = omnictl({"actuator-test", "--props-off", "--hal", "left", "motor", "0", "0.2"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("a HAL's name begins with 'hal-'"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -365,7 +365,9 @@ TEST(HalPx4Emulator, SameWithTheHalOnCycloneDds) {
 // (COM_OF_LOSS_T) never came and it flew on the dead HAL's last outputs. Now the new HAL finds
 // PX4 armed in a flight it did not start and commands the fallback's Land itself.
 TEST(HalPx4Emulator, AHalRestartedInFlightLandsPx4) {
-  Rig rig;
+  // PX4's own loss timeout past the new HAL's start on a loaded machine: the Land must be the
+  // HAL's, not PX4's after COM_OF_LOSS_T.
+  Rig rig({"--com-of-loss-t", "10"});
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
   rig.stream(600ms, 6.5);
   rig.hal->signal(SIGKILL);
@@ -567,9 +569,6 @@ TEST(HalPx4Emulator, CommandsAnsweringAnOldSampleAreStaleThoughTheyKeepComing) {
   EXPECT_LT(ms, kDeadlineMs + 50.0 + 500.0);
 }
 
-// omnictl says a command again, unchanged, until its primary responder answers. To the HAL the
-// repeat is the same arm: answered as the first was, and not sent to PX4 again. Before, it was a
-// second arm, refused as busy while PX4 answered the first.
 // Two hal-px4 processes (two vehicles' links on one companion computer) are told apart by their
 // --name: each takes the commands addressed to it and answers under it, as hal-sim does.
 TEST(HalPx4Emulator, ARenamedHalTakesTheCommandsForItsNameAndAnswersUnderIt) {
@@ -591,6 +590,9 @@ TEST(HalPx4Emulator, ARenamedHalTakesTheCommandsForItsNameAndAnswersUnderIt) {
   EXPECT_EQ(std::string(ack->responder.view()), "hal-px4-left");
 }
 
+// omnictl says a command again, unchanged, until its primary responder answers. To the HAL the
+// repeat is the same arm: answered as the first was, and not sent to PX4 again. Before, it was a
+// second arm, refused as busy while PX4 answered the first.
 TEST(HalPx4Emulator, AnArmSaidAgainIsTheSameArm) {
   Rig rig;
   ASSERT_NO_FATAL_FAILURE(rig.ready_to_arm());

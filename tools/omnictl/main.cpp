@@ -18,6 +18,7 @@
 #include "omni/ctl/command_verbs.hpp"
 #include "omni/ctl/graph_status.hpp"
 #include "omni/msg/schema.hpp"
+#include "omni/msg/service_names.hpp"
 #include "omni/runtime/common_flags.hpp"
 #include "omni/runtime/logging.hpp"
 #include "omni/runtime/monotonic_clock.hpp"
@@ -180,7 +181,7 @@ int run_actuator_test(const omni::bus::NodeOptions& options, const omni::ctl::Ac
   bus::Node node("omnictl", options);
   std::optional<msg::HalStatus> hal;
   auto status_sub = node.subscribe(bus::topics::hal_status, [&](const msg::HalStatus& s) {
-    if (a.hal.empty() || ctl::hal_name(s) == a.hal) hal = s;
+    if (ctl::may_be_hal(s, a.hal)) hal = s;
   });
   // hal_status is transient-local and comes at 10 Hz: a second is plenty once matched.
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -205,7 +206,8 @@ int run_actuator_test(const omni::bus::NodeOptions& options, const omni::ctl::Ac
     std::cout << "refused: " << *why << "\n";
     return ctl::kRefused;
   }
-  const ctl::CommandRequest req = ctl::make_actuator_test(a, ctl::hal_name(*hal), id);
+  const ctl::CommandRequest req =
+      ctl::make_actuator_test(a, a.hal.empty() ? ctl::hal_name(*hal) : a.hal, id);
   const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
   return deliver(node, req, std::max(left, 1.0));
 }
@@ -277,8 +279,18 @@ int main(int argc, char** argv) {
   actuator_cmd->add_option("--duration", actuator_test.duration_s, "Seconds, at most 3 (PX4's cap)")
       ->capture_default_str();
   actuator_cmd
-      ->add_option("--hal", actuator_test.hal, "hal-sim or hal-px4 (default: the one heard)")
-      ->check(CLI::IsMember({"hal-sim", "hal-px4"}));
+      ->add_option("--hal", actuator_test.hal,
+                   "The HAL's service name: hal-sim, hal-px4, or one given by its --name "
+                   "(default: the one heard)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            return v.starts_with(omni::msg::kHalNamePrefix) &&
+                           v.size() > omni::msg::kHalNamePrefix.size()
+                       ? std::string()
+                       : "a HAL's name begins with '" + std::string(omni::msg::kHalNamePrefix) +
+                             "': " + v;
+          },
+          "HAL"));
   actuator_cmd->add_option("--timeout", actuator_test_timeout_s, "Seconds to wait for the HAL")
       ->check(CLI::PositiveNumber);
   actuator_cmd->footer(

@@ -7,6 +7,10 @@
 namespace omni::estimator {
 namespace {
 
+// Over a run this long, pose noise costs the velocity a few cm/s even at 360 Hz (twelve poses span
+// 31 ms); a run of two or three poses (a small reset_after_rejections) would not do.
+constexpr double kMinRunForVelocity_s = 0.02;
+
 double seconds_between(std::uint64_t from_ns, std::uint64_t to_ns) {
   return to_ns >= from_ns ? static_cast<double>(to_ns - from_ns) * 1e-9
                           : -static_cast<double>(from_ns - to_ns) * 1e-9;
@@ -236,22 +240,37 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
 }
 
 void PoseImuFilter::extend_run(FilterState& s, const PoseInput& pose, bool after_outage) {
-  // One run is poses that agree, none an outage apart: a run begun before an outage is not
-  // continued by the poses after it.
-  const bool same_jump =
-      rejected_in_row_ > 0 &&
-      seconds_between(rejected_last_.stamp_ns, pose.stamp_ns) <= config_.lost_after_s &&
-      (pose.position_ned_m - rejected_last_.position_ned_m).norm() <= config_.reset_agreement_m;
-  rejected_in_row_ = same_jump ? rejected_in_row_ + 1 : 1;
+  // One run is poses that agree with the motion the run itself shows, none an outage apart (a run
+  // begun before an outage is not continued by the poses after it). An absolute 5 cm between poses
+  // was a vehicle at rest: one back from an outage at 6 m/s (120 Hz), or 1.5 m/s (30 Hz), never
+  // made a run and stayed LOST. The second pose may be any motion a vehicle makes.
+  constexpr double kMaxRunSpeed_m_s = 20.0;
+  bool agrees = false;
+  if (rejected_in_row_ > 0) {
+    const double dt = seconds_between(rejected_last_.stamp_ns, pose.stamp_ns);
+    const double span = seconds_between(rejected_first_.stamp_ns, rejected_last_.stamp_ns);
+    Eigen::Vector3d predicted = rejected_last_.position_ned_m;
+    double within = config_.reset_agreement_m;
+    if (rejected_in_row_ >= 2 && span > 0.0) {
+      predicted += (rejected_last_.position_ned_m - rejected_first_.position_ned_m) / span * dt;
+    } else {
+      within += kMaxRunSpeed_m_s * dt;
+    }
+    agrees = dt <= config_.lost_after_s && (pose.position_ned_m - predicted).norm() <= within;
+  }
+  rejected_in_row_ = agrees ? rejected_in_row_ + 1 : 1;
   if (rejected_in_row_ == 1) rejected_first_ = pose;
   rejected_last_ = pose;
-  if (rejected_in_row_ >= config_.reset_after_rejections) {
-    anchor(s, pose, &rejected_first_, after_outage);
+  // Back from an outage the run must also be long enough in time to say the velocity, which
+  // nothing else does then (over 550 Hz twelve poses span less).
+  const bool long_enough = !after_outage || seconds_between(rejected_first_.stamp_ns,
+                                                            pose.stamp_ns) >= kMinRunForVelocity_s;
+  if (rejected_in_row_ >= config_.reset_after_rejections && long_enough) {
+    anchor(s, pose, &rejected_first_);
   }
 }
 
-void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from,
-                           bool velocity_unknown) {
+void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from) {
   using namespace block;
   // Velocity and biases stay (they were not what jumped); their trust, and every correlation
   // with the old position and attitude, goes. After a gated run the poses themselves say how
@@ -259,15 +278,9 @@ void PoseImuFilter::anchor(FilterState& s, const PoseInput& pose, const PoseInpu
   const FilterState fresh = initial_state(pose);
   s.x.position_ned_m = pose.position_ned_m;
   s.x.attitude = pose.attitude.normalized();
-  // Over a run this long, pose noise costs the velocity a few cm/s even at 360 Hz (twelve poses
-  // span 31 ms); a run of two or three poses (a small reset_after_rejections) would not do.
-  constexpr double kMinRunForVelocity_s = 0.02;
   const double run_s = run_from ? seconds_between(run_from->stamp_ns, pose.stamp_ns) : 0.0;
   if (run_s >= kMinRunForVelocity_s) {
     s.x.velocity_ned_m_s = (pose.position_ned_m - run_from->position_ned_m) / run_s;
-  } else if (velocity_unknown) {
-    // A run too short to say (a small reset_after_rejections): at rest is nearer than the drift.
-    s.x.velocity_ned_m_s.setZero();
   }
   const Eigen::Matrix<double, 6, 6> biases = s.P.bottomRightCorner<6, 6>();
   s.P = fresh.P;

@@ -228,8 +228,9 @@ TEST(PoseImuFilter, AfterALongOutageTheVelocityComesFromTheReturningPoses) {
   EXPECT_EQ(f.counters().gated, 0u) << "the returning poses are no jump the gate refused";
 }
 
-// A run too short to give a velocity (a small reset_after_rejections) does not keep the drift's.
-TEST(PoseImuFilter, AfterAnOutageARunTooShortForAVelocityStartsAtRest) {
+// Back from an outage nothing but the run says the velocity: with a small reset_after_rejections
+// the run still spans the 20 ms that takes (two poses 8 ms apart would not).
+TEST(PoseImuFilter, AfterAnOutageTheRunSpansLongEnoughToGiveTheVelocity) {
   FilterConfig c = quick_init();
   c.reset_after_rejections = 2;
   PoseImuFilter f(c);
@@ -246,12 +247,39 @@ TEST(PoseImuFilter, AfterAnOutageARunTooShortForAVelocityStartsAtRest) {
   }
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 4.0);
-  for (int k = 0; k < 2; ++k, ms += 8) {
+  int poses = 0;
+  for (; poses < 6 && f.status() != EstimateStatus::kOk; ++poses, ms += 8) {
     f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
     for (std::uint64_t j = 0; j < 8; ++j) f.add_imu(rest_imu((ms + j) * kMs));
   }
   ASSERT_EQ(f.status(), EstimateStatus::kOk);
+  EXPECT_EQ(poses, 4) << "0, 8, 16 and 24 ms: the first run of 20 ms";
   EXPECT_LT(f.current().x.velocity_ned_m_s.norm(), 0.1);
+}
+
+// A vehicle still moving when its poses come back (flying on after the failsafe's outage) makes a
+// run as a hovering one does: 8 m/s at 120 Hz is 6.7 cm between poses, past an absolute 5 cm.
+TEST(PoseImuFilter, AfterAnOutageAMovingVehicleIsFoundAgainWithItsVelocity) {
+  PoseImuFilter f(quick_init());
+  std::uint64_t seq = 0;
+  std::uint64_t ms = 0;
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  for (; ms <= 3000; ++ms) f.add_imu(rest_imu(ms * kMs));
+  ASSERT_EQ(f.status(), EstimateStatus::kLost);
+  const std::uint64_t back_ms = ms;
+  const auto where = [&](std::uint64_t t_ms) {
+    return Eigen::Vector3d(10.0 + 8.0 * 1e-3 * static_cast<double>(t_ms - back_ms), 0.0, -1.0);
+  };
+  for (; ms <= back_ms + 500; ++ms) {
+    if ((ms - back_ms) % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, where(ms)));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  ASSERT_EQ(f.status(), EstimateStatus::kOk);
+  EXPECT_NEAR(f.current().x.velocity_ned_m_s.x(), 8.0, 0.2);
+  EXPECT_NEAR((f.current().x.position_ned_m - where(ms - 1)).norm(), 0.0, 0.05);
 }
 
 // Two gated poses 8 ms apart that agree within the 5 cm the re-anchor asks could say 6 m/s: a

@@ -11,13 +11,24 @@ namespace {
 // A service's reason or a path with a tab or a newline in it broke the file for every reader.
 TEST(ReportJson, TextWithControlCharactersStaysOneString) {
   FlyOptions o;
-  o.out = "/tmp/a\tb";
+  o.scenario = "/tmp/a\tb";
   o.allocator = "quoted \"name\" \\ here";
   FlyResult r;
   r.failure = "mission refused: line one\nline two\r";
   const YAML::Node report = YAML::Load(report_json(o, r));
   EXPECT_EQ(report["failure"].as<std::string>(), r.failure);
   EXPECT_EQ(report["allocator"].as<std::string>(), o.allocator);
+  EXPECT_EQ(report["scenario"].as<std::string>(), o.scenario);
+}
+
+TEST(ReportJson, StringsAreEscapedAsJsonAsks) {
+  EXPECT_EQ(json_string("a\"b\\c"), "\"a\\\"b\\\\c\"");
+  EXPECT_EQ(json_string("tab\there\n"), "\"tab\\u0009here\\u000a\"");
+  EXPECT_EQ(json_string("\x7f"), "\"\x7f\"");
+  // UTF-8 stays as it is; a character cut short, or a byte that begins none, is U+FFFD.
+  EXPECT_EQ(json_string("15\xc2\xb0 ok"), "\"15\xc2\xb0 ok\"");
+  EXPECT_EQ(json_string("cut \xe2\x82"), "\"cut \\ufffd\\ufffd\"");
+  EXPECT_EQ(json_string("\xff"), "\"\\ufffd\"");
 }
 
 // The graph's start-up and stop (tens of seconds on a loaded machine) are no part of how fast it

@@ -452,13 +452,20 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   std::uint64_t sim0 = 0;
   Clock::time_point wall_armed = wall0;
 
-  // A step that gave up because omni-fly's own --timeout-s ran out, or because the graph is gone,
-  // says so first: "allocator refused: no answer" would blame a service for either.
+  // A step the script gave up on because omni-fly's own --timeout-s ran out, or because the graph
+  // is gone, says so first: "allocator refused: no answer" would blame a service for either. Why
+  // the graph went down is in its log (a service naming the flag or field it refused), said here
+  // so that no one need open launch.log to find it. After the script the graph is down by our own
+  // stop, and a crash or a failed write found then is no launcher's exit.
+  bool scripting = true;
   const auto fail = [&](std::string why) {
-    if (s.past_overall_deadline()) {
+    if (scripting && s.past_overall_deadline()) {
       why = fmt::format("timeout: --timeout-s {} ran out (at: {})", o.timeout_s, why);
-    } else if (!o.attach && !graph.pump() && why.find("omni-launch exited") == std::string::npos) {
-      why = fmt::format("omni-launch exited with {} (at: {})", graph.exit_code(), why);
+    } else if (scripting && !o.attach && !graph.pump()) {
+      if (why.find("omni-launch exited") == std::string::npos) {
+        why = fmt::format("omni-launch exited with {} (at: {})", graph.exit_code(), why);
+      }
+      if (const std::string line = graph.failure_line(); !line.empty()) why += ": " + line;
     }
     r.failure = std::move(why);
     spdlog::error("{}", r.failure);
@@ -640,6 +647,7 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   };
 
   r.completed = fly_script();
+  scripting = false;
   const std::uint64_t sim_end = s.sim_ns();
   const auto wall_end = Clock::now();
   // On disk before the graph's stop, which can take its services' stop timeouts: a second
@@ -694,23 +702,50 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
   return r;
 }
 
+namespace {
+
+// The length of the UTF-8 sequence at `i`, 0 when it is not one (a service's reason cut short in
+// the middle of a character by a fixed-capacity text field).
+std::size_t utf8_length(const std::string& v, std::size_t i) {
+  const auto b = static_cast<unsigned char>(v[i]);
+  const std::size_t n = b >= 0xf0 && b <= 0xf4 ? 4 : b >= 0xe0 ? 3 : b >= 0xc2 && b < 0xe0 ? 2 : 0;
+  if (n == 0 || i + n > v.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((static_cast<unsigned char>(v[i + k]) & 0xc0) != 0x80) return 0;
+  }
+  return n;
+}
+
+}  // namespace
+
+// A path or a service's reason with a tab, a newline or a broken character in it stays one valid
+// JSON string.
+std::string json_string(const std::string& v) {
+  std::string out = "\"";
+  for (std::size_t i = 0; i < v.size();) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += v[i++];
+    } else if (c < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
+      ++i;
+    } else if (c < 0x80) {
+      out += v[i++];
+    } else if (const std::size_t n = utf8_length(v, i); n > 0) {
+      out.append(v, i, n);
+      i += n;
+    } else {
+      out += "\\ufffd";
+      ++i;
+    }
+  }
+  return out + "\"";
+}
+
 std::string report_json(const FlyOptions& o, const FlyResult& r) {
   const FlightMetrics& m = r.metrics;
-  const auto str = [](const std::string& v) {
-    std::string out = "\"";
-    for (char c : v) {
-      if (c == '"' || c == '\\') {
-        out += '\\';
-        out += c;
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        // A path or a service's reason with a tab or a newline in it stays one JSON string.
-        out += fmt::format("\\u{:04x}", static_cast<unsigned>(c));
-      } else {
-        out += c;
-      }
-    }
-    return out + "\"";
-  };
+  const auto str = [](const std::string& v) { return json_string(v); };
   std::string swaps = "[";
   for (std::size_t i = 0; i < r.swap_results.size(); ++i) {
     swaps += (i ? ", " : "") + str(r.swap_results[i]);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -14,7 +15,7 @@ namespace omni::launch {
 
 LauncherChild::LauncherChild(const std::string& launcher, const std::vector<std::string>& args,
                              const std::string& log_path, std::chrono::milliseconds stop_budget)
-    : stop_budget_(stop_budget) {
+    : log_path_(log_path), stop_budget_(stop_budget) {
   log_ = std::fopen(log_path.c_str(), "w");
   if (!log_) throw std::runtime_error("cannot write " + log_path);
   if (launcher.empty()) {
@@ -52,6 +53,25 @@ bool LauncherChild::pump() {
     return false;
   }
   return true;
+}
+
+std::string LauncherChild::failure_line() {
+  pump();
+  if (!log_) return {};
+  std::fflush(log_);
+  std::ifstream in(log_path_);
+  std::string line, error;
+  while (std::getline(in, line)) {
+    // A service that refused its flags or config says "omni-NAME: reason" (ServiceMain), behind
+    // the launcher's "[NAME] " prefix: the cause, where the launcher's own error is its effect.
+    const std::size_t at = line.find("] omni-");
+    if (line.starts_with("[") && at != std::string::npos &&
+        line.find(": ", at) != std::string::npos && line.find("] [", at) == std::string::npos) {
+      return line.size() > 400 ? line.substr(0, 400) : line;
+    }
+    if (error.empty() && line.find("[error]") != std::string::npos) error = line;
+  }
+  return error.size() > 400 ? error.substr(0, 400) : error;
 }
 
 void LauncherChild::stop() {

@@ -53,6 +53,13 @@ std::string hal_name(const msg::HalStatus& status) {
   return status.hal_kind == msg::HAL_PX4 ? "hal-px4" : "hal-sim";
 }
 
+bool may_be_hal(const msg::HalStatus& status, const std::string& name) {
+  if (name.empty() || name == hal_name(status)) return true;
+  if (name.starts_with("hal-px4")) return status.hal_kind == msg::HAL_PX4;
+  if (name.starts_with("hal-sim")) return status.hal_kind == msg::HAL_SIM;
+  return true;
+}
+
 std::optional<std::string> actuator_test_refusal(const msg::HalStatus& status) {
   if (status.armed) return hal_name(status) + " is armed for flight: land and disarm first";
   if (!status.ready) return hal_name(status) + " is not ready";

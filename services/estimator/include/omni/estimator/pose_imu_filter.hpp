@@ -113,9 +113,8 @@ class PoseImuFilter {
   // A pose gated, or back after an outage: one more of a run that re-anchors once long enough.
   void extend_run(FilterState& s, const PoseInput& pose, bool after_outage);
   // `run_from`: the first pose of the run that forced it, whose motion to `pose` gives the
-  // velocity; a run too short to say keeps the velocity, or zeroes it if `velocity_unknown`.
-  void anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from,
-              bool velocity_unknown);
+  // velocity; a run too short to say keeps the velocity.
+  void anchor(FilterState& s, const PoseInput& pose, const PoseInput* run_from);
   FilterState initial_state(const PoseInput& pose) const;
   void update_status();
 

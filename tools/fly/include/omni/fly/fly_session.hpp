@@ -75,6 +75,9 @@ struct FlyResult {
 // `keep`, when given, receives the in-memory recording (for plots).
 FlyResult fly(const FlyOptions& options, FlightRecord* keep = nullptr);
 
+// `v` as a JSON string, quoted and escaped; bytes that are no UTF-8 become U+FFFD.
+std::string json_string(const std::string& v);
+
 // report.json: the keys the integration tests and users rely on (issue 7).
 std::string report_json(const FlyOptions& options, const FlyResult& result);
 

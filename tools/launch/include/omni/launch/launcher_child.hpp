@@ -32,11 +32,15 @@ class LauncherChild {
   bool pump();
   void stop();
   pid_t pid() const { return pid_; }
+  // Why a launch failed, from the log, "" when it does not say: a service's own refusal of its
+  // flags or config ("omni-NAME: reason", which names the field), else the first error line.
+  std::string failure_line();
   int exit_code() const { return exit_code_; }
 
  private:
   pid_t pid_ = -1;
   int fd_ = -1;
+  std::string log_path_;
   std::FILE* log_ = nullptr;
   int exit_code_ = -1;
   bool attached_ = false;

@@ -41,6 +41,10 @@ CommandRequest make_actuator_test(const ActuatorTestArgs& a, const std::string& 
 
 // The HAL's service name from its status: hal-sim or hal-px4.
 std::string hal_name(const msg::HalStatus& status);
+// Whether `status` may be the HAL `--hal name` asks for. hal_status carries no name, only the
+// kind, so a HAL renamed with --name ("hal-px4-left") is matched by the kind its name begins
+// with, and one whose name says no kind by any status: the HAL judges the test itself again.
+bool may_be_hal(const msg::HalStatus& status, const std::string& name);
 
 // Why the test must not run given the HAL's last status, or nullopt.
 std::optional<std::string> actuator_test_refusal(const msg::HalStatus& status);
