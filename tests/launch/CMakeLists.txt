@@ -27,5 +27,5 @@ add_dependencies(test_launch_companion omni-estimator omni-controller omni-alloc
 
 # Starting a child: what it inherits.
 omni_unit_test(test_launch_child
-  SOURCES child_process_test.cpp service_environment_test.cpp
+  SOURCES child_process_test.cpp service_environment_test.cpp launcher_child_test.cpp
   LIBS omni_launch)

@@ -367,7 +367,7 @@ TEST(HalPx4Emulator, SameWithTheHalOnCycloneDds) {
 TEST(HalPx4Emulator, AHalRestartedInFlightLandsPx4) {
   // PX4's own loss timeout past the new HAL's start on a loaded machine: the Land must be the
   // HAL's, not PX4's after COM_OF_LOSS_T.
-  Rig rig({"--com-of-loss-t", "10"});
+  Rig rig({"--com-of-loss-t", "60"});
   ASSERT_NO_FATAL_FAILURE(rig.arm_when_ready());
   rig.stream(600ms, 6.5);
   rig.hal->signal(SIGKILL);

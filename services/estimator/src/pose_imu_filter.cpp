@@ -1,5 +1,6 @@
 #include "omni/estimator/pose_imu_filter.hpp"
 
+#include <numbers>
 #include <stdexcept>
 
 #include "omni/estimator/rotation.hpp"
@@ -221,7 +222,10 @@ void PoseImuFilter::fuse_one(FilterState& s, const PoseInput& pose) {
   // minute): anchored on the first pose back it read OK at once, and the controller flew on it.
   // The returning poses are a run as a persistent jump's are, and the estimate stays LOST until
   // their motion gives the velocity.
-  if (seconds_between(last_fused_stamp_ns_, pose.stamp_ns) > config_.lost_after_s) {
+  // By the IMU's time, as the status is judged: a first pose back stamped a latency short of the
+  // limit, after the status said LOST, went through the gate and read OK on the drift's velocity.
+  if (mocap_age_s() > config_.lost_after_s ||
+      seconds_between(last_fused_stamp_ns_, pose.stamp_ns) > config_.lost_after_s) {
     extend_run(s, pose, /*after_outage=*/true);
     return;
   }
@@ -243,8 +247,13 @@ void PoseImuFilter::extend_run(FilterState& s, const PoseInput& pose, bool after
   // One run is poses that agree with the motion the run itself shows, none an outage apart (a run
   // begun before an outage is not continued by the poses after it). An absolute 5 cm between poses
   // was a vehicle at rest: one back from an outage at 6 m/s (120 Hz), or 1.5 m/s (30 Hz), never
-  // made a run and stayed LOST. The second pose may be any motion a vehicle makes.
+  // made a run and stayed LOST. The second pose may be any motion a vehicle makes, and the
+  // prediction is allowed what an acceleration does to a chord (a turn at 30 Hz). The attitude
+  // must turn no faster than a vehicle does: the anchor takes the last pose's attitude unjudged,
+  // and a flipped one at the right place would otherwise read OK.
   constexpr double kMaxRunSpeed_m_s = 20.0;
+  constexpr double kMaxRunAccel_m_s2 = 20.0;
+  constexpr double kMaxRunRate_rad_s = 2.0 * std::numbers::pi;
   bool agrees = false;
   if (rejected_in_row_ > 0) {
     const double dt = seconds_between(rejected_last_.stamp_ns, pose.stamp_ns);
@@ -253,10 +262,13 @@ void PoseImuFilter::extend_run(FilterState& s, const PoseInput& pose, bool after
     double within = config_.reset_agreement_m;
     if (rejected_in_row_ >= 2 && span > 0.0) {
       predicted += (rejected_last_.position_ned_m - rejected_first_.position_ned_m) / span * dt;
+      within += 0.5 * kMaxRunAccel_m_s2 * dt * (span + dt);
     } else {
       within += kMaxRunSpeed_m_s * dt;
     }
-    agrees = dt <= config_.lost_after_s && (pose.position_ned_m - predicted).norm() <= within;
+    agrees = dt <= config_.lost_after_s && (pose.position_ned_m - predicted).norm() <= within &&
+             pose.attitude.angularDistance(rejected_last_.attitude) <=
+                 config_.init_agreement_rad + kMaxRunRate_rad_s * dt;
   }
   rejected_in_row_ = agrees ? rejected_in_row_ + 1 : 1;
   if (rejected_in_row_ == 1) rejected_first_ = pose;

@@ -71,10 +71,11 @@ TEST(OmnictlCommands, BadArgumentsExitTwoWithoutSending) {
   EXPECT_NE(r.output.find("height: not a finite number"), std::string::npos) << r.output;
 }
 
-// What CLI11 refuses exits 2 as well, naming the flag, at once: a HAL name nobody answers to
-// waited out the whole timeout before, and said only that no such HAL was heard.
+// What CLI11 refuses exits 2 as well, naming the flag, at once: a HAL name no HAL can have (every
+// HAL's begins with "hal-"; one renamed with --name is a HAL too) waited out the whole timeout
+// before, and said only that no such HAL was heard.
 TEST(OmnictlCommands, AFlagCli11RefusesExitsTwoNamingIt) {
-  RunResult r = omnictl({"actuator-test", "--props-off", "--hal", "hal-sin", "motor", "0", "0.2"});
+  RunResult r = omnictl({"actuator-test", "--props-off", "--hal", "sim", "motor", "0", "0.2"});
   ASSERT_TRUE(r.exit_code.has_value());
   EXPECT_EQ(*r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--hal"), std::string::npos) << r.output;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 
 #include "omni/estimator/pose_imu_filter.hpp"
 
@@ -280,6 +281,53 @@ TEST(PoseImuFilter, AfterAnOutageAMovingVehicleIsFoundAgainWithItsVelocity) {
   ASSERT_EQ(f.status(), EstimateStatus::kOk);
   EXPECT_NEAR(f.current().x.velocity_ned_m_s.x(), 8.0, 0.2);
   EXPECT_NEAR((f.current().x.position_ned_m - where(ms - 1)).norm(), 0.0, 0.05);
+}
+
+// The anchor takes the run's last attitude unjudged by the gate: a flipped one (a mislabelled
+// marker set) at the right place ends no run, and is never what reads OK.
+TEST(PoseImuFilter, AfterAnOutageAFlippedAttitudeEndsNoRun) {
+  PoseImuFilter f(quick_init());
+  std::uint64_t seq = 0;
+  std::uint64_t ms = 0;
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  for (; ms <= 3000; ++ms) f.add_imu(rest_imu(ms * kMs));
+  ASSERT_EQ(f.status(), EstimateStatus::kLost);
+  const Eigen::Quaterniond flipped(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
+  const std::uint32_t n = quick_init().reset_after_rejections;
+  for (std::uint32_t k = 0; k < 3 * n; ++k, ms += 8) {
+    PoseInput p = pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero());
+    if (k == n - 1) p.attitude = flipped;
+    f.add_pose(p);
+    for (std::uint64_t j = 0; j < 8; ++j) f.add_imu(rest_imu((ms + j) * kMs));
+    if (f.status() == EstimateStatus::kOk) {
+      EXPECT_LT(f.current().x.attitude.angularDistance(Eigen::Quaterniond::Identity()), 0.01)
+          << "OK on the flipped pose, " << k + 1 << " poses back";
+    }
+  }
+  EXPECT_EQ(f.status(), EstimateStatus::kOk);
+}
+
+// LOST is judged by the IMU's time: a first pose back stamped a mocap latency short of the limit
+// is still one after an outage, and no gate takes it for the coasted estimate's.
+TEST(PoseImuFilter, APoseBackAfterTheStatusSaidLostIsNoFusionOfTheCoastedEstimate) {
+  PoseImuFilter f(quick_init());
+  std::uint64_t seq = 0;
+  std::uint64_t ms = 0;
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  const std::uint64_t last_pose_ms = 1000 - 1000 % 8;
+  for (; ms <= last_pose_ms + 1020; ++ms) f.add_imu(rest_imu(ms * kMs));
+  ASSERT_EQ(f.status(), EstimateStatus::kLost);
+  const std::uint64_t fused = f.counters().fused;
+  f.add_pose(pose_at((last_pose_ms + 990) * kMs, ++seq, Eigen::Vector3d::Zero()));
+  f.add_imu(rest_imu(ms * kMs));
+  EXPECT_EQ(f.status(), EstimateStatus::kLost);
+  EXPECT_EQ(f.counters().fused, fused) << "fused into the coasted estimate";
 }
 
 // Two gated poses 8 ms apart that agree within the 5 cm the re-anchor asks could say 6 m/s: a

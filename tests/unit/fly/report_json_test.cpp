@@ -29,6 +29,12 @@ TEST(ReportJson, StringsAreEscapedAsJsonAsks) {
   EXPECT_EQ(json_string("15\xc2\xb0 ok"), "\"15\xc2\xb0 ok\"");
   EXPECT_EQ(json_string("cut \xe2\x82"), "\"cut \\ufffd\\ufffd\"");
   EXPECT_EQ(json_string("\xff"), "\"\\ufffd\"");
+  // What strict parsers refuse: an overlong form, a surrogate, past U+10FFFF, a lead of F5.
+  EXPECT_EQ(json_string("\xe0\x80\x80"), "\"\\ufffd\\ufffd\\ufffd\"");
+  EXPECT_EQ(json_string("\xed\xa0\x80"), "\"\\ufffd\\ufffd\\ufffd\"");
+  EXPECT_EQ(json_string("\xf4\x90\x80\x80"), "\"\\ufffd\\ufffd\\ufffd\\ufffd\"");
+  EXPECT_EQ(json_string("\xf5\x80\x80"), "\"\\ufffd\\ufffd\\ufffd\"");
+  EXPECT_EQ(json_string("\xf0\x9f\x9a\x81"), "\"\xf0\x9f\x9a\x81\"");
 }
 
 // The graph's start-up and stop (tens of seconds on a loaded machine) are no part of how fast it

@@ -704,14 +704,28 @@ FlyResult fly(const FlyOptions& options, FlightRecord* keep) {
 
 namespace {
 
-// The length of the UTF-8 sequence at `i`, 0 when it is not one (a service's reason cut short in
-// the middle of a character by a fixed-capacity text field).
+// The length of the well-formed UTF-8 sequence at `i` (RFC 3629: no overlong form, no surrogate,
+// nothing past U+10FFFF), 0 when there is none: a service's reason cut short in the middle of a
+// character by a fixed-capacity text field.
 std::size_t utf8_length(const std::string& v, std::size_t i) {
-  const auto b = static_cast<unsigned char>(v[i]);
-  const std::size_t n = b >= 0xf0 && b <= 0xf4 ? 4 : b >= 0xe0 ? 3 : b >= 0xc2 && b < 0xe0 ? 2 : 0;
-  if (n == 0 || i + n > v.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k) {
-    if ((static_cast<unsigned char>(v[i + k]) & 0xc0) != 0x80) return 0;
+  const auto at = [&](std::size_t k) { return static_cast<unsigned char>(v[i + k]); };
+  const unsigned char b = at(0);
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xbf;  // the second byte's range
+  if (b >= 0xc2 && b <= 0xdf) {
+    n = 2;
+  } else if (b >= 0xe0 && b <= 0xef) {
+    n = 3;
+    if (b == 0xe0) lo = 0xa0;
+    if (b == 0xed) hi = 0x9f;
+  } else if (b >= 0xf0 && b <= 0xf4) {
+    n = 4;
+    if (b == 0xf0) lo = 0x90;
+    if (b == 0xf4) hi = 0x8f;
+  }
+  if (n == 0 || i + n > v.size() || at(1) < lo || at(1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k) {
+    if ((at(k) & 0xc0) != 0x80) return 0;
   }
   return n;
 }

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "omni/launch/child_process.hpp"
 
@@ -60,18 +62,28 @@ std::string LauncherChild::failure_line() {
   if (!log_) return {};
   std::fflush(log_);
   std::ifstream in(log_path_);
-  std::string line, error;
+  // Each service's last "omni-NAME: reason" (ServiceMain's refusal of its flags or config, which
+  // names the field) before the launcher's first error, which names the service it is about. A
+  // line of that shape after it (a stop deadline's, as the graph goes down) is no cause.
+  std::vector<std::pair<std::string, std::string>> refusals;
+  std::string line;
   while (std::getline(in, line)) {
-    // A service that refused its flags or config says "omni-NAME: reason" (ServiceMain), behind
-    // the launcher's "[NAME] " prefix: the cause, where the launcher's own error is its effect.
-    const std::size_t at = line.find("] omni-");
-    if (line.starts_with("[") && at != std::string::npos &&
-        line.find(": ", at) != std::string::npos && line.find("] [", at) == std::string::npos) {
-      return line.size() > 400 ? line.substr(0, 400) : line;
+    if (line.find("[launch] [error]") != std::string::npos) {
+      for (auto it = refusals.rbegin(); it != refusals.rend(); ++it) {
+        if (line.find(" " + it->first + " (pid ") != std::string::npos) return it->second;
+      }
+      return line;
     }
-    if (error.empty() && line.find("[error]") != std::string::npos) error = line;
+    if (!line.starts_with("[")) continue;
+    const std::size_t close = line.find("] ");
+    if (close == std::string::npos) continue;
+    const std::string name = line.substr(1, close - 1);
+    const std::string says = "omni-" + name + ": ";
+    if (line.compare(close + 2, says.size(), says) == 0) {
+      refusals.emplace_back(name, line.size() > 400 ? line.substr(0, 400) : line);
+    }
   }
-  return error.size() > 400 ? error.substr(0, 400) : error;
+  return {};
 }
 
 void LauncherChild::stop() {

@@ -32,8 +32,8 @@ class LauncherChild {
   bool pump();
   void stop();
   pid_t pid() const { return pid_; }
-  // Why a launch failed, from the log, "" when it does not say: a service's own refusal of its
-  // flags or config ("omni-NAME: reason", which names the field), else the first error line.
+  // Why the launcher failed, from the log, "" when it logged no error: the refusal of the service
+  // its first error names ("omni-NAME: reason", which names the field), else that error line.
   std::string failure_line();
   int exit_code() const { return exit_code_; }
 
