@@ -6,8 +6,8 @@
 // Frames: Motive streams Y-up (its default) or Z-up, right-handed. Y-up becomes NED as
 // N = +X, E = +Z, D = −Y; Z-up as N = +X, E = −Y, D = −Z. Both changes of basis have det +1,
 // so the same matrix C also maps the rigid body's own axes (Motive's X, Y (up), Z become F, −D,
-// R for Y-up) and the attitude is q_ned = (w, C v), of the norm Motive sent. An optional yaw offset turns the
-// result about D, for a Motive ground plane whose X is not north.
+// R for Y-up) and the attitude is q_ned = (w, C v), of the norm Motive sent. An optional yaw
+// offset turns the result about D, for a Motive ground plane whose X is not north.
 //
 // Time: NatNet 3+ stamps each frame with the camera mid-exposure and transmit times in ticks of
 // the server's high-resolution clock. The pose is stamped at arrival − (transmit −
