@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -66,6 +67,13 @@ std::string refusals(const Flight& f) {
     std::fclose(in);
   }
   return out.size() > 8000 ? out.substr(0, 8000) : out;
+}
+
+// `text` into the test's temporary directory as `name`; its path.
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
 }
 
 double num(const Flight& f, const char* a, const char* b = nullptr) {
@@ -296,13 +304,8 @@ TEST(FlySquare, AHangupEndsAFlightAsCtrlCDoes) {
 // omni-fly waited for the mission's end until --timeout-s, recording a hover, and said only "did
 // not complete". It now stops at once and names the failsafe.
 TEST(FlySquare, AMissionCutShortByAFailsafeEndsTheFlightAtOnceNamingIt) {
-  const std::string scenario = ::testing::TempDir() + "/fly-outage.yaml";
-  {
-    std::FILE* out = std::fopen(scenario.c_str(), "w");
-    ASSERT_NE(out, nullptr);
-    std::fputs("mocap:\n  dropouts: [{t0_s: 14.0, t1_s: 14.6}]\n", out);
-    std::fclose(out);
-  }
+  const std::string scenario =
+      write_file("fly-outage.yaml", "mocap:\n  dropouts: [{t0_s: 14.0, t1_s: 14.6}]\n");
   const Flight f = fly("cut-short", {"--scenario", scenario});
   ASSERT_TRUE(f.report) << explain(f);
   ASSERT_TRUE(f.run.exit_code) << explain(f);
@@ -338,13 +341,8 @@ TEST(FlySquare, AFlightOutOfTimeSaysItWasItsTimeout) {
 // A scenario file hal-sim refuses takes the graph down before the flight; the reason names the
 // field on omni-fly's own output, not only in launch.log.
 TEST(FlySquare, AScenarioTheHalRefusesIsNamedInTheFlightsReason) {
-  const std::string scenario = ::testing::TempDir() + "/fly-bad-scenario.yaml";
-  {
-    std::FILE* out = std::fopen(scenario.c_str(), "w");
-    ASSERT_NE(out, nullptr);
-    std::fputs("mocap:\n  dropout_probability: 2.0\n", out);
-    std::fclose(out);
-  }
+  const std::string scenario =
+      write_file("fly-bad-scenario.yaml", "mocap:\n  dropout_probability: 2.0\n");
   const Flight f = fly("bad-scenario", {"--scenario", scenario});
   ASSERT_TRUE(f.report) << explain(f);
   EXPECT_FALSE(f.report["completed"].as<bool>());

@@ -88,18 +88,26 @@ RunResult omnictl(std::vector<std::string> a) {
   return run(std::move(argv), 30s);
 }
 
+// hal-px4 is ready once PX4's data have been found plausible: the first motor test is tried until
+// the HAL takes it (or 20 s pass). `hal` empty: the HAL heard.
+RunResult first_motor_test(const std::string& hal) {
+  std::vector<std::string> a{"actuator-test", "--props-off"};
+  if (!hal.empty()) a.insert(a.end(), {"--hal", hal});
+  a.insert(a.end(), {"motor", "0", "0.2", "--duration", "1", "--timeout", "5"});
+  RunResult r;
+  for (int i = 0; i < 40; ++i) {
+    r = omnictl(a);
+    if (r.exit_code == 0) break;
+    std::this_thread::sleep_for(500ms);
+  }
+  return r;
+}
+
 TEST(ActuatorTestCli, MotorAndServoReachPx4sActuatorTestOnTheVehicleFilesOutputs) {
   const std::string d = std::to_string(test_domain());
   Process emulator({OMNI_BIN_PX4_EMULATOR, "--domain", d});
   Process hal({OMNI_BIN_HAL_PX4, "--domain", d});
-  // hal-px4 is ready once PX4's data have been found plausible.
-  RunResult r;
-  for (int i = 0; i < 40; ++i) {
-    r = omnictl(
-        {"actuator-test", "--props-off", "motor", "0", "0.2", "--duration", "1", "--timeout", "5"});
-    if (r.exit_code == 0) break;
-    std::this_thread::sleep_for(500ms);
-  }
+  RunResult r = first_motor_test("");
   ASSERT_EQ(r.exit_code, 0) << r.output << hal.output();
   EXPECT_NE(r.output.find("hal-px4: ACCEPTED"), std::string::npos) << r.output;
   r = omnictl({"actuator-test", "--props-off", "servo", "1", "15", "--timeout", "5"});
@@ -125,13 +133,7 @@ TEST(ActuatorTestCli, ARenamedHalPx4IsTestedByItsName) {
   const std::string d = std::to_string(test_domain());
   Process emulator({OMNI_BIN_PX4_EMULATOR, "--domain", d});
   Process hal({OMNI_BIN_HAL_PX4, "--domain", d, "--name", "hal-px4-left"});
-  RunResult r;
-  for (int i = 0; i < 40; ++i) {
-    r = omnictl({"actuator-test", "--props-off", "--hal", "hal-px4-left", "motor", "0", "0.2",
-                 "--duration", "1", "--timeout", "5"});
-    if (r.exit_code == 0) break;
-    std::this_thread::sleep_for(500ms);
-  }
+  RunResult r = first_motor_test("hal-px4-left");
   ASSERT_EQ(r.exit_code, 0) << r.output << hal.output();
   EXPECT_NE(r.output.find("hal-px4-left: ACCEPTED"), std::string::npos) << r.output;
   r = omnictl({"actuator-test", "--props-off", "--hal", "left", "motor", "0", "0.2"});

@@ -33,6 +33,22 @@ FilterConfig quick_init() {
   return c;
 }
 
+// A second at rest with a pose every 8 ms (the last at 992 ms), then nothing but the IMU until
+// `until_ms`, its forward specific force off by `drift_m_s2`: a filter whose mocap went away.
+// `seq` and `ms` go on from where it stops.
+void hover_then_lose_mocap(PoseImuFilter& f, std::uint64_t& seq, std::uint64_t& ms,
+                           std::uint64_t until_ms, double drift_m_s2 = 0.0) {
+  for (; ms <= 1000; ++ms) {
+    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
+    f.add_imu(rest_imu(ms * kMs));
+  }
+  for (; ms <= until_ms; ++ms) {
+    ImuInput in = rest_imu(ms * kMs);
+    in.accel_frd_m_s2.x() += drift_m_s2;
+    f.add_imu(in);
+  }
+}
+
 TEST(PoseImuFilter, ALatePoseGivesBitForBitTheStateItWouldHaveGivenOnTime) {
   PoseImuFilter a(quick_init()), b(quick_init());
   // The same poses (stamps 0..200 ms every 8 ms), added to `a` when stamped and to `b` 10 ms
@@ -190,16 +206,7 @@ TEST(PoseImuFilter, AfterALongOutageTheVelocityComesFromTheReturningPoses) {
   std::uint64_t seq = 0;
   const Eigen::Vector3d pad(0, 0, 0);
   std::uint64_t ms = 0;
-  for (; ms <= 1000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, pad));
-    f.add_imu(rest_imu(ms * kMs));
-  }
-  ASSERT_EQ(f.status(), EstimateStatus::kOk);
-  for (; ms <= 61'000; ++ms) {
-    ImuInput in = rest_imu(ms * kMs);
-    in.accel_frd_m_s2.x() += 0.2;
-    f.add_imu(in);
-  }
+  hover_then_lose_mocap(f, seq, ms, 61'000, 0.2);
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 5.0) << "the outage's coasted velocity";
   const std::uint64_t resets_before = f.counters().resets;
@@ -237,15 +244,7 @@ TEST(PoseImuFilter, AfterAnOutageTheRunSpansLongEnoughToGiveTheVelocity) {
   PoseImuFilter f(c);
   std::uint64_t seq = 0;
   std::uint64_t ms = 0;
-  for (; ms <= 1000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
-    f.add_imu(rest_imu(ms * kMs));
-  }
-  for (; ms <= 11'000; ++ms) {
-    ImuInput in = rest_imu(ms * kMs);
-    in.accel_frd_m_s2.x() += 0.5;
-    f.add_imu(in);
-  }
+  hover_then_lose_mocap(f, seq, ms, 11'000, 0.5);
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   ASSERT_GT(f.current().x.velocity_ned_m_s.norm(), 4.0);
   int poses = 0;
@@ -264,11 +263,7 @@ TEST(PoseImuFilter, AfterAnOutageAMovingVehicleIsFoundAgainWithItsVelocity) {
   PoseImuFilter f(quick_init());
   std::uint64_t seq = 0;
   std::uint64_t ms = 0;
-  for (; ms <= 1000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
-    f.add_imu(rest_imu(ms * kMs));
-  }
-  for (; ms <= 3000; ++ms) f.add_imu(rest_imu(ms * kMs));
+  hover_then_lose_mocap(f, seq, ms, 3000);
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   const std::uint64_t back_ms = ms;
   const auto where = [&](std::uint64_t t_ms) {
@@ -289,11 +284,7 @@ TEST(PoseImuFilter, AfterAnOutageAFlippedAttitudeEndsNoRun) {
   PoseImuFilter f(quick_init());
   std::uint64_t seq = 0;
   std::uint64_t ms = 0;
-  for (; ms <= 1000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
-    f.add_imu(rest_imu(ms * kMs));
-  }
-  for (; ms <= 3000; ++ms) f.add_imu(rest_imu(ms * kMs));
+  hover_then_lose_mocap(f, seq, ms, 3000);
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   const Eigen::Quaterniond flipped(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
   const std::uint32_t n = quick_init().reset_after_rejections;
@@ -316,12 +307,8 @@ TEST(PoseImuFilter, APoseBackAfterTheStatusSaidLostIsNoFusionOfTheCoastedEstimat
   PoseImuFilter f(quick_init());
   std::uint64_t seq = 0;
   std::uint64_t ms = 0;
-  for (; ms <= 1000; ++ms) {
-    if (ms % 8 == 0) f.add_pose(pose_at(ms * kMs, ++seq, Eigen::Vector3d::Zero()));
-    f.add_imu(rest_imu(ms * kMs));
-  }
-  const std::uint64_t last_pose_ms = 1000 - 1000 % 8;
-  for (; ms <= last_pose_ms + 1020; ++ms) f.add_imu(rest_imu(ms * kMs));
+  const std::uint64_t last_pose_ms = 992;
+  hover_then_lose_mocap(f, seq, ms, last_pose_ms + 1020);
   ASSERT_EQ(f.status(), EstimateStatus::kLost);
   const std::uint64_t fused = f.counters().fused;
   f.add_pose(pose_at((last_pose_ms + 990) * kMs, ++seq, Eigen::Vector3d::Zero()));
