@@ -193,8 +193,8 @@ int main(int argc, char** argv) {
     if (natnet_flags.client.server_address.empty() && natnet_flags.clock_hz == 0) {
       spdlog::error(
           "--natnet-clock-hz: listening only (no --natnet-server), nothing asks Motive for its "
-          "clock "
-          "rate, and no frame can be stamped without it: give the rate, or --natnet-server");
+          "clock rate, and no frame can be stamped without it: give the rate, or "
+          "--natnet-server");
       return runtime::ServiceMain::kBadConfig;
     }
   }

@@ -282,15 +282,8 @@ int main(int argc, char** argv) {
       ->add_option("--hal", actuator_test.hal,
                    "The HAL's service name: hal-sim, hal-px4, or one given by its --name "
                    "(default: the one heard)")
-      ->check(CLI::Validator(
-          [](const std::string& v) {
-            return v.starts_with(omni::msg::kHalNamePrefix) &&
-                           v.size() > omni::msg::kHalNamePrefix.size()
-                       ? std::string()
-                       : "a HAL's name begins with '" + std::string(omni::msg::kHalNamePrefix) +
-                             "': " + v;
-          },
-          "HAL"));
+      ->check(CLI::Validator([](const std::string& v) { return omni::msg::hal_name_problem(v); },
+                             "HAL"));
   actuator_cmd->add_option("--timeout", actuator_test_timeout_s, "Seconds to wait for the HAL")
       ->check(CLI::PositiveNumber);
   actuator_cmd->footer(

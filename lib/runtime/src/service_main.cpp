@@ -24,12 +24,7 @@ ServiceMain::ServiceMain(std::string name, std::string description)
   // omnictl knows a HAL's answers by the prefix (it re-sends an arm until a HAL has it, then takes
   // back an arm no HAL answered): a HAL named otherwise had its accepted arm taken back.
   if (name_.starts_with(msg::kHalNamePrefix)) {
-    name_flag->check([](const std::string& v) {
-      return v.starts_with(msg::kHalNamePrefix) && v.size() > msg::kHalNamePrefix.size()
-                 ? std::string()
-                 : std::string("a HAL's name begins with '") + std::string(msg::kHalNamePrefix) +
-                       "' (omnictl knows a HAL's answers by it): " + v;
-    });
+    name_flag->check([](const std::string& v) { return msg::hal_name_problem(v); });
   }
   app_.add_flag("--check", check_only_,
                 "Check the flags, the environment and the files, then exit (0: they would "

@@ -13,17 +13,19 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-// Text inside a single-quoted string: gnuplot writes a quote in one as two, the shell as '\''.
-// An --out or an --allocator with a quote in it broke the script, or ran what followed it.
-std::string gq(const std::string& text) {
+// Text inside a single-quoted string, each quote in it written as `quote`: gnuplot's is two
+// quotes, the shell's '\''. An --out or an --allocator with a quote in it broke the script, or
+// ran what followed it.
+std::string quoted_inside(const std::string& text, const char* quote) {
   std::string out;
-  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : text) out += c == '\'' ? std::string(quote) : std::string(1, c);
   return out;
 }
+std::string gq(const std::string& text) {
+  return quoted_inside(text, "''");
+}
 std::string sh(const std::string& text) {
-  std::string out;
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out;
+  return quoted_inside(text, "'\\''");
 }
 
 std::string run_gnuplot(const std::string& script_path) {
